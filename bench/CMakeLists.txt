@@ -1,0 +1,8 @@
+# Google Benchmark targets, one per layer that has hot code. Run them from the build folder;
+# figures go in the issue notes, never into test assertions.
+file(GLOB DSVIO_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(src ${DSVIO_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE dsvio_all benchmark::benchmark benchmark::benchmark_main dsvio_warnings)
+endforeach()

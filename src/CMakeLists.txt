@@ -1,0 +1,24 @@
+# One static library per layer (DESIGN.md §2). A layer links only the layers above it, so a wrong-way
+# include fails to link instead of slipping in. `dsvio` is the umbrella target the apps use.
+function(dsvio_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(dsvio_${name} STATIC ${L_SOURCES})
+  target_include_directories(dsvio_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(dsvio_${name} PUBLIC ${L_DEPS} PRIVATE dsvio_warnings)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(camera)
+foreach(layer io eval sim)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+    add_subdirectory(${layer})
+  endif()
+endforeach()
+
+# Umbrella target for apps, tests and benchmarks.
+add_library(dsvio_all INTERFACE)
+foreach(layer core camera io eval sim)
+  if(TARGET dsvio_${layer})
+    target_link_libraries(dsvio_all INTERFACE dsvio_${layer})
+  endif()
+endforeach()

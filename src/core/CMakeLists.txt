@@ -1,0 +1,3 @@
+dsvio_layer(core
+  SOURCES status.cpp time.cpp rotation.cpp log.cpp
+  DEPS Eigen3::Eigen spdlog::spdlog fmt::fmt)

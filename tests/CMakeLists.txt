@@ -1,0 +1,33 @@
+# Test layout mirrors src/: tests/<layer>/*_test.cpp. dsvio_test() builds one GoogleTest binary and
+# registers each TEST with CTest (gtest_discover_tests).
+include(GoogleTest)
+
+# Real EuRoC subsets are unpacked once into the build tree by a CTest fixture; tests that need them
+# read DSVIO_EUROC_DIR and skip with a message when ../shared is absent.
+set(DSVIO_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of the shared real data")
+set(DSVIO_TEST_EUROC_DIR "${CMAKE_BINARY_DIR}/test_data/euroc")
+add_test(NAME unpack_euroc_subsets
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/unpack_test_data.sh ${DSVIO_SHARED_DATA_DIR} ${DSVIO_TEST_EUROC_DIR})
+set_tests_properties(unpack_euroc_subsets PROPERTIES FIXTURES_SETUP euroc_data)
+
+add_library(dsvio_test_common INTERFACE)
+target_include_directories(dsvio_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dsvio_test_common INTERFACE GTest::gtest GTest::gtest_main Eigen3::Eigen)
+
+function(dsvio_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE dsvio_test_common dsvio_warnings ${T_DEPS})
+  gtest_discover_tests(${name}
+    PROPERTIES ENVIRONMENT "DSVIO_EUROC_DIR=${DSVIO_TEST_EUROC_DIR};DSVIO_SHARED_DATA_DIR=${DSVIO_SHARED_DATA_DIR};DSVIO_BINARY_DIR=${CMAKE_BINARY_DIR}"
+               FIXTURES_REQUIRED euroc_data
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(camera)
+foreach(layer io eval sim apps)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+    add_subdirectory(${layer})
+  endif()
+endforeach()

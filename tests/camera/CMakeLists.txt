@@ -1,0 +1,1 @@
+dsvio_test(camera_test SOURCES camera_model_test.cpp rig_calibration_test.cpp DEPS dsvio_camera)
