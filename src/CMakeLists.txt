@@ -9,7 +9,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(camera)
-foreach(layer io eval sim)
+foreach(layer io sim frontend estimator pipeline eval)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
@@ -17,7 +17,7 @@ endforeach()
 
 # Umbrella target for apps, tests and benchmarks.
 add_library(dsvio_all INTERFACE)
-foreach(layer core camera io eval sim)
+foreach(layer core camera io sim frontend estimator pipeline eval)
   if(TARGET dsvio_${layer})
     target_link_libraries(dsvio_all INTERFACE dsvio_${layer})
   endif()

@@ -26,7 +26,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(camera)
-foreach(layer io eval sim apps)
+foreach(layer io sim frontend estimator pipeline eval apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -1,0 +1,13 @@
+// Subcommands of the dsvio CLI. Each cmd_<name>.cpp adds its CLI11 subcommand and, when that
+// subcommand is chosen, stores in `action` the function main() runs; it returns the exit code.
+// Apps decide exit codes: 0 success, 1 bad input or failed run, 2 usage error (CLI11).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace dsvio::app {
+
+using CommandAction = std::function<int()>;
+
+}  // namespace dsvio::app
