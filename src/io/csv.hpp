@@ -1,0 +1,60 @@
+// Reading of the plain-text tables EuRoC ASL folders and TUM trajectories are made of.
+//
+// One reader for both: EuRoC CSV (`#` header line, comma-separated, optional spaces) and
+// whitespace-separated text (TUM). CRLF line ends, a UTF-8 BOM, `#` comments and blank lines are
+// tolerated. Every row keeps its 1-based line number so that a bad field can be reported as
+// "FILE:LINE: column 3 (w_RS_S_y [rad s^-1]): 'abc' is not a number".
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/status.hpp"
+#include "core/time.hpp"
+
+namespace dsvio::io {
+
+enum class CsvSeparator { kComma, kWhitespace };
+
+struct CsvRow {
+  long line = 0;                    // 1-based line number in the file
+  std::vector<std::string> fields;  // trimmed of spaces and tabs
+};
+
+struct CsvTable {
+  std::string where;         // the file as named in error messages
+  std::string header;        // first `#` comment line (without `#`), or a leading text line
+  std::vector<CsvRow> rows;  // data rows, in file order
+};
+
+// Reads the whole file. A first non-comment line that starts with a letter is taken as a header
+// (some tools omit the `#`). Fails only when the file cannot be read.
+Expected<CsvTable> readCsv(const std::filesystem::path& path,
+                           CsvSeparator separator = CsvSeparator::kComma);
+
+// Splits one line the way readCsv does (exposed for format detection and tests).
+std::vector<std::string> splitCsvLine(const std::string& line, CsvSeparator separator);
+
+// Error unless the row has exactly `columns` fields (or, with two values, one of them).
+Status checkColumnCount(const CsvTable& table, const CsvRow& row, std::size_t columns);
+Status checkColumnCount(const CsvTable& table, const CsvRow& row, std::size_t columns_a,
+                        std::size_t columns_b);
+
+// Field parsers; `col` is 0-based, messages name it 1-based with `column_name`.
+// Integer nanoseconds, exact (no double on the way).
+Expected<TimeNs> parseNsField(const CsvTable& table, const CsvRow& row, std::size_t col,
+                              const std::string& column_name);
+// A finite double; "nan"/"inf" give a "not finite" error.
+Expected<double> parseDoubleField(const CsvTable& table, const CsvRow& row, std::size_t col,
+                                  const std::string& column_name);
+// Decimal seconds to ns with parseSecondsToNs (TUM).
+Expected<TimeNs> parseSecondsField(const CsvTable& table, const CsvRow& row, std::size_t col,
+                                   const std::string& column_name);
+
+// Locale-independent whole-string number parsing (leading '+' allowed); nullopt on any junk.
+bool parseInt64(const std::string& text, long long* value);
+bool parseDouble(const std::string& text, double* value);
+
+}  // namespace dsvio::io

@@ -1,0 +1,81 @@
+// A EuRoC ASL dataset folder (`mav0/cam0`, `cam1`, `imu0`, ground truth in
+// `state_groundtruth_estimate0`, else `mocap0` or `vicon0`), read as the pipeline needs it.
+//
+// open() reads every CSV and the calibration, pairs left and right images by identical timestamp
+// and checks that every listed image file exists (stat only). Images themselves are decoded
+// lazily, one stereo pair at a time, by loadStereo(). Problems that do not stop a run (frames in
+// only one camera, no ground truth) are collected in warnings().
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "camera/rig_calibration.hpp"
+#include "core/status.hpp"
+#include "core/types.hpp"
+#include "io/calibration_yaml.hpp"
+#include "io/trajectory_io.hpp"
+
+namespace dsvio::io {
+
+struct StereoFrame {
+  TimeNs t_ns = 0;
+  std::filesystem::path left;   // cam0 image file
+  std::filesystem::path right;  // cam1 image file
+};
+
+struct EurocOpenOptions {
+  CalibrationFiles calibration;  // a Kalibr camchain here overrides the sensor.yaml files
+};
+
+class EurocDataset {
+ public:
+  // `dir` is the folder holding `mav0/`, or `mav0/` itself.
+  static Expected<EurocDataset> open(const std::filesystem::path& dir);
+  static Expected<EurocDataset> open(const std::filesystem::path& dir,
+                                     const EurocOpenOptions& options);
+
+  const std::filesystem::path& mav0Dir() const { return mav0_; }
+  // Stereo pairs in time order (frames present in both cameras).
+  const std::vector<StereoFrame>& frames() const { return frames_; }
+  std::size_t size() const { return frames_.size(); }
+  std::size_t cam0Count() const { return cam0_count_; }  // rows of cam0/data.csv
+  std::size_t cam1Count() const { return cam1_count_; }
+  std::size_t cam0OnlyCount() const { return cam0_only_; }  // left out of frames()
+  std::size_t cam1OnlyCount() const { return cam1_only_; }
+
+  const std::vector<ImuSample>& imu() const { return imu_; }
+  // Empty when the dataset has none (then warnings() says so).
+  const std::vector<GroundTruthState>& groundTruth() const { return ground_truth_; }
+  GroundTruthForm groundTruthForm() const { return ground_truth_form_; }
+  const std::filesystem::path& groundTruthFile() const { return ground_truth_file_; }
+
+  const StereoRigCalibration& calibration() const { return calibration_; }
+  const std::string& calibrationSource() const { return calibration_source_; }
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+  // Decodes pair `index` as 8-bit grayscale. Errors name the file: missing, corrupt, or a size
+  // that differs from the calibration's resolution.
+  Expected<StereoImages> loadStereo(std::size_t index) const;
+
+ private:
+  EurocDataset() = default;
+
+  std::filesystem::path mav0_;
+  std::vector<StereoFrame> frames_;
+  std::size_t cam0_count_ = 0, cam1_count_ = 0, cam0_only_ = 0, cam1_only_ = 0;
+  std::vector<ImuSample> imu_;
+  std::vector<GroundTruthState> ground_truth_;
+  GroundTruthForm ground_truth_form_ = GroundTruthForm::kNone;
+  std::filesystem::path ground_truth_file_;
+  StereoRigCalibration calibration_;
+  std::string calibration_source_;
+  std::vector<std::string> warnings_;
+};
+
+// Reads one image file as 8-bit grayscale (OpenCV imread); "FILE: ..." errors.
+Expected<ImageU8> readGrayImage(const std::filesystem::path& path);
+
+}  // namespace dsvio::io
