@@ -10,4 +10,6 @@ namespace dsvio::app {
 
 using CommandAction = std::function<int()>;
 
+void addEvalCommand(CLI::App& app, CommandAction& action);  // cmd_eval.cpp
+
 }  // namespace dsvio::app

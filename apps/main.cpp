@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
 
   dsvio::app::CommandAction action;
   // Subcommands register here, one line each.
+  dsvio::app::addEvalCommand(app, action);
 
   CLI11_PARSE(app, argc, argv);
   dsvio::setLogLevel(verbose ? dsvio::LogLevel::kDebug
