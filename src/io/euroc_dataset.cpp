@@ -1,7 +1,5 @@
 #include "io/euroc_dataset.hpp"
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <system_error>
 
 #include "core/log.hpp"
@@ -187,27 +185,6 @@ Expected<EurocDataset> EurocDataset::open(const fs::path& dir, const EurocOpenOp
   logger()->debug("opened {}: {} stereo frames, {} IMU samples, {} ground-truth rows",
                   ds.mav0_.string(), ds.frames_.size(), ds.imu_.size(), ds.ground_truth_.size());
   return ds;
-}
-
-Expected<ImageU8> readGrayImage(const fs::path& path) {
-  if (!isFile(path)) return makeError(path.string(), "image file does not exist");
-  cv::Mat mat;
-  try {
-    mat = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception& e) {
-    return makeError(path.string(), "cannot decode image: " + e.msg);
-  }
-  if (mat.empty()) return makeError(path.string(), "cannot decode image (corrupt or not an image)");
-  if (mat.type() != CV_8UC1) return makeError(path.string(), "image is not 8-bit grayscale");
-  ImageU8 img;
-  img.width = mat.cols;
-  img.height = mat.rows;
-  img.pixels.resize(static_cast<size_t>(mat.cols) * static_cast<size_t>(mat.rows));
-  for (int y = 0; y < mat.rows; ++y) {
-    const std::uint8_t* src = mat.ptr<std::uint8_t>(y);
-    std::copy(src, src + mat.cols, img.pixels.begin() + static_cast<std::ptrdiff_t>(y) * mat.cols);
-  }
-  return img;
 }
 
 Expected<StereoImages> EurocDataset::loadStereo(std::size_t index) const {

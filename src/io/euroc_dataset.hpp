@@ -16,6 +16,7 @@
 #include "core/status.hpp"
 #include "core/types.hpp"
 #include "io/calibration_yaml.hpp"
+#include "io/image_file.hpp"
 #include "io/trajectory_io.hpp"
 
 namespace dsvio::io {
@@ -74,8 +75,5 @@ class EurocDataset {
   std::string calibration_source_;
   std::vector<std::string> warnings_;
 };
-
-// Reads one image file as 8-bit grayscale (OpenCV imread); "FILE: ..." errors.
-Expected<ImageU8> readGrayImage(const std::filesystem::path& path);
 
 }  // namespace dsvio::io

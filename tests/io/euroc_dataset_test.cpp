@@ -190,6 +190,21 @@ TEST(EurocDatasetErrors, CorruptAndWrongSizeImages) {
   EXPECT_TRUE(test::isOneLine(pair.message()));
   EXPECT_TRUE(ds->loadStereo(0).isOk());  // the others still load
 
+  // A real PNG cut short, and one with a flipped byte inside its image data.
+  const auto cut = ds->frames()[2].left;
+  std::string png = test::readText(cut);
+  writeText(cut, png.substr(0, png.size() / 2));
+  EXPECT_EQ(ds->loadStereo(2).message(),
+            cut.string() + ": cannot decode image: PNG file is truncated");
+  png[png.size() / 2] = static_cast<char>(png[png.size() / 2] ^ 0x55);
+  writeText(cut, png);
+  EXPECT_EQ(
+      ds->loadStereo(2).message().rfind(cut.string() + ": cannot decode image: PNG chunk ", 0), 0u);
+  EXPECT_NE(ds->loadStereo(2).message().find("bad CRC"), std::string::npos);
+  writeText(cut, "no image at all");
+  EXPECT_EQ(ds->loadStereo(2).message(),
+            cut.string() + ": cannot decode image (corrupt or not an image)");
+
   const auto wrong = ds->frames()[3].left;
   cv::imwrite(wrong.string(), cv::Mat(20, 40, CV_8UC1, cv::Scalar(128)));
   auto small = ds->loadStereo(3);
