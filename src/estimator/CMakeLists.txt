@@ -1,0 +1,3 @@
+dsvio_layer(estimator
+  SOURCES msckf_state.cpp propagator.cpp
+  DEPS dsvio_core)

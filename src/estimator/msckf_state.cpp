@@ -1,0 +1,273 @@
+#include "estimator/msckf_state.hpp"
+
+#include <Eigen/Cholesky>
+#include <string>
+
+namespace dsvio::estimator {
+namespace {
+
+constexpr const char* kWhere = "estimator/msckf_state";
+
+ImuNullState nullOf(const ImuState& imu) {
+  ImuNullState n;
+  n.q_GtoI = imu.q_GtoI;
+  n.v_IinG = imu.v_IinG;
+  n.p_IinG = imu.p_IinG;
+  return n;
+}
+
+// Copies rows/cols of `offsets` (each `dim` wide) into a compact matrix: M = P[idx, :] etc.
+Eigen::MatrixXd gatherCols(const Eigen::MatrixXd& P, const std::vector<int>& offsets,
+                           const std::vector<int>& dims, int total) {
+  Eigen::MatrixXd out(P.rows(), total);
+  int c = 0;
+  for (size_t i = 0; i < offsets.size(); ++i) {
+    out.middleCols(c, dims[i]) = P.middleCols(offsets[i], dims[i]);
+    c += dims[i];
+  }
+  return out;
+}
+
+Eigen::MatrixXd gatherRows(const Eigen::MatrixXd& M, const std::vector<int>& offsets,
+                           const std::vector<int>& dims, int total) {
+  Eigen::MatrixXd out(total, M.cols());
+  int r = 0;
+  for (size_t i = 0; i < offsets.size(); ++i) {
+    out.middleRows(r, dims[i]) = M.middleRows(offsets[i], dims[i]);
+    r += dims[i];
+  }
+  return out;
+}
+
+}  // namespace
+
+Eigen::Matrix<double, 6, kImuErrorDim> cloneJacobian(const ImuState& imu,
+                                                     const Eigen::Isometry3d& T_C0toI) {
+  const Eigen::Matrix3d R_GtoI = jplToRot(imu.q_GtoI);
+  const Eigen::Matrix3d R_ItoC0 = T_C0toI.linear().transpose();
+  const Eigen::Vector3d p_C0inI = T_C0toI.translation();
+  Eigen::Matrix<double, 6, kImuErrorDim> J = Eigen::Matrix<double, 6, kImuErrorDim>::Zero();
+  J.block<3, 3>(0, kOffTheta) = R_ItoC0;
+  // p_C0inG = p_IinG + R_GtoIᵀ p_C0inI and R_GtoIᵀ = R̂ᵀ (I + [δθ]×) give -R̂ᵀ [p_C0inI]× δθ.
+  J.block<3, 3>(3, kOffTheta) = -R_GtoI.transpose() * skew(p_C0inI);
+  J.block<3, 3>(3, kOffP) = Eigen::Matrix3d::Identity();
+  return J;
+}
+
+void cameraPoseFromImu(const ImuState& imu, const Eigen::Isometry3d& T_C0toI, QuatJpl* q_GtoC0,
+                       Eigen::Vector3d* p_C0inG) {
+  const Eigen::Matrix3d R_GtoI = jplToRot(imu.q_GtoI);
+  const Eigen::Matrix3d R_ItoC0 = T_C0toI.linear().transpose();
+  *q_GtoC0 = rotToJpl(R_ItoC0 * R_GtoI);
+  *p_C0inG = imu.p_IinG + R_GtoI.transpose() * T_C0toI.translation();
+}
+
+Status MsckfState::initialize(const ImuState& imu, const Mat15& P_imu) {
+  if (!P_imu.allFinite() || !imu.q_GtoI.allFinite() || !imu.v_IinG.allFinite() ||
+      !imu.p_IinG.allFinite() || !imu.b_g.allFinite() || !imu.b_a.allFinite()) {
+    return makeError(kWhere, "initialize: non-finite initial state or covariance");
+  }
+  const Mat15 P_sym = 0.5 * (P_imu + P_imu.transpose());
+  if (Eigen::LLT<Mat15>(P_sym).info() != Eigen::Success) {
+    return makeError(kWhere, "initialize: initial covariance is not positive definite");
+  }
+  imu_ = imu;
+  imu_.q_GtoI = jplNormalize(imu.q_GtoI);
+  imu_null_ = nullOf(imu_);
+  clones_.clear();
+  P_ = P_sym;
+  initialized_ = true;
+  return Status::ok();
+}
+
+const CloneState* MsckfState::findClone(CloneId id) const {
+  for (const CloneState& c : clones_) {
+    if (c.id == id) return &c;
+  }
+  return nullptr;
+}
+
+void MsckfState::propagate(const ImuState& new_imu, const Mat15& Phi, const Mat15& Q) {
+  imu_ = new_imu;
+  imu_null_ = nullOf(new_imu);
+  const int n = dim();
+  const Mat15 P_II = P_.topLeftCorner<kImuErrorDim, kImuErrorDim>();
+  P_.topLeftCorner<kImuErrorDim, kImuErrorDim>() = Phi * P_II * Phi.transpose() + Q;
+  if (n > kImuErrorDim) {
+    const int nc = n - kImuErrorDim;
+    const Eigen::MatrixXd P_IC = Phi * P_.topRightCorner(kImuErrorDim, nc);
+    P_.topRightCorner(kImuErrorDim, nc) = P_IC;
+    P_.bottomLeftCorner(nc, kImuErrorDim) = P_IC.transpose();
+  }
+  // Keep P exactly symmetric (Φ P Φᵀ rounding).
+  const Mat15 P_II_new = P_.topLeftCorner<kImuErrorDim, kImuErrorDim>();
+  P_.topLeftCorner<kImuErrorDim, kImuErrorDim>() = 0.5 * (P_II_new + P_II_new.transpose());
+}
+
+Status MsckfState::augmentClone(CloneId id, const Eigen::Isometry3d& T_C0toI) {
+  if (!initialized_) return makeError(kWhere, "augmentClone: state not initialized");
+  if (!clones_.empty() && id <= clones_.back().id) {
+    return makeError(kWhere, "augmentClone: clone id " + std::to_string(id) +
+                                 " is not after the newest clone " +
+                                 std::to_string(clones_.back().id));
+  }
+  CloneState c;
+  c.id = id;
+  c.t_ns = imu_.t_ns;
+  cameraPoseFromImu(imu_, T_C0toI, &c.q_GtoC0, &c.p_C0inG);
+  c.q_GtoC0_null = c.q_GtoC0;
+  c.p_C0inG_null = c.p_C0inG;
+
+  const Eigen::Matrix<double, 6, kImuErrorDim> J = cloneJacobian(imu_, T_C0toI);
+  const int n = dim();
+  const Eigen::MatrixXd JP = J * P_.topRows(kImuErrorDim);  // 6 × n
+  const Mat6 JPJt = JP.leftCols(kImuErrorDim) * J.transpose();
+  P_.conservativeResize(n + kCloneErrorDim, n + kCloneErrorDim);
+  P_.block(n, 0, kCloneErrorDim, n) = JP;
+  P_.block(0, n, n, kCloneErrorDim) = JP.transpose();
+  P_.block<kCloneErrorDim, kCloneErrorDim>(n, n) = 0.5 * (JPJt + JPJt.transpose());
+  clones_.push_back(c);
+  return Status::ok();
+}
+
+Status MsckfState::removeClone(CloneId id) {
+  const int off = offsetOf(StateBlock::clone(id));
+  if (off < 0) return makeError(kWhere, "removeClone: unknown clone " + std::to_string(id));
+  const int n = dim();
+  const int k = kCloneErrorDim;
+  const int tail = n - off - k;
+  Eigen::MatrixXd P_new(n - k, n - k);
+  P_new.topLeftCorner(off, off) = P_.topLeftCorner(off, off);
+  if (tail > 0) {
+    P_new.topRightCorner(off, tail) = P_.topRightCorner(off, tail);
+    P_new.bottomLeftCorner(tail, off) = P_.bottomLeftCorner(tail, off);
+    P_new.bottomRightCorner(tail, tail) = P_.bottomRightCorner(tail, tail);
+  }
+  P_.swap(P_new);
+  for (auto it = clones_.begin(); it != clones_.end(); ++it) {
+    if (it->id == id) {
+      clones_.erase(it);
+      break;
+    }
+  }
+  return Status::ok();
+}
+
+int MsckfState::offsetOf(const StateBlock& block) const {
+  if (block.kind == StateBlock::Kind::kImu) return 0;
+  for (size_t i = 0; i < clones_.size(); ++i) {
+    if (clones_[i].id == block.clone_id) {
+      return kImuErrorDim + kCloneErrorDim * static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
+Status MsckfState::blockOffsets(const std::vector<StateBlock>& blocks, std::vector<int>* offsets,
+                                int* total_dim) const {
+  offsets->clear();
+  *total_dim = 0;
+  for (const StateBlock& b : blocks) {
+    const int off = offsetOf(b);
+    if (off < 0) {
+      return makeError(kWhere, "unknown state block (clone " + std::to_string(b.clone_id) + ")");
+    }
+    offsets->push_back(off);
+    *total_dim += b.dim();
+  }
+  return Status::ok();
+}
+
+Eigen::MatrixXd MsckfState::marginalCovariance(const std::vector<StateBlock>& blocks) const {
+  std::vector<int> offsets;
+  int m = 0;
+  if (!blockOffsets(blocks, &offsets, &m).isOk()) return Eigen::MatrixXd();
+  std::vector<int> dims;
+  for (const StateBlock& b : blocks) dims.push_back(b.dim());
+  Eigen::MatrixXd out(m, m);
+  int r = 0;
+  for (size_t i = 0; i < blocks.size(); ++i) {
+    int c = 0;
+    for (size_t j = 0; j < blocks.size(); ++j) {
+      out.block(r, c, dims[i], dims[j]) = P_.block(offsets[i], offsets[j], dims[i], dims[j]);
+      c += dims[j];
+    }
+    r += dims[i];
+  }
+  return out;
+}
+
+Mat6 MsckfState::imuPoseCovariance() const {
+  Mat6 C;
+  C.topLeftCorner<3, 3>() = P_.block<3, 3>(kOffTheta, kOffTheta);
+  C.topRightCorner<3, 3>() = P_.block<3, 3>(kOffTheta, kOffP);
+  C.bottomLeftCorner<3, 3>() = P_.block<3, 3>(kOffP, kOffTheta);
+  C.bottomRightCorner<3, 3>() = P_.block<3, 3>(kOffP, kOffP);
+  return C;
+}
+
+Eigen::Matrix3d MsckfState::velocityCovariance() const { return P_.block<3, 3>(kOffV, kOffV); }
+
+Status MsckfState::ekfUpdate(const std::vector<StateBlock>& blocks, const Eigen::MatrixXd& H,
+                             const Eigen::VectorXd& r, double sigma2) {
+  return ekfUpdate(blocks, H, r, sigma2 * Eigen::MatrixXd::Identity(r.size(), r.size()));
+}
+
+Status MsckfState::ekfUpdate(const std::vector<StateBlock>& blocks, const Eigen::MatrixXd& H,
+                             const Eigen::VectorXd& r, const Eigen::MatrixXd& R) {
+  if (!initialized_) return makeError(kWhere, "ekfUpdate: state not initialized");
+  std::vector<int> offsets;
+  int m = 0;
+  DSVIO_RETURN_IF_ERROR(blockOffsets(blocks, &offsets, &m));
+  const int d = static_cast<int>(r.size());
+  if (H.cols() != m || H.rows() != d || R.rows() != d || R.cols() != d) {
+    return makeError(kWhere, "ekfUpdate: H " + std::to_string(H.rows()) + "x" +
+                                 std::to_string(H.cols()) + ", r " + std::to_string(d) +
+                                 ", blocks " + std::to_string(m) + " do not match");
+  }
+  if (d == 0) return Status::ok();
+  if (!H.allFinite() || !r.allFinite() || !R.allFinite()) {
+    return makeError(kWhere, "ekfUpdate: non-finite Jacobian, residual or noise");
+  }
+  std::vector<int> dims;
+  for (const StateBlock& b : blocks) dims.push_back(b.dim());
+
+  const Eigen::MatrixXd P_xB = gatherCols(P_, offsets, dims, m);  // n × m
+  const Eigen::MatrixXd P_BB = gatherRows(P_xB, offsets, dims, m);
+  const Eigen::MatrixXd HP = H * P_xB.transpose();  // d × n  (= H P_Bx)
+  Eigen::MatrixXd S = gatherCols(HP, offsets, dims, m) * H.transpose() + R;
+  S = 0.5 * (S + S.transpose());
+  const Eigen::LLT<Eigen::MatrixXd> llt(S);
+  if (llt.info() != Eigen::Success) {
+    return makeError(kWhere, "ekfUpdate: innovation covariance is not positive definite");
+  }
+  const Eigen::MatrixXd K = llt.solve(HP).transpose();  // n × d
+  const Eigen::VectorXd dx = K * r;
+  if (!dx.allFinite()) return makeError(kWhere, "ekfUpdate: non-finite correction");
+
+  // Joseph form with A = I - K H_full, H_full nonzero only on the block columns:
+  // P1 = A P = P - K (H P_Bx);  P2 = P1 Aᵀ = P1 - (P1_xB Hᵀ) Kᵀ;  P = P2 + K R Kᵀ.
+  Eigen::MatrixXd P1 = P_;
+  P1.noalias() -= K * HP;
+  const Eigen::MatrixXd P1H = gatherCols(P1, offsets, dims, m) * H.transpose();  // n × d
+  P1.noalias() -= P1H * K.transpose();
+  P1.noalias() += K * R * K.transpose();
+  P_ = 0.5 * (P1 + P1.transpose());
+  applyCorrection(dx);
+  return Status::ok();
+}
+
+void MsckfState::applyCorrection(const Eigen::VectorXd& dx) {
+  imu_.q_GtoI = jplMultiply(jplFromSmallAngle(dx.segment<3>(kOffTheta)), imu_.q_GtoI);  // δq ⊗ q̂
+  imu_.b_g += dx.segment<3>(kOffBg);
+  imu_.v_IinG += dx.segment<3>(kOffV);
+  imu_.b_a += dx.segment<3>(kOffBa);
+  imu_.p_IinG += dx.segment<3>(kOffP);
+  for (size_t i = 0; i < clones_.size(); ++i) {
+    const int off = kImuErrorDim + kCloneErrorDim * static_cast<int>(i);
+    clones_[i].q_GtoC0 = jplMultiply(jplFromSmallAngle(dx.segment<3>(off)), clones_[i].q_GtoC0);
+    clones_[i].p_C0inG += dx.segment<3>(off + 3);
+  }
+}
+
+}  // namespace dsvio::estimator

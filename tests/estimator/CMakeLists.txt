@@ -1,0 +1,3 @@
+dsvio_test(estimator_test
+  SOURCES propagator_test.cpp state_test.cpp
+  DEPS dsvio_estimator)
