@@ -3,7 +3,9 @@
 # both halves can add theirs without touching each other's lines.
 dsvio_layer(sim
   SOURCES
+    scene.cpp
     texture.cpp
+    renderer.cpp
   DEPS
     dsvio_camera
     dsvio_core)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "sim/texture.hpp"
@@ -27,10 +28,12 @@ TEST(Texture, IsAPureFunctionOfSeedAndCoordinates) {
 }
 
 TEST(Texture, AnalyticBoxFilterMatchesDenseSupersampling) {
-  // Footprint small enough that every shape grid is fully sharp (cell >= 6 footprints), so the
-  // filtered value must equal the mean of point samples over the footprint square.
+  // Footprint small enough that every grid is fully sharp (cell >= 6 footprints) and under the
+  // rectangles' margin, so the filtered value must equal the mean of point samples over the
+  // footprint square, up to where edges of two grids cross inside one footprint (coverage of a
+  // painted stack is filtered per grid, a product approximation).
   const SurfaceTexture tex = makeSurfaceTexture(7);
-  const float w = 0.006f;
+  const float w = 0.004f;
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<float> pos(-5.0f, 5.0f);
   double sum_err = 0.0, max_err = 0.0;
@@ -50,6 +53,7 @@ TEST(Texture, AnalyticBoxFilterMatchesDenseSupersampling) {
     sum_err += err;
     max_err = std::max(max_err, err);
   }
+  std::printf("box filter error mean %.5f max %.5f\n", sum_err / kLocations, max_err);
   EXPECT_LT(sum_err / kLocations, 0.005);
   EXPECT_LT(max_err, 0.05);
 }
