@@ -3,9 +3,11 @@
 # both halves can add theirs without touching each other's lines.
 dsvio_layer(sim
   SOURCES
-    scene.cpp
+    trajectory.cpp
+    trajectory_fit.cpp
+    profiles.cpp
+    imu_synth.cpp
     texture.cpp
-    renderer.cpp
   DEPS
     dsvio_camera
     dsvio_core)

@@ -1,6 +1,10 @@
 # Simulator tests: one binary for the layer, one source per line.
 dsvio_test(sim_test
   SOURCES
+    trajectory_test.cpp
+    imu_synth_test.cpp
+    profiles_test.cpp
     render_texture_test.cpp
   DEPS
-    dsvio_sim)
+    dsvio_sim
+    dsvio_io)
