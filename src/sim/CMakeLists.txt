@@ -7,7 +7,9 @@ dsvio_layer(sim
     trajectory_fit.cpp
     profiles.cpp
     imu_synth.cpp
+    scene.cpp
     texture.cpp
+    renderer.cpp
   DEPS
     dsvio_camera
     dsvio_core)
