@@ -17,8 +17,15 @@ int main(int argc, char** argv) {
   dsvio::app::CommandAction action;
   // Subcommands register here, one line each.
   dsvio::app::addEvalCommand(app, action);
+  dsvio::app::addInfoCommand(app, action);
+  dsvio::app::addTrackCommand(app, action);
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help/--version print and succeed; every real usage error exits 2 (CLI11's own codes vary).
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   dsvio::setLogLevel(verbose ? dsvio::LogLevel::kDebug
                              : (quiet ? dsvio::LogLevel::kError : dsvio::LogLevel::kInfo));
   try {

@@ -18,10 +18,13 @@ function(dsvio_test name)
   cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE dsvio_test_common dsvio_warnings ${T_DEPS})
-  gtest_discover_tests(${name}
-    PROPERTIES ENVIRONMENT "DSVIO_EUROC_DIR=${DSVIO_TEST_EUROC_DIR};DSVIO_SHARED_DATA_DIR=${DSVIO_SHARED_DATA_DIR};DSVIO_BINARY_DIR=${CMAKE_BINARY_DIR}"
-               FIXTURES_REQUIRED euroc_data
-    DISCOVERY_TIMEOUT 60)
+  # Paths are compiled in (gtest_discover_tests cannot pass a list of environment variables); the
+  # environment variables of the same names override them.
+  target_compile_definitions(${name} PRIVATE
+    DSVIO_TEST_EUROC_DIR="${DSVIO_TEST_EUROC_DIR}"
+    DSVIO_TEST_SHARED_DATA_DIR="${DSVIO_SHARED_DATA_DIR}"
+    DSVIO_TEST_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${name} PROPERTIES FIXTURES_REQUIRED euroc_data DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(core)

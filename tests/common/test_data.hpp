@@ -9,27 +9,32 @@
 
 namespace dsvio::test {
 
+// The environment variable `name` if set, else the path CMake compiled in.
+inline std::string testPath(const char* name, const char* compiled_in) {
+  const char* env = std::getenv(name);
+  return env != nullptr ? std::string(env) : std::string(compiled_in);
+}
+
 // Unpacked real sequence (e.g. "MH_01_easy_0to10s"), or nullopt when ../shared is absent.
 inline std::optional<std::filesystem::path> eurocDir(const std::string& name) {
-  const char* root = std::getenv("DSVIO_EUROC_DIR");
-  if (root == nullptr) return std::nullopt;
-  const std::filesystem::path dir = std::filesystem::path(root) / name;
+  const std::filesystem::path dir =
+      std::filesystem::path(testPath("DSVIO_EUROC_DIR", DSVIO_TEST_EUROC_DIR)) / name;
   if (!std::filesystem::exists(dir / ".complete")) return std::nullopt;
   return dir;
 }
 
 inline std::optional<std::filesystem::path> sharedDataDir() {
-  const char* root = std::getenv("DSVIO_SHARED_DATA_DIR");
-  if (root == nullptr || !std::filesystem::exists(root)) return std::nullopt;
-  return std::filesystem::path(root);
+  const std::filesystem::path root =
+      testPath("DSVIO_SHARED_DATA_DIR", DSVIO_TEST_SHARED_DATA_DIR);
+  if (!std::filesystem::exists(root)) return std::nullopt;
+  return root;
 }
 
-// A fresh, empty folder under DSVIO_BINARY_DIR/test_scratch (or the temp dir), one per test name.
+// A fresh, empty folder under <build>/test_scratch, one per test name.
 inline std::filesystem::path scratchDir(const std::string& test_name) {
-  const char* bin = std::getenv("DSVIO_BINARY_DIR");
-  const std::filesystem::path base = bin ? std::filesystem::path(bin) / "test_scratch"
-                                         : std::filesystem::temp_directory_path() / "dsvio_test";
-  const std::filesystem::path dir = base / test_name;
+  const std::filesystem::path dir =
+      std::filesystem::path(testPath("DSVIO_BINARY_DIR", DSVIO_TEST_BINARY_DIR)) / "test_scratch" /
+      test_name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
