@@ -11,5 +11,6 @@ namespace dsvio::app {
 using CommandAction = std::function<int()>;
 
 void addEvalCommand(CLI::App& app, CommandAction& action);  // cmd_eval.cpp
+void addInfoCommand(CLI::App& app, CommandAction& action);  // cmd_info.cpp
 
 }  // namespace dsvio::app

@@ -1,0 +1,178 @@
+// `dsvio info`: what a EuRoC ASL dataset holds (stereo frames, IMU, ground truth, calibration) and
+// what is wrong with it, as text or JSON on stdout. Reading and checks are io's; this file formats.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "commands.hpp"
+#include "io/dataset_summary.hpp"
+#include "io/euroc_dataset.hpp"
+
+namespace dsvio::app {
+namespace {
+
+struct InfoArgs {
+  std::filesystem::path dataset;
+  std::filesystem::path calib;
+  std::filesystem::path imu_calib;
+  bool json = false;
+};
+
+std::string fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), format, v);
+  return buf;
+}
+
+nlohmann::ordered_json streamJson(const io::StreamSummary& s) {
+  nlohmann::ordered_json j;
+  j["count"] = s.count;
+  j["start_ns"] = s.start_ns;
+  j["end_ns"] = s.end_ns;
+  j["span_s"] = s.span_s;
+  j["rate_hz"] = s.rate_hz;
+  j["max_gap_s"] = s.max_gap_s;
+  return j;
+}
+
+nlohmann::ordered_json cameraJson(const io::CameraSummary& c) {
+  nlohmann::ordered_json j;
+  j["model"] = c.model;
+  j["distortion_model"] = c.distortion;
+  j["resolution"] = {c.width, c.height};
+  j["fx"] = c.fx;
+  j["fy"] = c.fy;
+  j["cx"] = c.cx;
+  j["cy"] = c.cy;
+  j["distortion_coeffs"] = c.coeffs;
+  return j;
+}
+
+nlohmann::ordered_json toJson(const io::DatasetSummary& s) {
+  nlohmann::ordered_json j;
+  j["dataset"] = s.mav0_dir;
+  j["stereo_frames"] = s.stereo.count;
+  j["cam0_frames"] = s.cam0_frames;
+  j["cam1_frames"] = s.cam1_frames;
+  j["frames"] = streamJson(s.stereo);
+  j["frames"]["dropped"] = s.dropped_frames;
+  j["imu"] = streamJson(s.imu);
+  j["imu"]["gaps_over_3_periods"] = s.imu_gaps;
+  j["imu"]["covers_frames"] = s.imu_covers_frames;
+  j["ground_truth"] = streamJson(s.ground_truth);
+  j["ground_truth"]["rows"] = s.ground_truth.count;
+  j["ground_truth"]["form"] = io::toString(s.ground_truth_form);
+  j["ground_truth"]["file"] = s.ground_truth_file;
+  j["ground_truth"]["covers_frames"] = s.ground_truth_covers_frames;
+  nlohmann::ordered_json& c = j["calibration"];
+  c["source"] = s.calibration_source;
+  c["cam0"] = cameraJson(s.cam0);
+  c["cam1"] = cameraJson(s.cam1);
+  c["baseline_m"] = s.baseline_m;
+  c["imu_rate_hz"] = s.imu_rate_calibrated_hz;
+  c["gyroscope_noise_density"] = s.imu_noise.gyro_noise_density;
+  c["gyroscope_random_walk"] = s.imu_noise.gyro_random_walk;
+  c["accelerometer_noise_density"] = s.imu_noise.accel_noise_density;
+  c["accelerometer_random_walk"] = s.imu_noise.accel_random_walk;
+  c["timeshift_cam_imu_s"] = s.timeshift_cam_imu_s;
+  j["problems"] = s.problems;
+  return j;
+}
+
+std::string span(const io::StreamSummary& s) {
+  return fmt("%.3f s", s.span_s) + " [" + formatNsAsSeconds(s.start_ns) + " .. " +
+         formatNsAsSeconds(s.end_ns) + "]";
+}
+
+std::string cameraLine(const io::CameraSummary& c) {
+  std::string line = c.model + "/" + c.distortion + " " + std::to_string(c.width) + "x" +
+                     std::to_string(c.height) + "  fx " + fmt("%.3f", c.fx) + " fy " +
+                     fmt("%.3f", c.fy) + " cx " + fmt("%.3f", c.cx) + " cy " + fmt("%.3f", c.cy);
+  if (c.distortion != "none") {
+    line += "  d [";
+    for (size_t i = 0; i < c.coeffs.size(); ++i) line += (i ? ", " : "") + fmt("%.9g", c.coeffs[i]);
+    line += "]";
+  }
+  return line;
+}
+
+std::string toText(const io::DatasetSummary& s) {
+  std::ostringstream o;
+  o << "dataset        " << s.mav0_dir << "\n";
+  o << "stereo frames  " << s.stereo.count << " (cam0 " << s.cam0_frames << ", cam1 "
+    << s.cam1_frames << "), " << fmt("%.2f Hz", s.stereo.rate_hz) << ", " << span(s.stereo) << "\n";
+  o << "imu            " << s.imu.count << " samples, " << fmt("%.2f Hz", s.imu.rate_hz) << ", "
+    << span(s.imu) << ", largest gap " << fmt("%.4f s", s.imu.max_gap_s) << ", "
+    << (s.imu_covers_frames ? "covers" : "does NOT cover") << " the frames\n";
+  if (s.ground_truth.count == 0) {
+    o << "ground truth   none\n";
+  } else {
+    o << "ground truth   " << s.ground_truth.count << " rows (" << io::toString(s.ground_truth_form)
+      << "), " << fmt("%.1f Hz", s.ground_truth.rate_hz) << ", " << span(s.ground_truth) << ", "
+      << (s.ground_truth_covers_frames ? "covers" : "does NOT cover") << " the frames\n";
+    o << "               " << s.ground_truth_file << "\n";
+  }
+  o << "calibration    " << s.calibration_source << "\n";
+  o << "  cam0         " << cameraLine(s.cam0) << "\n";
+  o << "  cam1         " << cameraLine(s.cam1) << "\n";
+  o << "  baseline     " << fmt("%.4f m", s.baseline_m) << "\n";
+  o << "  imu          " << fmt("%.1f Hz", s.imu_rate_calibrated_hz) << ", gyro noise "
+    << fmt("%.4e", s.imu_noise.gyro_noise_density) << " rad/s/sqrt(Hz), gyro walk "
+    << fmt("%.4e", s.imu_noise.gyro_random_walk) << " rad/s^2/sqrt(Hz), accel noise "
+    << fmt("%.4e", s.imu_noise.accel_noise_density) << " m/s^2/sqrt(Hz), accel walk "
+    << fmt("%.4e", s.imu_noise.accel_random_walk) << " m/s^3/sqrt(Hz)\n";
+  o << "  timeshift    " << fmt("%.6f s", s.timeshift_cam_imu_s) << " (t_imu = t_cam + shift)\n";
+  if (s.problems.empty()) {
+    o << "problems       none found\n";
+  } else {
+    o << "problems       " << s.problems.size() << "\n";
+    for (const std::string& p : s.problems) o << "  - " << p << "\n";
+  }
+  return o.str();
+}
+
+int runInfo(const InfoArgs& args) {
+  io::EurocOpenOptions options;
+  options.calibration.camchain = args.calib;
+  options.calibration.imu_yaml = args.imu_calib;
+  const auto dataset = io::EurocDataset::open(args.dataset, options);
+  if (!dataset) {
+    std::cerr << "dsvio: error: " << dataset.message() << "\n";
+    return 1;
+  }
+  const io::DatasetSummary summary = io::summarizeDataset(*dataset);
+  if (args.json) {
+    std::cout << toJson(summary).dump(2) << "\n";
+  } else {
+    std::cout << toText(summary);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void addInfoCommand(CLI::App& app, CommandAction& action) {
+  auto args = std::make_shared<InfoArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "info",
+      "What a EuRoC ASL dataset holds (stereo frames, IMU rate and span, ground truth, "
+      "calibration) and what is wrong with it.");
+  cmd->footer(
+      "Calibration: a Kalibr camchain-imucam.yaml given with --calib (its imu.yaml from\n"
+      "--imu-calib or beside it), else the dataset's cam0/cam1/imu0 sensor.yaml files.\n"
+      "Example: dsvio info --dataset MH_01_easy --calib camchain-imucam.yaml --json");
+  cmd->add_option("--dataset,-d", args->dataset, "EuRoC ASL folder (holding mav0/, or mav0/)")
+      ->required();
+  CLI::Option* calib = cmd->add_option("--calib", args->calib,
+                                       "Kalibr camchain-imucam.yaml to use instead of sensor.yaml");
+  cmd->add_option("--imu-calib", args->imu_calib, "Kalibr imu.yaml (with --calib)")->needs(calib);
+  cmd->add_flag("--json", args->json, "Print the summary as JSON instead of text");
+  cmd->callback([args, &action] { action = [args] { return runInfo(*args); }; });
+}
+
+}  // namespace dsvio::app
