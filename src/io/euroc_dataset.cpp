@@ -28,7 +28,9 @@ bool isFile(const fs::path& p) {
 }
 
 Expected<fs::path> findMav0(const fs::path& dir) {
-  if (!isDir(dir)) return makeError(dir.string(), "no such folder");
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return makeError(dir.string(), "no such folder");
+  if (!isDir(dir)) return makeError(dir.string(), "is not a folder");
   if (isDir(dir / "mav0")) return dir / "mav0";
   if (isDir(dir / "cam0") || dir.filename() == "mav0") return dir;
   return makeError(dir.string(), "not a EuRoC ASL folder (no mav0/ or cam0/ inside)");

@@ -129,6 +129,8 @@ TEST(EurocDatasetErrors, MissingFolder) {
   EXPECT_EQ(mustFail(dir), dir.string() + ": no such folder");
   const auto empty = test::scratchDir("ds_empty");
   EXPECT_NE(mustFail(empty).find("not a EuRoC ASL folder"), std::string::npos);
+  writeText(empty / "file.txt", "x");
+  EXPECT_EQ(mustFail(empty / "file.txt"), (empty / "file.txt").string() + ": is not a folder");
 }
 
 TEST(EurocDatasetErrors, BadImuRows) {
