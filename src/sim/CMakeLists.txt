@@ -10,6 +10,15 @@ dsvio_layer(sim
     scene.cpp
     texture.cpp
     renderer.cpp
+    photometric.cpp
+    asl_writer.cpp
+    simulate.cpp
   DEPS
+    dsvio_io
     dsvio_camera
-    dsvio_core)
+    dsvio_core
+    opencv_core
+    opencv_imgcodecs)
+# The renderer's 8-lane vectors are internal (-Wpsabi notes do not apply); no FMA contraction, so
+# the AVX2 and portable code paths give identical bits.
+target_compile_options(dsvio_sim PRIVATE -Wno-psabi -ffp-contract=off)

@@ -5,105 +5,160 @@
 #include <limits>
 #include <string>
 
+#include "sim/render_simd.hpp"
+
 namespace dsvio::sim {
 namespace {
 
-constexpr int kTile = 16;
-constexpr float kNearZ = 0.02f;        // near plane for culling obstacles [m]
-constexpr float kWideBearingZ = 0.1f;  // rays this far off-axis disable culling of their tile
+constexpr int kTile = CameraRenderer::kTile;
+constexpr int kPacket = kTexturePacket;  // rays per packet
+constexpr float kNearZ = 0.02f;          // near plane for culling obstacles [m]
+constexpr float kWideBearingZ = 0.1f;    // rays this far off-axis disable culling of their tile
 constexpr float kTinyDir = 1e-12f;
+constexpr float kMinCosIncidence = 0.05f;
 constexpr float kSubOffset[4][2] = {
     {-0.25f, -0.25f}, {0.25f, -0.25f}, {-0.25f, 0.25f}, {0.25f, 0.25f}};
 
-struct Ray {
-  float o[3];
-  float d[3];
-  float inv[3];
+// Camera pose of one frame, in float.
+struct Frame {
+  float R_CtoG[3][3];
+  float o[3];  // camera centre in G
 };
 
-struct Hit {
-  float t;
-  int face;  // texture/light face index, or -1 - disc index for a disc
-  int axis;  // normal axis of a box/room face
+// What a packet of rays hit: distance, face (texture index, or -1 - disc index), surface
+// coordinates on the face and |cos| of the incidence angle.
+struct PacketHits {
+  float t[kPacket], u[kPacket], v[kPacket], cos_incidence[kPacket];
+  std::int32_t face[kPacket];
 };
 
-// The candidate lists of one frame: obstacles whose image may overlap each tile.
-struct TileLists {
-  std::vector<int> begin;  // tiles + 1 offsets into items
-  std::vector<int> items;
-};
-
-inline Hit trace(const RenderScene& s, const Ray& r, const int* cand, int n_cand) {
-  Hit hit{std::numeric_limits<float>::infinity(), 0, 0};
-  // Room seen from inside: the ray leaves through the wall it heads towards on each axis.
+// Traces Lanes<VF>::kCount rays (unit bearings bx, by, bz in C) against the room, the candidate
+// boxes and the discs, writing lanes [0, kCount) of out at offset `lane0`.
+template <typename VF>
+__attribute__((always_inline)) inline void traceKernel(const RenderScene& s, const Frame& f,
+                                                       const float* bx_in, const float* by_in,
+                                                       const float* bz_in, const int* cand,
+                                                       int n_cand, PacketHits* out, int lane0) {
+  typedef typename simd::Lanes<VF>::VI VI;
+  const VF bx = simd::load<VF>(bx_in), by = simd::load<VF>(by_in), bz = simd::load<VF>(bz_in);
+  VF d[3], inv[3];
   for (int a = 0; a < 3; ++a) {
-    const bool up = r.d[a] > 0.0f;
-    const float t = ((up ? s.room.max[a] : s.room.min[a]) - r.o[a]) * r.inv[a];
-    if (t < hit.t) hit = Hit{t, 2 * a + (up ? 1 : 0), a};
+    const VF da = f.R_CtoG[a][0] * bx + f.R_CtoG[a][1] * by + f.R_CtoG[a][2] * bz;
+    d[a] = simd::abs(da) < kTinyDir ? simd::splat<VF>(kTinyDir) : da;  // finite 1/d, real sign
+    inv[a] = 1.0f / d[a];
+  }
+  // Room seen from inside: the ray leaves through the wall it heads towards on each axis.
+  VF t = simd::splat<VF>(std::numeric_limits<float>::infinity());
+  VI face = simd::splat<VI>(0), axis = simd::splat<VI>(0);
+  for (int a = 0; a < 3; ++a) {
+    const VI up = d[a] > 0.0f;
+    const VF wall = up ? simd::splat<VF>(s.room.max[a]) : simd::splat<VF>(s.room.min[a]);
+    const VF ta = (wall - f.o[a]) * inv[a];
+    const VI closer = ta < t;
+    t = closer ? ta : t;
+    face = closer ? (2 * a) - up : face;  // up is -1 when true: max side is 2a + 1
+    axis = closer ? simd::splat<VI>(a) : axis;
   }
   for (int k = 0; k < n_cand; ++k) {
     const RenderScene::Box& b = s.boxes[static_cast<size_t>(cand[k])];
-    float t_near = -std::numeric_limits<float>::infinity(), t_far = hit.t;
-    int axis = 0;
+    VF t_near = simd::splat<VF>(-std::numeric_limits<float>::infinity()), t_far = t;
+    VI ax = simd::splat<VI>(0);
     for (int a = 0; a < 3; ++a) {
-      const float t1 = (b.min[a] - r.o[a]) * r.inv[a];
-      const float t2 = (b.max[a] - r.o[a]) * r.inv[a];
-      const float lo = std::min(t1, t2), hi = std::max(t1, t2);
-      if (lo > t_near) {
-        t_near = lo;
-        axis = a;
-      }
-      t_far = std::min(t_far, hi);
+      const VF t1 = (b.min[a] - f.o[a]) * inv[a], t2 = (b.max[a] - f.o[a]) * inv[a];
+      const VF lo = simd::min(t1, t2), hi = simd::max(t1, t2);
+      const VI later = lo > t_near;
+      t_near = later ? lo : t_near;
+      ax = later ? simd::splat<VI>(a) : ax;
+      t_far = simd::min(t_far, hi);
     }
-    if (t_near <= t_far && t_near > 0.0f && t_near < hit.t) {
-      // Entering through the min face when moving up the axis.
-      hit = Hit{t_near, 6 + 6 * cand[k] + 2 * axis + (r.d[axis] > 0.0f ? 0 : 1), axis};
-    }
+    const VI hit = (t_near <= t_far) & (t_near > 0.0f) & (t_near < t);
+    if (!simd::any(hit)) continue;
+    // Entering through the min face when moving up the axis.
+    const VF d_ax = ax == 0 ? d[0] : (ax == 1 ? d[1] : d[2]);
+    const VI box_face =
+        (6 + 6 * cand[k]) + 2 * ax + (d_ax > 0.0f ? simd::splat<VI>(0) : simd::splat<VI>(1));
+    t = hit ? t_near : t;
+    face = hit ? box_face : face;
+    axis = hit ? ax : axis;
   }
   for (size_t k = 0; k < s.discs.size(); ++k) {
     const RenderScene::Disc& c = s.discs[k];
-    const float denom = r.d[0] * c.normal[0] + r.d[1] * c.normal[1] + r.d[2] * c.normal[2];
-    if (std::abs(denom) < 1e-9f) continue;
-    const float t = ((c.centre[0] - r.o[0]) * c.normal[0] + (c.centre[1] - r.o[1]) * c.normal[1] +
-                     (c.centre[2] - r.o[2]) * c.normal[2]) /
-                    denom;
-    if (!(t > 0.0f && t < hit.t)) continue;
-    float d2 = 0.0f;
+    const VF denom = d[0] * c.normal[0] + d[1] * c.normal[1] + d[2] * c.normal[2];
+    const float num = (c.centre[0] - f.o[0]) * c.normal[0] + (c.centre[1] - f.o[1]) * c.normal[1] +
+                      (c.centre[2] - f.o[2]) * c.normal[2];
+    const VF tt = num / denom;
+    VF d2 = simd::splat<VF>(0.0f);
     for (int a = 0; a < 3; ++a) {
-      const float e = r.o[a] + t * r.d[a] - c.centre[a];
+      const VF e = (f.o[a] - c.centre[a]) + tt * d[a];
       d2 += e * e;
     }
-    if (d2 <= c.radius2) hit = Hit{t, -1 - static_cast<int>(k), 0};
+    const VI hit = (simd::abs(denom) > 1e-9f) & (tt > 0.0f) & (tt < t) & (d2 <= c.radius2);
+    t = hit ? tt : t;
+    face = hit ? simd::splat<VI>(-1 - static_cast<int>(k)) : face;
   }
-  return hit;
+  // Surface coordinates: the two world axes other than the face normal's, in cyclic order.
+  const VF px = f.o[0] + t * d[0], py = f.o[1] + t * d[1], pz = f.o[2] + t * d[2];
+  const VF u = axis == 0 ? py : (axis == 1 ? pz : px);
+  const VF v = axis == 0 ? pz : (axis == 1 ? px : py);
+  const VF cos_inc = simd::abs(axis == 0 ? d[0] : (axis == 1 ? d[1] : d[2]));
+  simd::store(out->t + lane0, t);
+  simd::store(out->u + lane0, u);
+  simd::store(out->v + lane0, v);
+  simd::store(out->cos_incidence + lane0, cos_inc);
+  simd::store(out->face + lane0, face);
 }
 
-// Radiance of the hit; footprint_angle is the angular size of the sample's area [rad].
-inline float shade(const RenderScene& s, const Ray& r, const Hit& hit, float footprint_angle,
-                   TextureSampler* sampler) {
-  if (hit.face < 0) return s.discs[static_cast<size_t>(-1 - hit.face)].albedo;
-  const float light = s.light[static_cast<size_t>(hit.face)];
-  if (!s.textured) return s.flat_albedo * light;
-  const int a = hit.axis, ua = (a + 1) % 3, va = (a + 2) % 3;
-  const float u = r.o[ua] + hit.t * r.d[ua];
-  const float v = r.o[va] + hit.t * r.d[va];
-  // Isotropic footprint: geometric mean of the two axes of the projected pixel.
-  const float cos_incidence = std::max(std::abs(r.d[a]), 0.05f);
-  const float footprint = hit.t * footprint_angle / std::sqrt(cos_incidence);
-  return light * sampler->albedo(s.textures[static_cast<size_t>(hit.face)], u, v, footprint);
+#if defined(__x86_64__) && defined(__GNUC__)
+#define DSVIO_SIM_AVX2_DISPATCH 1
+__attribute__((target("avx2"))) void tracePacketAvx2(const RenderScene& s, const Frame& f,
+                                                     const float* bx, const float* by,
+                                                     const float* bz, const int* cand, int n_cand,
+                                                     PacketHits* out) {
+  traceKernel<simd::F8>(s, f, bx, by, bz, cand, n_cand, out, 0);
+}
+#endif
+
+void tracePacket(const RenderScene& s, const Frame& f, const float* bx, const float* by,
+                 const float* bz, const int* cand, int n_cand, PacketHits* out, bool allow_avx2) {
+#ifdef DSVIO_SIM_AVX2_DISPATCH
+  if (allow_avx2 && __builtin_cpu_supports("avx2")) {
+    tracePacketAvx2(s, f, bx, by, bz, cand, n_cand, out);
+    return;
+  }
+#endif
+  traceKernel<simd::F4>(s, f, bx, by, bz, cand, n_cand, out, 0);
+  traceKernel<simd::F4>(s, f, bx + 4, by + 4, bz + 4, cand, n_cand, out, 4);
 }
 
-inline Ray makeRay(const Eigen::Matrix3f& R_CtoG, const Eigen::Vector3f& o, float bx, float by,
-                   float bz) {
-  Ray r;
-  for (int a = 0; a < 3; ++a) {
-    r.o[a] = o[a];
-    float d = R_CtoG(a, 0) * bx + R_CtoG(a, 1) * by + R_CtoG(a, 2) * bz;
-    if (std::abs(d) < kTinyDir) d = kTinyDir;  // keeps 1/d finite and its sign meaningful
-    r.d[a] = d;
-    r.inv[a] = 1.0f / d;
+// Radiance of a packet of hits; pixel_angle is the angular size of one sample [rad].
+void shadePacket(const RenderScene& s, const PacketHits& h, float pixel_angle, bool allow_avx2,
+                 float* radiance) {
+  float footprint[kPacket], albedo[kPacket], tex[kPacket];
+  for (int i = 0; i < kPacket; ++i) {
+    // Isotropic footprint: geometric mean of the two axes of the projected pixel.
+    footprint[i] = h.t[i] * pixel_angle / std::sqrt(std::max(h.cos_incidence[i], kMinCosIncidence));
+    albedo[i] = s.flat_albedo;
   }
-  return r;
+  if (s.textured) {
+    // One texture evaluation per distinct face in the packet (almost always one).
+    std::uint32_t done = 0;
+    for (int i = 0; i < kPacket; ++i) {
+      if ((done >> i) & 1u || h.face[i] < 0) continue;
+      const std::int32_t f = h.face[i];
+      textureAlbedoPacket(s.textures[static_cast<size_t>(f)], h.u, h.v, footprint, tex, allow_avx2);
+      for (int j = i; j < kPacket; ++j) {
+        if (h.face[j] == f) {
+          albedo[j] = tex[j];
+          done |= 1u << j;
+        }
+      }
+    }
+  }
+  for (int i = 0; i < kPacket; ++i) {
+    const std::int32_t f = h.face[i];
+    radiance[i] = f < 0 ? s.discs[static_cast<size_t>(-1 - f)].albedo
+                        : s.light[static_cast<size_t>(f)] * albedo[i];
+  }
 }
 
 }  // namespace
@@ -139,8 +194,7 @@ RenderScene compileScene(const Scene& scene) {
     const bool max_side = (f % 2) == 1;
     const bool room = f < 6;
     const double sign = (max_side != room) ? 1.0 : -1.0;  // outward box normal, inward room normal
-    const double cos_light = sign * to_light[axis];
-    rs.light.push_back(static_cast<float>(0.6 + 0.4 * std::max(0.0, cos_light)));
+    rs.light.push_back(static_cast<float>(0.6 + 0.4 * std::max(0.0, sign * to_light[axis])));
     rs.textures.push_back(
         makeSurfaceTexture(hashCell(scene.texture_seed, static_cast<int>(f), 0, 3)));
   }
@@ -159,40 +213,42 @@ Expected<CameraRenderer> CameraRenderer::create(const CameraIntrinsics& K,
   r.T_CtoI_ = T_CtoI;
   r.tiles_x_ = (K.width + kTile - 1) / kTile;
   r.tiles_y_ = (K.height + kTile - 1) / kTile;
-  const size_t n_lut = static_cast<size_t>(r.tiles_x_) * r.tiles_y_ * kTile * kTile;
-  r.bearings_.resize(n_lut);
-  r.sub_bearings_.resize(4 * n_lut);
-  TileInfo empty{std::numeric_limits<float>::infinity(),
-                 -std::numeric_limits<float>::infinity(),
-                 std::numeric_limits<float>::infinity(),
-                 -std::numeric_limits<float>::infinity(),
-                 false,
-                 0.0f};
-  r.tiles_.assign(static_cast<size_t>(r.tiles_x_) * r.tiles_y_, empty);
-  auto bearing = [&](double u, double v, Vec3f* out, TileInfo* tile) -> bool {
+  const size_t n_tiles = static_cast<size_t>(r.tiles_x_) * r.tiles_y_;
+  // Padding lanes of partial tiles look along the optical axis (traced, never written).
+  r.bearings_.assign(n_tiles * kTile * kTile * 3, 0.0f);
+  for (size_t i = 2 * kTile; i < r.bearings_.size(); i += 3 * kTile) {
+    std::fill(r.bearings_.begin() + static_cast<long>(i),
+              r.bearings_.begin() + static_cast<long>(i) + kTile, 1.0f);
+  }
+  r.sub_bearings_.resize(static_cast<size_t>(K.width) * K.height * 12);
+  const float inf = std::numeric_limits<float>::infinity();
+  r.tiles_.assign(n_tiles, TileInfo{inf, -inf, inf, -inf, false, 0.0f});
+  auto bearing = [&](double u, double v, float* x, float* y, float* z, TileInfo* tile) -> bool {
     const auto b = cam.unproject(Eigen::Vector2d(u, v));
     if (!b) return false;
-    *out =
-        Vec3f{static_cast<float>(b->x()), static_cast<float>(b->y()), static_cast<float>(b->z())};
+    *x = static_cast<float>(b->x());
+    *y = static_cast<float>(b->y());
+    *z = static_cast<float>(b->z());
     if (b->z() < kWideBearingZ) {
       tile->wide = true;
       return true;
     }
-    const float x = static_cast<float>(b->x() / b->z()), y = static_cast<float>(b->y() / b->z());
-    tile->x_min = std::min(tile->x_min, x);
-    tile->x_max = std::max(tile->x_max, x);
-    tile->y_min = std::min(tile->y_min, y);
-    tile->y_max = std::max(tile->y_max, y);
+    const float nx = static_cast<float>(b->x() / b->z()), ny = static_cast<float>(b->y() / b->z());
+    tile->x_min = std::min(tile->x_min, nx);
+    tile->x_max = std::max(tile->x_max, nx);
+    tile->y_min = std::min(tile->y_min, ny);
+    tile->y_max = std::max(tile->y_max, ny);
     return true;
   };
   for (int y = 0; y < K.height; ++y) {
     for (int x = 0; x < K.width; ++x) {
-      const size_t i = r.lutIndex(x, y);
-      TileInfo& tile = r.tiles_[static_cast<size_t>(y / kTile) * r.tiles_x_ + x / kTile];
-      bool ok = bearing(x, y, &r.bearings_[i], &tile);
+      TileInfo& tile = r.tiles_[r.tileOf(x, y)];
+      float* c = &r.bearings_[r.lutIndex(x, y)];
+      bool ok = bearing(x, y, c, c + kTile, c + 2 * kTile, &tile);
+      float* sub = &r.sub_bearings_[(static_cast<size_t>(y) * K.width + x) * 12];
       for (int s = 0; s < 4; ++s) {
-        ok = ok && bearing(x + kSubOffset[s][0], y + kSubOffset[s][1], &r.sub_bearings_[4 * i + s],
-                           &tile);
+        ok = ok && bearing(x + kSubOffset[s][0], y + kSubOffset[s][1], sub + 3 * s, sub + 3 * s + 1,
+                           sub + 3 * s + 2, &tile);
       }
       if (!ok) {
         return makeError("renderer camera", "pixel (" + std::to_string(x) + ", " +
@@ -200,14 +256,14 @@ Expected<CameraRenderer> CameraRenderer::create(const CameraIntrinsics& K,
       }
     }
   }
-  // Angular pixel size per tile from the centre pixel and its right neighbour.
+  // Angular pixel size per tile from its centre pixel and the right neighbour.
   for (int ty = 0; ty < r.tiles_y_; ++ty) {
     for (int tx = 0; tx < r.tiles_x_; ++tx) {
       const int x = std::min(tx * kTile + kTile / 2, K.width - 2);
       const int y = std::min(ty * kTile + kTile / 2, K.height - 1);
-      const Vec3f& a = r.bearings_[r.lutIndex(x, y)];
-      const Vec3f& b = r.bearings_[r.lutIndex(x + 1, y)];
-      const float dot = a.x * b.x + a.y * b.y + a.z * b.z;
+      const float* a = &r.bearings_[r.lutIndex(x, y)];
+      const float* b = &r.bearings_[r.lutIndex(x + 1, y)];
+      const float dot = a[0] * b[0] + a[kTile] * b[kTile] + a[2 * kTile] * b[2 * kTile];
       r.tiles_[static_cast<size_t>(ty) * r.tiles_x_ + tx].pixel_angle =
           std::acos(std::min(1.0f, dot));
     }
@@ -226,14 +282,16 @@ void CameraRenderer::accumulate(const RenderScene& scene, const Pose& pose, floa
   const size_t n = static_cast<size_t>(width_) * height_;
   if (accum->size() != n) accum->assign(n, 0.0f);
   const Eigen::Matrix3d R_ItoG = pose.q_ItoG.normalized().toRotationMatrix();
-  const Eigen::Matrix3d R_CtoG_d = R_ItoG * T_CtoI_.linear();
-  const Eigen::Vector3d p_CinG_d = pose.p_IinG + R_ItoG * T_CtoI_.translation();
-  const Eigen::Matrix3f R_CtoG = R_CtoG_d.cast<float>();
-  const Eigen::Vector3f p_CinG = p_CinG_d.cast<float>();
+  const Eigen::Matrix3d R_CtoG = R_ItoG * T_CtoI_.linear();
+  const Eigen::Vector3d p_CinG = pose.p_IinG + R_ItoG * T_CtoI_.translation();
+  Frame frame{};
+  for (int a = 0; a < 3; ++a) {
+    frame.o[a] = static_cast<float>(p_CinG[a]);
+    for (int b = 0; b < 3; ++b) frame.R_CtoG[a][b] = static_cast<float>(R_CtoG(a, b));
+  }
 
   // Cull obstacles per tile by their normalized-plane bounding rectangle (clipped at the near
-  // plane).
-  TileLists lists;
+  // plane): the candidate lists are tile-major in scratch_items_, delimited by begin.
   const size_t n_tiles = tiles_.size();
   std::vector<std::vector<int>> per_tile(n_tiles);
   for (size_t k = 0; k < scene.boxes.size(); ++k) {
@@ -242,7 +300,7 @@ void CameraRenderer::accumulate(const RenderScene& scene, const Pose& pose, floa
     for (int i = 0; i < 8; ++i) {
       const Eigen::Vector3d p_G((i & 1) ? b.max[0] : b.min[0], (i & 2) ? b.max[1] : b.min[1],
                                 (i & 4) ? b.max[2] : b.min[2]);
-      c[i] = R_CtoG_d.transpose() * (p_G - p_CinG_d);
+      c[i] = R_CtoG.transpose() * (p_G - p_CinG);
     }
     double x_min = 1e30, x_max = -1e30, y_min = 1e30, y_max = -1e30;
     auto add = [&](const Eigen::Vector3d& p) {
@@ -271,64 +329,78 @@ void CameraRenderer::accumulate(const RenderScene& scene, const Pose& pose, floa
       }
     }
   }
-  lists.begin.assign(n_tiles + 1, 0);
+  std::vector<int> begin(n_tiles + 1, 0);
+  std::vector<int>& items = scratch_items_;
+  items.clear();
   for (size_t t = 0; t < n_tiles; ++t) {
-    lists.begin[t + 1] = lists.begin[t] + static_cast<int>(per_tile[t].size());
-    lists.items.insert(lists.items.end(), per_tile[t].begin(), per_tile[t].end());
+    begin[t + 1] = begin[t] + static_cast<int>(per_tile[t].size());
+    items.insert(items.end(), per_tile[t].begin(), per_tile[t].end());
   }
 
-  // Main pass: one ray per pixel centre; remember which face each pixel sees.
-  TextureSampler sampler;
-  // Per-frame buffers live in the renderer so that frames do not page-fault fresh memory.
+  // Main pass: packets of 8 pixel centres along tile rows; remember the face each pixel sees.
   std::vector<int>& face = scratch_face_;
   std::vector<float>& radiance = scratch_radiance_;
-  std::vector<std::uint8_t>& edge = scratch_edge_;
   face.resize(n);
   radiance.resize(n);
-  edge.assign(n, 0);
+  PacketHits hits;
+  float rad[kPacket];
   for (int ty = 0; ty < tiles_y_; ++ty) {
     for (int tx = 0; tx < tiles_x_; ++tx) {
       const size_t t = static_cast<size_t>(ty) * tiles_x_ + tx;
-      const int* cand = lists.items.data() + lists.begin[t];
-      const int n_cand = lists.begin[t + 1] - lists.begin[t];
-      const float angle = tiles_[t].pixel_angle;
+      const int* cand = items.data() + begin[t];
+      const int n_cand = begin[t + 1] - begin[t];
       for (int y = ty * kTile; y < std::min(height_, (ty + 1) * kTile); ++y) {
-        size_t lut = lutIndex(tx * kTile, y);
-        for (int x = tx * kTile; x < std::min(width_, (tx + 1) * kTile); ++x) {
-          const size_t i = static_cast<size_t>(y) * width_ + x;
-          const Vec3f& b = bearings_[lut++];
-          const Ray ray = makeRay(R_CtoG, p_CinG, b.x, b.y, b.z);
-          const Hit hit = trace(scene, ray, cand, n_cand);
-          face[i] = hit.face;
-          radiance[i] = shade(scene, ray, hit, angle, &sampler);
+        const float* lut = &bearings_[lutIndex(tx * kTile, y)];
+        for (int p = 0; p < kTile; p += kPacket) {
+          const int x0 = tx * kTile + p;
+          if (x0 >= width_) break;
+          tracePacket(scene, frame, lut + p, lut + kTile + p, lut + 2 * kTile + p, cand, n_cand,
+                      &hits, allow_avx2_);
+          shadePacket(scene, hits, tiles_[t].pixel_angle, allow_avx2_, rad);
+          const int count = std::min(kPacket, width_ - x0);
+          const size_t i0 = static_cast<size_t>(y) * width_ + x0;
+          for (int i = 0; i < count; ++i) {
+            face[i0 + i] = hits.face[i];
+            radiance[i0 + i] = rad[i];
+          }
         }
       }
     }
   }
 
-  // Edge pass: pixels whose face differs from a 4-neighbour's get 2×2 supersampling.
-  for (int y = 0; y < height_; ++y) {
-    for (int x = 0; x < width_; ++x) {
-      const size_t i = static_cast<size_t>(y) * width_ + x;
-      if (x + 1 < width_ && face[i] != face[i + 1]) edge[i] = edge[i + 1] = 1;
-      if (y + 1 < height_ && face[i] != face[i + width_]) edge[i] = edge[i + width_] = 1;
-    }
-  }
-  for (int y = 0; y < height_; ++y) {
-    for (int x = 0; x < width_; ++x) {
-      const size_t i = static_cast<size_t>(y) * width_ + x;
-      if (!edge[i]) continue;
-      const size_t t = static_cast<size_t>(y / kTile) * tiles_x_ + x / kTile;
-      const int* cand = lists.items.data() + lists.begin[t];
-      const int n_cand = lists.begin[t + 1] - lists.begin[t];
-      const float angle = 0.5f * tiles_[t].pixel_angle;
-      float sum = 0.0f;
-      for (int s = 0; s < 4; ++s) {
-        const Vec3f& b = sub_bearings_[4 * lutIndex(x, y) + s];
-        const Ray ray = makeRay(R_CtoG, p_CinG, b.x, b.y, b.z);
-        sum += shade(scene, ray, trace(scene, ray, cand, n_cand), angle, &sampler);
+  // Edge pass: pixels whose face differs from a 4-neighbour's are re-rendered from 2×2 sub-pixel
+  // rays, two pixels (8 rays) per packet, tile by tile so that a packet shares candidates.
+  auto isEdge = [&](int x, int y) {
+    const size_t i = static_cast<size_t>(y) * width_ + x;
+    return (x > 0 && face[i - 1] != face[i]) || (x + 1 < width_ && face[i + 1] != face[i]) ||
+           (y > 0 && face[i - width_] != face[i]) ||
+           (y + 1 < height_ && face[i + width_] != face[i]);
+  };
+  std::vector<size_t> edge_pixels;
+  for (size_t t = 0; t < n_tiles; ++t) {
+    const int tx = static_cast<int>(t % tiles_x_), ty = static_cast<int>(t / tiles_x_);
+    edge_pixels.clear();
+    for (int y = ty * kTile; y < std::min(height_, (ty + 1) * kTile); ++y) {
+      for (int x = tx * kTile; x < std::min(width_, (tx + 1) * kTile); ++x) {
+        if (isEdge(x, y)) edge_pixels.push_back(static_cast<size_t>(y) * width_ + x);
       }
-      radiance[i] = 0.25f * sum;
+    }
+    for (size_t e = 0; e < edge_pixels.size(); e += 2) {
+      const size_t pix[2] = {edge_pixels[e], edge_pixels[std::min(e + 1, edge_pixels.size() - 1)]};
+      float bx[kPacket], by[kPacket], bz[kPacket];
+      for (int lane = 0; lane < kPacket; ++lane) {
+        const float* sub = &sub_bearings_[pix[lane / 4] * 12 + 3 * (lane % 4)];
+        bx[lane] = sub[0];
+        by[lane] = sub[1];
+        bz[lane] = sub[2];
+      }
+      tracePacket(scene, frame, bx, by, bz, items.data() + begin[t], begin[t + 1] - begin[t], &hits,
+                  allow_avx2_);
+      shadePacket(scene, hits, 0.5f * tiles_[t].pixel_angle, allow_avx2_, rad);
+      for (int j = 0; j < 2; ++j) {
+        radiance[pix[j]] =
+            0.25f * ((rad[4 * j] + rad[4 * j + 1]) + (rad[4 * j + 2] + rad[4 * j + 3]));
+      }
     }
   }
   float* out = accum->data();

@@ -3,7 +3,9 @@
 // distortion is exactly the model's. A frame casts one ray per pixel, finds the nearest surface
 // (room walls by their exit plane, obstacles by the slab test, after culling obstacles per 16×16
 // tile), and shades it with the surface's analytically filtered texture; pixels on a geometric edge
-// (the hit surface differs from a neighbour's) are re-rendered with 2×2 supersampling.
+// (the hit surface differs from a neighbour's) are re-rendered with 2×2 supersampling. Rays are
+// traced in packets of 8 adjacent pixels in SIMD lanes (AVX2 when the CPU has it, identical bits
+// either way).
 //
 // Output is linear radiance (albedo × a view-independent light factor, about [0, 1]);
 // photometric.hpp turns it into 8-bit images with gain, brightness and sensor noise.
@@ -60,29 +62,36 @@ class CameraRenderer {
   // Radiance image of one instant (accumulate with weight 1 into a fresh buffer).
   std::vector<float> render(const RenderScene& scene, const Pose& pose) const;
 
+  // Portable 4-lane code even on an AVX2 CPU (tests compare both paths).
+  void setAllowAvx2(bool allow) { allow_avx2_ = allow; }
+
+  static constexpr int kTile = 16;  // pixels per tile side
+
  private:
-  struct Vec3f {
-    float x, y, z;
-  };
   struct TileInfo {
     float x_min, x_max, y_min, y_max;  // normalized-plane bounds of all the tile's rays
     bool wide;                         // a ray close to 90° off-axis: never cull
     float pixel_angle;                 // angular size of one pixel [rad]
   };
   CameraRenderer() = default;
-  // Bearing tables are stored tile by tile (16×16 pixels), in the order the main pass reads them.
+  size_t tileOf(int x, int y) const {
+    return static_cast<size_t>(y / kTile) * static_cast<size_t>(tiles_x_) + x / kTile;
+  }
+  // Bearing x of pixel (x, y); y and z follow at +kTile and +2 kTile (tile rows stored SoA, in
+  // the order the main pass reads them).
   size_t lutIndex(int x, int y) const {
-    return ((static_cast<size_t>(y / 16) * tiles_x_ + x / 16) * 16 + y % 16) * 16 + x % 16;
+    return ((tileOf(x, y) * kTile + y % kTile) * 3) * kTile + x % kTile;
   }
 
   int width_ = 0, height_ = 0, tiles_x_ = 0, tiles_y_ = 0;
+  bool allow_avx2_ = true;
   Eigen::Isometry3d T_CtoI_ = Eigen::Isometry3d::Identity();
-  std::vector<Vec3f> bearings_;      // per pixel centre, unit, in C (lutIndex order)
-  std::vector<Vec3f> sub_bearings_;  // 4 per pixel at (±¼, ±¼) px, unit, in C
+  std::vector<float> bearings_;      // per pixel centre, unit, in C (lutIndex layout)
+  std::vector<float> sub_bearings_;  // per pixel 4 × (x, y, z) at (±¼, ±¼) px, row-major pixels
   std::vector<TileInfo> tiles_;
   mutable std::vector<int> scratch_face_;
   mutable std::vector<float> scratch_radiance_;
-  mutable std::vector<std::uint8_t> scratch_edge_;
+  mutable std::vector<int> scratch_items_;
 };
 
 }  // namespace dsvio::sim

@@ -3,52 +3,100 @@
 #include <cmath>
 #include <cstring>
 
+#include "sim/render_simd.hpp"
+
 namespace dsvio::sim {
 namespace {
 
-// Four lanes, one per grid (GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM, plain
-// scalar code elsewhere; the same IEEE single-precision operations in every case).
-typedef float V4f __attribute__((vector_size(16)));
-typedef std::int32_t V4i __attribute__((vector_size(16)));
-
-constexpr V4f kCell_m = {1.0f, 0.33f, 0.11f, 0.037f};
-constexpr V4f kInvCell = {1.0f / 1.0f, 1.0f / 0.33f, 1.0f / 0.11f, 1.0f / 0.037f};
+constexpr float kCell_m[kTextureGrids] = {1.0f, 0.33f, 0.11f, 0.037f};
 // A rectangle stays this far (cell units) inside its cell, so a footprint smaller than the margin
 // never needs the neighbour cells.
 constexpr float kMargin = 0.08f;
-constexpr float kRectProb = 0.7f;
-// Mean painted area fraction of one cell (E[width] = 0.55 - margin on each axis, see decode), used
-// to fade a grid too fine for the footprint to its expected value instead of dropping it.
-constexpr float kMeanCover = kRectProb * (0.55f - kMargin) * (0.55f - kMargin);
-constexpr float kGreyMin = 0.03f, kGreyMax = 0.97f;
+constexpr float kRectProb = 0.85f;  // a cell holds a rectangle
+// Mean painted area fraction of one cell (E[width] = 0.55 - margin on each axis; the 8-bit
+// probability field is below 0.85 in 218 of 256 cases), used to fade a grid too fine for the
+// footprint to its expected value instead of dropping it.
+constexpr float kMeanCover = (218.0f / 256.0f) * (0.55f - kMargin) * (0.55f - kMargin);
+constexpr float kGreyAmplitude = 0.47f;  // greys in 0.5 ± 0.47, more often near the ends
 
-inline V4f load(const float* p) {
-  V4f v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline V4i load(const std::int32_t* p) {
-  V4i v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline V4f splat(float x) { return V4f{x, x, x, x}; }
-// In the operand order of maxps/minps (std::max's signed-zero rules would force a branch).
-inline V4f maxv(V4f a, V4f b) { return a > b ? a : b; }
-inline V4f minv(V4f a, V4f b) { return a < b ? a : b; }
-inline float maxf(float a, float b) { return a > b ? a : b; }
-
-// floor() as integers, for |x| < 2^31: truncate, then step down where that rounded up.
-inline V4i floorToInt(V4f x) {
-  const V4i t = __builtin_convertvector(x, V4i);
-  return t + (x < __builtin_convertvector(t, V4f));  // a true comparison is -1
+// 32-bit integer finalizer (lowbias32 by C. Wellons), lane-wise.
+template <typename VU>
+inline VU mix32(VU x) {
+  x ^= x >> 16;
+  x *= 0x7FEB352Du;
+  x ^= x >> 15;
+  x *= 0x846CA68Bu;
+  x ^= x >> 16;
+  return x;
 }
 
-// 10-bit field k of a hash as a value in [0, 1) (via int32: unsigned 64-bit to float costs a
-// branch).
-inline float field(std::uint64_t h, int k) {
-  return static_cast<float>(static_cast<std::int32_t>((h >> (10 * k)) & 0x3FFu)) * (1.0f / 1024.0f);
+// Field of `bits` bits at `shift` as a float in [0, 1).
+template <typename VF, typename VU>
+inline VF unitField(VU h, int shift, int bits) {
+  typedef typename simd::Lanes<VF>::VI VI;
+  const VU f = (h >> shift) & ((1u << bits) - 1u);
+  return __builtin_convertvector(simd::asSigned<VI>(f), VF) *
+         (1.0f / static_cast<float>(1u << bits));
 }
+
+// The texture of simd::Lanes<VF>::kCount samples; see textureAlbedoPacket.
+template <typename VF>
+__attribute__((always_inline)) inline void albedoKernel(const SurfaceTexture& tex,
+                                                        const float* u_in, const float* v_in,
+                                                        const float* footprint_in, float* out) {
+  typedef typename simd::Lanes<VF>::VI VI;
+  typedef typename simd::Lanes<VF>::VU VU;
+  const VF u = simd::load<VF>(u_in), v = simd::load<VF>(v_in);
+  const VF w_m = simd::max(simd::load<VF>(footprint_in), simd::splat<VF>(1e-5f));
+  const VF inv_w_m = 1.0f / w_m;
+  const VF zero = simd::splat<VF>(0.0f), one = simd::splat<VF>(1.0f);
+  // All grids are evaluated independently (so their hash chains overlap in the pipeline), then
+  // painted coarse to fine: grid k maps the value so far to mean + fade (sharp - mean), with
+  // mean = (1 - m) value + m/2 and sharp = (1 - cover) value + cover grey.
+  VF fade[kTextureGrids], cover[kTextureGrids], grey[kTextureGrids];
+#pragma GCC unroll 4
+  for (int k = 0; k < kTextureGrids; ++k) {
+    // Fade: 0 when a cell is under 3 footprints wide, 1 from 6 footprints on.
+    fade[k] = simd::min(simd::max((kCell_m[k] * inv_w_m - 3.0f) * (1.0f / 3.0f), zero), one);
+    const VF gx = tex.gx_u[k] * u + tex.gx_v[k] * v + tex.gx_0[k];
+    const VF gy = tex.gy_u[k] * u + tex.gy_v[k] * v + tex.gy_0[k];
+    const VI ix = simd::floorToInt(gx), iy = simd::floorToInt(gy);
+    const VU h1 = mix32<VU>(tex.key[k] ^ (simd::asUnsigned<VU>(ix) * 0x9E3779B1u) ^
+                            (simd::asUnsigned<VU>(iy) * 0x85EBCA77u));
+    const VU h2 = mix32<VU>(h1 ^ 0x68E31DA4u);
+    // Rectangle corners in [margin, 0.45] and [0.55, 1 - margin] of the cell on each axis.
+    const float span = 0.45f - kMargin;
+    const VF x0 = kMargin + span * unitField<VF>(h2, 0, 8);
+    const VF x1 = 0.55f + span * unitField<VF>(h2, 8, 8);
+    const VF y0 = kMargin + span * unitField<VF>(h2, 16, 8);
+    const VF y1 = 0.55f + span * unitField<VF>(h2, 24, 8);
+    const VF present = unitField<VF>(h1, 0, 8) < kRectProb ? one : zero;
+    const VF s = 2.0f * unitField<VF>(h1, 8, 10) - 1.0f;          // uniform in [-1, 1)
+    grey[k] = 0.5f + kGreyAmplitude * s * (2.0f - simd::abs(s));  // concave: high contrast
+    const VF half_w = (0.5f / kCell_m[k]) * w_m, inv_w = kCell_m[k] * inv_w_m;  // [cells]
+    const VF lx = gx - __builtin_convertvector(ix, VF);
+    const VF ly = gy - __builtin_convertvector(iy, VF);
+    const VF over_x = simd::max(simd::min(lx + half_w, x1) - simd::max(lx - half_w, x0), zero);
+    const VF over_y = simd::max(simd::min(ly + half_w, y1) - simd::max(ly - half_w, y0), zero);
+    cover[k] = present * (over_x * inv_w) * (over_y * inv_w);
+  }
+  VF value = simd::splat<VF>(tex.base_grey);
+  for (int k = 0; k < kTextureGrids; ++k) {
+    const VF mean = value + kMeanCover * (0.5f - value);
+    const VF sharp = value + cover[k] * (grey[k] - value);
+    value = mean + fade[k] * (sharp - mean);
+  }
+  simd::store(out, value);  // a convex combination of greys in [0, 1]
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define DSVIO_SIM_AVX2_DISPATCH 1
+// The same kernel in 8-lane AVX2 code (AVX2 only, no FMA: results equal the 4-lane code's).
+__attribute__((target("avx2"))) void albedoPacketAvx2(const SurfaceTexture& tex, const float* u,
+                                                      const float* v, const float* w, float* out) {
+  albedoKernel<simd::F8>(tex, u, v, w, out);
+}
+#endif
 
 }  // namespace
 
@@ -63,20 +111,19 @@ std::uint64_t hashMix(std::uint64_t key) {
 }
 
 std::uint64_t hashCell(std::uint64_t seed, std::int64_t ix, std::int64_t iy, std::uint64_t tag) {
-  // One finalizer over a linear combination: enough mixing for texture cells, and a single mix
-  // keeps a pixel cheap.
-  return hashMix(seed ^ (tag * 0xD6E8FEB86659FD93ull) ^
-                 (static_cast<std::uint64_t>(ix) * 0x9E3779B97F4A7C15ull) ^
-                 (static_cast<std::uint64_t>(iy) * 0xC2B2AE3D27D4EB4Full));
+  const std::uint64_t k = hashMix(seed ^ (tag * 0xD6E8FEB86659FD93ull) ^
+                                  (static_cast<std::uint64_t>(ix) * 0x9E3779B97F4A7C15ull));
+  return hashMix(k ^ (static_cast<std::uint64_t>(iy) * 0xC2B2AE3D27D4EB4Full));
 }
 
 SurfaceTexture makeSurfaceTexture(std::uint64_t seed) {
   SurfaceTexture t;
-  t.seed = seed;
+  t.base_grey = 0.3f + 0.4f * hashUnit(hashCell(seed, 0, 0, 5), 8);
   for (int k = 0; k < kTextureGrids; ++k) {
     const std::uint64_t h = hashCell(seed, k, 0, 7);
     const double angle = 6.283185307179586 * hashUnit(h, 0);
-    const double inv_cell = kInvCell[k];
+    const double inv_cell = 1.0 / kCell_m[k];
+    t.key[k] = static_cast<std::uint32_t>(hashCell(seed, k, 1, 9) >> 32);
     t.gx_u[k] = static_cast<float>(std::cos(angle) * inv_cell);
     t.gx_v[k] = static_cast<float>(-std::sin(angle) * inv_cell);
     t.gy_u[k] = static_cast<float>(std::sin(angle) * inv_cell);
@@ -87,68 +134,27 @@ SurfaceTexture makeSurfaceTexture(std::uint64_t seed) {
   return t;
 }
 
-void TextureSampler::decode(const SurfaceTexture& tex, int k, std::int32_t ix, std::int32_t iy) {
-  // Rectangle corners in [margin, 0.45] and [0.55, 1 - margin] of the cell on each axis.
-  const std::uint64_t h = hashCell(tex.seed, ix, iy, 11 + static_cast<std::uint64_t>(k));
-  const float span = 0.45f - kMargin;
-  valid_[k] = -1;
-  ix_[k] = ix;
-  iy_[k] = iy;
-  present_[k] = field(h, 0) < kRectProb ? 1.0f : 0.0f;
-  grey_[k] = kGreyMin + (kGreyMax - kGreyMin) * field(h, 1);
-  x0_[k] = kMargin + span * field(h, 2);
-  x1_[k] = 0.55f + span * field(h, 3);
-  y0_[k] = kMargin + span * field(h, 4);
-  y1_[k] = 0.55f + span * field(h, 5);
-}
-
-float TextureSampler::albedo(const SurfaceTexture& tex, float u, float v, float footprint_m) {
-  const float w_m = maxf(footprint_m, 1e-5f);
-  const float inv_w_m = 1.0f / w_m;
-  if (tex.seed != seed_) {
-    seed_ = tex.seed;
-    std::memset(valid_, 0, sizeof valid_);
+void textureAlbedoPacket(const SurfaceTexture& tex, const float* u, const float* v,
+                         const float* footprint_m, float* out, bool allow_avx2) {
+#ifdef DSVIO_SIM_AVX2_DISPATCH
+  if (allow_avx2 && __builtin_cpu_supports("avx2")) {
+    albedoPacketAvx2(tex, u, v, footprint_m, out);
+    return;
   }
-  // Fade: 0 when a cell is under 3 footprints wide, 1 from 6 footprints on.
-  const V4f fade = minv(maxv((kCell_m * inv_w_m - 3.0f) * (1.0f / 3.0f), splat(0.0f)), splat(1.0f));
-  const V4f uu = splat(u), vv = splat(v);
-  const V4f gx = load(tex.gx_u) * uu + load(tex.gx_v) * vv + load(tex.gx_0);
-  const V4f gy = load(tex.gy_u) * uu + load(tex.gy_v) * vv + load(tex.gy_0);
-  const V4i ix = floorToInt(gx), iy = floorToInt(gy);
-  // Decode the cells that changed, in grids that are not faded out (a faded grid's rectangle is
-  // multiplied by zero, so whatever the lane holds gives the same result).
-  const V4i miss = ((ix != load(ix_)) | (iy != load(iy_)) | ~load(valid_)) & (fade > 0.0f);
-  std::int64_t any[2];
-  std::memcpy(any, &miss, sizeof any);
-  if ((any[0] | any[1]) != 0) {
-    for (int k = 0; k < kTextureGrids; ++k) {
-      if (miss[k] != 0) decode(tex, k, ix[k], iy[k]);
-    }
-  }
-  const V4f w = w_m * kInvCell, half_w = 0.5f * w, inv_w = kCell_m * inv_w_m;  // [cells]
-  const V4f lx = gx - __builtin_convertvector(ix, V4f);
-  const V4f ly = gy - __builtin_convertvector(iy, V4f);
-  const V4f zero = splat(0.0f);
-  const V4f over_x = maxv(minv(lx + half_w, load(x1_)) - maxv(lx - half_w, load(x0_)), zero);
-  const V4f over_y = maxv(minv(ly + half_w, load(y1_)) - maxv(ly - half_w, load(y0_)), zero);
-  const V4f cover = load(present_) * over_x * over_y * inv_w * inv_w;
-  // Paint coarse to fine over mid-grey. Grid k maps the value so far to mean + fade (sharp - mean)
-  // with mean = (1 - m) value + m/2 and sharp = (1 - cover) value + cover grey: an affine map
-  // value -> a value + b whose coefficients are computed for all grids at once.
-  const V4f m = splat(kMeanCover);
-  const V4f a = (1.0f - m) + fade * (m - cover);
-  const V4f b = 0.5f * m + fade * (cover * load(grey_) - 0.5f * m);
-  float value = 0.5f;
-  value = a[0] * value + b[0];
-  value = a[1] * value + b[1];
-  value = a[2] * value + b[2];
-  value = a[3] * value + b[3];
-  return value;  // a convex combination of greys in [0, 1]
+#endif
+  albedoKernel<simd::F4>(tex, u, v, footprint_m, out);
+  albedoKernel<simd::F4>(tex, u + 4, v + 4, footprint_m + 4, out + 4);
 }
 
 float textureAlbedo(const SurfaceTexture& tex, float u, float v, float footprint_m) {
-  TextureSampler sampler;
-  return sampler.albedo(tex, u, v, footprint_m);
+  float us[kTexturePacket], vs[kTexturePacket], ws[kTexturePacket], out[kTexturePacket];
+  for (int i = 0; i < kTexturePacket; ++i) {
+    us[i] = u;
+    vs[i] = v;
+    ws[i] = footprint_m;
+  }
+  textureAlbedoPacket(tex, us, vs, ws, out);
+  return out[0];
 }
 
 }  // namespace dsvio::sim

@@ -7,15 +7,21 @@
 // Anti-aliasing is analytic: the caller passes the pixel footprint on the surface and each
 // rectangle's coverage of that square footprint is computed exactly (per axis); grids much finer
 // than the footprint fade to their mean, as a real lens would blur them.
+//
+// Samples are evaluated in packets of kTexturePacket (the renderer's pixel packets), with 32-bit
+// integer hashes so that the whole computation runs in SIMD lanes.
 #pragma once
 
 #include <cstdint>
 
 namespace dsvio::sim {
 
+constexpr int kTextureGrids = 4;
+constexpr int kTexturePacket = 8;
+
 // Mixes a 64-bit key into a well-distributed 64-bit hash (stateless, bit-exact on every platform).
 std::uint64_t hashMix(std::uint64_t key);
-// Hash of a seed with two signed cell indices and a level tag.
+// Hash of a seed with two signed indices and a tag (seeding surfaces and grids, not per pixel).
 std::uint64_t hashCell(std::uint64_t seed, std::int64_t ix, std::int64_t iy, std::uint64_t tag);
 // Uniform in [0, 1) from 24 bits of a hash starting at bit `shift`.
 inline float hashUnit(std::uint64_t h, int shift) {
@@ -23,47 +29,24 @@ inline float hashUnit(std::uint64_t h, int shift) {
          (1.0f / 16777216.0f);
 }
 
-constexpr int kTextureGrids = 4;
-
 // The per-surface constants of a texture (derived from its seed once, not per pixel): for each
-// grid, surface (u, v) [m] -> grid coordinates [cells] = rotation / cell size, plus a shift.
+// grid, surface (u, v) [m] -> grid coordinates [cells] = rotation / cell size plus a shift, and
+// the grid's hash key.
 struct SurfaceTexture {
-  std::uint64_t seed = 0;
-  alignas(16) float gx_u[kTextureGrids] = {};
-  alignas(16) float gx_v[kTextureGrids] = {};
-  alignas(16) float gx_0[kTextureGrids] = {};
-  alignas(16) float gy_u[kTextureGrids] = {};
-  alignas(16) float gy_v[kTextureGrids] = {};
-  alignas(16) float gy_0[kTextureGrids] = {};
+  float base_grey = 0.5f;  // under all rectangles: surfaces differ in overall brightness
+  std::uint32_t key[kTextureGrids] = {};
+  float gx_u[kTextureGrids] = {}, gx_v[kTextureGrids] = {}, gx_0[kTextureGrids] = {};
+  float gy_u[kTextureGrids] = {}, gy_v[kTextureGrids] = {}, gy_0[kTextureGrids] = {};
 };
 SurfaceTexture makeSurfaceTexture(std::uint64_t seed);
 
-// Evaluates textures, the four grids side by side in one 4-wide vector, remembering the last
-// decoded cell of every grid: neighbouring pixels mostly fall into the same cells, so most hashing
-// is skipped. The cache only holds what the hash would recompute, so results equal
-// textureAlbedo's whatever the order of calls.
-class TextureSampler {
- public:
-  // Albedo in [0, 1] of the surface at (u, v) [m], box-filtered over a square of side footprint_m
-  // [m] centred there.
-  float albedo(const SurfaceTexture& texture, float u, float v, float footprint_m);
+// Albedo in [0, 1] of kTexturePacket samples of one surface at (u[i], v[i]) [m], each box-filtered
+// over a square of side footprint_m[i] [m] centred there. Runs 8-lane AVX2 code when the CPU has
+// it (allow_avx2 = false forces the portable 4-lane code; both give identical bits).
+void textureAlbedoPacket(const SurfaceTexture& texture, const float* u, const float* v,
+                         const float* footprint_m, float* albedo, bool allow_avx2 = true);
 
- private:
-  void decode(const SurfaceTexture& texture, int grid, std::int32_t ix, std::int32_t iy);
-
-  std::uint64_t seed_ = 0;
-  alignas(16) std::int32_t valid_[kTextureGrids] = {};  // -1 when the lane holds a decoded cell
-  alignas(16) std::int32_t ix_[kTextureGrids] = {};
-  alignas(16) std::int32_t iy_[kTextureGrids] = {};
-  alignas(16) float present_[kTextureGrids] = {};  // 1 when the cell has a rectangle
-  alignas(16) float grey_[kTextureGrids] = {};
-  alignas(16) float x0_[kTextureGrids] = {};
-  alignas(16) float x1_[kTextureGrids] = {};
-  alignas(16) float y0_[kTextureGrids] = {};
-  alignas(16) float y1_[kTextureGrids] = {};
-};
-
-// The same as a fresh TextureSampler's albedo().
+// One sample (the same arithmetic as a packet's lane).
 float textureAlbedo(const SurfaceTexture& texture, float u, float v, float footprint_m);
 
 }  // namespace dsvio::sim

@@ -5,6 +5,11 @@ dsvio_test(sim_test
     imu_synth_test.cpp
     profiles_test.cpp
     render_texture_test.cpp
+    render_scene_test.cpp
+    render_camera_test.cpp
+    render_photometric_test.cpp
+    simulate_test.cpp
   DEPS
     dsvio_sim
-    dsvio_io)
+    dsvio_io
+    opencv_imgproc)

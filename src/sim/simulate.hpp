@@ -1,0 +1,73 @@
+// The whole simulator run behind `dsvio sim`: trajectory (TUM/EuRoC file or built-in profile) ->
+// SE(3) spline -> exact IMU with EuRoC noise -> scene around the path -> rendered stereo images ->
+// EuRoC ASL folder (asl_writer.hpp).
+//
+// Timing: the first camera/IMU stamp is the trajectory's start plus `start_s`, rounded up to a
+// whole IMU period; images then come on an exact 1/camera_rate grid that falls on IMU samples
+// (50 ms = 10 × 5 ms by default). Over `duration_s` seconds there are duration · rate frames and
+// duration · imu_rate IMU samples (the half-open interval [t0, t0 + duration)), and one
+// ground-truth row per IMU sample. Built-in profiles start at t = 1.6e18 ns, so stamps look like
+// EuRoC's.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "camera/rig_calibration.hpp"
+#include "core/status.hpp"
+#include "sim/photometric.hpp"
+#include "sim/scene.hpp"
+
+namespace dsvio::sim {
+
+// EuRoC's MAV rig as in MH_01's sensor.yaml files: cam0/cam1 752×480 pinhole + radtan with the
+// real intrinsics, distortion and T_BS extrinsics (body = IMU), ADIS16448 noise, 200 Hz.
+StereoRigCalibration eurocDefaultRig();
+
+// The rig at a lower resolution: size × scale (rounded), focal lengths × scale, principal point
+// scaled about pixel centres; distortion (on the normalized plane) and extrinsics unchanged.
+StereoRigCalibration scaledRig(const StereoRigCalibration& rig, double scale);
+
+constexpr TimeNs kProfileEpochNs = 1'600'000'000'000'000'000;
+constexpr double kDefaultProfileDurationS = 30.0;
+
+struct SimConfig {
+  std::filesystem::path trajectory_file;  // TUM or EuRoC CSV; empty: the built-in profile
+  std::string profile = "mav";
+  double start_s = 0.0;          // skip this much of the trajectory
+  double duration_s = 0.0;       // 0: the rest of a file, kDefaultProfileDurationS for a profile
+  std::uint64_t seed = 0;        // IMU noise, biases, scene, textures, profile, sensor noise
+  double imu_noise_scale = 1.0;  // × EuRoC datasheet densities and initial biases; 0: noise-free
+  double initial_gyro_bias_std = 0.005;  // [rad/s] at noise scale 1
+  double initial_accel_bias_std = 0.05;  // [m/s²] at noise scale 1
+  double camera_rate_hz = 20.0;
+  double imu_rate_hz = 200.0;
+  StereoRigCalibration rig = eurocDefaultRig();
+  PhotometricConfig photometric;
+  SceneConfig scene;       // its seed is derived from `seed`
+  bool overwrite = false;  // replace an existing output folder (only once the new one is done)
+};
+
+struct SimSummary {
+  std::size_t frames = 0;  // stereo pairs
+  std::size_t imu_samples = 0;
+  std::size_t ground_truth_rows = 0;
+  TimeNs t0_ns = 0;           // first stamp
+  double duration_s = 0.0;    // frames / camera rate
+  std::size_t obstacles = 0;  // boxes in the scene
+};
+
+// Called after each stereo frame with (frames done, frames in total).
+using SimProgress = std::function<void(std::size_t, std::size_t)>;
+
+// Runs the simulation into `out` (see asl_writer.hpp for the layout and the DIR.partial rule).
+// Errors (one line, naming the file) on an unreadable, empty, too short or non-monotonic
+// trajectory, a start/duration outside it, a camera rate that is not a multiple of the IMU period,
+// or write failures; no output folder that looks complete is left behind.
+Expected<SimSummary> simulate(const SimConfig& config, const std::filesystem::path& out,
+                              const SimProgress& progress = {});
+
+}  // namespace dsvio::sim
