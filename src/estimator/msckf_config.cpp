@@ -1,0 +1,42 @@
+#include "estimator/msckf_config.hpp"
+
+#include <cmath>
+
+namespace dsvio::estimator {
+namespace {
+
+bool isRigid(const Eigen::Isometry3d& T) {
+  return T.matrix().allFinite() &&
+         (T.linear().transpose() * T.linear() - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
+         std::abs(T.linear().determinant() - 1.0) < 1e-6;
+}
+
+}  // namespace
+
+Status MsckfConfig::validate() const {
+  const char* where = "estimator config";
+  const ImuNoise& n = imu_noise;
+  if (!(n.gyro_noise_density > 0 && n.gyro_random_walk > 0 && n.accel_noise_density > 0 &&
+        n.accel_random_walk > 0)) {
+    return makeError(where, "IMU noise densities must be positive");
+  }
+  if (!(gravity_mps2 > 0)) return makeError(where, "gravity must be positive");
+  if (!isRigid(T_C0toI) || !isRigid(T_C0toC1)) {
+    return makeError(where, "T_C0toI and T_C0toC1 must be finite rigid transforms");
+  }
+  if (!(feature_sigma > 0)) return makeError(where, "feature_sigma must be positive");
+  if (max_clones < 3) return makeError(where, "max_clones must be at least 3");
+  if (min_track_length < 2) return makeError(where, "min_track_length must be at least 2");
+  if (max_track_length != 0 && max_track_length < min_track_length) {
+    return makeError(where, "max_track_length must be 0 (off) or >= min_track_length");
+  }
+  if (!(chi2_probability > 0 && chi2_probability < 1)) {
+    return makeError(where, "chi2_probability must be in (0, 1)");
+  }
+  if (!(max_frame_extrapolation_s >= 0) || !(max_imu_gap_s > 0)) {
+    return makeError(where, "time tolerances must be positive");
+  }
+  return Status::ok();
+}
+
+}  // namespace dsvio::estimator

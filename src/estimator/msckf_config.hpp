@@ -1,0 +1,40 @@
+// Configuration of the stage-2 MSCKF (S-MSCKF baseline with OC-EKF). Noise densities are Kalibr's
+// continuous-time values; the image noise is in normalized units (σ_px / focal_px); calibration
+// enters only as the stereo extrinsics.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "core/status.hpp"
+#include "core/types.hpp"
+#include "estimator/clone_policy.hpp"
+#include "estimator/triangulation.hpp"
+
+namespace dsvio::estimator {
+
+struct MsckfConfig {
+  ImuNoise imu_noise;
+  double gravity_mps2 = kDefaultGravity_mps2;  // g_G = (0, 0, -gravity)
+  Eigen::Isometry3d T_C0toI = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_C0toC1 = Eigen::Isometry3d::Identity();
+  double feature_sigma = 1.0 / 458.0;  // image noise per coordinate, normalized units
+
+  int max_clones = 20;       // window size N (S-MSCKF's EuRoC setting)
+  int min_track_length = 3;  // ended tracks with fewer observations are dropped unused
+  int max_track_length =
+      20;  // live tracks this long are used (and their observations consumed); 0 off
+  bool observability_constraint = true;  // OC-EKF on Φ and the measurement Jacobians
+  bool chi2_gating = true;
+  double chi2_probability = 0.95;
+  TriangulationConfig triangulation;
+  ClonePolicyKind clone_policy = ClonePolicyKind::kSmsckf;
+  SmsckfPolicyConfig smsckf;
+
+  // Input handling.
+  double max_frame_extrapolation_s = 0.02;  // a frame this far past the last IMU sample is refused
+  double max_imu_gap_s = 0.05;              // longer IMU gaps are bridged but counted and logged
+
+  Status validate() const;
+};
+
+}  // namespace dsvio::estimator

@@ -1,0 +1,259 @@
+#include "estimator/msckf_estimator.hpp"
+
+#include <set>
+#include <string>
+
+#include "core/log.hpp"
+
+namespace dsvio::estimator {
+namespace {
+
+constexpr const char* kWhere = "estimator";
+
+std::string timeText(TimeNs t_ns) { return formatNsAsSeconds(t_ns) + " s"; }
+
+bool finiteSample(const ImuSample& s) { return s.w_radps.allFinite() && s.a_mps2.allFinite(); }
+
+// The input at time t on the segment between two samples (linear; held beyond the ends).
+ImuSample inputAt(const ImuSample& a, const ImuSample& b, TimeNs t_ns) {
+  ImuSample out = b;
+  out.t_ns = t_ns;
+  if (b.t_ns > a.t_ns && t_ns < b.t_ns) {
+    const double s = std::max(0.0, nsToSec(t_ns - a.t_ns) / nsToSec(b.t_ns - a.t_ns));
+    out.w_radps = (1.0 - s) * a.w_radps + s * b.w_radps;
+    out.a_mps2 = (1.0 - s) * a.a_mps2 + s * b.a_mps2;
+  }
+  return out;
+}
+
+}  // namespace
+
+MsckfEstimator::MsckfEstimator(const MsckfConfig& config)
+    : config_(config),
+      config_status_(config.validate()),
+      propagator_(config.imu_noise, config.gravity_mps2),
+      policy_(makeClonePolicy(config.clone_policy, config.smsckf)),
+      chi2_(config.chi2_probability) {}
+
+Status MsckfEstimator::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eigen::Vector3d& b_g,
+                                  const Eigen::Vector3d& v_IinG, const Eigen::Vector3d& b_a,
+                                  const Eigen::Vector3d& p_IinG, const Mat15& P0) {
+  DSVIO_RETURN_IF_ERROR(config_status_);
+  ImuState x;
+  x.t_ns = t_ns;
+  x.q_GtoI = q_GtoI;
+  x.b_g = b_g;
+  x.v_IinG = v_IinG;
+  x.b_a = b_a;
+  x.p_IinG = p_IinG;
+  DSVIO_RETURN_IF_ERROR(state_.initialize(x, P0));
+  features_.clear();
+  have_last_sample_ = false;
+  policy_ = makeClonePolicy(config_.clone_policy, config_.smsckf);
+  stats_.frames_without_update = 0;
+  return Status::ok();
+}
+
+void MsckfEstimator::reset() {
+  state_ = MsckfState();
+  features_.clear();
+  have_last_sample_ = false;
+}
+
+Pose MsckfEstimator::pose() const {
+  Pose p;
+  p.q_ItoG = jplToHamilton(state_.imu().q_GtoI);
+  p.p_IinG = state_.imu().p_IinG;
+  return p;
+}
+
+Status MsckfEstimator::applyUpdate(const std::vector<StateBlock>& blocks, const Eigen::MatrixXd& H,
+                                   const Eigen::VectorXd& r, const Eigen::MatrixXd& R) {
+  return state_.ekfUpdate(blocks, H, r, R);
+}
+
+Status MsckfEstimator::propagateTo(const ImuSample& u0, const ImuSample& u1) {
+  PropagationResult res = propagator_.propagate(state_.imu(), u0, u1);
+  if (!res.state.q_GtoI.allFinite() || !res.state.v_IinG.allFinite() ||
+      !res.state.p_IinG.allFinite() || !res.Phi.allFinite()) {
+    return makeError(kWhere, "propagation to " + timeText(u1.t_ns) + " gave a non-finite state");
+  }
+  if (config_.observability_constraint) {
+    applyObservabilityConstraint(state_.imuNull(), res.state, nsToSec(u1.t_ns - u0.t_ns),
+                                 propagator_.gravity(), &res.Phi);
+  }
+  state_.propagate(res.state, res.Phi, res.Q);
+  return Status::ok();
+}
+
+Status MsckfEstimator::propagate(const ImuSample& sample) {
+  if (!initialized()) return makeError(kWhere, "IMU sample before initialize()");
+  if (!finiteSample(sample)) {
+    ++stats_.imu_rejected;
+    return makeError(kWhere, "IMU sample at " + timeText(sample.t_ns) + " is not finite: skipped");
+  }
+  const TimeNs t_state = state_.imu().t_ns;
+  if ((have_last_sample_ && sample.t_ns <= last_sample_.t_ns) || sample.t_ns < t_state) {
+    ++stats_.imu_rejected;
+    return makeError(kWhere, "IMU sample at " + timeText(sample.t_ns) +
+                                 " is not after the previous one: skipped");
+  }
+  if (sample.t_ns == t_state) {  // e.g. the sample the filter was initialized at
+    last_sample_ = sample;
+    have_last_sample_ = true;
+    ++stats_.imu_samples;
+    return Status::ok();
+  }
+  if (nsToSec(sample.t_ns - t_state) > config_.max_imu_gap_s) {
+    ++stats_.imu_gaps;
+    logger()->warn("estimator: IMU gap of {:.3f} s before {}", nsToSec(sample.t_ns - t_state),
+                   timeText(sample.t_ns));
+  }
+  const ImuSample u0 =
+      have_last_sample_ ? inputAt(last_sample_, sample, t_state) : inputAt(sample, sample, t_state);
+  DSVIO_RETURN_IF_ERROR(propagateTo(u0, sample));
+  last_sample_ = sample;
+  have_last_sample_ = true;
+  ++stats_.imu_samples;
+  return Status::ok();
+}
+
+Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
+  if (!initialized()) {
+    ++stats_.frames_rejected;
+    return makeError(kWhere, "frame at " + timeText(frame.t_ns) + " before initialize()");
+  }
+  const TimeNs t_state = state_.imu().t_ns;
+  if (frame.t_ns < t_state) {
+    ++stats_.frames_rejected;
+    return makeError(kWhere, "frame at " + timeText(frame.t_ns) + " is older than the state (" +
+                                 timeText(t_state) + "): skipped");
+  }
+  if (frame.t_ns > t_state) {
+    if (!have_last_sample_ || nsToSec(frame.t_ns - t_state) > config_.max_frame_extrapolation_s) {
+      ++stats_.frames_rejected;
+      return makeError(kWhere, "frame at " + timeText(frame.t_ns) +
+                                   " has no IMU data up to it (state at " + timeText(t_state) +
+                                   "): skipped");
+    }
+    ImuSample u0 = last_sample_, u1 = last_sample_;  // hold the last sample up to the frame
+    u0.t_ns = t_state;
+    u1.t_ns = frame.t_ns;
+    DSVIO_RETURN_IF_ERROR(propagateTo(u0, u1));
+  }
+
+  const CloneId clone_id = next_clone_id_++;
+  DSVIO_RETURN_IF_ERROR(state_.augmentClone(clone_id, config_.T_C0toI));
+  const FrameAddResult added = features_.addFrame(clone_id, frame);
+  stats_.observations_rejected += added.rejected;
+  ++stats_.frames;
+  const CloneWindowView view{state_.clones(), features_, added.tracking_rate, config_.max_clones};
+  policy_->onFrameAdded(view);
+
+  std::vector<ProjectedFeature> accepted;
+  const std::uint64_t gated_before = stats_.features_rejected_gating;
+  // (a) Tracks that ended.
+  for (FeatureId id : features_.tracksNotSeenIn(clone_id)) {
+    FeatureTrack* t = features_.find(id);
+    if (static_cast<int>(t->observations.size()) >= config_.min_track_length) {
+      std::vector<CloneId> all;
+      for (const auto& [cid, o] : t->observations) all.push_back(cid);
+      useTrack(t, all, &accepted);
+    } else if (!t->observations.empty()) {
+      ++stats_.features_too_short;
+    }
+    features_.erase(id);
+  }
+  // (b) Live tracks spanning max_track_length frames: use and consume their observations.
+  if (config_.max_track_length > 0) {
+    for (const auto& [id, track] : features_.tracks()) {
+      if (static_cast<int>(track.observations.size()) < config_.max_track_length) continue;
+      FeatureTrack* t = features_.find(id);
+      std::vector<CloneId> all;
+      for (const auto& [cid, o] : t->observations) all.push_back(cid);
+      useTrack(t, all, &accepted);
+      t->observations.clear();
+    }
+  }
+  // (c) The clones leaving the window: use their observations (two or more per track).
+  std::vector<CloneId> remove;
+  if (static_cast<int>(state_.clones().size()) > config_.max_clones) {
+    remove = policy_->selectClonesToRemove(view);
+    const std::set<CloneId> rm(remove.begin(), remove.end());
+    for (const auto& [id, track] : features_.tracks()) {
+      std::vector<CloneId> involved;
+      for (const auto& [cid, o] : track.observations) {
+        if (rm.count(cid) != 0) involved.push_back(cid);
+      }
+      if (involved.size() >= 2) useTrack(features_.find(id), involved, &accepted);
+    }
+  }
+
+  stats_.last_features_used = static_cast<int>(accepted.size());
+  stats_.last_rejected_gating = static_cast<int>(stats_.features_rejected_gating - gated_before);
+  stats_.last_tracking_rate = added.tracking_rate;
+  stats_.last_update_rows = 0;
+  Status update_status = Status::ok();
+  if (!accepted.empty()) {
+    const StackedMeasurement m = stackAndCompress(accepted);
+    const double sigma2 = config_.feature_sigma * config_.feature_sigma;
+    update_status = state_.ekfUpdate(m.blocks, m.H, m.r, sigma2);
+    if (update_status.isOk()) {
+      ++stats_.updates;
+      stats_.features_used += accepted.size();
+      stats_.last_update_rows = static_cast<int>(m.r.size());
+      stats_.frames_without_update = 0;
+    } else {
+      ++stats_.updates_failed;
+      logger()->warn("estimator: update at {} failed: {}", timeText(frame.t_ns),
+                     update_status.message());
+    }
+  }
+  if (accepted.empty() || !update_status.isOk()) ++stats_.frames_without_update;
+
+  for (CloneId id : remove) {
+    DSVIO_RETURN_IF_ERROR(state_.removeClone(id));
+    features_.eraseClone(id);
+    ++stats_.clones_removed;
+  }
+  return update_status;
+}
+
+void MsckfEstimator::useTrack(FeatureTrack* track, const std::vector<CloneId>& use_clones,
+                              std::vector<ProjectedFeature>* accepted) {
+  std::vector<TrackObservation> obs;
+  obs.reserve(track->observations.size());
+  for (const auto& [cid, o] : track->observations) {
+    const CloneState* c = state_.findClone(cid);
+    if (c == nullptr) continue;
+    obs.push_back({c->q_GtoC0, c->p_C0inG, o.xy0, o.xy1});
+  }
+  const Eigen::Vector3d* guess = track->p_FinG ? &*track->p_FinG : nullptr;
+  const TriangulationResult tri =
+      triangulateTrack(obs, config_.T_C0toC1, config_.triangulation, guess);
+  if (!tri.ok()) {
+    ++stats_.features_rejected_triangulation;
+    return;
+  }
+  track->p_FinG = tri.p_FinG;
+  FeatureJacobianOptions opt;
+  opt.T_C0toC1 = config_.T_C0toC1;
+  opt.observability_constraint = config_.observability_constraint;
+  opt.g_G = propagator_.gravity();
+  ProjectedFeature pf;
+  if (!projectFeature(state_, *track, use_clones, tri.p_FinG, opt, &pf)) {
+    ++stats_.features_rejected_triangulation;
+    return;
+  }
+  if (config_.chi2_gating) {
+    const double sigma2 = config_.feature_sigma * config_.feature_sigma;
+    const double gamma = mahalanobisDistance(state_, pf, sigma2);
+    if (!(gamma <= chi2_.quantile(static_cast<int>(pf.r.size())))) {
+      ++stats_.features_rejected_gating;
+      return;
+    }
+  }
+  accepted->push_back(std::move(pf));
+}
+
+}  // namespace dsvio::estimator

@@ -1,0 +1,176 @@
+#include "estimator/msckf_estimator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim_runner.hpp"
+
+namespace dsvio::estimator {
+namespace {
+
+test::SimData shortSim(double seconds, std::uint64_t seed) {
+  test::SimConfig sc;
+  sc.duration_s = seconds;
+  sc.seed = seed;
+  return test::simulate(sc);
+}
+
+MsckfEstimator initializedAtTruth(const test::SimData& sim) {
+  MsckfEstimator est(test::configFor(sim));
+  const ImuState x = test::truthImuState(sim, 0);
+  EXPECT_TRUE(est.initialize(x.t_ns, x.q_GtoI, x.b_g, x.v_IinG, x.b_a, x.p_IinG,
+                             test::smallInitialCovariance())
+                  .isOk());
+  return est;
+}
+
+bool finiteState(const MsckfEstimator& est) {
+  const ImuState& x = est.imuState();
+  return x.q_GtoI.allFinite() && x.v_IinG.allFinite() && x.p_IinG.allFinite() &&
+         x.b_g.allFinite() && x.b_a.allFinite() && est.state().covariance().allFinite();
+}
+
+TEST(MsckfEstimator, TracksTheTrajectoryWithABoundedWindow) {
+  const test::SimData sim = shortSim(15.0, 11);
+  MsckfEstimator est = initializedAtTruth(sim);
+  size_t f = 0;
+  double se = 0;
+  int n = 0;
+  for (size_t k = 0; k < sim.imu.size(); ++k) {
+    ASSERT_TRUE(est.propagate(sim.imu[k]).isOk());
+    if (f < sim.frames.size() && sim.frames[f].t_ns == sim.imu[k].t_ns) {
+      ASSERT_TRUE(est.processFrame(sim.frames[f++]).isOk());
+      EXPECT_LE(static_cast<int>(est.state().clones().size()), est.config().max_clones);
+      EXPECT_EQ(est.state().dim(), 15 + 6 * static_cast<int>(est.state().clones().size()));
+      se += (est.imuState().p_IinG - sim.imu_truth[k].p_IinG).squaredNorm();
+      ++n;
+    }
+  }
+  EXPECT_EQ(f, sim.frames.size());
+  EXPECT_LT(std::sqrt(se / n), 0.05);
+  const EstimatorStats& s = est.stats();
+  EXPECT_EQ(s.frames, sim.frames.size());
+  EXPECT_GT(s.features_used, 10000u);
+  EXPECT_EQ(s.updates_failed, 0u);
+  EXPECT_GE(static_cast<int>(est.state().clones().size()), est.config().max_clones - 1);
+  // With consistent residuals the 95 % gate rejects about 5 % of good features.
+  const double rejected = static_cast<double>(s.features_rejected_gating) /
+                          (s.features_rejected_gating + s.features_used);
+  EXPECT_GT(rejected, 0.02);
+  EXPECT_LT(rejected, 0.09);
+  // Pose output is the Hamilton boundary form of the JPL state.
+  const Pose p = est.pose();
+  EXPECT_LT((p.q_ItoG.toRotationMatrix() - jplToRot(est.imuState().q_GtoI).transpose()).norm(),
+            1e-12);
+}
+
+// Copies of real tracks under new ids with a 20 px jump on one observation.
+int plantOutliers(test::SimData* sim, int count) {
+  std::map<std::uint64_t, std::vector<size_t>> frames_of;
+  for (size_t f = 0; f < sim->frames.size(); ++f) {
+    for (const FeatureObservation& o : sim->frames[f].features) frames_of[o.id].push_back(f);
+  }
+  const double jump = 20.0 / sim->config.focal_px;
+  int planted = 0;
+  for (const auto& [id, frames] : frames_of) {
+    if (planted == count) break;
+    if (frames.size() < 8 || frames.size() > 15 || frames.front() < 40) continue;
+    const std::uint64_t new_id = 1'000'000'000 + id;
+    for (size_t i = 0; i < frames.size(); ++i) {
+      for (FeatureObservation o : sim->frames[frames[i]].features) {
+        if (o.id != id) continue;
+        o.id = new_id;
+        if (i == frames.size() / 2) {
+          o.xy0.x() += jump;
+          o.xy1.x() += jump;
+        }
+        sim->frames[frames[i]].features.push_back(o);
+        break;
+      }
+    }
+    ++planted;
+  }
+  return planted;
+}
+
+TEST(MsckfEstimator, GatingRejectsPlantedOutliersAndKeepsGoodTracks) {
+  const test::SimData clean = shortSim(15.0, 21);
+  test::SimData dirty = clean;
+  const int planted = plantOutliers(&dirty, 30);
+  ASSERT_EQ(planted, 30);
+  MsckfConfig cfg = test::configFor(clean);
+  cfg.triangulation.max_reprojection = 1.0;  // let only the χ² gate catch the outliers
+  const test::RunResult a = test::runOnSim(clean, cfg, test::smallInitialCovariance(), 0);
+  const test::RunResult b = test::runOnSim(dirty, cfg, test::smallInitialCovariance(), 0);
+  const double extra_rejected = static_cast<double>(b.stats.features_rejected_gating) -
+                                static_cast<double>(a.stats.features_rejected_gating);
+  EXPECT_GE(extra_rejected, 0.9 * planted);
+  EXPECT_LE(extra_rejected, planted + 0.05 * 2 * planted);
+  EXPECT_LT(b.ate_rmse_m, 1.5 * a.ate_rmse_m + 0.005);
+}
+
+TEST(MsckfEstimator, RefusesBadInputWithoutCorruptingTheState) {
+  const test::SimData sim = shortSim(3.0, 31);
+  MsckfEstimator fresh(test::configFor(sim));
+  EXPECT_FALSE(fresh.propagate(sim.imu[0]).isOk());
+  EXPECT_FALSE(fresh.processFrame(sim.frames[0]).isOk());
+
+  MsckfEstimator est = initializedAtTruth(sim);
+  for (size_t k = 0; k <= 20; ++k) ASSERT_TRUE(est.propagate(sim.imu[k]).isOk());
+  const TimeNs t = est.timeNs();
+  ImuSample nan_sample = sim.imu[21];
+  nan_sample.a_mps2.y() = std::nan("");
+  EXPECT_FALSE(est.propagate(nan_sample).isOk());
+  EXPECT_FALSE(est.propagate(sim.imu[20]).isOk());  // duplicate time
+  EXPECT_FALSE(est.propagate(sim.imu[5]).isOk());   // out of order
+  EXPECT_EQ(est.timeNs(), t);
+  EXPECT_EQ(est.stats().imu_rejected, 3u);
+  EXPECT_TRUE(finiteState(est));
+
+  EXPECT_FALSE(est.processFrame(sim.frames[1]).isOk());  // older than the state
+  FeatureMeasurements ahead = sim.frames[6];             // 0.2 s past the last IMU sample
+  EXPECT_FALSE(est.processFrame(ahead).isOk());
+  EXPECT_EQ(est.stats().frames_rejected, 2u);
+
+  FeatureMeasurements frame = sim.frames[2];
+  ASSERT_EQ(frame.t_ns, sim.imu[20].t_ns);
+  frame.features[3].xy1.x() = std::numeric_limits<double>::infinity();
+  frame.features.push_back(frame.features[0]);  // duplicate id
+  EXPECT_TRUE(est.processFrame(frame).isOk());
+  EXPECT_EQ(est.stats().observations_rejected, 2u);
+
+  // A 0.2 s IMU gap is bridged (and counted); a frame 3 ms after the last sample is reached by
+  // holding it.
+  ASSERT_TRUE(est.propagate(sim.imu[60]).isOk());
+  EXPECT_EQ(est.stats().imu_gaps, 1u);
+  FeatureMeasurements late = sim.frames[6];
+  late.t_ns += 3'000'000;
+  EXPECT_TRUE(est.processFrame(late).isOk());
+  EXPECT_EQ(est.timeNs(), late.t_ns);
+  ASSERT_TRUE(est.propagate(sim.imu[61]).isOk());
+  EXPECT_TRUE(finiteState(est));
+  EXPECT_LT((est.imuState().p_IinG - sim.imu_truth[61].p_IinG).norm(), 0.05);
+}
+
+TEST(MsckfEstimator, RejectsInvalidConfigAndInitialState) {
+  const test::SimData sim = shortSim(1.0, 41);
+  MsckfConfig bad = test::configFor(sim);
+  bad.feature_sigma = -1.0;
+  MsckfEstimator est(bad);
+  EXPECT_FALSE(est.configStatus().isOk());
+  const ImuState x = test::truthImuState(sim, 0);
+  EXPECT_FALSE(est.initialize(x.t_ns, x.q_GtoI, x.b_g, x.v_IinG, x.b_a, x.p_IinG,
+                              test::smallInitialCovariance())
+                   .isOk());
+  MsckfEstimator good(test::configFor(sim));
+  Eigen::Vector3d p_nan = x.p_IinG;
+  p_nan.x() = std::nan("");
+  EXPECT_FALSE(good.initialize(x.t_ns, x.q_GtoI, x.b_g, x.v_IinG, x.b_a, p_nan,
+                               test::smallInitialCovariance())
+                   .isOk());
+  EXPECT_FALSE(good.initialized());
+}
+
+}  // namespace
+}  // namespace dsvio::estimator

@@ -1,0 +1,37 @@
+// Runs the MsckfEstimator on a SimData sequence (IMU and frames merged in time order) and records
+// the true error and the filter's covariance after every frame.
+#pragma once
+
+#include <vector>
+
+#include "estimator/msckf_estimator.hpp"
+#include "sim_world.hpp"
+
+namespace dsvio::estimator::test {
+
+struct FrameError {
+  TimeNs t_ns = 0;
+  Eigen::Vector3d dtheta = Eigen::Vector3d::Zero();  // δθ with R_true = (I - [δθ]×) R̂
+  Eigen::Vector3d dp = Eigen::Vector3d::Zero();      // p_true - p̂
+  Mat6 P = Mat6::Identity();                         // [δθ, p̃] covariance
+  double neesOrientation() const;
+  double neesPosition() const;
+};
+
+struct RunResult {
+  std::vector<FrameError> errors;
+  EstimatorStats stats;
+  int failed_frames = 0;
+  double ate_rmse_m = 0.0;  // without alignment (the filter starts at the truth)
+  double final_position_error_m = 0.0;
+};
+
+MsckfConfig configFor(const SimData& sim);
+// A small initial covariance (1 mrad, 1e-3 rad/s, 2 cm/s, 0.02 m/s², 1 cm; 1σ).
+Mat15 smallInitialCovariance();
+
+// init_seed != 0 draws the initial error from P0 (the filter then starts at truth ⊞ error).
+RunResult runOnSim(const SimData& sim, const MsckfConfig& config, const Mat15& P0,
+                   std::uint64_t init_seed);
+
+}  // namespace dsvio::estimator::test
