@@ -141,6 +141,12 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
   const TimeNs first = traj.startNs() + secToNs(c.start_s);
   const TimeNs t0 = (first + imu_period - 1) / imu_period * imu_period;
   const double available_s = nsToSec(traj.endNs() - t0);
+  if (t0 >= traj.endNs()) {
+    char msg[160];
+    std::snprintf(msg, sizeof msg, "start %.3f s is outside the trajectory (%.3f s long)",
+                  c.start_s, nsToSec(traj.endNs() - traj.startNs()));
+    return makeError(where, msg);
+  }
   std::int64_t n_frames = 0;
   if (c.duration_s > 0.0 || c.trajectory_file.empty()) {
     const double duration = c.duration_s > 0.0 ? c.duration_s : kDefaultProfileDurationS;
