@@ -203,7 +203,7 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
   summary.imu_samples = imu->imu.size();
   summary.ground_truth_rows = truth.size();
   summary.t0_ns = t0;
-  summary.duration_s = nsToSec(t_end - t0);
+  summary.duration_s = static_cast<double>(t_end - t0) / 1e9;  // exact for whole ms
   summary.obstacles = scene->boxes.size();
   logger()->info("sim: {} frames, {} IMU samples, {} obstacles, output {}", summary.frames,
                  summary.imu_samples, summary.obstacles, writer->finalDir().string());

@@ -8,6 +8,8 @@ dsvio_test(sim_test
     render_scene_test.cpp
     render_camera_test.cpp
     render_photometric_test.cpp
+    render_blur_test.cpp
+    asl_writer_test.cpp
     simulate_test.cpp
   DEPS
     dsvio_sim

@@ -153,6 +153,33 @@ TEST(Simulate, RefusesAnExistingOutputUnlessOverwriting) {
   EXPECT_TRUE(fs::exists(dir / "out" / "mav0" / "imu0" / "data.csv"));
 }
 
+double meanGrey(const ImageU8& img) {
+  double sum = 0.0;
+  for (std::uint8_t p : img.pixels) sum += p;
+  return sum / static_cast<double>(img.pixels.size());
+}
+
+TEST(Simulate, PhotometricOptionsShowInTheImages) {
+  // static-start holds the rig still, so the images differ only by the photometric options:
+  // brightness ramps from 1 to 0.5 over the sequence, and cam1 gets 1.3x the gain of cam0.
+  const fs::path out = test::scratchDir("sim_photometric") / "seq";
+  SimConfig cfg = shortConfig(2);
+  cfg.profile = "static-start";
+  cfg.duration_s = 1.0;
+  cfg.photometric = *parsePhotometric("gain1=1.3,brightness=ramp:0.5,noise=1");
+  ASSERT_TRUE(simulate(cfg, out).isOk());
+  auto ds = io::EurocDataset::open(out);
+  ASSERT_TRUE(ds.isOk()) << ds.message();
+  const auto first = ds->loadStereo(0), last = ds->loadStereo(ds->size() - 1);
+  ASSERT_TRUE(first.isOk() && last.isOk());
+  // Last frame at 0.95 s: factor 1 - 0.5 * 0.95 (means scale linearly away from saturation).
+  EXPECT_NEAR(meanGrey(last->left) / meanGrey(first->left), 1.0 - 0.5 * 0.95, 0.01);
+  // cam1 sees nearly the same view: its mean is about 1.3x (some bright pixels saturate).
+  const double ratio = meanGrey(first->right) / meanGrey(first->left);
+  EXPECT_GT(ratio, 1.15);
+  EXPECT_LT(ratio, 1.4);
+}
+
 // A TUM file with `n` poses at 200 Hz moving along x (optionally corrupted by `edit`).
 fs::path writeTum(const fs::path& path, int n, int bad_line = -1, const std::string& bad = "") {
   std::ofstream f(path);
