@@ -19,7 +19,6 @@ int main(int argc, char** argv) {
   dsvio::app::addEvalCommand(app, action);
   dsvio::app::addInfoCommand(app, action);
   dsvio::app::addSimCommand(app, action);
-  dsvio::app::addTrackCommand(app, action);
 
   try {
     app.parse(argc, argv);
