@@ -159,8 +159,8 @@ std::string footer() {
       "exact 50 ms grid on IMU samples. The same options and seed give the same bytes.\n"
       "\n--photometric OPTIONS: ";
   s += sim::photometricHelp();
-  s += "\n\n--imu-noise: euroc (datasheet densities, random-walk biases, random initial biases),\n"
-       "none (exact), or a scale factor on all of them.\n"
+  s += "\n\n--imu-noise: euroc (ADIS16448 datasheet densities, random-walk biases, initial\n"
+       "biases drawn with std 0.005 rad/s and 0.05 m/s^2), none (exact), or a scale on all.\n"
        "\nExamples:\n"
        "  dsvio sim --output sim_mav --duration 60\n"
        "  dsvio sim --output sim_mh01 --trajectory euroc_MH_01_easy.txt --start 10 --duration 60\n"

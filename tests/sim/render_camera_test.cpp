@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "camera/camera_model.hpp"
@@ -89,8 +90,8 @@ MarkerSetup makeMarkers() {
   const Eigen::Isometry3d T_ItoG = Eigen::Translation3d(s.pose.p_IinG) * s.pose.q_ItoG;
   const Eigen::Isometry3d T_C0toG = T_ItoG * s.rig.T_C0toI;
   int k = 0;
-  for (double v : {60.0, 240.0, 420.0}) {
-    for (double u : {90.0, 250.0, 376.0, 500.0, 640.0}) {
+  for (double v : {60.44, 240.18, 420.71}) {  // off the pixel grid: a sub-pixel test
+    for (double u : {90.37, 250.81, 376.12, 500.55, 640.93}) {
       const Eigen::Vector3d ray = *cam0.unproject(Eigen::Vector2d(u, v));
       const double depth = 2.5 + 0.1 * (k++ % 16);
       const Eigen::Vector3d p_inC0 = ray * (depth / ray.z());
@@ -130,7 +131,7 @@ TEST(RenderCamera, MarkerCentroidsMatchCameraProjection) {
     }
     EXPECT_GE(measured, 12) << "camera " << c;
     EXPECT_LT(max_err, 0.3) << "camera " << c << ": centroid vs CameraModel::project [px]";
-    RecordProperty("max_centroid_error_px_cam" + std::to_string(c), std::to_string(max_err));
+    std::printf("camera %d: %d markers, max centroid error %.4f px\n", c, measured, max_err);
   }
 }
 
@@ -162,6 +163,7 @@ TEST(RenderCamera, LeftRightCentroidsSatisfyEpipolarGeometry) {
     max_err_px = std::max(max_err_px, dist * s.rig.cam1.fx);
     ++pairs;
   }
+  std::printf("%d stereo pairs, max epipolar distance %.4f px\n", pairs, max_err_px);
   EXPECT_GE(pairs, 10);
   EXPECT_LT(max_err_px, 0.5) << "distance to the epipolar line, pixel equivalent";
 }
