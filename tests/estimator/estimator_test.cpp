@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "estimator/health.hpp"
 #include "sim_runner.hpp"
 
 namespace dsvio::estimator {
@@ -43,6 +44,8 @@ TEST(MsckfEstimator, TracksTheTrajectoryWithABoundedWindow) {
       ASSERT_TRUE(est.processFrame(sim.frames[f++]).isOk());
       EXPECT_LE(static_cast<int>(est.state().clones().size()), est.config().max_clones);
       EXPECT_EQ(est.state().dim(), 15 + 6 * static_cast<int>(est.state().clones().size()));
+      const HealthReport h = checkHealth(est.state(), {}, est.stats().frames_without_update);
+      EXPECT_TRUE(h.healthy()) << h.message;
       se += (est.imuState().p_IinG - sim.imu_truth[k].p_IinG).squaredNorm();
       ++n;
     }

@@ -1,0 +1,90 @@
+#include "estimator/health.hpp"
+
+#include <fmt/format.h>
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+namespace dsvio::estimator {
+namespace {
+
+bool finiteMean(const MsckfState& s) {
+  const ImuState& x = s.imu();
+  if (!x.q_GtoI.allFinite() || !x.b_g.allFinite() || !x.v_IinG.allFinite() || !x.b_a.allFinite() ||
+      !x.p_IinG.allFinite()) {
+    return false;
+  }
+  for (const CloneState& c : s.clones()) {
+    if (!c.q_GtoC0.allFinite() || !c.p_C0inG.allFinite()) return false;
+  }
+  return true;
+}
+
+HealthReport fail(HealthIssue issue, std::string message, double pos_std = 0.0) {
+  HealthReport r;
+  r.issue = issue;
+  r.message = std::move(message);
+  r.position_std_m = pos_std;
+  return r;
+}
+
+}  // namespace
+
+const char* toString(HealthIssue issue) {
+  switch (issue) {
+    case HealthIssue::kNone:
+      return "healthy";
+    case HealthIssue::kNonFiniteState:
+      return "non-finite state";
+    case HealthIssue::kNonFiniteCovariance:
+      return "non-finite covariance";
+    case HealthIssue::kCovarianceNotPd:
+      return "covariance not positive semidefinite";
+    case HealthIssue::kPositionUncertain:
+      return "position uncertainty too large";
+    case HealthIssue::kStarved:
+      return "no visual updates";
+  }
+  return "unknown";
+}
+
+HealthReport checkHealth(const MsckfState& state, const HealthConfig& config,
+                         int frames_without_update) {
+  if (!state.initialized()) return fail(HealthIssue::kNonFiniteState, "not initialized");
+  if (!finiteMean(state)) return fail(HealthIssue::kNonFiniteState, "non-finite state estimate");
+  const Eigen::MatrixXd& P = state.covariance();
+  if (!P.allFinite()) return fail(HealthIssue::kNonFiniteCovariance, "non-finite covariance");
+  const double asym = (P - P.transpose()).cwiseAbs().maxCoeff();
+  // Right after augmentation P is only semidefinite (a clone is a function of the IMU state), so
+  // test semidefiniteness: pivoted LDLᵀ with no negative pivot beyond rounding.
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(P);
+  const double scale = std::max(1e-300, P.diagonal().cwiseAbs().maxCoeff());
+  // (Eigen flags exact zero pivots as a numerical issue, so judge the pivots themselves; rounding
+  // in long runs leaves pivots of about -1e-11 · scale in the dependent directions.)
+  if (asym > 1e-9 * scale || !ldlt.vectorD().allFinite() ||
+      ldlt.vectorD().minCoeff() < -1e-8 * scale || P.diagonal().minCoeff() <= 0.0) {
+    return fail(HealthIssue::kCovarianceNotPd,
+                fmt::format("covariance is not symmetric positive semidefinite (asym {:.2e}, "
+                            "min pivot {:.2e}, scale {:.2e})",
+                            asym, ldlt.vectorD().minCoeff(), scale));
+  }
+  const Eigen::Matrix3d P_pos = state.imuPoseCovariance().bottomRightCorner<3, 3>();
+  const double pos_std = std::sqrt(std::max(
+      0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(P_pos).eigenvalues().maxCoeff()));
+  if (pos_std > config.max_position_std_m) {
+    return fail(
+        HealthIssue::kPositionUncertain,
+        fmt::format("position std {:.3f} m above {:.3f} m", pos_std, config.max_position_std_m),
+        pos_std);
+  }
+  if (config.max_frames_without_update > 0 &&
+      frames_without_update > config.max_frames_without_update) {
+    return fail(HealthIssue::kStarved,
+                fmt::format("{} frames without a visual update", frames_without_update), pos_std);
+  }
+  HealthReport ok;
+  ok.position_std_m = pos_std;
+  return ok;
+}
+
+}  // namespace dsvio::estimator
