@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   dsvio::app::addEvalCommand(app, action);
   dsvio::app::addInfoCommand(app, action);
   dsvio::app::addSimCommand(app, action);
+  dsvio::app::addTrackCommand(app, action);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,220 @@
+// `dsvio track`: runs the stereo frontend alone over a EuRoC ASL dataset and reports track
+// statistics (features per frame, track length, stereo match rate, per-frame time without image
+// decoding) and, when the dataset has ground truth, the track scoring of frontend/track_scoring
+// (reprojection error against true-pose triangulation, epipolar error of the stereo matches).
+// Reading is io's, tracking and figures are frontend's; this file sequences and formats.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include "commands.hpp"
+#include "frontend/klt.hpp"
+#include "frontend/stereo_tracker.hpp"
+#include "frontend/track_drawing.hpp"
+#include "frontend/track_scoring.hpp"
+#include "frontend/track_statistics.hpp"
+#include "io/euroc_dataset.hpp"
+#include "io/text_file.hpp"
+
+namespace dsvio::app {
+namespace {
+
+struct TrackArgs {
+  std::filesystem::path dataset;
+  std::filesystem::path calib;
+  std::filesystem::path json;
+  std::filesystem::path video;
+  long max_frames = 0;
+  std::string photometric = "match_right_to_left";
+  bool no_gyro = false;
+  int threads = 1;
+};
+
+int fail(const std::string& message) {
+  std::cerr << "dsvio: error: " << message << "\n";
+  return 1;
+}
+
+std::string fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), format, v);
+  return buf;
+}
+
+nlohmann::ordered_json toJson(const frontend::TrackStatistics& s,
+                              const frontend::TrackStatisticsAccumulator& acc,
+                              const std::optional<frontend::TrackScore>& score,
+                              const std::vector<FeatureMeasurements>& measurements) {
+  nlohmann::ordered_json j;
+  j["frames"] = s.frames;
+  j["features_per_frame"] = {
+      {"median", s.features_median}, {"mean", s.features_mean}, {"min", s.features_min}};
+  j["tracks"] = s.tracks;
+  j["track_length"] = {{"median", s.track_length_median}, {"mean", s.track_length_mean}};
+  j["stereo_match_rate"] = s.stereo_match_rate;
+  j["time_ms"] = {{"mean", s.time_mean_ms},
+                  {"p50", s.time_p50_ms},
+                  {"p99", s.time_p99_ms},
+                  {"max", s.time_max_ms}};
+  if (score) {
+    j["scoring"] = {{"tracks_total", score->tracks_total},
+                    {"tracks_scored", score->tracks_scored},
+                    {"tracks_failed", score->tracks_failed},
+                    {"observations", score->reprojection_px.size()},
+                    {"reprojection_median_px", score->reprojection_median_px},
+                    {"reprojection_mean_px", score->reprojection_mean_px},
+                    {"reprojection_p90_px", score->reprojection_p90_px},
+                    {"stereo_matches", score->epipolar_px.size()},
+                    {"epipolar_median_px", score->epipolar_median_px},
+                    {"epipolar_within_1px_pct", score->epipolar_within_1px_pct}};
+  }
+  nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+  for (size_t k = 0; k < measurements.size(); ++k) {
+    frames.push_back({{"t_ns", measurements[k].t_ns},
+                      {"features", acc.featuresPerFrame()[k]},
+                      {"time_ms", acc.frameTimesMs()[k]}});
+  }
+  j["per_frame"] = std::move(frames);
+  return j;
+}
+
+std::string summaryText(const frontend::TrackStatistics& s,
+                        const std::optional<frontend::TrackScore>& score) {
+  std::ostringstream os;
+  os << "frames           " << s.frames << "\n";
+  os << "features/frame   median " << fmt("%.1f", s.features_median) << ", min " << s.features_min
+     << ", mean " << fmt("%.1f", s.features_mean) << "\n";
+  os << "tracks           " << s.tracks << ", length median " << fmt("%.1f", s.track_length_median)
+     << ", mean " << fmt("%.2f", s.track_length_mean) << " frames\n";
+  os << "stereo matches   " << fmt("%.1f", 100.0 * s.stereo_match_rate) << " % of attempts\n";
+  os << "time/frame       mean " << fmt("%.3f", s.time_mean_ms) << " ms, p50 "
+     << fmt("%.3f", s.time_p50_ms) << " ms, p99 " << fmt("%.3f", s.time_p99_ms) << " ms, max "
+     << fmt("%.3f", s.time_max_ms) << " ms (image decode excluded)\n";
+  if (score) {
+    os << "reprojection     median " << fmt("%.3f", score->reprojection_median_px) << " px, mean "
+       << fmt("%.3f", score->reprojection_mean_px) << " px, p90 "
+       << fmt("%.3f", score->reprojection_p90_px) << " px (" << score->tracks_scored
+       << " tracks triangulated with true poses, " << score->tracks_failed << " failed)\n";
+    os << "epipolar         median " << fmt("%.3f", score->epipolar_median_px) << " px, "
+       << fmt("%.2f", score->epipolar_within_1px_pct) << " % within 1 px\n";
+  } else {
+    os << "scoring          skipped (no ground truth)\n";
+  }
+  return os.str();
+}
+
+int runTrack(const TrackArgs& args) {
+  io::EurocOpenOptions open_options;
+  open_options.calibration.camchain = args.calib;
+  const auto dataset = io::EurocDataset::open(args.dataset, open_options);
+  if (!dataset) return fail(dataset.message());
+  if (dataset->size() == 0) return fail(args.dataset.string() + ": no stereo frames");
+  if (!args.video.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(args.video, ec);
+    if (ec) return fail(args.video.string() + ": cannot create folder: " + ec.message());
+  }
+
+  frontend::TrackerConfig config;
+  if (args.photometric == "none") config.photometric = frontend::PhotometricMode::kNone;
+  if (args.photometric == "equalize") config.photometric = frontend::PhotometricMode::kEqualize;
+  if (args.photometric == "clahe") config.photometric = frontend::PhotometricMode::kClahe;
+  config.use_gyro_prediction = !args.no_gyro;
+  frontend::setOpenCvThreads(args.threads);
+  const StereoRigCalibration& rig = dataset->calibration();
+  auto tracker = frontend::StereoTracker::create(rig, config);
+  if (!tracker) return fail(tracker.message());
+
+  const size_t n = args.max_frames > 0
+                       ? std::min(dataset->size(), static_cast<size_t>(args.max_frames))
+                       : dataset->size();
+  const auto& imu = dataset->imu();
+  size_t imu_next = 0;
+  frontend::TrackStatisticsAccumulator stats;
+  frontend::TrackDrawer drawer(rig);
+  std::vector<FeatureMeasurements> all;
+  all.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const auto images = dataset->loadStereo(i);  // decoding stays outside the timed section
+    if (!images) return fail(images.message());
+    // IMU up to the first sample at or after the frame (so the rotation is interpolated, not
+    // extrapolated, up to the frame time).
+    const TimeNs t_imu = images->t_ns + rig.timeshift_cam_imu_ns;
+    std::vector<ImuSample> batch;
+    while (imu_next < imu.size()) {
+      batch.push_back(imu[imu_next]);
+      if (imu[imu_next++].t_ns >= t_imu) break;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    auto m = tracker->track(*images, batch);
+    const auto t1 = std::chrono::steady_clock::now();
+    if (!m) return fail(dataset->frames()[i].left.string() + ": " + m.message());
+    stats.add(*m, tracker->lastStats(), std::chrono::duration<double, std::milli>(t1 - t0).count());
+    if (!args.video.empty()) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "%06zu.png", i);
+      const Status st = frontend::writePng(args.video / name, drawer.draw(*images, *m));
+      if (!st) return fail(st.message());
+    }
+    all.push_back(std::move(*m));
+  }
+
+  std::optional<frontend::TrackScore> score;
+  if (!dataset->groundTruth().empty()) {
+    std::vector<std::optional<Pose>> poses;
+    poses.reserve(all.size());
+    for (const auto& m : all) {
+      poses.push_back(frontend::interpolateGroundTruth(dataset->groundTruth(), m.t_ns));
+    }
+    score = frontend::scoreTracks(all, poses, rig);
+  }
+  const frontend::TrackStatistics summary = stats.summary();
+  if (!args.json.empty()) {
+    const Status st =
+        io::writeFileAtomically(args.json, toJson(summary, stats, score, all).dump(2) + "\n");
+    if (!st) return fail(st.message());
+  }
+  std::cout << summaryText(summary, score);
+  return 0;
+}
+
+}  // namespace
+
+void addTrackCommand(CLI::App& app, CommandAction& action) {
+  auto args = std::make_shared<TrackArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "track",
+      "Run the stereo KLT frontend alone over a EuRoC ASL dataset: track statistics and, with "
+      "ground truth, reprojection error against true-pose triangulation.");
+  cmd->footer(
+      "Timing is per frame around the tracker only (image decoding excluded), on --threads "
+      "OpenCV threads.\nExample: dsvio track --dataset MH_01_easy --json track.json --video "
+      "frames/");
+  cmd->add_option("--dataset,-d", args->dataset, "EuRoC ASL folder (holding mav0/, or mav0/)")
+      ->required();
+  cmd->add_option("--calib", args->calib,
+                  "Kalibr camchain-imucam.yaml to use instead of the dataset's sensor.yaml files");
+  cmd->add_option("--json", args->json, "Write all figures (and per-frame timing) as JSON to FILE");
+  cmd->add_option("--video", args->video,
+                  "Write one PNG per frame with the tracks drawn (left | right) into DIR");
+  cmd->add_option("--max-frames", args->max_frames, "Process only the first N frames (0: all)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--photometric", args->photometric,
+                  "Left/right photometric compensation before KLT")
+      ->check(CLI::IsMember({"none", "match_right_to_left", "equalize", "clahe"}))
+      ->capture_default_str();
+  cmd->add_flag("--no-gyro", args->no_gyro, "Do not seed temporal KLT with the gyro rotation");
+  cmd->add_option("--threads", args->threads, "OpenCV worker threads")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->callback([args, &action] { action = [args] { return runTrack(*args); }; });
+}
+
+}  // namespace dsvio::app

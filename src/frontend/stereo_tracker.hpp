@@ -1,0 +1,130 @@
+// The stereo KLT feature tracker (the S-MSCKF image processor, reworked): per stereo frame it
+//   1. tracks the previous left features into the new left image with pyramidal KLT, seeded by the
+//      gyro-integrated rotation, optionally confirmed by a backward track;
+//   2. matches every left feature into the right image by KLT seeded from the calibrated stereo
+//      geometry (at the feature's last stereo depth, or a nominal depth), gated by the epipolar
+//      constraint;
+//   3. rejects temporal outliers with a two-point RANSAC per camera using the gyro rotation;
+//   4. tops up thin grid cells with new corners, which get fresh, monotonically increasing ids.
+// Output: FeatureMeasurements in normalized undistorted coordinates of C0 and C1, ordered by id.
+// Deterministic: the same frames and IMU samples give bit-identical measurements.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "camera/camera_model.hpp"
+#include "camera/rig_calibration.hpp"
+#include "core/feature_measurements.hpp"
+#include "core/status.hpp"
+#include "core/types.hpp"
+#include "frontend/klt.hpp"
+#include "frontend/stereo_geometry.hpp"
+#include "frontend/tracker_config.hpp"
+
+namespace dsvio::frontend {
+
+// What happened to the features in one frame (for statistics and debugging).
+struct FrameStats {
+  TimeNs t_ns = 0;
+  int previous = 0;          // features output by the previous frame
+  int temporal_tracked = 0;  // of those, tracked into this left image (KLT + backward check)
+  int stereo_lost = 0;       // tracked features whose right match failed
+  int ransac_rejected = 0;
+  bool rotation_refined = false;  // the frame's rotation was measured from the tracks
+  int pruned = 0;            // dropped by the per-cell cap, duplicates or the track length limit
+  int detected = 0;          // new corners tried in the right image
+  int stereo_attempted = 0;  // tracked + new features tried in the right image
+  int stereo_matched = 0;    // of those, matched and within the epipolar threshold
+  int output = 0;
+  // Wall time of the stages [ms] (diagnostics only; never affects results).
+  double preprocess_ms = 0, pyramid_ms = 0, temporal_ms = 0, stereo_ms = 0, ransac_ms = 0,
+         detect_ms = 0;
+};
+
+class StereoTracker {
+ public:
+  // Fails on an invalid configuration or calibration.
+  static Expected<StereoTracker> create(const StereoRigCalibration& rig,
+                                        const TrackerConfig& config);
+
+  // Processes one stereo frame. `imu` holds the IMU samples that arrived since the previous call
+  // (any overlap with earlier calls is ignored); they need to cover the time between the two
+  // frames for the gyro prediction, which otherwise degrades to no rotation. Errors (image missing,
+  // of the wrong size, or not after the previous frame) leave the tracker unchanged. Images without
+  // texture give an empty measurement.
+  Expected<FeatureMeasurements> track(const StereoImages& images,
+                                      const std::vector<ImuSample>& imu);
+
+  const FrameStats& lastStats() const { return stats_; }
+  const TrackerConfig& config() const { return config_; }
+  // Current gyro bias estimate in I [rad/s] (zero unless refine_rotation and gyro_bias_gain > 0).
+  const Eigen::Vector3d& gyroBias() const { return gyro_bias_radps_; }
+  // Ends every track; the next frame starts from detection (ids keep increasing).
+  void reset();
+
+ private:
+  struct Track {
+    std::uint64_t id = 0;
+    cv::Point2f uv0, uv1;                           // distorted pixels in the left and right images
+    Eigen::Vector2d xy0 = Eigen::Vector2d::Zero();  // normalized undistorted coordinates
+    Eigen::Vector2d xy1 = Eigen::Vector2d::Zero();
+    Eigen::Vector2d prev_xy0 = Eigen::Vector2d::Zero();  // the same in the previous frame
+    Eigen::Vector2d prev_xy1 = Eigen::Vector2d::Zero();
+    double depth_m = 0.0;       // stereo depth in C0 (0: unknown)
+    double prev_depth_m = 0.0;  // the same in the previous frame
+    int length = 0;             // frames observed
+  };
+
+  StereoTracker(const StereoRigCalibration& rig, const TrackerConfig& config);
+  void bufferImu(const std::vector<ImuSample>& imu);
+  Eigen::Matrix3d gyroRotation(TimeNs t_prev, TimeNs t_cur) const;
+  std::vector<Track> trackTemporal(const Pyramid& left_pyr, const Eigen::Matrix3d& R_C0prevToC0cur,
+                                   const cv::Size& size);
+  struct StereoSeed {
+    double depth_m;  // the right-image guess is the left point at this depth
+    int levels;      // pyramid levels of the KLT attempt
+  };
+  // Matches tracks (xy0/uv0 current) into the right image, trying seeds[i] in order for track i;
+  // keeps the matched ones.
+  std::vector<Track> matchStereo(std::vector<Track> tracks,
+                                 const std::vector<std::vector<StereoSeed>>& seeds,
+                                 const Pyramid& left_pyr, const Pyramid& right_pyr,
+                                 const cv::Size& size) const;
+  // Seeds for new features: the median depth of matched tracks in the same grid cell, then
+  // config.stereo_seed_depths_m.
+  std::vector<std::vector<StereoSeed>> seedsForNew(const std::vector<Track>& fresh,
+                                                   const std::vector<Track>& matched,
+                                                   const cv::Size& size) const;
+  std::vector<Track> rejectOutliers(std::vector<Track> tracks,
+                                    const Eigen::Matrix3d& R_C0prevToC0cur,
+                                    const Eigen::Matrix3d& R_C1prevToC1cur) const;
+  std::vector<Track> prune(std::vector<Track> tracks, const cv::Size& size) const;
+  std::vector<Track> detectNew(const cv::Mat& left, const std::vector<Track>& existing);
+  // Starts the cool-down of cells whose new corners all failed stereo; counts the others down.
+  void updateCooldown(const std::vector<Track>& detected, const std::vector<Track>& matched,
+                      const cv::Size& size);
+
+  StereoRigCalibration rig_;
+  TrackerConfig config_;
+  CameraModel cam0_, cam1_;
+  StereoGeometry stereo_;
+  // The rotation R_C0prevToC0cur measured from the tracks (the prior when it cannot be), and the
+  // gyro bias update it implies.
+  Eigen::Matrix3d measureRotation(const std::vector<Track>& tracks, const Eigen::Matrix3d& R_prior,
+                                  const Eigen::Matrix3d& R_IcurToIprev_gyro, double dt_s);
+  std::vector<int> cell_cooldown_;  // frames left before a cell is searched again
+  std::vector<ImuSample> imu_buffer_;
+  Eigen::Vector3d gyro_bias_radps_ = Eigen::Vector3d::Zero();
+  Pyramid prev_left_pyr_;
+  std::vector<Track> tracks_;
+  bool has_prev_ = false;
+  TimeNs prev_t_imu_ns_ = 0;
+  std::uint64_t next_id_ = 0;
+  std::uint64_t frame_index_ = 0;
+  FrameStats stats_;
+};
+
+}  // namespace dsvio::frontend

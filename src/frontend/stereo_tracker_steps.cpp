@@ -1,0 +1,185 @@
+// The per-frame steps of StereoTracker (temporal KLT, stereo matching, RANSAC, detection); the
+// frame loop and track bookkeeping are in stereo_tracker.cpp.
+#include <algorithm>
+#include <cmath>
+
+#include "frontend/grid_detector.hpp"
+#include "frontend/gyro_prediction.hpp"
+#include "frontend/stereo_tracker.hpp"
+#include "frontend/two_point_ransac.hpp"
+
+namespace dsvio::frontend {
+
+namespace {
+cv::Point2f toCv(const Eigen::Vector2d& v) {
+  return {static_cast<float>(v.x()), static_cast<float>(v.y())};
+}
+Eigen::Vector2d toEigen(const cv::Point2f& p) { return {p.x, p.y}; }
+}  // namespace
+
+std::vector<StereoTracker::Track> StereoTracker::trackTemporal(const Pyramid& left_pyr,
+                                                               const Eigen::Matrix3d& R_C0,
+                                                               const cv::Size& size) {
+  const size_t n = tracks_.size();
+  std::vector<cv::Point2f> from(n), guess(n);
+  for (size_t i = 0; i < n; ++i) {
+    from[i] = tracks_[i].uv0;
+    const auto predicted =
+        config_.use_gyro_prediction ? predictPixel(cam0_, R_C0, tracks_[i].xy0) : std::nullopt;
+    guess[i] = predicted ? toCv(*predicted) : tracks_[i].uv0;
+  }
+  // Predicted points first with few levels (cheap); the ones that fail get the full pyramid.
+  std::vector<cv::Point2f> to = guess;
+  std::vector<std::uint8_t> ok;
+  trackKlt(prev_left_pyr_, left_pyr, from, to, ok, config_, size, config_.predicted_levels);
+  if (config_.predicted_levels < config_.pyramid_levels) {
+    std::vector<cv::Point2f> retry_from, retry_to;
+    std::vector<size_t> idx;
+    for (size_t i = 0; i < n; ++i) {
+      if (ok[i]) continue;
+      retry_from.push_back(from[i]);
+      retry_to.push_back(guess[i]);
+      idx.push_back(i);
+    }
+    std::vector<std::uint8_t> retry_ok;
+    trackKlt(prev_left_pyr_, left_pyr, retry_from, retry_to, retry_ok, config_, size,
+             config_.pyramid_levels);
+    for (size_t k = 0; k < idx.size(); ++k) {
+      ok[idx[k]] = retry_ok[k];
+      to[idx[k]] = retry_to[k];
+    }
+  }
+  if (config_.forward_backward_check) {
+    // Track the results back, from where they started: a consistent track returns within a
+    // fraction of a pixel at full resolution; one that slid along an edge or jumped does not.
+    std::vector<cv::Point2f> fwd, back;
+    std::vector<size_t> idx;
+    for (size_t i = 0; i < n; ++i) {
+      if (!ok[i]) continue;
+      fwd.push_back(to[i]);
+      back.push_back(from[i]);
+      idx.push_back(i);
+    }
+    std::vector<std::uint8_t> ok_back;
+    trackKlt(left_pyr, prev_left_pyr_, fwd, back, ok_back, config_, size, 0);
+    const double thr2 =
+        config_.forward_backward_threshold_px * config_.forward_backward_threshold_px;
+    for (size_t k = 0; k < idx.size(); ++k) {
+      const cv::Point2f d = back[k] - from[idx[k]];
+      if (!ok_back[k] || d.dot(d) > thr2) ok[idx[k]] = 0;
+    }
+  }
+  std::vector<Track> out;
+  out.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    if (!ok[i]) continue;
+    const auto xy0 = cam0_.pixelToNormalized(toEigen(to[i]));
+    if (!xy0) continue;
+    Track t = tracks_[i];
+    t.prev_xy0 = t.xy0;
+    t.prev_xy1 = t.xy1;
+    t.prev_depth_m = t.depth_m;
+    t.uv0 = to[i];
+    t.xy0 = *xy0;
+    ++t.length;
+    out.push_back(t);
+  }
+  return out;
+}
+
+std::vector<StereoTracker::Track> StereoTracker::matchStereo(
+    std::vector<Track> tracks, const std::vector<std::vector<StereoSeed>>& seeds,
+    const Pyramid& left_pyr, const Pyramid& right_pyr, const cv::Size& size) const {
+  std::vector<std::uint8_t> matched(tracks.size(), 0);
+  size_t passes = 0;
+  for (const auto& s : seeds) passes = std::max(passes, s.size());
+  // Pass p tries the p-th seed of every still unmatched track, one KLT call per level count.
+  for (size_t p = 0; p < passes; ++p) {
+    for (const int levels : {config_.stereo_tracked_levels, config_.pyramid_levels}) {
+      std::vector<cv::Point2f> from, to;
+      std::vector<size_t> idx;
+      for (size_t i = 0; i < tracks.size(); ++i) {
+        if (matched[i] || seeds[i].size() <= p || seeds[i][p].levels != levels) continue;
+        const auto xy1 = stereo_.rightNormalized(tracks[i].xy0, seeds[i][p].depth_m);
+        if (!xy1) continue;
+        from.push_back(tracks[i].uv0);
+        to.push_back(toCv(cam1_.normalizedToPixel(*xy1)));
+        idx.push_back(i);
+      }
+      if (idx.empty()) continue;
+      std::vector<std::uint8_t> ok;
+      trackKlt(left_pyr, right_pyr, from, to, ok, config_, size, levels);
+      for (size_t k = 0; k < idx.size(); ++k) {
+        if (!ok[k]) continue;
+        const auto xy1 = cam1_.pixelToNormalized(toEigen(to[k]));
+        if (!xy1) continue;
+        Track& t = tracks[idx[k]];
+        if (stereo_.epipolarErrorPx(t.xy0, *xy1) > config_.stereo_epipolar_threshold_px) continue;
+        const auto depth = stereo_.depthInC0(t.xy0, *xy1);
+        if (!depth) continue;  // in front of the left camera only: wrong by construction
+        t.uv1 = to[k];
+        t.xy1 = *xy1;
+        t.depth_m = *depth;
+        matched[idx[k]] = 1;
+      }
+    }
+  }
+  std::vector<Track> out;
+  out.reserve(tracks.size());
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    if (matched[i]) out.push_back(tracks[i]);
+  }
+  return out;
+}
+
+std::vector<StereoTracker::Track> StereoTracker::rejectOutliers(std::vector<Track> tracks,
+                                                                const Eigen::Matrix3d& R_C0,
+                                                                const Eigen::Matrix3d& R_C1) const {
+  if (!config_.use_ransac) return tracks;
+  std::vector<Eigen::Vector2d> p0, c0, p1, c1;
+  for (const Track& t : tracks) {
+    p0.push_back(t.prev_xy0);
+    c0.push_back(t.xy0);
+    p1.push_back(t.prev_xy1);
+    c1.push_back(t.xy1);
+  }
+  RansacOptions opt;
+  opt.max_iterations = config_.ransac_max_iterations;
+  opt.confidence = config_.ransac_confidence;
+  // A fresh but reproducible stream per frame.
+  opt.seed = config_.ransac_seed ^ (frame_index_ * 0x9E3779B97F4A7C15ull);
+  opt.threshold = config_.ransac_threshold_px / (0.5 * (rig_.cam0.fx + rig_.cam0.fy));
+  const RansacResult left = twoPointRansac(p0, c0, R_C0, opt);
+  opt.threshold = config_.ransac_threshold_px / (0.5 * (rig_.cam1.fx + rig_.cam1.fy));
+  const RansacResult right = twoPointRansac(p1, c1, R_C1, opt);
+  std::vector<Track> out;
+  out.reserve(tracks.size());
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    if (left.inlier[i] && right.inlier[i]) out.push_back(tracks[i]);
+  }
+  return out;
+}
+
+std::vector<StereoTracker::Track> StereoTracker::detectNew(const cv::Mat& left,
+                                                           const std::vector<Track>& existing) {
+  std::vector<cv::Point2f> pts;
+  pts.reserve(existing.size());
+  for (const Track& t : existing) pts.push_back(t.uv0);
+  std::vector<std::uint8_t> skip(cell_cooldown_.size(), 0);
+  for (size_t c = 0; c < skip.size(); ++c) skip[c] = cell_cooldown_[c] > 0;
+  const std::vector<DetectedCorner> corners = detectOnGrid(left, pts, config_, skip);
+  std::vector<Track> fresh;
+  fresh.reserve(corners.size());
+  for (const DetectedCorner& c : corners) {
+    const auto xy0 = cam0_.pixelToNormalized(toEigen(c.pt));
+    if (!xy0) continue;
+    Track t;
+    t.uv0 = c.pt;
+    t.xy0 = *xy0;
+    t.length = 1;
+    fresh.push_back(t);
+  }
+  return fresh;
+}
+
+}  // namespace dsvio::frontend

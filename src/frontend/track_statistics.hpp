@@ -1,0 +1,45 @@
+// Figures of a tracker run over a sequence: features per frame, track lengths, stereo match rate
+// and per-frame processing time (measured by the caller around StereoTracker::track, so image
+// decoding is excluded).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "core/feature_measurements.hpp"
+#include "frontend/stereo_tracker.hpp"
+
+namespace dsvio::frontend {
+
+struct TrackStatistics {
+  std::size_t frames = 0;
+  double features_median = 0.0;  // output features per frame
+  double features_mean = 0.0;
+  int features_min = 0;
+  std::size_t tracks = 0;            // distinct ids
+  double track_length_median = 0.0;  // frames per id
+  double track_length_mean = 0.0;
+  double stereo_match_rate = 0.0;  // matched / attempted, all frames pooled
+  double time_mean_ms = 0.0;
+  double time_p50_ms = 0.0;
+  double time_p99_ms = 0.0;
+  double time_max_ms = 0.0;
+};
+
+class TrackStatisticsAccumulator {
+ public:
+  void add(const FeatureMeasurements& measurements, const FrameStats& stats, double time_ms);
+  TrackStatistics summary() const;
+  const std::vector<double>& frameTimesMs() const { return times_ms_; }
+  const std::vector<int>& featuresPerFrame() const { return features_; }
+
+ private:
+  std::vector<int> features_;
+  std::vector<double> times_ms_;
+  std::map<std::uint64_t, int> track_length_;
+  long long stereo_attempted_ = 0, stereo_matched_ = 0;
+};
+
+}  // namespace dsvio::frontend

@@ -1,0 +1,93 @@
+// End-to-end tests of `dsvio track`: figures on stdout and in --json, PNGs with --video, one-line
+// errors with exit 1.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "apps/run_cli.hpp"
+#include "common/test_data.hpp"
+#include "io/fixture.hpp"
+
+namespace dsvio::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(TrackCli, RealMh01FiguresAndJson) {
+  DSVIO_REQUIRE_EUROC(dir, "MH_01_easy_0to10s");
+  const fs::path json = scratchDir("track_cli_json") / "track.json";
+  const CliResult r = runDsvio(
+      "track --dataset '" + dir.string() + "' --max-frames 30 --json '" + json.string() + "'",
+      "track_json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("frames           30\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("reprojection     median"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("% within 1 px"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(j.at("frames").get<int>(), 30);
+  EXPECT_GE(j.at("features_per_frame").at("min").get<int>(), 50);
+  EXPECT_GT(j.at("stereo_match_rate").get<double>(), 0.5);
+  EXPECT_GT(j.at("time_ms").at("mean").get<double>(), 0.0);
+  EXPECT_GE(j.at("time_ms").at("p99").get<double>(), j.at("time_ms").at("p50").get<double>());
+  EXPECT_EQ(j.at("per_frame").size(), 30u);
+  EXPECT_GT(j.at("scoring").at("tracks_scored").get<int>(), 100);
+  EXPECT_LT(j.at("scoring").at("reprojection_median_px").get<double>(), 1.0);
+  EXPECT_GT(j.at("scoring").at("epipolar_within_1px_pct").get<double>(), 50.0);
+}
+
+TEST(TrackCli, VideoWritesSideBySidePngs) {
+  DSVIO_REQUIRE_EUROC(dir, "MH_01_easy_0to10s");
+  const fs::path video = scratchDir("track_cli_video") / "frames";
+  const CliResult r = runDsvio(
+      "track --dataset '" + dir.string() + "' --max-frames 3 --video '" + video.string() + "'",
+      "track_video");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"000000.png", "000001.png", "000002.png"}) {
+    const cv::Mat img = cv::imread((video / name).string());
+    ASSERT_FALSE(img.empty()) << name;
+    EXPECT_EQ(img.cols, 2 * 752);
+    EXPECT_EQ(img.rows, 480);
+  }
+  EXPECT_FALSE(fs::exists(video / "000003.png"));
+}
+
+TEST(TrackCli, TinyDatasetWithoutGroundTruthRuns) {
+  FixtureSpec spec;
+  spec.ground_truth = false;
+  const fs::path root = writeFixtureDataset("track_cli_tiny", spec);
+  const CliResult r = runDsvio("track --dataset '" + root.string() + "'", "track_tiny");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("frames           6\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("scoring          skipped (no ground truth)"), std::string::npos) << r.out;
+}
+
+TEST(TrackCli, ErrorsAreOneLineWithExitOne) {
+  const CliResult missing = runDsvio("track --dataset /nonexistent/dsvio_dataset", "track_missing");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_EQ(missing.err.rfind("dsvio: error: ", 0), 0u) << missing.err;
+  EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1) << missing.err;
+  EXPECT_TRUE(missing.out.empty());
+
+  // A corrupt image in the middle of the sequence: the error names it, no JSON is left behind.
+  const fs::path root = writeFixtureDataset("track_cli_corrupt");
+  fs::path victim;
+  for (const auto& e : fs::directory_iterator(root / "mav0" / "cam1" / "data")) {
+    if (victim.empty() || e.path() > victim) victim = e.path();
+  }
+  writeText(victim, "not a png");
+  const fs::path json = scratchDir("track_cli_corrupt_json") / "t.json";
+  const CliResult corrupt = runDsvio(
+      "track --dataset '" + root.string() + "' --json '" + json.string() + "'", "track_corrupt");
+  EXPECT_EQ(corrupt.exit_code, 1);
+  EXPECT_EQ(corrupt.err.rfind("dsvio: error: ", 0), 0u) << corrupt.err;
+  EXPECT_NE(corrupt.err.find(victim.filename().string()), std::string::npos) << corrupt.err;
+  EXPECT_FALSE(fs::exists(json));
+
+  const CliResult usage = runDsvio("track", "track_usage");  // --dataset is required
+  EXPECT_EQ(usage.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace dsvio::test

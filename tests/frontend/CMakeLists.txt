@@ -1,0 +1,17 @@
+dsvio_test(frontend_test
+  SOURCES
+    tracker_config_test.cpp
+    two_point_ransac_test.cpp
+    gyro_prediction_test.cpp
+    geometry_test.cpp
+    photometric_test.cpp
+    grid_detector_test.cpp
+    track_scoring_test.cpp
+    stereo_tracker_test.cpp
+    stereo_tracker_robustness_test.cpp
+  DEPS dsvio_frontend)
+
+# Real EuRoC data through the io layer (skips when the data is absent).
+if(TARGET dsvio_io)
+  dsvio_test(frontend_real_data_test SOURCES real_data_test.cpp DEPS dsvio_frontend dsvio_io)
+endif()
