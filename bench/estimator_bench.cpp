@@ -1,0 +1,100 @@
+// Cost of the stage-2 MSCKF: one IMU propagation with a full 20-clone window, and one
+// processFrame (augmentation, ~150 tracked features, update, pruning) on synthetic measurements.
+// The synthetic world is the estimator tests' support code (compiled in here, not a library).
+//
+//   ninja -C build estimator_bench && ./build/bench/estimator_bench
+#include <benchmark/benchmark.h>
+#include <time.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "../tests/estimator/sim_world.cpp"  // NOLINT(bugprone-suspicious-include)
+#include "estimator/msckf_estimator.hpp"
+
+namespace dsvio::estimator {
+namespace {
+
+const test::SimData& sim() {
+  static const test::SimData data = [] {
+    test::SimConfig c;
+    c.duration_s = 40.0;
+    c.max_features = 150;
+    c.seed = 7;
+    return test::simulate(c);
+  }();
+  return data;
+}
+
+MsckfConfig benchConfig() {
+  MsckfConfig c;
+  c.imu_noise = sim().config.imu_noise;
+  c.T_C0toI = sim().T_C0toI;
+  c.T_C0toC1 = sim().T_C0toC1;
+  c.feature_sigma = sim().sigma_normalized();
+  c.max_clones = 20;
+  return c;
+}
+
+Mat15 initialCovariance() {
+  Vec15 s;
+  s << 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 0.02, 0.02, 0.02, 0.02, 0.02, 0.02, 0.01, 0.01, 0.01;
+  return s.cwiseAbs2().asDiagonal();
+}
+
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+// Runs the estimator over the sequence and times (thread CPU time, robust to a loaded machine)
+// either every processFrame or every propagate once the window is full. Counters: mean, p50 and
+// p99 per call in ms.
+void run(benchmark::State& state, bool time_frames) {
+  const test::SimData& s = sim();
+  std::vector<double> ms;
+  double features = 0, clones = 0;
+  for (auto _ : state) {
+    MsckfEstimator est(benchConfig());
+    const ImuState x = test::truthImuState(s, 0);
+    (void)est.initialize(x.t_ns, x.q_GtoI, x.b_g, x.v_IinG, x.b_a, x.p_IinG, initialCovariance());
+    size_t f = 0;
+    for (size_t k = 0; k < s.imu.size(); ++k) {
+      const bool warm = f > 40;  // a full window
+      const double t0 = threadCpuMs();
+      (void)est.propagate(s.imu[k]);
+      if (!time_frames && warm) ms.push_back(threadCpuMs() - t0);
+      if (f < s.frames.size() && s.frames[f].t_ns == s.imu[k].t_ns) {
+        const double t1 = threadCpuMs();
+        (void)est.processFrame(s.frames[f]);
+        if (time_frames && warm) {
+          ms.push_back(threadCpuMs() - t1);
+          features += s.frames[f].features.size();
+          clones += est.state().clones().size();
+        }
+        ++f;
+      }
+    }
+  }
+  std::sort(ms.begin(), ms.end());
+  double sum = 0;
+  for (double v : ms) sum += v;
+  const auto pct = [&](double p) { return ms[static_cast<size_t>(p * (ms.size() - 1))]; };
+  state.counters["mean_ms"] = sum / ms.size();
+  state.counters["p50_ms"] = pct(0.5);
+  state.counters["p99_ms"] = pct(0.99);
+  if (time_frames) {
+    state.counters["features_per_frame"] = features / ms.size();
+    state.counters["clones"] = clones / ms.size();
+  }
+}
+
+void BM_ProcessFrame(benchmark::State& state) { run(state, true); }
+void BM_PropagateImu(benchmark::State& state) { run(state, false); }
+
+BENCHMARK(BM_ProcessFrame)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_PropagateImu)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+}  // namespace
+}  // namespace dsvio::estimator
