@@ -216,6 +216,8 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
     features_.eraseClone(id);
     ++stats_.clones_removed;
   }
+  stats_.clones = static_cast<int>(state_.clones().size());
+  stats_.tracks = static_cast<int>(features_.size());
   return update_status;
 }
 

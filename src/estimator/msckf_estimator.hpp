@@ -51,6 +51,8 @@ struct EstimatorStats {
   int last_update_rows = 0;  // rows after compression
   double last_tracking_rate = 0.0;
   int frames_without_update = 0;  // consecutive frames with no accepted feature
+  int clones = 0;                 // window size after the last frame
+  int tracks = 0;                 // live feature tracks after the last frame
 };
 
 class MsckfEstimator {

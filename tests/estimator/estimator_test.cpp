@@ -43,6 +43,7 @@ TEST(MsckfEstimator, TracksTheTrajectoryWithABoundedWindow) {
     if (f < sim.frames.size() && sim.frames[f].t_ns == sim.imu[k].t_ns) {
       ASSERT_TRUE(est.processFrame(sim.frames[f++]).isOk());
       EXPECT_LE(static_cast<int>(est.state().clones().size()), est.config().max_clones);
+      EXPECT_EQ(est.stats().clones, static_cast<int>(est.state().clones().size()));
       EXPECT_EQ(est.state().dim(), 15 + 6 * static_cast<int>(est.state().clones().size()));
       const HealthReport h = checkHealth(est.state(), {}, est.stats().frames_without_update);
       EXPECT_TRUE(h.healthy()) << h.message;
