@@ -178,3 +178,66 @@ TEST(MsckfEstimator, RejectsInvalidConfigAndInitialState) {
 
 }  // namespace
 }  // namespace dsvio::estimator
+
+namespace dsvio::estimator {
+namespace {
+
+TEST(MsckfEstimator, NullspaceIsKeptOnARealRun) {
+  // After 5 s of real updates (estimates far from their first estimates in relative terms), the
+  // next propagation step and the projected Jacobian of a live track respect the 4 unobservable
+  // directions at the filter's null points; without OC they do not.
+  const test::SimData sim = shortSim(6.0, 51);
+  MsckfEstimator est = initializedAtTruth(sim);
+  size_t f = 0, k = 0;
+  for (; k < sim.imu.size() && f < 100; ++k) {  // stop right after the 100th frame's update
+    ASSERT_TRUE(est.propagate(sim.imu[k]).isOk());
+    if (sim.frames[f].t_ns == sim.imu[k].t_ns) {
+      ASSERT_TRUE(est.processFrame(sim.frames[f++]).isOk());
+    }
+  }
+  const MsckfState& s = est.state();
+  const Eigen::Vector3d g(0, 0, -sim.config.gravity_mps2);
+  // The last frame's update moved the IMU estimate away from its null point.
+  EXPECT_GT((s.imu().p_IinG - s.imuNull().p_IinG).norm(), 1e-6);
+
+  const ImuPropagator prop(sim.config.imu_noise, sim.config.gravity_mps2);
+  const ImuSample u0 = sim.imu[k - 1], u1 = sim.imu[k];
+  PropagationResult res = prop.propagate(s.imu(), u0, u1);
+  const ImuNullState& nl = s.imuNull();
+  const auto N_k = imuNullspace(nl.q_GtoI, nl.v_IinG, nl.p_IinG, g);
+  const auto N_k1 = imuNullspace(res.state.q_GtoI, res.state.v_IinG, res.state.p_IinG, g);
+  const double plain = (res.Phi * N_k - N_k1).cwiseAbs().maxCoeff();
+  applyObservabilityConstraint(nl, res.state, nsToSec(u1.t_ns - u0.t_ns), g, &res.Phi);
+  EXPECT_LT((res.Phi * N_k - N_k1).cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_GT(plain, 1e-7);
+
+  // A live track observed in several clones.
+  const FeatureTrack* track = nullptr;
+  for (const auto& [id, t] : est.features().tracks()) {
+    if (t.observations.size() >= 4 && t.p_FinG) track = &t;
+  }
+  ASSERT_NE(track, nullptr);
+  std::vector<CloneId> ids;
+  for (const auto& [cid, o] : track->observations) ids.push_back(cid);
+  Eigen::MatrixXd N(6 * ids.size(), 4);
+  for (size_t i = 0; i < ids.size(); ++i) {
+    const CloneState& c = *s.findClone(ids[i]);
+    N.block(6 * i, 0, 3, 3).setZero();
+    N.block(6 * i + 3, 0, 3, 3).setIdentity();
+    N.block(6 * i, 3, 3, 1) = jplToRot(c.q_GtoC0_null) * g;
+    N.block(6 * i + 3, 3, 3, 1) = -skew(c.p_C0inG_null) * g;
+  }
+  FeatureJacobianOptions opt;
+  opt.T_C0toC1 = sim.T_C0toC1;
+  opt.g_G = g;
+  ProjectedFeature with_oc, without_oc;
+  ASSERT_TRUE(projectFeature(s, *track, ids, *track->p_FinG, opt, &with_oc));
+  opt.observability_constraint = false;
+  ASSERT_TRUE(projectFeature(s, *track, ids, *track->p_FinG, opt, &without_oc));
+  const double scale = with_oc.H_x.cwiseAbs().maxCoeff();
+  EXPECT_LT((with_oc.H_x * N).cwiseAbs().maxCoeff(), 1e-12 * scale * 100);
+  EXPECT_GT((without_oc.H_x * N).cwiseAbs().maxCoeff(), 1e-6 * scale);
+}
+
+}  // namespace
+}  // namespace dsvio::estimator
