@@ -101,6 +101,13 @@ Expected<FeatureMeasurements> StereoTracker::track(const StereoImages& images,
     const size_t before_prune = kept.size();
     kept = prune(std::move(kept), size);
     stats_.pruned = static_cast<int>(before_prune - kept.size());
+    for (Track& t : kept) {  // in id order, so the fresh ids follow it
+      if (config_.max_track_length > 0 && t.length > config_.max_track_length) {
+        t.id = next_id_++;
+        t.length = 1;
+        ++stats_.renewed;
+      }
+    }
   }
   std::vector<Track> fresh = detectNew(left, kept);
   stats_.detected = static_cast<int>(fresh.size());
@@ -115,6 +122,8 @@ Expected<FeatureMeasurements> StereoTracker::track(const StereoImages& images,
   for (Track& t : fresh) t.id = next_id_++;  // after matching: ids of outputs only, no gaps wasted
   kept.insert(kept.end(), fresh.begin(), fresh.end());
 
+  // Renewed and fresh tracks carry the largest ids: restore id order.
+  std::sort(kept.begin(), kept.end(), [](const Track& a, const Track& b) { return a.id < b.id; });
   tracks_ = std::move(kept);
   prev_left_pyr_ = std::move(left_pyr);
   prev_t_imu_ns_ = t_imu_ns;
@@ -231,7 +240,6 @@ std::vector<StereoTracker::Track> StereoTracker::prune(std::vector<Track> tracks
   std::vector<size_t> accepted;
   for (size_t i : order) {
     const Track& t = tracks[i];
-    if (config_.max_track_length > 0 && t.length > config_.max_track_length) continue;
     const int cell = grid.cellOf(t.uv0);
     if (cell < 0 || count[static_cast<size_t>(cell)] >= config_.max_features_per_cell) continue;
     bool duplicate = false;

@@ -34,7 +34,8 @@ struct FrameStats {
   int stereo_lost = 0;       // tracked features whose right match failed
   int ransac_rejected = 0;
   bool rotation_refined = false;  // the frame's rotation was measured from the tracks
-  int pruned = 0;            // dropped by the per-cell cap, duplicates or the track length limit
+  int pruned = 0;            // dropped by the per-cell cap or as duplicates
+  int renewed = 0;           // continued under a fresh id (max_track_length)
   int detected = 0;          // new corners tried in the right image
   int stereo_attempted = 0;  // tracked + new features tried in the right image
   int stereo_matched = 0;    // of those, matched and within the epipolar threshold

@@ -78,8 +78,9 @@ struct TrackerConfig {
   int clahe_tiles = 8;
 
   // ---- Track lifetime ------------------------------------------------------------------------
-  // Frames; a longer track is ended and a fresh id may start there (0 = no limit). About the
-  // estimator's window: older observations are of little use to it.
+  // A track observed in more frames continues under a fresh id (0 = never): the estimator sees
+  // the old track end and a new one start at the same corner, with no detection cost. Keeps
+  // tracks about as long as the estimator's window.
   int max_track_length = 20;
 
   bool operator==(const TrackerConfig& other) const;
