@@ -42,8 +42,9 @@ FeatureTrack* FeatureMap::find(FeatureId id) {
 
 void FeatureMap::eraseClone(CloneId clone) {
   for (auto it = tracks_.begin(); it != tracks_.end();) {
-    it->second.observations.erase(clone);
-    if (it->second.observations.empty()) {
+    // Tracks emptied by this removal go; tracks already empty (observations consumed while the
+    // feature is still tracked) stay.
+    if (it->second.observations.erase(clone) != 0 && it->second.observations.empty()) {
       it = tracks_.erase(it);
     } else {
       ++it;

@@ -43,7 +43,7 @@ class FeatureMap {
   const std::map<FeatureId, FeatureTrack>& tracks() const { return tracks_; }
   FeatureTrack* find(FeatureId id);
   void erase(FeatureId id) { tracks_.erase(id); }
-  // Drops the observations of `clone` from every track; drops tracks left empty.
+  // Drops the observations of `clone` from every track; drops the tracks this leaves empty.
   void eraseClone(CloneId clone);
   size_t size() const { return tracks_.size(); }
   void clear() { tracks_.clear(); }
