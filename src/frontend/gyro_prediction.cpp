@@ -56,4 +56,13 @@ std::optional<Eigen::Vector2d> predictPixel(const CameraModel& camera,
   return camera.normalizedToPixel(ray.hnormalized());
 }
 
+std::optional<Eigen::Vector2d> predictPixel(const CameraModel& camera,
+                                            const Eigen::Matrix3d& R_CprevToCcur,
+                                            const Eigen::Vector3d& p_CprevinCcur,
+                                            const Eigen::Vector2d& xy_prev, double depth_m) {
+  const Eigen::Vector3d p = R_CprevToCcur * (depth_m * xy_prev.homogeneous()) + p_CprevinCcur;
+  if (p.z() < 0.1 * p.norm() || p.z() < 1e-3) return std::nullopt;
+  return camera.normalizedToPixel(p.hnormalized());
+}
+
 }  // namespace dsvio::frontend

@@ -31,4 +31,11 @@ std::optional<Eigen::Vector2d> predictPixel(const CameraModel& camera,
                                             const Eigen::Matrix3d& R_CprevToCcur,
                                             const Eigen::Vector2d& xy_prev);
 
+// The same for a point at depth depth_m (along the previous camera's z) when the camera also
+// moves by p_CprevinCcur: the projection of R·(depth·[xy;1]) + p.
+std::optional<Eigen::Vector2d> predictPixel(const CameraModel& camera,
+                                            const Eigen::Matrix3d& R_CprevToCcur,
+                                            const Eigen::Vector3d& p_CprevinCcur,
+                                            const Eigen::Vector2d& xy_prev, double depth_m);
+
 }  // namespace dsvio::frontend

@@ -35,6 +35,7 @@ StereoTracker::StereoTracker(const StereoRigCalibration& rig, const TrackerConfi
 void StereoTracker::reset() {
   tracks_.clear();
   prev_left_pyr_.clear();
+  velocity_C0_mps_.reset();
   cell_cooldown_.clear();
   has_prev_ = false;
 }
@@ -76,7 +77,10 @@ Expected<FeatureMeasurements> StereoTracker::track(const StereoImages& images,
   if (has_prev_ && !tracks_.empty()) {
     const Eigen::Matrix3d R_IcurToIprev = gyroRotation(prev_t_imu_ns_, t_imu_ns);
     const Eigen::Matrix3d R_C0 = cameraRotation(R_IcurToIprev, rig_.T_C0toI.linear());
-    kept = trackTemporal(left_pyr, R_C0, size);
+    const double dt_s = nsToSec(t_imu_ns - prev_t_imu_ns_);
+    std::optional<Eigen::Vector3d> p_C0;
+    if (config_.use_velocity_prediction && velocity_C0_mps_) p_C0 = *velocity_C0_mps_ * dt_s;
+    kept = trackTemporal(left_pyr, R_C0, p_C0, size);
     stats_.temporal_ms = lap(clock);
     stats_.temporal_tracked = static_cast<int>(kept.size());
     stats_.stereo_attempted = static_cast<int>(kept.size());
@@ -91,8 +95,7 @@ Expected<FeatureMeasurements> StereoTracker::track(const StereoImages& images,
     stats_.stereo_matched = static_cast<int>(kept.size());
     stats_.stereo_ms = lap(clock);
     const size_t before = kept.size();
-    const Eigen::Matrix3d R_C0_measured =
-        measureRotation(kept, R_C0, R_IcurToIprev, nsToSec(t_imu_ns - prev_t_imu_ns_));
+    const Eigen::Matrix3d R_C0_measured = measureRotation(kept, R_C0, R_IcurToIprev, dt_s);
     const Eigen::Matrix3d R_C0toC1 = stereo_.R_C0toC1();
     kept = rejectOutliers(std::move(kept), R_C0_measured,
                           R_C0toC1 * R_C0_measured * R_C0toC1.transpose());
@@ -108,6 +111,8 @@ Expected<FeatureMeasurements> StereoTracker::track(const StereoImages& images,
         ++stats_.renewed;
       }
     }
+  } else {
+    velocity_C0_mps_.reset();  // no tracks, no motion measured: nothing to extrapolate
   }
   std::vector<Track> fresh = detectNew(left, kept);
   stats_.detected = static_cast<int>(fresh.size());
@@ -158,8 +163,10 @@ Eigen::Matrix3d StereoTracker::measureRotation(const std::vector<Track>& tracks,
   options.cauchy_scale = 1.0 / (0.5 * (rig_.cam0.fx + rig_.cam0.fy));
   const auto motion =
       refineMotion(matches, stereo_.R_C0toC1(), stereo_.p_C0inC1(), R_prior, options);
+  velocity_C0_mps_.reset();
   if (!motion) return R_prior;
   stats_.rotation_refined = true;
+  if (dt_s > 0.0) velocity_C0_mps_ = motion->p_C0previnC0cur / dt_s;
   if (config_.use_gyro_prediction && config_.gyro_bias_gain > 0.0 && dt_s > 0.0) {
     // Body rotation implied by the measurement; its difference to the gyro's is the bias error
     // (R_true^T R_gyro(b̂) = Exp((b - b̂) dt) for a constant bias).

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "camera/camera_model.hpp"
@@ -34,11 +35,11 @@ struct FrameStats {
   int stereo_lost = 0;       // tracked features whose right match failed
   int ransac_rejected = 0;
   bool rotation_refined = false;  // the frame's rotation was measured from the tracks
-  int pruned = 0;            // dropped by the per-cell cap or as duplicates
-  int renewed = 0;           // continued under a fresh id (max_track_length)
-  int detected = 0;          // new corners tried in the right image
-  int stereo_attempted = 0;  // tracked + new features tried in the right image
-  int stereo_matched = 0;    // of those, matched and within the epipolar threshold
+  int pruned = 0;                 // dropped by the per-cell cap or as duplicates
+  int renewed = 0;                // continued under a fresh id (max_track_length)
+  int detected = 0;               // new corners tried in the right image
+  int stereo_attempted = 0;       // tracked + new features tried in the right image
+  int stereo_matched = 0;         // of those, matched and within the epipolar threshold
   int output = 0;
   // Wall time of the stages [ms] (diagnostics only; never affects results).
   double preprocess_ms = 0, pyramid_ms = 0, temporal_ms = 0, stereo_ms = 0, ransac_ms = 0,
@@ -82,7 +83,10 @@ class StereoTracker {
   StereoTracker(const StereoRigCalibration& rig, const TrackerConfig& config);
   void bufferImu(const std::vector<ImuSample>& imu);
   Eigen::Matrix3d gyroRotation(TimeNs t_prev, TimeNs t_cur) const;
-  std::vector<Track> trackTemporal(const Pyramid& left_pyr, const Eigen::Matrix3d& R_C0prevToC0cur,
+  // Tracks into the new left image seeded by the rotation R_C0 and, for tracks with a depth, the
+  // translation p_C0 (nullopt: rotation only).
+  std::vector<Track> trackTemporal(const Pyramid& left_pyr, const Eigen::Matrix3d& R_C0,
+                                   const std::optional<Eigen::Vector3d>& p_C0,
                                    const cv::Size& size);
   struct StereoSeed {
     double depth_m;  // the right-image guess is the left point at this depth
@@ -119,6 +123,8 @@ class StereoTracker {
   std::vector<int> cell_cooldown_;  // frames left before a cell is searched again
   std::vector<ImuSample> imu_buffer_;
   Eigen::Vector3d gyro_bias_radps_ = Eigen::Vector3d::Zero();
+  // Velocity of C0 in C0 from the last measured motion (p_C0previnC0cur / dt), if any.
+  std::optional<Eigen::Vector3d> velocity_C0_mps_;
   Pyramid prev_left_pyr_;
   std::vector<Track> tracks_;
   bool has_prev_ = false;

@@ -17,16 +17,20 @@ cv::Point2f toCv(const Eigen::Vector2d& v) {
 Eigen::Vector2d toEigen(const cv::Point2f& p) { return {p.x, p.y}; }
 }  // namespace
 
-std::vector<StereoTracker::Track> StereoTracker::trackTemporal(const Pyramid& left_pyr,
-                                                               const Eigen::Matrix3d& R_C0,
-                                                               const cv::Size& size) {
+std::vector<StereoTracker::Track> StereoTracker::trackTemporal(
+    const Pyramid& left_pyr, const Eigen::Matrix3d& R_C0,
+    const std::optional<Eigen::Vector3d>& p_C0, const cv::Size& size) {
   const size_t n = tracks_.size();
-  std::vector<cv::Point2f> from(n), guess(n);
+  std::vector<cv::Point2f> from(n), guess(n), fallback(n);
   for (size_t i = 0; i < n; ++i) {
-    from[i] = tracks_[i].uv0;
-    const auto predicted =
-        config_.use_gyro_prediction ? predictPixel(cam0_, R_C0, tracks_[i].xy0) : std::nullopt;
-    guess[i] = predicted ? toCv(*predicted) : tracks_[i].uv0;
+    const Track& t = tracks_[i];
+    from[i] = t.uv0;
+    const auto rotated =
+        config_.use_gyro_prediction ? predictPixel(cam0_, R_C0, t.xy0) : std::nullopt;
+    fallback[i] = rotated ? toCv(*rotated) : t.uv0;
+    const auto moved =
+        p_C0 && t.depth_m > 0.0 ? predictPixel(cam0_, R_C0, *p_C0, t.xy0, t.depth_m) : std::nullopt;
+    guess[i] = moved ? toCv(*moved) : fallback[i];
   }
   // Predicted points first with few levels (cheap); the ones that fail get the full pyramid.
   std::vector<cv::Point2f> to = guess;
@@ -38,7 +42,7 @@ std::vector<StereoTracker::Track> StereoTracker::trackTemporal(const Pyramid& le
     for (size_t i = 0; i < n; ++i) {
       if (ok[i]) continue;
       retry_from.push_back(from[i]);
-      retry_to.push_back(guess[i]);
+      retry_to.push_back(fallback[i]);  // a wrong depth or velocity must not doom the track
       idx.push_back(i);
     }
     std::vector<std::uint8_t> retry_ok;

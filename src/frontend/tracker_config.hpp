@@ -54,6 +54,9 @@ struct TrackerConfig {
 
   // ---- Motion prediction ---------------------------------------------------------------------
   bool use_gyro_prediction = true;  // seed temporal KLT with the gyro-integrated rotation
+  // ... and with the translation of the previous frame's measured motion (constant velocity) at
+  // each track's stereo depth: fast translation moves near points beyond the pyramid's reach.
+  bool use_velocity_prediction = true;
   // Refine each frame's rotation from the stereo tracks (robust 3D-2D Gauss-Newton) and use it for
   // RANSAC; track the gyro bias from the difference (prediction of the next frames).
   bool refine_rotation = true;

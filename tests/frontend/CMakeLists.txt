@@ -15,3 +15,8 @@ dsvio_test(frontend_test
 if(TARGET dsvio_io)
   dsvio_test(frontend_real_data_test SOURCES real_data_test.cpp DEPS dsvio_frontend dsvio_io)
 endif()
+
+# Rendered sequences from the simulator (test-only dependency; the library never uses sim).
+if(TARGET dsvio_sim AND TARGET dsvio_io)
+  dsvio_test(frontend_sim_test SOURCES sim_render_test.cpp DEPS dsvio_frontend dsvio_sim dsvio_io)
+endif()
