@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "../tests/estimator/sim_world.cpp"  // NOLINT(bugprone-suspicious-include)
+#include "sim_world.hpp"
 #include "estimator/msckf_estimator.hpp"
 
 namespace dsvio::estimator {

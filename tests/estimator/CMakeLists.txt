@@ -1,6 +1,12 @@
+# The synthetic world (analytic trajectory, exact IMU, landmarks, stereo measurements) is a small
+# library so that bench/estimator_bench can drive the estimator with the same data.
+add_library(dsvio_test_sim_world STATIC sim_world.cpp)
+target_include_directories(dsvio_test_sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dsvio_test_sim_world PUBLIC dsvio_estimator PRIVATE dsvio_warnings)
+
 dsvio_test(estimator_test
   SOURCES propagator_test.cpp state_test.cpp chi2_test.cpp measurement_test.cpp
-    sim_world.cpp sim_world_test.cpp triangulation_test.cpp
+    sim_world_test.cpp triangulation_test.cpp
     sim_runner.cpp estimator_test.cpp consistency_test.cpp clone_policy_test.cpp
     static_initializer_test.cpp health_test.cpp feature_map_test.cpp
-  DEPS dsvio_estimator)
+  DEPS dsvio_estimator dsvio_test_sim_world)
