@@ -12,6 +12,7 @@ using CommandAction = std::function<int()>;
 
 void addEvalCommand(CLI::App& app, CommandAction& action);  // cmd_eval.cpp
 void addInfoCommand(CLI::App& app, CommandAction& action);  // cmd_info.cpp
+void addRunCommand(CLI::App& app, CommandAction& action);   // cmd_run.cpp
 void addSimCommand(CLI::App& app, CommandAction& action);   // cmd_sim.cpp
 void addTrackCommand(CLI::App& app, CommandAction& action);  // cmd_track.cpp
 

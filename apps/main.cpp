@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   // Subcommands register here, one line each.
   dsvio::app::addEvalCommand(app, action);
   dsvio::app::addInfoCommand(app, action);
+  dsvio::app::addRunCommand(app, action);
   dsvio::app::addSimCommand(app, action);
   dsvio::app::addTrackCommand(app, action);
 

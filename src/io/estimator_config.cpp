@@ -84,6 +84,7 @@ std::string quoteIfNeeded(const std::string& s) {
 struct ValueText {
   std::string operator()(double* v) const { return formatDouble(*v); }
   std::string operator()(int* v) const { return std::to_string(*v); }
+  std::string operator()(std::uint64_t* v) const { return std::to_string(*v); }
   std::string operator()(bool* v) const { return *v ? "true" : "false"; }
   std::string operator()(std::string* v) const { return quoteIfNeeded(*v); }
   std::string operator()(std::vector<double>* v) const {
@@ -129,6 +130,14 @@ class Setter {
       return bad("an integer");
     }
     *v = static_cast<int>(x);
+    return Status::ok();
+  }
+  Status operator()(std::uint64_t* v) const {
+    long long x = 0;
+    if (!node_.IsScalar() || !parseInt64(node_.Scalar(), &x) || x < 0) {
+      return bad("a non-negative integer");
+    }
+    *v = static_cast<std::uint64_t>(x);
     return Status::ok();
   }
   Status operator()(bool* v) const {

@@ -12,6 +12,7 @@
 // printable and lets a test compare a file against them.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -32,8 +33,8 @@ class ConfigSchema {
     std::function<void(int)> set;
   };
   // optional<double>: `null` or absent leaves it unset (e.g. "take it from the calibration").
-  using Target = std::variant<double*, int*, bool*, std::string*, std::vector<double>*,
-                              std::optional<double>*, Choice>;
+  using Target = std::variant<double*, int*, std::uint64_t*, bool*, std::string*,
+                              std::vector<double>*, std::optional<double>*, Choice>;
   struct Entry {
     std::string key;  // dotted path
     Target target;

@@ -22,6 +22,7 @@ struct Settings {
   std::optional<double> override_sigma;
   Colour colour = Colour::kRed;
   double nested_depth = 0.1;
+  std::uint64_t seed = 42;
 };
 
 ConfigSchema schemaFor(Settings* s) {
@@ -37,6 +38,7 @@ ConfigSchema schemaFor(Settings* s) {
                                   [s] { return static_cast<int>(s->colour); },
                                   [s](int i) { s->colour = static_cast<Colour>(i); }});
   schema.add("imu.sigma", &s->override_sigma);
+  schema.add("imu.seed", &s->seed);
   return schema;
 }
 
@@ -99,6 +101,7 @@ TEST(EstimatorConfig, WrongTypesDuplicatesAndBadChoicesAreRefused) {
   expectError("estimator:\n  rate: .nan\n", "must be a finite number");
   expectError("estimator:\n  gating: 1\n", "'estimator.gating' must be true or false");
   expectError("tracker:\n  colour: blue\n", "'tracker.colour' must be one of: red, green");
+  expectError("imu:\n  seed: -1\n", "'imu.seed' must be a non-negative integer");
   expectError("tracker:\n  depths: 3\n", "'tracker.depths' must be a list of numbers");
   expectError("estimator: 3\n", "'estimator' must be a section of keys");
   expectError("estimator:\n  window: 3\n  window: 4\n",
@@ -116,6 +119,7 @@ TEST(EstimatorConfig, ToYamlReadsBackToTheSameValues) {
   a.depths = {1.0 / 3.0};
   a.override_sigma = 2.0;
   a.colour = Colour::kGreen;
+  a.seed = 1234567890123ULL;
   const std::string yaml = schemaFor(&a).toYaml();
   EXPECT_NE(yaml.find("estimator:\n  rate: 0.1  # Hz\n"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("  triangulation:\n    min_depth_m: 0.1\n"), std::string::npos) << yaml;
@@ -128,6 +132,7 @@ TEST(EstimatorConfig, ToYamlReadsBackToTheSameValues) {
   EXPECT_EQ(b.depths, a.depths);
   EXPECT_EQ(b.override_sigma, a.override_sigma);
   EXPECT_EQ(b.colour, a.colour);
+  EXPECT_EQ(b.seed, a.seed);
   Settings unset;
   EXPECT_NE(schemaFor(&unset).toYaml().find("sigma: null"), std::string::npos);
 }

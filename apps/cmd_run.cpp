@@ -1,0 +1,319 @@
+// `dsvio run`: the odometry over a EuRoC ASL folder. IMU samples and stereo frames are merged in
+// time order into pipeline::Odometry; every pose is appended to a TUM file as it is produced
+// (flushed per line, so a killed run leaves a valid prefix); --json writes the run's statistics;
+// with ground truth in the dataset the ATE (se3 and posyaw alignment) is printed at the end.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "core/log.hpp"
+#include "eval/text_file.hpp"
+#include "io/euroc_dataset.hpp"
+#include "io/trajectory_io.hpp"
+#include "run_report.hpp"
+
+namespace dsvio::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+nlohmann::ordered_json estimatorJson(const estimator::EstimatorStats& s) {
+  return {{"frames", s.frames},
+          {"imu_samples", s.imu_samples},
+          {"imu_rejected", s.imu_rejected},
+          {"imu_gaps", s.imu_gaps},
+          {"frames_rejected", s.frames_rejected},
+          {"observations_rejected", s.observations_rejected},
+          {"features_used", s.features_used},
+          {"features_rejected_gating", s.features_rejected_gating},
+          {"features_rejected_triangulation", s.features_rejected_triangulation},
+          {"features_too_short", s.features_too_short},
+          {"updates", s.updates},
+          {"updates_failed", s.updates_failed},
+          {"clones_removed", s.clones_removed}};
+}
+
+nlohmann::ordered_json odometryJson(const pipeline::OdometryStats& s) {
+  nlohmann::ordered_json resets = nlohmann::ordered_json::array();
+  for (const auto& e : s.reset_events) {
+    resets.push_back({{"t", formatNsAsSeconds(e.t_ns)}, {"reason", e.reason}});
+  }
+  return {{"imu_pushed", s.imu_pushed},
+          {"imu_rejected_non_finite", s.imu_rejected_non_finite},
+          {"imu_rejected_out_of_order", s.imu_rejected_out_of_order},
+          {"frames_pushed", s.frames_pushed},
+          {"frames_refused", s.frames_refused},
+          {"frames_tracked", s.frames_tracked},
+          {"frames_output", s.frames_output},
+          {"frames_without_imu", s.frames_without_imu},
+          {"frames_late", s.frames_late},
+          {"frames_failed", s.frames_failed},
+          {"initializations", s.initializations},
+          {"reset_events", resets}};
+}
+
+std::vector<StampedPose> groundTruthPoses(const io::EurocDataset& dataset) {
+  std::vector<StampedPose> gt;
+  gt.reserve(dataset.groundTruth().size());
+  for (const auto& g : dataset.groundTruth()) gt.push_back({g.t_ns, g.pose});
+  return gt;
+}
+
+void evaluateRun(const io::EurocDataset& dataset, RunResult* r) {
+  if (dataset.groundTruth().empty()) {
+    r->eval_problem = "the dataset has no ground truth";
+    return;
+  }
+  if (r->trajectory.size() < eval::kMinPosesForAlignment) {
+    r->eval_problem = "too few poses to align";
+    return;
+  }
+  const auto gt = groundTruthPoses(dataset);
+  eval::EvalOptions options;
+  options.alignment.mode = eval::AlignMode::kSe3;
+  auto se3 = eval::evaluate(r->trajectory, gt, options);
+  options.alignment.mode = eval::AlignMode::kPosYaw;
+  auto posyaw = eval::evaluate(r->trajectory, gt, options);
+  if (!se3 || !posyaw) {
+    r->eval_problem = se3 ? posyaw.message() : se3.message();
+    return;
+  }
+  r->ate_se3 = std::move(*se3);
+  r->ate_posyaw = std::move(*posyaw);
+}
+
+void buildJson(const RunOptions& o, const io::EurocDataset& dataset, RunResult* r) {
+  nlohmann::ordered_json& j = r->json;
+  j["dataset"] = o.dataset.string();
+  j["calibration"] = dataset.calibrationSource();
+  j["config"] = o.config.empty() ? "built-in defaults (config/euroc.yaml)" : o.config.string();
+  j["mode"] = o.mode;
+  j["init"] = pipeline::toString(o.init);
+  if (o.init == pipeline::InitMode::kGroundTruth) {
+    j["init_note"] = "initial state taken from the dataset's ground truth (evaluation only)";
+  }
+  j["init_detail"] = r->odometry.last_init_message;
+  j["frames"] = r->dataset_frames;
+  j["poses_written"] = r->trajectory.size();
+  const auto& s = r->odometry;
+  if (s.initialized_at_ns && s.first_frame_ns) {
+    j["initialized_at_s"] = nsToSec(*s.initialized_at_ns - *s.first_frame_ns);
+    j["initialized_at_stamp"] = formatNsAsSeconds(*s.initialized_at_ns);
+  } else {
+    j["initialized_at_s"] = nullptr;
+  }
+  j["resets"] = s.resets;
+  j["timing_ms"] = {{"frontend", toJson(r->frontend)},
+                    {"estimator", toJson(r->estimator_time)},
+                    {"frontend_plus_estimator", toJson(r->total)},
+                    {"image_decode", toJson(r->decode)}};
+  j["timing_note"] = "wall time per frame on one thread; image decode is not in the stages";
+  j["wall_s"] = r->wall_s;
+  j["peak_rss_mb"] = r->peak_rss_mb;
+  j["decode_failures"] = r->decode_failures;
+  j["odometry"] = odometryJson(s);
+  j["estimator"] = estimatorJson(r->estimator);
+  if (r->ate_se3) {
+    j["ate"] = {{"se3", r->ate_se3->report.toJson()}, {"posyaw", r->ate_posyaw->report.toJson()}};
+  } else {
+    j["ate"] = nullptr;
+    j["ate_note"] = r->eval_problem;
+  }
+  if (!o.output.empty()) j["trajectory"] = o.output.string();
+}
+
+}  // namespace
+
+std::string formatAteLines(const RunResult& r) {
+  if (!r.ate_se3) return "ATE: not computed (" + r.eval_problem + ")\n";
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "ATE RMSE (se3 alignment):    %.4f m over %zu poses (max %.4f m, rot %.2f deg)\n"
+                "ATE RMSE (posyaw alignment): %.4f m\n",
+                r.ate_se3->report.ate_rmse_m, r.ate_se3->report.matched,
+                r.ate_se3->report.ate_max_m, r.ate_se3->report.rot_rmse_deg,
+                r.ate_posyaw->report.ate_rmse_m);
+  return buf;
+}
+
+Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
+  io::EurocOpenOptions open_options;
+  if (!o.calib.empty()) open_options.calibration.camchain = o.calib;
+  auto dataset = io::EurocDataset::open(o.dataset, open_options);
+  if (!dataset) return dataset.error();
+  if (dataset->frames().empty()) return makeError(o.dataset.string(), "no stereo frames");
+  pipeline::OdometryConfig config;
+  if (!o.config.empty()) {
+    auto loaded = pipeline::loadOdometryConfig(o.config.string());
+    if (!loaded) return loaded.error();
+    config = std::move(*loaded);
+  }
+  config.init = o.init;
+  std::vector<GroundTruthState> gt;
+  if (o.init == pipeline::InitMode::kGroundTruth) {
+    if (dataset->groundTruth().empty()) {
+      return makeError(o.dataset.string(), "--init groundtruth: the dataset has no ground truth");
+    }
+    gt = dataset->groundTruth();
+  }
+  auto odometry = pipeline::Odometry::create(dataset->calibration(), config, std::move(gt));
+  if (!odometry) return odometry.error();
+  io::TumWriter writer;
+  if (!o.output.empty()) {
+    if (o.output.has_parent_path()) {
+      std::error_code ec;
+      std::filesystem::create_directories(o.output.parent_path(), ec);
+    }
+    auto w = io::TumWriter::open(o.output);
+    if (!w) return w.error();
+    writer = std::move(*w);
+  }
+
+  RunResult r;
+  r.dataset_frames = dataset->size();
+  std::vector<double> frontend_ms, estimator_ms, total_ms, decode_ms;
+  Status write_status;
+  const auto collect = [&] {
+    for (const pipeline::OdometryOutput& out : odometry->takeOutputs()) {
+      frontend_ms.push_back(out.frontend_ms);
+      estimator_ms.push_back(out.estimator_ms);
+      total_ms.push_back(out.frontend_ms + out.estimator_ms);
+      if (!out.initialized) continue;
+      const StampedPose pose{out.t_ns, out.pose};
+      r.trajectory.push_back(pose);
+      if (writer.isOpen() && write_status) write_status = writer.append(pose);
+    }
+  };
+  const auto& imu = dataset->imu();
+  const TimeNs shift = dataset->calibration().timeshift_cam_imu_ns;
+  ProgressLine progress(o.progress_label);
+  size_t next_imu = 0;
+  for (size_t k = 0; k < dataset->size(); ++k) {
+    const TimeNs t_imu = dataset->frames()[k].t_ns + shift;
+    for (; next_imu < imu.size() && imu[next_imu].t_ns <= t_imu; ++next_imu) {
+      (void)odometry->pushImu(imu[next_imu]);  // refusals are counted in the stats
+    }
+    const auto t0 = Clock::now();
+    auto images = dataset->loadStereo(k);
+    decode_ms.push_back(msSince(t0));
+    if (!images) {
+      ++r.decode_failures;
+      logger()->warn("{}: skipped", images.message());
+    } else {
+      (void)odometry->pushFrame(std::move(*images));
+    }
+    collect();
+    if (!write_status) return write_status.error();
+    progress.update(k + 1, dataset->size());
+  }
+  for (; next_imu < imu.size(); ++next_imu) (void)odometry->pushImu(imu[next_imu]);
+  odometry->finish();
+  collect();
+  if (!write_status) return write_status.error();
+  if (writer.isOpen()) DSVIO_RETURN_IF_ERROR(writer.close());
+
+  r.wall_s = progress.seconds();
+  r.odometry = odometry->stats();
+  r.estimator = odometry->estimatorStats();
+  r.frontend = summarizeTimes(frontend_ms);
+  r.estimator_time = summarizeTimes(estimator_ms);
+  r.total = summarizeTimes(total_ms);
+  r.decode = summarizeTimes(decode_ms);
+  r.peak_rss_mb = peakRssMb();
+  if (o.evaluate) evaluateRun(*dataset, &r);
+  buildJson(o, *dataset, &r);
+  return r;
+}
+
+namespace {
+
+struct RunArgs {
+  RunOptions options;
+  std::string init = "static";
+  std::filesystem::path json;
+};
+
+int fail(const std::string& message) {
+  std::cerr << "dsvio: error: " << message << "\n";
+  return 1;
+}
+
+int runRun(const RunArgs& args) {
+  const auto result = runOdometryOnDataset(args.options);
+  if (!result) return fail(result.message());
+  const RunResult& r = *result;
+  if (!args.json.empty()) {
+    const Status st = eval::writeTextFileAtomic(args.json, r.json.dump(2) + "\n");
+    if (!st) return fail(st.message());
+  }
+  const auto& s = r.odometry;
+  std::printf("%zu frames, %zu poses%s%s\n", r.dataset_frames, r.trajectory.size(),
+              args.options.output.empty() ? "" : " written to ",
+              args.options.output.string().c_str());
+  if (s.initialized_at_ns && s.first_frame_ns) {
+    std::printf("initialized (%s) %.2f s after the first frame: %s\n",
+                pipeline::toString(args.options.init).c_str(),
+                nsToSec(*s.initialized_at_ns - *s.first_frame_ns), s.last_init_message.c_str());
+  } else {
+    std::printf("never initialized (%s): %s\n", pipeline::toString(args.options.init).c_str(),
+                s.last_init_message.c_str());
+  }
+  std::printf("resets: %llu\n", static_cast<unsigned long long>(s.resets));
+  std::printf(
+      "per frame [ms]: frontend mean %.2f p99 %.2f, estimator mean %.2f p99 %.2f, "
+      "image decode mean %.2f (not included); peak RSS %.0f MB\n",
+      r.frontend.mean_ms, r.frontend.p99_ms, r.estimator_time.mean_ms, r.estimator_time.p99_ms,
+      r.decode.mean_ms, r.peak_rss_mb);
+  std::cout << formatAteLines(r);
+  return 0;
+}
+
+}  // namespace
+
+void addRunCommand(CLI::App& app, CommandAction& action) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Run the stereo VIO over a EuRoC ASL folder: TUM trajectory, statistics, ATE.");
+  cmd->footer(
+      "IMU samples and stereo frames are merged in time order (camera stamps moved onto the IMU\n"
+      "clock with the calibration's timeshift). Each pose is appended to the TUM file as soon as\n"
+      "it exists; frames before initialization give no pose.\n"
+      "--init static waits for a still period detected from the IMU; --init groundtruth takes\n"
+      "the first state from the dataset's ground truth (for evaluation; stated in the outputs).\n"
+      "--config: a YAML file in the form of config/euroc.yaml (missing keys take the defaults,\n"
+      "unknown keys are an error). IMU noise comes from the calibration unless set there.\n"
+      "Example: dsvio run --dataset MH_01_easy --output traj.txt --json stats.json");
+  cmd->add_option("--dataset,-d", args->options.dataset, "EuRoC ASL folder (holding mav0/)")
+      ->required();
+  cmd->add_option("--config,-c", args->options.config, "Pipeline configuration YAML");
+  cmd->add_option("--calib", args->options.calib,
+                  "Kalibr camchain-imucam.yaml (default: the dataset's sensor.yaml files)");
+  cmd->add_option("--output,-o", args->options.output, "TUM trajectory file to write");
+  cmd->add_option("--json", args->json, "Write the run statistics as JSON to FILE");
+  cmd->add_option("--mode", args->options.mode, "Estimator: smsckf (stereo MSCKF baseline)")
+      ->check(CLI::IsMember({"smsckf"}))
+      ->capture_default_str();
+  cmd->add_option("--init", args->init, "Initialization: static or groundtruth")
+      ->check(CLI::Validator(
+          [](std::string& name) {
+            const auto mode = pipeline::parseInitMode(name);
+            return mode ? std::string() : mode.message();
+          },
+          "static|groundtruth"))
+      ->capture_default_str();
+  cmd->callback([args, &action] {
+    args->options.init = *pipeline::parseInitMode(args->init);  // checked by the validator
+    action = [args] { return runRun(*args); };
+  });
+}
+
+}  // namespace dsvio::app

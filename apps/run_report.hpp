@@ -1,0 +1,135 @@
+// Shared by `dsvio run` and `dsvio demo`: running the odometry over a EuRoC folder
+// (runOdometryOnDataset, defined in cmd_run.cpp) and the pieces of its report: timing percentiles,
+// peak RSS, the stderr progress line. Header-only helpers; the apps' CMake builds cmd_*.cpp only.
+#pragma once
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/status.hpp"
+#include "eval/evaluate.hpp"
+#include "pipeline/odometry.hpp"
+
+namespace dsvio::app {
+
+struct TimingSummary {
+  size_t count = 0;
+  double mean_ms = 0, p50_ms = 0, p99_ms = 0, max_ms = 0;
+};
+
+// Percentiles by the nearest-rank rule on the sorted values.
+inline TimingSummary summarizeTimes(std::vector<double> ms) {
+  TimingSummary s;
+  s.count = ms.size();
+  if (ms.empty()) return s;
+  std::sort(ms.begin(), ms.end());
+  double sum = 0;
+  for (double v : ms) sum += v;
+  s.mean_ms = sum / static_cast<double>(ms.size());
+  const auto rank = [&](double q) {
+    const size_t k = static_cast<size_t>(std::ceil(q * static_cast<double>(ms.size())));
+    return ms[std::min(ms.size() - 1, k == 0 ? 0 : k - 1)];
+  };
+  s.p50_ms = rank(0.50);
+  s.p99_ms = rank(0.99);
+  s.max_ms = ms.back();
+  return s;
+}
+
+inline nlohmann::ordered_json toJson(const TimingSummary& s) {
+  return {{"count", s.count},
+          {"mean", s.mean_ms},
+          {"p50", s.p50_ms},
+          {"p99", s.p99_ms},
+          {"max", s.max_ms}};
+}
+
+// Peak resident set size (VmHWM of /proc/self/status) in MB; 0 where /proc is absent.
+inline double peakRssMb() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::strtod(line.c_str() + 6, nullptr) / 1024.0;
+  }
+  return 0.0;
+}
+
+// Progress on stderr: one carriage-return-updated line on a terminal, else a line per 10 %.
+class ProgressLine {
+ public:
+  explicit ProgressLine(std::string label)
+      : label_(std::move(label)),
+        tty_(isatty(STDERR_FILENO) == 1),
+        start_(std::chrono::steady_clock::now()) {}
+  void update(size_t done, size_t total) {
+    const int percent = static_cast<int>(100 * done / std::max<size_t>(total, 1));
+    const bool changed = percent / 10 != last_decile_;
+    if (!tty_ && !changed && done != total) return;
+    if (tty_ && done != total && done % 5 != 0) return;  // a terminal update every 5 frames
+    char line[160];
+    std::snprintf(line, sizeof line, "%s: %zu/%zu frames (%d%%), %.1f frames/s", label_.c_str(),
+                  done, total, percent, static_cast<double>(done) / std::max(seconds(), 1e-9));
+    if (tty_) {
+      std::cerr << "\r" << line << (done == total ? "\n" : "") << std::flush;
+    } else if (changed || (done == total && !final_printed_)) {
+      std::cerr << line << "\n";
+    }
+    if (done == total) final_printed_ = true;
+    last_decile_ = percent / 10;
+  }
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::string label_;
+  bool tty_;
+  int last_decile_ = 0;
+  bool final_printed_ = false;
+  std::chrono::steady_clock::time_point start_;
+};
+
+struct RunOptions {
+  std::filesystem::path dataset;
+  std::filesystem::path config;  // empty: built-in defaults (= config/euroc.yaml)
+  std::filesystem::path calib;   // empty: the dataset's sensor.yaml files
+  std::filesystem::path output;  // TUM trajectory; empty: none
+  std::string mode = "smsckf";
+  pipeline::InitMode init = pipeline::InitMode::kStatic;
+  std::string progress_label = "dsvio run";
+  bool evaluate = true;  // ATE against the dataset's ground truth when it has one
+};
+
+struct RunResult {
+  size_t dataset_frames = 0;
+  size_t decode_failures = 0;
+  pipeline::OdometryStats odometry;
+  estimator::EstimatorStats estimator;
+  TimingSummary frontend, estimator_time, total, decode;
+  double wall_s = 0;
+  double peak_rss_mb = 0;
+  std::vector<StampedPose> trajectory;  // every pose written
+  std::optional<eval::EvalResult> ate_se3, ate_posyaw;
+  std::string eval_problem;     // why there is no ATE
+  nlohmann::ordered_json json;  // the --json document
+};
+
+// Runs the pipeline over the dataset; errors (one line) for a bad dataset, config or calibration.
+Expected<RunResult> runOdometryOnDataset(const RunOptions& options);
+
+// The ATE lines printed by run and demo ("ATE RMSE (se3): 0.034 m over 1180 poses ...").
+std::string formatAteLines(const RunResult& result);
+
+}  // namespace dsvio::app

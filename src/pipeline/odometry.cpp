@@ -1,0 +1,267 @@
+#include "pipeline/odometry.hpp"
+
+#include <chrono>
+#include <utility>
+
+#include "core/log.hpp"
+#include "estimator/health.hpp"
+#include "pipeline/groundtruth_init.hpp"
+
+namespace dsvio::pipeline {
+namespace {
+
+constexpr const char* kWhere = "odometry";
+constexpr size_t kMaxResetEvents = 100;
+constexpr size_t kMaxTrackerImu = 4096;  // gyro samples kept between frames (20 s at 200 Hz)
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::string sec(TimeNs t_ns) { return formatNsAsSeconds(t_ns) + " s"; }
+
+}  // namespace
+
+Expected<Odometry> Odometry::create(const StereoRigCalibration& rig, const OdometryConfig& config,
+                                    std::vector<GroundTruthState> ground_truth) {
+  auto tracker = frontend::StereoTracker::create(rig, config.tracker);
+  if (!tracker) return tracker.error();
+  DSVIO_RETURN_IF_ERROR(msckfConfigFor(rig, config).validate());
+  if (!(config.feature_sigma_px > 0) || !(config.max_reprojection_px > 0)) {
+    return makeError(kWhere, "feature_sigma_px and max_reprojection_px must be positive");
+  }
+  if (!(config.buffer.max_imu_buffer_s > 0) || config.buffer.max_pending_frames < 1) {
+    return makeError(kWhere, "buffer.max_imu_buffer_s and max_pending_frames must be positive");
+  }
+  if (config.init == InitMode::kGroundTruth && ground_truth.size() < 2) {
+    return makeError(kWhere, "initialization from ground truth needs ground truth (none given)");
+  }
+  return Odometry(rig, config, std::move(*tracker), std::move(ground_truth));
+}
+
+Odometry::Odometry(const StereoRigCalibration& rig, const OdometryConfig& config,
+                   frontend::StereoTracker tracker, std::vector<GroundTruthState> ground_truth)
+    : rig_(rig),
+      config_(config),
+      tracker_(std::move(tracker)),
+      estimator_(msckfConfigFor(rig, config)),
+      static_init_([&] {
+        estimator::StaticInitConfig c = config.static_init;
+        c.gravity_mps2 = config.msckf.gravity_mps2;
+        return c;
+      }()),
+      ground_truth_(std::move(ground_truth)) {}
+
+Status Odometry::pushImu(const ImuSample& sample) {
+  if (!sample.w_radps.allFinite() || !sample.a_mps2.allFinite()) {
+    ++stats_.imu_rejected_non_finite;
+    return makeError(kWhere, "IMU sample at " + sec(sample.t_ns) + " is not finite: skipped");
+  }
+  if (newest_imu_ns_ && sample.t_ns <= *newest_imu_ns_) {
+    ++stats_.imu_rejected_out_of_order;
+    return makeError(kWhere, "IMU sample at " + sec(sample.t_ns) + " is not after the previous (" +
+                                 sec(*newest_imu_ns_) + "): skipped");
+  }
+  ++stats_.imu_pushed;
+  imu_.push_back(sample);
+  newest_imu_ns_ = sample.t_ns;
+  drain(false);
+  return Status::ok();
+}
+
+Status Odometry::pushFrame(StereoImages images) {
+  const auto& c = rig_.cam0;
+  const auto sizeOk = [&](const ImageU8& im) {
+    return !im.empty() && im.width == c.width && im.height == c.height &&
+           im.pixels.size() == static_cast<size_t>(im.width) * static_cast<size_t>(im.height);
+  };
+  if (!sizeOk(images.left) || !sizeOk(images.right)) {
+    ++stats_.frames_refused;
+    return makeError(kWhere, "frame at " + sec(images.t_ns) + ": images missing or not " +
+                                 std::to_string(c.width) + "x" + std::to_string(c.height));
+  }
+  const TimeNs t_imu = images.t_ns + rig_.timeshift_cam_imu_ns;
+  if (newest_frame_ns_ && t_imu <= *newest_frame_ns_) {
+    ++stats_.frames_refused;
+    return makeError(kWhere,
+                     "frame at " + sec(images.t_ns) + " is not after the previous frame: skipped");
+  }
+  newest_frame_ns_ = t_imu;
+  ++stats_.frames_pushed;
+  if (!stats_.first_frame_ns) stats_.first_frame_ns = t_imu;
+  frames_.push_back({t_imu, std::move(images)});
+  drain(false);
+  return Status::ok();
+}
+
+void Odometry::finish() { drain(true); }
+
+std::vector<OdometryOutput> Odometry::takeOutputs() {
+  std::vector<OdometryOutput> out;
+  out.swap(outputs_);
+  return out;
+}
+
+void Odometry::drain(bool flush) {
+  while (!frames_.empty()) {
+    const bool covered = newest_imu_ns_ && *newest_imu_ns_ >= frames_.front().t_imu_ns;
+    const bool too_many = static_cast<int>(frames_.size()) > config_.buffer.max_pending_frames;
+    if (!flush && !covered && !too_many) break;
+    PendingFrame f = std::move(frames_.front());
+    frames_.pop_front();
+    processFrame(std::move(f));
+  }
+  // Without a frame waiting, IMU older than the buffer span is consumed (bounded memory); a frame
+  // older than that would arrive too late anyway.
+  if (frames_.empty() && newest_imu_ns_) {
+    const TimeNs keep_from = *newest_imu_ns_ - secToNs(config_.buffer.max_imu_buffer_s);
+    while (!imu_.empty() && imu_.front().t_ns < keep_from) {
+      consumeImu(imu_.front());
+      imu_.pop_front();
+    }
+  }
+}
+
+void Odometry::consumeImu(const ImuSample& sample) {
+  const auto t0 = Clock::now();
+  if (estimator_.initialized()) {
+    const Status st = estimator_.propagate(sample);
+    if (!st) logger()->debug("{}", st.message());
+  } else if (config_.init == InitMode::kStatic) {
+    const Status st = static_init_.addImu(sample);
+    if (!st) logger()->debug("{}", st.message());
+  }
+  pending_estimator_ms_ += msSince(t0);
+  if (tracker_imu_.size() >= kMaxTrackerImu) {
+    tracker_imu_.erase(tracker_imu_.begin(), tracker_imu_.begin() + kMaxTrackerImu / 2);
+  }
+  tracker_imu_.push_back(sample);
+  last_consumed_ = sample;
+}
+
+void Odometry::processFrame(PendingFrame frame) {
+  const TimeNs t = frame.t_imu_ns;
+  while (!imu_.empty() && imu_.front().t_ns <= t) {
+    consumeImu(imu_.front());
+    imu_.pop_front();
+  }
+  if (last_consumed_ && last_consumed_->t_ns > t) {
+    ++stats_.frames_late;
+    logger()->warn("odometry: frame at {} arrived after the IMU beyond it was used: skipped",
+                   sec(t));
+    return;
+  }
+  const TimeNs max_extrapolation = secToNs(config_.msckf.max_frame_extrapolation_s);
+  if (!last_consumed_ || t - last_consumed_->t_ns > max_extrapolation) {
+    ++stats_.frames_without_imu;
+    logger()->warn("odometry: frame at {} has no IMU sample shortly before it: skipped", sec(t));
+    return;
+  }
+
+  // The tracker integrates the gyro between frames: give it the sample after the frame too.
+  std::vector<ImuSample> gyro = std::move(tracker_imu_);
+  tracker_imu_.clear();
+  if (!imu_.empty()) gyro.push_back(imu_.front());
+  auto t0 = Clock::now();
+  auto measurements = tracker_.track(frame.images, gyro);
+  OdometryOutput out;
+  out.t_ns = t;
+  out.frontend_ms = msSince(t0);
+  if (!measurements) {
+    ++stats_.frames_failed;
+    logger()->warn("odometry: frontend: {}", measurements.message());
+    return;
+  }
+  ++stats_.frames_tracked;
+  out.features_tracked = static_cast<int>(measurements->features.size());
+
+  t0 = Clock::now();
+  bool frame_ok = estimator_.initialized() || tryInitialize(t);
+  if (frame_ok) {
+    const Status st = estimator_.processFrame(*measurements);
+    if (!st) {
+      ++stats_.frames_failed;
+      logger()->warn("odometry: {}", st.message());
+      frame_ok = false;
+    }
+    checkHealthAndReset(t);
+  }
+  out.estimator_ms = pending_estimator_ms_ + msSince(t0);
+  pending_estimator_ms_ = 0.0;
+  out.initialized = frame_ok && estimator_.initialized();
+  if (out.initialized) {
+    out.init = config_.init;
+    out.pose = estimator_.pose();
+    out.v_IinG = estimator_.imuState().v_IinG;
+    out.pose_covariance = estimator_.poseCovariance();
+    out.features_used = estimator_.stats().last_features_used;
+    // checkHealth has passed, so this holds; kept as the last guard against a NaN pose.
+    out.initialized = out.pose.p_IinG.allFinite() && out.pose.q_ItoG.coeffs().allFinite();
+  }
+  if (out.initialized) ++stats_.frames_output;
+  outputs_.push_back(out);
+}
+
+bool Odometry::tryInitialize(TimeNs t_ns) {
+  Status st;
+  TimeNs t_state = t_ns;
+  if (config_.init == InitMode::kStatic) {
+    const auto r = static_init_.tryInitialize();
+    if (!r) {
+      stats_.last_init_message = r.message();
+      return false;
+    }
+    t_state = r->t_ns;
+    st = estimator_.initialize(r->t_ns, r->q_GtoI, r->b_g, r->v_IinG, r->b_a, r->p_IinG, r->P0);
+    if (st) {
+      stats_.last_init_message = fmt::format("static: {:.2f} s still", r->still_s);
+    }
+  } else {
+    const auto x = groundTruthInitialState(ground_truth_, t_ns, config_.groundtruth_init);
+    if (!x) {
+      stats_.last_init_message = x.message();
+      return false;
+    }
+    st = estimator_.initialize(t_ns, x->q_GtoI, x->b_g, x->v_IinG, x->b_a, x->p_IinG, x->P0);
+    if (st) {
+      stats_.last_init_message =
+          std::string("groundtruth: pose") +
+          (x->velocity_from_positions ? ", velocity from positions" : ", velocity") +
+          (x->biases_known ? ", biases" : ", biases zero (not in the ground truth)");
+    }
+  }
+  if (!st) {
+    stats_.last_init_message = st.message();
+    logger()->warn("odometry: initialization failed: {}", st.message());
+    return false;
+  }
+  // The sample the state starts at gives the estimator its interpolation start.
+  if (last_consumed_ && last_consumed_->t_ns == t_state) {
+    (void)estimator_.propagate(*last_consumed_);
+  }
+  static_init_.clear();
+  ++stats_.initializations;
+  if (!stats_.initialized_at_ns) stats_.initialized_at_ns = t_ns;
+  logger()->info("odometry: initialized at {} ({})", sec(t_ns), stats_.last_init_message);
+  return true;
+}
+
+void Odometry::checkHealthAndReset(TimeNs t_ns) {
+  if (!estimator_.initialized()) return;
+  const estimator::HealthReport report = estimator::checkHealth(
+      estimator_.state(), config_.health, estimator_.stats().frames_without_update);
+  if (!report.healthy()) resetFilter(t_ns, report.message);
+}
+
+void Odometry::resetFilter(TimeNs t_ns, const std::string& reason) {
+  estimator_.reset();
+  static_init_.clear();
+  ++stats_.resets;
+  if (stats_.reset_events.size() < kMaxResetEvents) stats_.reset_events.push_back({t_ns, reason});
+  logger()->warn("odometry: reset at {}: {}; re-initializing ({})", sec(t_ns), reason,
+                 toString(config_.init));
+}
+
+}  // namespace dsvio::pipeline

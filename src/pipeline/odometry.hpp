@@ -1,0 +1,140 @@
+// The odometry pipeline: push IMU samples and stereo frames as they come (any interleaving);
+// it buffers them and processes in time order: every IMU sample up to a frame's time, then the
+// frame through the frontend (StereoTracker) and the estimator (MsckfEstimator); one
+// OdometryOutput per processed frame. Single-threaded and deterministic.
+//
+// Time: IMU samples are on the IMU clock; frames on the camera clock, moved onto the IMU clock with
+// the calibration's timeshift (t_imu = t_cam + timeshift_cam_imu). A frame is held until an IMU
+// sample at or after its time has arrived (or finish() is called).
+//
+// Initialization (OdometryConfig::init): `static` waits for an IMU-detected still period
+// (estimator::StaticInitializer); `groundtruth` takes the state from the ground truth given to
+// create() at the first frame inside its span. Until then frames are tracked (so features exist
+// at the start) but give outputs with initialized = false.
+//
+// Health (estimator::checkHealth after every frame: non-finite state, covariance not positive
+// semidefinite, position std above health.max_position_std_m, health.max_frames_without_update
+// frames without a visual update): a failing filter is reset and re-initialized the same way as
+// at the start; resets are counted. Outputs never hold a non-finite pose: a frame without a valid
+// state has initialized = false.
+//
+// Bad input, documented behaviour (never a crash):
+//   - IMU sample not finite, or not after the previous one (out of order, duplicate): refused with
+//     an error, counted, the sample is dropped.
+//   - Frame not after the previous frame, or with empty/mismatched images: refused, counted.
+//   - Frame with no IMU sample within estimator.max_frame_extrapolation_s before it (before the
+//     first IMU sample, or inside an IMU gap): skipped, counted (frames_without_imu). The gap
+//     itself is bridged by the estimator (counted in its imu_gaps).
+//   - Frame arriving after IMU beyond its time was consumed (later than buffer.max_imu_buffer_s):
+//     skipped, counted (frames_late).
+//   - Frontend or estimator errors on a frame: logged, counted (frames_failed), state unchanged.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "camera/rig_calibration.hpp"
+#include "core/status.hpp"
+#include "core/types.hpp"
+#include "estimator/msckf_estimator.hpp"
+#include "estimator/static_initializer.hpp"
+#include "frontend/stereo_tracker.hpp"
+#include "pipeline/odometry_config.hpp"
+
+namespace dsvio::pipeline {
+
+struct OdometryOutput {
+  TimeNs t_ns = 0;                    // frame time on the IMU clock
+  bool initialized = false;           // false: no valid state (pose fields are not meaningful)
+  InitMode init = InitMode::kStatic;  // how the current state was initialized
+  Pose pose;                          // q_ItoG (Hamilton), p_IinG
+  Eigen::Vector3d v_IinG = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 6, 6> pose_covariance = Eigen::Matrix<double, 6, 6>::Zero();  // [δθ, p]
+  double frontend_ms = 0.0;   // StereoTracker::track (wall time; diagnostics only)
+  double estimator_ms = 0.0;  // propagation since the last frame + frame update + health check
+  int features_tracked = 0;   // frontend output
+  int features_used = 0;      // in this frame's estimator update
+};
+
+struct ResetEvent {
+  TimeNs t_ns = 0;
+  std::string reason;
+};
+
+struct OdometryStats {
+  std::uint64_t imu_pushed = 0;
+  std::uint64_t imu_rejected_non_finite = 0;
+  std::uint64_t imu_rejected_out_of_order = 0;
+  std::uint64_t frames_pushed = 0;
+  std::uint64_t frames_refused = 0;  // pushFrame errors
+  std::uint64_t frames_tracked = 0;  // through the frontend
+  std::uint64_t frames_output = 0;   // with a valid state
+  std::uint64_t frames_without_imu = 0;
+  std::uint64_t frames_late = 0;
+  std::uint64_t frames_failed = 0;
+  std::uint64_t initializations = 0;
+  std::uint64_t resets = 0;
+  std::optional<TimeNs> initialized_at_ns;  // first initialization (IMU clock)
+  std::optional<TimeNs> first_frame_ns;     // first frame pushed (IMU clock)
+  std::vector<ResetEvent> reset_events;     // the first 100
+  std::string last_init_message;            // why static initialization is still waiting, etc.
+};
+
+class Odometry {
+ public:
+  // `ground_truth` (time-sorted) is required for InitMode::kGroundTruth and unused otherwise.
+  static Expected<Odometry> create(const StereoRigCalibration& rig, const OdometryConfig& config,
+                                   std::vector<GroundTruthState> ground_truth = {});
+
+  Status pushImu(const ImuSample& sample);
+  Status pushFrame(StereoImages images);  // camera clock
+  // End of input: processes the frames still held, with the IMU there is.
+  void finish();
+
+  // Outputs produced since the last call, in time order.
+  std::vector<OdometryOutput> takeOutputs();
+
+  bool initialized() const { return estimator_.initialized(); }
+  const OdometryStats& stats() const { return stats_; }
+  const estimator::EstimatorStats& estimatorStats() const { return estimator_.stats(); }
+  const OdometryConfig& config() const { return config_; }
+  size_t pendingFrames() const { return frames_.size(); }
+  size_t pendingImu() const { return imu_.size(); }
+
+ private:
+  struct PendingFrame {
+    TimeNs t_imu_ns = 0;
+    StereoImages images;
+  };
+
+  Odometry(const StereoRigCalibration& rig, const OdometryConfig& config,
+           frontend::StereoTracker tracker, std::vector<GroundTruthState> ground_truth);
+  void drain(bool flush);
+  void consumeImu(const ImuSample& sample);
+  void processFrame(PendingFrame frame);
+  bool tryInitialize(TimeNs t_ns);
+  void checkHealthAndReset(TimeNs t_ns);
+  void resetFilter(TimeNs t_ns, const std::string& reason);
+
+  StereoRigCalibration rig_;
+  OdometryConfig config_;
+  frontend::StereoTracker tracker_;
+  estimator::MsckfEstimator estimator_;
+  estimator::StaticInitializer static_init_;
+  std::vector<GroundTruthState> ground_truth_;
+
+  std::deque<ImuSample> imu_;  // pushed, not yet consumed
+  std::deque<PendingFrame> frames_;
+  std::optional<TimeNs> newest_imu_ns_;
+  std::optional<TimeNs> newest_frame_ns_;  // IMU clock
+  std::optional<ImuSample> last_consumed_;
+  std::vector<ImuSample> tracker_imu_;  // consumed since the last frame, for the gyro prediction
+  double pending_estimator_ms_ = 0.0;   // propagation time since the last frame
+  std::vector<OdometryOutput> outputs_;
+  OdometryStats stats_;
+};
+
+}  // namespace dsvio::pipeline

@@ -1,0 +1,166 @@
+#include "pipeline/odometry_config.hpp"
+
+namespace dsvio::pipeline {
+namespace {
+
+using Choice = io::ConfigSchema::Choice;
+
+template <typename E>
+Choice enumChoice(E* value, std::vector<std::string> names) {
+  return Choice{std::move(names), [value] { return static_cast<int>(*value); },
+                [value](int i) { *value = static_cast<E>(i); }};
+}
+
+void addTracker(io::ConfigSchema& s, frontend::TrackerConfig* t) {
+  const std::string p = "tracker.";
+  s.add(p + "grid_rows", &t->grid_rows);
+  s.add(p + "grid_cols", &t->grid_cols);
+  s.add(p + "min_features_per_cell", &t->min_features_per_cell, "thinner cells get detections");
+  s.add(p + "max_features_per_cell", &t->max_features_per_cell);
+  s.add(p + "min_distance_px", &t->min_distance_px);
+  s.add(p + "border_px", &t->border_px);
+  s.add(p + "detection_cooldown_frames", &t->detection_cooldown_frames);
+  // Order of the names = enum order (frontend/tracker_config.hpp).
+  s.add(p + "detector", enumChoice(&t->detector, {"shi_tomasi", "fast"}));
+  s.add(p + "shi_tomasi_quality", &t->shi_tomasi_quality);
+  s.add(p + "shi_tomasi_min_eigen", &t->shi_tomasi_min_eigen);
+  s.add(p + "fast_threshold", &t->fast_threshold);
+  s.add(p + "pyramid_levels", &t->pyramid_levels);
+  s.add(p + "predicted_levels", &t->predicted_levels);
+  s.add(p + "stereo_tracked_levels", &t->stereo_tracked_levels);
+  s.add(p + "patch_size_px", &t->patch_size_px, "odd");
+  s.add(p + "klt_max_iterations", &t->klt_max_iterations);
+  s.add(p + "klt_epsilon", &t->klt_epsilon, "px");
+  s.add(p + "forward_backward_check", &t->forward_backward_check);
+  s.add(p + "forward_backward_threshold_px", &t->forward_backward_threshold_px);
+  s.add(p + "use_gyro_prediction", &t->use_gyro_prediction);
+  s.add(p + "refine_rotation", &t->refine_rotation);
+  s.add(p + "gyro_bias_gain", &t->gyro_bias_gain);
+  s.add(p + "stereo_seed_depths_m", &t->stereo_seed_depths_m);
+  s.add(p + "stereo_epipolar_threshold_px", &t->stereo_epipolar_threshold_px);
+  s.add(p + "use_ransac", &t->use_ransac);
+  s.add(p + "ransac_threshold_px", &t->ransac_threshold_px);
+  s.add(p + "ransac_max_iterations", &t->ransac_max_iterations);
+  s.add(p + "ransac_confidence", &t->ransac_confidence);
+  s.add(p + "ransac_seed", &t->ransac_seed);
+  s.add(p + "photometric",
+        enumChoice(&t->photometric, {"none", "match_right_to_left", "equalize", "clahe"}));
+  s.add(p + "clahe_clip_limit", &t->clahe_clip_limit);
+  s.add(p + "clahe_tiles", &t->clahe_tiles);
+  s.add(p + "max_track_length", &t->max_track_length, "frames; 0: no limit");
+}
+
+void addEstimator(io::ConfigSchema& s, OdometryConfig* c) {
+  estimator::MsckfConfig* m = &c->msckf;
+  const std::string p = "estimator.";
+  s.add(p + "window", &m->max_clones, "camera clones N");
+  s.add(p + "feature_sigma_px", &c->feature_sigma_px, "image noise per coordinate");
+  s.add(p + "min_track_length", &m->min_track_length);
+  s.add(p + "max_track_length", &m->max_track_length, "live tracks this long are used; 0: off");
+  s.add(p + "observability_constraint", &m->observability_constraint, "OC-EKF");
+  s.add(p + "chi2_gating", &m->chi2_gating);
+  s.add(p + "chi2_probability", &m->chi2_probability);
+  s.add(p + "max_frame_extrapolation_s", &m->max_frame_extrapolation_s);
+  s.add(p + "max_imu_gap_s", &m->max_imu_gap_s, "longer gaps are bridged and counted");
+  s.add(p + "clone_policy", enumChoice(&m->clone_policy, {"smsckf"}));
+  s.add(p + "smsckf.rotation_threshold_rad", &m->smsckf.rotation_threshold_rad);
+  s.add(p + "smsckf.translation_threshold_m", &m->smsckf.translation_threshold_m);
+  s.add(p + "smsckf.tracking_rate_threshold", &m->smsckf.tracking_rate_threshold);
+  estimator::TriangulationConfig* t = &m->triangulation;
+  s.add(p + "triangulation.min_observations", &t->min_observations, "clones");
+  s.add(p + "triangulation.min_parallax_rad", &t->min_parallax_rad);
+  s.add(p + "triangulation.min_depth_m", &t->min_depth_m);
+  s.add(p + "triangulation.max_depth_m", &t->max_depth_m);
+  s.add(p + "triangulation.max_reprojection_px", &c->max_reprojection_px);
+  s.add(p + "triangulation.max_iterations", &t->max_iterations);
+}
+
+void addInit(io::ConfigSchema& s, OdometryConfig* c) {
+  estimator::StaticInitConfig* st = &c->static_init;
+  std::string p = "init.static.";
+  s.add(p + "window_s", &st->window_s, "shortest still period");
+  s.add(p + "max_window_s", &st->max_window_s);
+  s.add(p + "block_s", &st->block_s, "averaging block against vibration");
+  s.add(p + "max_gyro_std_radps", &st->max_gyro_std_radps);
+  s.add(p + "max_accel_norm_std_mps2", &st->max_accel_norm_std_mps2);
+  s.add(p + "max_gravity_error_mps2", &st->max_gravity_error_mps2);
+  s.add(p + "sigma_accel_bias_mps2", &st->sigma_accel_bias_mps2);
+  s.add(p + "sigma_velocity_mps", &st->sigma_velocity_mps);
+  s.add(p + "sigma_position_m", &st->sigma_position_m);
+  s.add(p + "sigma_yaw_rad", &st->sigma_yaw_rad);
+  GroundTruthInitConfig* g = &c->groundtruth_init;
+  p = "init.groundtruth.";
+  s.add(p + "velocity_half_window_s", &g->velocity_half_window_s, "without a velocity column");
+  s.add(p + "sigma_theta_rad", &g->sigma_theta_rad);
+  s.add(p + "sigma_velocity_mps", &g->sigma_velocity_mps);
+  s.add(p + "sigma_position_m", &g->sigma_position_m);
+  s.add(p + "sigma_gyro_bias_radps", &g->sigma_gyro_bias_radps, "biases from ground truth");
+  s.add(p + "sigma_accel_bias_mps2", &g->sigma_accel_bias_mps2);
+  s.add(p + "sigma_unknown_gyro_bias_radps", &g->sigma_unknown_gyro_bias_radps, "biases zero");
+  s.add(p + "sigma_unknown_accel_bias_mps2", &g->sigma_unknown_accel_bias_mps2);
+}
+
+}  // namespace
+
+std::string toString(InitMode mode) {
+  return mode == InitMode::kGroundTruth ? "groundtruth" : "static";
+}
+
+Expected<InitMode> parseInitMode(std::string_view name) {
+  if (name == "static") return InitMode::kStatic;
+  if (name == "groundtruth") return InitMode::kGroundTruth;
+  return makeError("--init", "unknown initialization mode '" + std::string(name) +
+                                 "' (available: static, groundtruth)");
+}
+
+io::ConfigSchema configSchema(OdometryConfig* c) {
+  io::ConfigSchema s;
+  s.add("imu.gravity_mps2", &c->msckf.gravity_mps2);
+  s.add("imu.gyroscope_noise_density", &c->imu_noise.gyro_noise_density,
+        "null: from the calibration (Kalibr imu.yaml / sensor.yaml)");
+  s.add("imu.gyroscope_random_walk", &c->imu_noise.gyro_random_walk);
+  s.add("imu.accelerometer_noise_density", &c->imu_noise.accel_noise_density);
+  s.add("imu.accelerometer_random_walk", &c->imu_noise.accel_random_walk);
+  addEstimator(s, c);
+  s.add("health.max_position_std_m", &c->health.max_position_std_m, "largest 1-sigma");
+  s.add("health.max_frames_without_update", &c->health.max_frames_without_update,
+        "starvation; 0: off");
+  addInit(s, c);
+  s.add("buffer.max_imu_buffer_s", &c->buffer.max_imu_buffer_s);
+  s.add("buffer.max_pending_frames", &c->buffer.max_pending_frames);
+  addTracker(s, &c->tracker);
+  return s;
+}
+
+Expected<OdometryConfig> loadOdometryConfig(const std::string& path) {
+  OdometryConfig config;
+  DSVIO_RETURN_IF_ERROR(io::readConfigFile(path, configSchema(&config)));
+  if (!(config.feature_sigma_px > 0) || !(config.max_reprojection_px > 0)) {
+    return makeError(path, "estimator.feature_sigma_px and max_reprojection_px must be positive");
+  }
+  if (!(config.buffer.max_imu_buffer_s > 0) || config.buffer.max_pending_frames < 1) {
+    return makeError(path, "buffer.max_imu_buffer_s and max_pending_frames must be positive");
+  }
+  return config;
+}
+
+double meanFocalPx(const StereoRigCalibration& rig) { return 0.5 * (rig.cam0.fx + rig.cam0.fy); }
+
+estimator::MsckfConfig msckfConfigFor(const StereoRigCalibration& rig,
+                                      const OdometryConfig& config) {
+  estimator::MsckfConfig m = config.msckf;
+  m.imu_noise = rig.imu_noise;
+  const ImuNoiseOverride& o = config.imu_noise;
+  if (o.gyro_noise_density) m.imu_noise.gyro_noise_density = *o.gyro_noise_density;
+  if (o.gyro_random_walk) m.imu_noise.gyro_random_walk = *o.gyro_random_walk;
+  if (o.accel_noise_density) m.imu_noise.accel_noise_density = *o.accel_noise_density;
+  if (o.accel_random_walk) m.imu_noise.accel_random_walk = *o.accel_random_walk;
+  m.T_C0toI = rig.T_C0toI;
+  m.T_C0toC1 = rig.T_C0toC1();
+  const double f = meanFocalPx(rig);
+  m.feature_sigma = config.feature_sigma_px / f;
+  m.triangulation.max_reprojection = config.max_reprojection_px / f;
+  return m;
+}
+
+}  // namespace dsvio::pipeline

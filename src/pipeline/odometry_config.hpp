@@ -1,0 +1,85 @@
+// Settings of the whole odometry pipeline (frontend tracker, stage-2 estimator, initialization,
+// health checks, input buffering) and their YAML schema (config/euroc.yaml is that schema's
+// defaults written out). The estimator's IMU noise comes from the rig calibration (Kalibr's
+// densities) unless the config overrides it; image noise and reprojection limits are in pixels and
+// converted with cam0's focal length.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "camera/rig_calibration.hpp"
+#include "core/status.hpp"
+#include "estimator/health.hpp"
+#include "estimator/msckf_config.hpp"
+#include "estimator/static_initializer.hpp"
+#include "frontend/tracker_config.hpp"
+#include "io/estimator_config.hpp"
+
+namespace dsvio::pipeline {
+
+// How the filter gets its first state. (issue 6 adds motion-based modes; until then other names are
+// refused by parseInitMode.)
+enum class InitMode {
+  kStatic,       // IMU-detected still period: roll/pitch from gravity, gyro bias from the mean
+  kGroundTruth,  // the dataset's ground truth at the first frame (for evaluation only)
+};
+std::string toString(InitMode mode);  // "static", "groundtruth"
+Expected<InitMode> parseInitMode(std::string_view name);
+
+struct GroundTruthInitConfig {
+  // Without a velocity column, v is the central difference of positions over ±this.
+  double velocity_half_window_s = 0.025;
+  double sigma_theta_rad = 0.005;
+  double sigma_velocity_mps = 0.02;
+  double sigma_position_m = 1e-3;
+  // Biases: from the ground truth when it has them, else zero with the larger uncertainty.
+  double sigma_gyro_bias_radps = 0.002;
+  double sigma_accel_bias_mps2 = 0.02;
+  double sigma_unknown_gyro_bias_radps = 0.05;
+  double sigma_unknown_accel_bias_mps2 = 0.1;
+};
+
+struct ImuNoiseOverride {  // unset: the calibration's value
+  std::optional<double> gyro_noise_density, gyro_random_walk, accel_noise_density,
+      accel_random_walk;
+};
+
+struct BufferConfig {
+  // IMU samples older than the newest by more than this are consumed even without a frame; a frame
+  // arriving later than that is refused as late.
+  double max_imu_buffer_s = 1.0;
+  // Frames held waiting for IMU; beyond this the oldest is processed with the IMU there is.
+  int max_pending_frames = 20;
+};
+
+struct OdometryConfig {
+  InitMode init = InitMode::kStatic;
+  frontend::TrackerConfig tracker;
+  // imu_noise, T_C0toI, T_C0toC1, feature_sigma and triangulation.max_reprojection are filled by
+  // msckfConfigFor from the rig and the fields below.
+  estimator::MsckfConfig msckf;
+  ImuNoiseOverride imu_noise;
+  double feature_sigma_px = 1.0;
+  double max_reprojection_px = 4.58;
+  estimator::HealthConfig health;
+  estimator::StaticInitConfig static_init;  // gravity_mps2 follows msckf.gravity_mps2
+  GroundTruthInitConfig groundtruth_init;
+  BufferConfig buffer;
+};
+
+// The YAML schema over `config`'s fields (keys as in config/euroc.yaml); `config` must outlive it.
+io::ConfigSchema configSchema(OdometryConfig* config);
+
+// Reads a YAML config file over the defaults. Unknown keys and bad values fail naming the key.
+Expected<OdometryConfig> loadOdometryConfig(const std::string& path);
+
+// The estimator's configuration for this rig.
+estimator::MsckfConfig msckfConfigFor(const StereoRigCalibration& rig,
+                                      const OdometryConfig& config);
+
+// Mean focal length of cam0 [px] (pixel <-> normalized conversions).
+double meanFocalPx(const StereoRigCalibration& rig);
+
+}  // namespace dsvio::pipeline
