@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -63,6 +64,8 @@ nlohmann::ordered_json toJson(const frontend::TrackStatistics& s,
                   {"p50", s.time_p50_ms},
                   {"p99", s.time_p99_ms},
                   {"max", s.time_max_ms}};
+  j["cpu_time_ms"] = {
+      {"mean", s.cpu_mean_ms}, {"p50", s.cpu_p50_ms}, {"p99", s.cpu_p99_ms}, {"max", s.cpu_max_ms}};
   if (score) {
     j["scoring"] = {{"tracks_total", score->tracks_total},
                     {"tracks_scored", score->tracks_scored},
@@ -79,7 +82,8 @@ nlohmann::ordered_json toJson(const frontend::TrackStatistics& s,
   for (size_t k = 0; k < measurements.size(); ++k) {
     frames.push_back({{"t_ns", measurements[k].t_ns},
                       {"features", acc.featuresPerFrame()[k]},
-                      {"time_ms", acc.frameTimesMs()[k]}});
+                      {"time_ms", acc.frameTimesMs()[k]},
+                      {"cpu_ms", acc.frameCpuMs()[k]}});
   }
   j["per_frame"] = std::move(frames);
   return j;
@@ -97,6 +101,9 @@ std::string summaryText(const frontend::TrackStatistics& s,
   os << "time/frame       mean " << fmt("%.3f", s.time_mean_ms) << " ms, p50 "
      << fmt("%.3f", s.time_p50_ms) << " ms, p99 " << fmt("%.3f", s.time_p99_ms) << " ms, max "
      << fmt("%.3f", s.time_max_ms) << " ms (image decode excluded)\n";
+  os << "cpu/frame        mean " << fmt("%.3f", s.cpu_mean_ms) << " ms, p50 "
+     << fmt("%.3f", s.cpu_p50_ms) << " ms, p99 " << fmt("%.3f", s.cpu_p99_ms) << " ms, max "
+     << fmt("%.3f", s.cpu_max_ms) << " ms\n";
   if (score) {
     os << "reprojection     median " << fmt("%.3f", score->reprojection_median_px) << " px, mean "
        << fmt("%.3f", score->reprojection_mean_px) << " px, p90 "
@@ -152,11 +159,14 @@ int runTrack(const TrackArgs& args) {
       batch.push_back(imu[imu_next]);
       if (imu[imu_next++].t_ns >= t_imu) break;
     }
+    const std::clock_t c0 = std::clock();
     const auto t0 = std::chrono::steady_clock::now();
     auto m = tracker->track(*images, batch);
     const auto t1 = std::chrono::steady_clock::now();
+    const std::clock_t c1 = std::clock();
     if (!m) return fail(dataset->frames()[i].left.string() + ": " + m.message());
-    stats.add(*m, tracker->lastStats(), std::chrono::duration<double, std::milli>(t1 - t0).count());
+    stats.add(*m, tracker->lastStats(), std::chrono::duration<double, std::milli>(t1 - t0).count(),
+              1e3 * static_cast<double>(c1 - c0) / CLOCKS_PER_SEC);
     if (!args.video.empty()) {
       char name[32];
       std::snprintf(name, sizeof(name), "%06zu.png", i);

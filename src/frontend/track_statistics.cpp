@@ -25,9 +25,10 @@ double mean(const std::vector<T>& v) {
 }  // namespace
 
 void TrackStatisticsAccumulator::add(const FeatureMeasurements& m, const FrameStats& stats,
-                                     double time_ms) {
+                                     double time_ms, double cpu_ms) {
   features_.push_back(static_cast<int>(m.features.size()));
   times_ms_.push_back(time_ms);
+  cpu_ms_.push_back(cpu_ms);
   for (const auto& f : m.features) ++track_length_[f.id];
   stereo_attempted_ += stats.stereo_attempted;
   stereo_matched_ += stats.stereo_matched;
@@ -53,6 +54,10 @@ TrackStatistics TrackStatisticsAccumulator::summary() const {
   s.time_p50_ms = quantile(times_ms_, 0.5);
   s.time_p99_ms = quantile(times_ms_, 0.99);
   s.time_max_ms = *std::max_element(times_ms_.begin(), times_ms_.end());
+  s.cpu_mean_ms = mean(cpu_ms_);
+  s.cpu_p50_ms = quantile(cpu_ms_, 0.5);
+  s.cpu_p99_ms = quantile(cpu_ms_, 0.99);
+  s.cpu_max_ms = *std::max_element(cpu_ms_.begin(), cpu_ms_.end());
   return s;
 }
 

@@ -1,6 +1,7 @@
 // Figures of a tracker run over a sequence: features per frame, track lengths, stereo match rate
-// and per-frame processing time (measured by the caller around StereoTracker::track, so image
-// decoding is excluded).
+// and per-frame processing time, wall clock and CPU (measured by the caller around
+// StereoTracker::track, so image decoding is excluded; CPU time is what one core spends, robust to
+// other load on the machine).
 #pragma once
 
 #include <cstddef>
@@ -26,18 +27,25 @@ struct TrackStatistics {
   double time_p50_ms = 0.0;
   double time_p99_ms = 0.0;
   double time_max_ms = 0.0;
+  double cpu_mean_ms = 0.0;  // zero when no CPU times were given
+  double cpu_p50_ms = 0.0;
+  double cpu_p99_ms = 0.0;
+  double cpu_max_ms = 0.0;
 };
 
 class TrackStatisticsAccumulator {
  public:
-  void add(const FeatureMeasurements& measurements, const FrameStats& stats, double time_ms);
+  void add(const FeatureMeasurements& measurements, const FrameStats& stats, double time_ms,
+           double cpu_ms = 0.0);
   TrackStatistics summary() const;
   const std::vector<double>& frameTimesMs() const { return times_ms_; }
+  const std::vector<double>& frameCpuMs() const { return cpu_ms_; }
   const std::vector<int>& featuresPerFrame() const { return features_; }
 
  private:
   std::vector<int> features_;
   std::vector<double> times_ms_;
+  std::vector<double> cpu_ms_;
   std::map<std::uint64_t, int> track_length_;
   long long stereo_attempted_ = 0, stereo_matched_ = 0;
 };

@@ -31,6 +31,8 @@ TEST(TrackCli, RealMh01FiguresAndJson) {
   EXPECT_GT(j.at("stereo_match_rate").get<double>(), 0.5);
   EXPECT_GT(j.at("time_ms").at("mean").get<double>(), 0.0);
   EXPECT_GE(j.at("time_ms").at("p99").get<double>(), j.at("time_ms").at("p50").get<double>());
+  EXPECT_GT(j.at("cpu_time_ms").at("mean").get<double>(), 0.0);
+  EXPECT_TRUE(j.at("per_frame").at(0).contains("cpu_ms"));
   EXPECT_EQ(j.at("per_frame").size(), 30u);
   EXPECT_GT(j.at("scoring").at("tracks_scored").get<int>(), 100);
   EXPECT_LT(j.at("scoring").at("reprojection_median_px").get<double>(), 1.0);
