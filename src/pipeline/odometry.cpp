@@ -201,6 +201,10 @@ void Odometry::processFrame(PendingFrame frame) {
     out.initialized = out.pose.p_IinG.allFinite() && out.pose.q_ItoG.coeffs().allFinite();
   }
   if (out.initialized) ++stats_.frames_output;
+  logger()->debug(
+      "odometry: frame {}: frontend {:.2f} ms, estimator {:.2f} ms, features {} used {}{}", sec(t),
+      out.frontend_ms, out.estimator_ms, out.features_tracked, out.features_used,
+      out.initialized ? "" : " (no state)");
   outputs_.push_back(out);
 }
 
