@@ -1,11 +1,16 @@
 // The stereo KLT feature tracker (the S-MSCKF image processor, reworked): per stereo frame it
-//   1. tracks the previous left features into the new left image with pyramidal KLT, seeded by the
-//      gyro-integrated rotation, optionally confirmed by a backward track;
+//   1. tracks the previous left features into the new left image with pyramidal KLT (reusing the
+//      previous pyramid), seeded by the bias-corrected gyro rotation and the last measured
+//      velocity at each track's stereo depth, confirmed by a backward track;
 //   2. matches every left feature into the right image by KLT seeded from the calibrated stereo
-//      geometry (at the feature's last stereo depth, or a nominal depth), gated by the epipolar
-//      constraint;
-//   3. rejects temporal outliers with a two-point RANSAC per camera using the gyro rotation;
-//   4. tops up thin grid cells with new corners, which get fresh, monotonically increasing ids.
+//      geometry (at the track's last stereo depth; new corners at their cell's median depth or a
+//      few nominal depths), gated by the epipolar constraint; the right image's histogram is
+//      matched to the left's first, so a gain difference between the cameras does not matter;
+//   3. measures the frame's rotation from the stereo tracks (robust 3D-2D Gauss-Newton from the
+//      gyro's), which updates the gyro bias estimate, and rejects temporal outliers with a
+//      two-point RANSAC per camera using it;
+//   4. caps crowded cells, continues over-long tracks under fresh ids, and tops up thin grid
+//      cells with FAST corners, which get fresh, monotonically increasing ids.
 // Output: FeatureMeasurements in normalized undistorted coordinates of C0 and C1, ordered by id.
 // Deterministic: the same frames and IMU samples give bit-identical measurements.
 #pragma once

@@ -32,9 +32,10 @@ struct TrackerConfig {
   int max_features_per_cell = 10;  // cap; surplus tracks in a cell are dropped (youngest first)
   double min_distance_px = 15.0;   // between a new feature and any other
   double border_px = 8.0;          // no feature closer to the image edge
-  // A thin cell whose detections all failed (no corner, or none matched in the right image) is
-  // not searched again for this many frames: texture-poor or out-of-stereo-view cells would
-  // otherwise cost a detection and a stereo search every frame for nothing.
+  // A thin cell whose new corners all failed to match in the right image is not searched again
+  // for this many frames: out-of-stereo-view or badly textured cells would otherwise cost a
+  // detection and a full-pyramid stereo search every frame for nothing. (A cell without any
+  // corner is searched again at once: that is cheap, and needed after a dark frame.)
   int detection_cooldown_frames = 5;
   DetectorType detector = DetectorType::kFast;  // 3-4x cheaper than Shi-Tomasi per cell
   double shi_tomasi_quality = 0.01;             // relative to the strongest corner of the cell

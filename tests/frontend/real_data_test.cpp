@@ -40,5 +40,37 @@ TEST(FrontendRealData, Mh01KeepsFiftyFeaturesEveryFrameAndScoresWell) {
   EXPECT_LT(score.epipolar_median_px, 0.5);
 }
 
+std::vector<FeatureMeasurements> runFrames(const io::EurocDataset& ds, size_t frames) {
+  auto tracker = StereoTracker::create(ds.calibration(), TrackerConfig{});
+  std::vector<FeatureMeasurements> out;
+  size_t next = 0;
+  for (size_t i = 0; i < frames && i < ds.size(); ++i) {
+    const auto images = ds.loadStereo(i);
+    std::vector<ImuSample> batch;
+    while (next < ds.imu().size()) {
+      batch.push_back(ds.imu()[next]);
+      if (ds.imu()[next++].t_ns >= images->t_ns) break;
+    }
+    out.push_back(*tracker->track(*images, batch));
+  }
+  return out;
+}
+
+TEST(FrontendRealData, Mh01TrackingIsDeterministic) {
+  DSVIO_REQUIRE_EUROC(dir, "MH_01_easy_0to10s");
+  const auto ds = io::EurocDataset::open(dir);
+  ASSERT_TRUE(ds.isOk()) << ds.message();
+  const auto a = runFrames(*ds, 25), b = runFrames(*ds, 25);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a[k].features.size(), b[k].features.size()) << "frame " << k;
+    for (size_t i = 0; i < a[k].features.size(); ++i) {
+      ASSERT_EQ(a[k].features[i].id, b[k].features[i].id);
+      ASSERT_EQ(a[k].features[i].xy0, b[k].features[i].xy0);
+      ASSERT_EQ(a[k].features[i].xy1, b[k].features[i].xy1);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dsvio::frontend
