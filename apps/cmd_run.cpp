@@ -240,6 +240,7 @@ struct RunArgs {
   RunOptions options;
   std::string init = "static";
   std::filesystem::path json;
+  bool print_config = false;
 };
 
 int fail(const std::string& message) {
@@ -247,7 +248,21 @@ int fail(const std::string& message) {
   return 1;
 }
 
+// The effective configuration (defaults, or --config over them) as YAML on stdout.
+int printConfig(const RunArgs& args) {
+  pipeline::OdometryConfig config;
+  if (!args.options.config.empty()) {
+    auto loaded = pipeline::loadOdometryConfig(args.options.config.string());
+    if (!loaded) return fail(loaded.message());
+    config = std::move(*loaded);
+  }
+  std::cout << pipeline::configSchema(&config).toYaml();
+  return 0;
+}
+
 int runRun(const RunArgs& args) {
+  if (args.print_config) return printConfig(args);
+  if (args.options.dataset.empty()) return fail("--dataset is required");
   const auto result = runOdometryOnDataset(args.options);
   if (!result) return fail(result.message());
   const RunResult& r = *result;
@@ -292,8 +307,8 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
       "--config: a YAML file in the form of config/euroc.yaml (missing keys take the defaults,\n"
       "unknown keys are an error). IMU noise comes from the calibration unless set there.\n"
       "Example: dsvio run --dataset MH_01_easy --output traj.txt --json stats.json");
-  cmd->add_option("--dataset,-d", args->options.dataset, "EuRoC ASL folder (holding mav0/)")
-      ->required();
+  cmd->add_option("--dataset,-d", args->options.dataset,
+                  "EuRoC ASL folder (holding mav0/); required");
   cmd->add_option("--config,-c", args->options.config, "Pipeline configuration YAML");
   cmd->add_option("--calib", args->options.calib,
                   "Kalibr camchain-imucam.yaml (default: the dataset's sensor.yaml files)");
@@ -310,6 +325,8 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
           },
           "static|groundtruth"))
       ->capture_default_str();
+  cmd->add_flag("--print-config", args->print_config,
+                "Print the configuration (defaults, or --config over them) as YAML and exit");
   cmd->callback([args, &action] {
     args->options.init = *pipeline::parseInitMode(args->init);  // checked by the validator
     action = [args] { return runRun(*args); };

@@ -5,6 +5,7 @@
 #
 # IMU noise: Kalibr's continuous-time densities come from the calibration (sensor.yaml or
 # imu.yaml); set a value here to override it, null keeps the calibration's.
+# `dsvio run --print-config` writes this file (the defaults) or a --config file merged over them.
 imu:
   gravity_mps2: 9.81
   gyroscope_noise_density: null  # null: from the calibration (Kalibr imu.yaml / sensor.yaml)
@@ -81,6 +82,7 @@ tracker:
   forward_backward_check: true
   forward_backward_threshold_px: 0.5
   use_gyro_prediction: true
+  use_velocity_prediction: true
   refine_rotation: true
   gyro_bias_gain: 0.2
   stereo_seed_depths_m: [5.0, 1.5, 0.6]

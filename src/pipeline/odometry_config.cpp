@@ -34,6 +34,7 @@ void addTracker(io::ConfigSchema& s, frontend::TrackerConfig* t) {
   s.add(p + "forward_backward_check", &t->forward_backward_check);
   s.add(p + "forward_backward_threshold_px", &t->forward_backward_threshold_px);
   s.add(p + "use_gyro_prediction", &t->use_gyro_prediction);
+  s.add(p + "use_velocity_prediction", &t->use_velocity_prediction);
   s.add(p + "refine_rotation", &t->refine_rotation);
   s.add(p + "gyro_bias_gain", &t->gyro_bias_gain);
   s.add(p + "stereo_seed_depths_m", &t->stereo_seed_depths_m);
