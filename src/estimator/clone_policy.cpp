@@ -1,14 +1,17 @@
 #include "estimator/clone_policy.hpp"
 
+#include "estimator/keyframe_clone_policy.hpp"
 #include "estimator/smsckf_clone_policy.hpp"
 
 namespace dsvio::estimator {
 
-std::unique_ptr<ClonePolicy> makeClonePolicy(ClonePolicyKind kind,
-                                             const SmsckfPolicyConfig& smsckf) {
+std::unique_ptr<ClonePolicy> makeClonePolicy(ClonePolicyKind kind, const SmsckfPolicyConfig& smsckf,
+                                             const KeyframePolicyConfig& keyframe) {
   switch (kind) {
     case ClonePolicyKind::kSmsckf:
       return std::make_unique<SmsckfClonePolicy>(smsckf);
+    case ClonePolicyKind::kKeyframe:
+      return std::make_unique<KeyframeClonePolicy>(keyframe);
   }
   return std::make_unique<SmsckfClonePolicy>(smsckf);
 }

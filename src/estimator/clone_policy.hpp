@@ -30,7 +30,7 @@ class ClonePolicy {
   virtual std::vector<CloneId> selectClonesToRemove(const CloneWindowView& window) = 0;
 };
 
-enum class ClonePolicyKind { kSmsckf };
+enum class ClonePolicyKind { kSmsckf, kKeyframe };
 
 struct SmsckfPolicyConfig {
   // S-MSCKF's EuRoC thresholds.
@@ -39,7 +39,15 @@ struct SmsckfPolicyConfig {
   double tracking_rate_threshold = 0.5;
 };
 
-std::unique_ptr<ClonePolicy> makeClonePolicy(ClonePolicyKind kind,
-                                             const SmsckfPolicyConfig& smsckf);
+// DS-VIO's keyframe policy (keyframe_clone_policy.hpp).
+struct KeyframePolicyConfig {
+  double min_parallax_normalized = 10.0 / 460.0;  // VINS-Mono: 10 px at focal 460
+  int min_tracked_features = 50;  // fewer features continued from the previous frame: keyframe
+  bool compensate_rotation = true;
+  int clones_per_removal = 2;
+};
+
+std::unique_ptr<ClonePolicy> makeClonePolicy(ClonePolicyKind kind, const SmsckfPolicyConfig& smsckf,
+                                             const KeyframePolicyConfig& keyframe = {});
 
 }  // namespace dsvio::estimator

@@ -33,6 +33,14 @@ Status MsckfConfig::validate() const {
   if (!(chi2_probability > 0 && chi2_probability < 1)) {
     return makeError(where, "chi2_probability must be in (0, 1)");
   }
+  const KeyframePolicyConfig& k = keyframe;
+  if (!(k.min_parallax_normalized > 0) || k.min_tracked_features < 0 || k.clones_per_removal < 1 ||
+      k.clones_per_removal >= max_clones) {
+    return makeError(where,
+                     "keyframe policy: min_parallax must be positive, min_tracked_features >= 0, "
+                     "clones_per_removal in [1, max_clones)");
+  }
+  DSVIO_RETURN_IF_ERROR(gravity_update.validate());
   if (!(max_frame_extrapolation_s >= 0) || !(max_imu_gap_s > 0)) {
     return makeError(where, "time tolerances must be positive");
   }

@@ -8,6 +8,7 @@
 #include "core/status.hpp"
 #include "core/types.hpp"
 #include "estimator/clone_policy.hpp"
+#include "estimator/gravity_update.hpp"
 #include "estimator/triangulation.hpp"
 
 namespace dsvio::estimator {
@@ -29,6 +30,9 @@ struct MsckfConfig {
   TriangulationConfig triangulation;
   ClonePolicyKind clone_policy = ClonePolicyKind::kSmsckf;
   SmsckfPolicyConfig smsckf;
+  KeyframePolicyConfig keyframe;
+  // Accelerometer-gravity measurement (stage 1, and inside stage 2 in `joint` coupling).
+  GravityUpdateConfig gravity_update;
 
   // Input handling.
   double max_frame_extrapolation_s = 0.02;  // a frame this far past the last IMU sample is refused

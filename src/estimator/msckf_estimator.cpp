@@ -32,7 +32,7 @@ MsckfEstimator::MsckfEstimator(const MsckfConfig& config)
     : config_(config),
       config_status_(config.validate()),
       propagator_(config.imu_noise, config.gravity_mps2),
-      policy_(makeClonePolicy(config.clone_policy, config.smsckf)),
+      policy_(makeClonePolicy(config.clone_policy, config.smsckf, config.keyframe)),
       chi2_(config.chi2_probability) {}
 
 Status MsckfEstimator::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eigen::Vector3d& b_g,
@@ -49,7 +49,7 @@ Status MsckfEstimator::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eige
   DSVIO_RETURN_IF_ERROR(state_.initialize(x, P0));
   features_.clear();
   have_last_sample_ = false;
-  policy_ = makeClonePolicy(config_.clone_policy, config_.smsckf);
+  policy_ = makeClonePolicy(config_.clone_policy, config_.smsckf, config_.keyframe);
   stats_.frames_without_update = 0;
   return Status::ok();
 }
