@@ -1,5 +1,6 @@
 // Cost of the stage-2 MSCKF: one IMU propagation with a full 20-clone window, and one
 // processFrame (augmentation, ~150 tracked features, update, pruning) on synthetic measurements.
+// Also stage 1 (AttitudeFilter) per frame.
 // The synthetic world is the estimator tests' support code (compiled in here, not a library).
 //
 //   ninja -C build estimator_bench && ./build/bench/estimator_bench
@@ -9,8 +10,9 @@
 #include <algorithm>
 #include <vector>
 
-#include "sim_world.hpp"
+#include "estimator/attitude_filter.hpp"
 #include "estimator/msckf_estimator.hpp"
+#include "sim_world.hpp"
 
 namespace dsvio::estimator {
 namespace {
@@ -93,7 +95,29 @@ void run(benchmark::State& state, bool time_frames) {
 void BM_ProcessFrame(benchmark::State& state) { run(state, true); }
 void BM_PropagateImu(benchmark::State& state) { run(state, false); }
 
+// Stage 1 (AttitudeFilter): gyro propagation + gated gravity update, per frame = 10 IMU samples
+// (200 Hz IMU, 20 Hz camera), on the synthetic world's IMU stream.
+void BM_AttitudeFilterFrame(benchmark::State& state) {
+  test::SimConfig sc;
+  sc.duration_s = 10.0;
+  const test::SimData sim = test::simulate(sc);
+  AttitudeFilterConfig cfg;
+  cfg.imu_noise = sc.imu_noise;
+  AttitudeFilter f(cfg);
+  const ImuState x0 = test::truthImuState(sim, 0);
+  (void)f.initialize(x0.t_ns, x0.q_GtoI, x0.b_g, 1e-4 * Mat6::Identity());
+  size_t k = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < 10; ++i) {
+      ImuSample s = sim.imu[k++ % sim.imu.size()];  // replayed at 200 Hz past the filter time
+      s.t_ns = f.timeNs() + 5'000'000;
+      benchmark::DoNotOptimize(f.processImu(s).isOk());
+    }
+  }
+}
+
 BENCHMARK(BM_ProcessFrame)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_AttitudeFilterFrame)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PropagateImu)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
