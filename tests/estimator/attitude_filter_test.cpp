@@ -13,6 +13,7 @@
 
 #include "common/numeric_jacobian.hpp"
 #include "error_state.hpp"
+#include "sim_world.hpp"
 
 namespace dsvio::estimator {
 namespace {
@@ -210,6 +211,58 @@ TEST(AttitudeFilter, GateKeepsTiltUnderStrongLinearAcceleration) {
             << " deg\n";
   EXPECT_LT(gated, 3.0 * kDeg);
   EXPECT_GT(pulled, 15.0 * kDeg);
+}
+
+struct FlightTilt {
+  double mean = 0, max = 0;
+};
+
+// Stage 1 alone along the synthetic world's flight (figure-eight with bob, drifting yaw; speed
+// scaled, so accelerations scale with speed²), EuRoC noise and accelerometer bias, 30 s.
+FlightTilt flightTilt(double speed, const GravityUpdateConfig& gravity) {
+  test::SimConfig sc;
+  sc.duration_s = 30.0;
+  sc.speed_scale = speed;
+  sc.seed = 21;
+  const test::SimData sim = test::simulate(sc);
+  AttitudeFilterConfig cfg;
+  cfg.imu_noise = sc.imu_noise;
+  cfg.gravity = gravity;
+  AttitudeFilter f(cfg);
+  const ImuState x0 = test::truthImuState(sim, 0);
+  Mat6 P0 = Mat6::Zero();
+  P0.topLeftCorner<3, 3>() = std::pow(2.0 * kDeg, 2) * Eigen::Matrix3d::Identity();
+  P0.bottomRightCorner<3, 3>() = std::pow(0.005, 2) * Eigen::Matrix3d::Identity();
+  EXPECT_TRUE(f.initialize(x0.t_ns, x0.q_GtoI, Eigen::Vector3d::Zero(), P0).isOk());
+  FlightTilt out;
+  for (size_t k = 0; k < sim.imu.size(); ++k) {
+    EXPECT_TRUE(f.processImu(sim.imu[k]).isOk());
+    const double tilt = tiltError(jplToRot(test::truthImuState(sim, k).q_GtoI), f.rGtoI());
+    out.max = std::max(out.max, tilt);
+    out.mean += tilt / sim.imu.size();
+  }
+  return out;
+}
+
+// Sustained, slowly varying accelerations that barely change ‖a_m‖ pass any norm gate and pull
+// the tilt by about a/g: stage 1 alone is a low-dynamics tilt estimator. This pins down what it
+// does in flight: bounded, and better than without the gate; gyro-only integration is printed
+// for comparison (over 30 s it is better at 2.5×, an honest limit of the paper's stage 1).
+TEST(AttitudeFilter, StaysBoundedInSimulatedFlight) {
+  GravityUpdateConfig ungated, gyro_only;
+  ungated.gate_mps2 = 1e9;
+  ungated.inflation = 0.0;
+  gyro_only.gate_mps2 = 1e-12;
+  for (double speed : {1.0, 2.5}) {
+    const FlightTilt g = flightTilt(speed, {}), u = flightTilt(speed, ungated),
+                     o = flightTilt(speed, gyro_only);
+    std::cout << "speed x" << speed << " tilt error mean/max [deg]: gated " << g.mean / kDeg
+              << " / " << g.max / kDeg << ", ungated " << u.mean / kDeg << " / " << u.max / kDeg
+              << ", gyro only " << o.mean / kDeg << " / " << o.max / kDeg << "\n";
+    EXPECT_LT(g.mean, u.mean);
+    EXPECT_LT(g.max, u.max);
+    EXPECT_LT(g.max, (speed < 2 ? 5.0 : 20.0) * kDeg);
+  }
 }
 
 TEST(AttitudeFilter, RefusesBadInput) {
