@@ -3,6 +3,8 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
+#include "estimator/msckf_estimator.hpp"
+
 namespace dsvio::estimator {
 namespace {
 
@@ -143,6 +145,17 @@ Expected<bool> AttitudeFilter::processImu(const ImuSample& sample) {
     return false;
   }
   return updateGravity(sample.a_mps2);
+}
+
+Status writeBackFromStage2(const MsckfEstimator& stage2, AttitudeFilter* stage1) {
+  if (!stage2.initialized() || !stage1->initialized()) {
+    return makeError(kWhere, "write-back: both stages must be initialized");
+  }
+  if (stage2.timeNs() < stage1->timeNs()) {
+    return makeError(kWhere, "write-back: stage 2 is behind stage 1");
+  }
+  const Mat6 P = stage2.state().marginalCovariance({StateBlock::imu()}).topLeftCorner<6, 6>();
+  return stage1->setState(stage2.imuState().q_GtoI, stage2.imuState().b_g, P);
 }
 
 }  // namespace dsvio::estimator

@@ -29,6 +29,8 @@
 
 namespace dsvio::estimator {
 
+class MsckfEstimator;
+
 struct AttitudeFilterConfig {
   ImuNoise imu_noise;
   double gravity_mps2 = kDefaultGravity_mps2;
@@ -91,5 +93,12 @@ class AttitudeFilter {
   Mat6 P_ = Mat6::Identity();
   AttitudeFilterStats stats_;
 };
+
+// Cascade write-back (DESIGN.md §4): stage 2's orientation, gyro bias and their 6×6 covariance
+// block ([δθ, b̃_g] are the first six IMU error components) into stage 1. Stage 1 keeps its time;
+// refused when stage 2 is behind it (write back after the frame's update, before the next IMU
+// sample). Stage 2's extrapolation past the last IMU sample (≤ max_frame_extrapolation_s) is
+// accepted as is.
+Status writeBackFromStage2(const MsckfEstimator& stage2, AttitudeFilter* stage1);
 
 }  // namespace dsvio::estimator

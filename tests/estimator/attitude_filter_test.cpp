@@ -13,6 +13,7 @@
 
 #include "common/numeric_jacobian.hpp"
 #include "error_state.hpp"
+#include "estimator/msckf_estimator.hpp"
 #include "sim_world.hpp"
 
 namespace dsvio::estimator {
@@ -263,6 +264,34 @@ TEST(AttitudeFilter, StaysBoundedInSimulatedFlight) {
     EXPECT_LT(g.max, u.max);
     EXPECT_LT(g.max, (speed < 2 ? 5.0 : 20.0) * kDeg);
   }
+}
+
+TEST(AttitudeFilter, CascadeWriteBackCopiesOrientationBiasAndCovariance) {
+  MsckfEstimator stage2(MsckfConfig{});
+  AttitudeFilter stage1(AttitudeFilterConfig{});
+  ASSERT_TRUE(
+      stage1.initialize(100, jplIdentity(), Eigen::Vector3d::Zero(), Mat6::Identity()).isOk());
+  EXPECT_FALSE(writeBackFromStage2(stage2, &stage1).isOk());  // stage 2 not initialized
+  Mat15 P0 = Mat15::Identity() * 1e-4;
+  P0(0, 4) = P0(4, 0) = 3e-5;  // a δθ–b̃_g cross term
+  P0(1, 7) = P0(7, 1) = 2e-5;  // a δθ–ṽ cross term (not copied)
+  const QuatJpl q = rotToJpl(rpy(0.1, 0.2, 0.3).transpose());
+  const Eigen::Vector3d bg(0.01, 0.02, -0.03);
+  ASSERT_TRUE(stage2
+                  .initialize(50, q, bg, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                              Eigen::Vector3d::Zero(), P0)
+                  .isOk());
+  EXPECT_FALSE(writeBackFromStage2(stage2, &stage1).isOk());  // stage 2 behind
+  ASSERT_TRUE(stage2
+                  .initialize(100, q, bg, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                              Eigen::Vector3d::Zero(), P0)
+                  .isOk());
+  ASSERT_TRUE(writeBackFromStage2(stage2, &stage1).isOk());
+  EXPECT_MATRIX_NEAR(stage1.qGtoI(), q, 1e-12);
+  EXPECT_MATRIX_NEAR(stage1.gyroBias(), bg, 1e-15);
+  const Mat6 P_expected = P0.topLeftCorner<6, 6>();
+  EXPECT_MATRIX_NEAR(stage1.covariance(), P_expected, 1e-15);
+  EXPECT_EQ(stage1.timeNs(), 100);
 }
 
 TEST(AttitudeFilter, RefusesBadInput) {
