@@ -146,17 +146,17 @@ std::string formatAteLines(const RunResult& r) {
 }
 
 Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
-  io::EurocOpenOptions open_options;
-  if (!o.calib.empty()) open_options.calibration.camchain = o.calib;
-  auto dataset = io::EurocDataset::open(o.dataset, open_options);
-  if (!dataset) return dataset.error();
-  if (dataset->frames().empty()) return makeError(o.dataset.string(), "no stereo frames");
-  pipeline::OdometryConfig config;
+  pipeline::OdometryConfig config;  // first: a bad config fails before any data is read
   if (!o.config.empty()) {
     auto loaded = pipeline::loadOdometryConfig(o.config.string());
     if (!loaded) return loaded.error();
     config = std::move(*loaded);
   }
+  io::EurocOpenOptions open_options;
+  if (!o.calib.empty()) open_options.calibration.camchain = o.calib;
+  auto dataset = io::EurocDataset::open(o.dataset, open_options);
+  if (!dataset) return dataset.error();
+  if (dataset->frames().empty()) return makeError(o.dataset.string(), "no stereo frames");
   config.init = o.init;
   std::vector<GroundTruthState> gt;
   if (o.init == pipeline::InitMode::kGroundTruth) {

@@ -10,6 +10,7 @@ namespace dsvio::app {
 
 using CommandAction = std::function<int()>;
 
+void addDemoCommand(CLI::App& app, CommandAction& action);  // cmd_demo.cpp
 void addEvalCommand(CLI::App& app, CommandAction& action);  // cmd_eval.cpp
 void addInfoCommand(CLI::App& app, CommandAction& action);  // cmd_info.cpp
 void addRunCommand(CLI::App& app, CommandAction& action);   // cmd_run.cpp

@@ -49,6 +49,9 @@ init:
     sigma_velocity_mps: 0.01
     sigma_position_m: 0.001
     sigma_yaw_rad: 0.001
+    max_image_motion_px: 1.5  # median feature motion over image_span_frames; 0: IMU alone decides
+    image_span_frames: 5
+    min_image_features: 10  # frames with fewer tracked features cannot veto
   groundtruth:
     velocity_half_window_s: 0.025  # without a velocity column
     sigma_theta_rad: 0.005

@@ -1,5 +1,6 @@
 #include "pipeline/odometry.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <utility>
 
@@ -52,6 +53,7 @@ Odometry::Odometry(const StereoRigCalibration& rig, const OdometryConfig& config
         c.gravity_mps2 = config.msckf.gravity_mps2;
         return c;
       }()),
+      visual_still_(config.static_init_images, meanFocalPx(rig)),
       ground_truth_(std::move(ground_truth)) {}
 
 Status Odometry::pushImu(const ImuSample& sample) {
@@ -177,6 +179,9 @@ void Odometry::processFrame(PendingFrame frame) {
   ++stats_.frames_tracked;
   out.features_tracked = static_cast<int>(measurements->features.size());
 
+  if (!estimator_.initialized() && config_.init == InitMode::kStatic) {
+    visual_still_.addFrame(*measurements);
+  }
   t0 = Clock::now();
   bool frame_ok = estimator_.initialized() || tryInitialize(t);
   if (frame_ok) {
@@ -217,10 +222,18 @@ bool Odometry::tryInitialize(TimeNs t_ns) {
       stats_.last_init_message = r.message();
       return false;
     }
+    const StillnessVerdict images = visual_still_.judge(
+        r->t_ns - secToNs(config_.static_init.window_s), std::max(t_ns, r->t_ns));
+    if (!images.still) {
+      stats_.last_init_message = fmt::format(
+          "the IMU looks still ({:.2f} s) but the images move: {}", r->still_s, images.message());
+      return false;
+    }
     t_state = r->t_ns;
     st = estimator_.initialize(r->t_ns, r->q_GtoI, r->b_g, r->v_IinG, r->b_a, r->p_IinG, r->P0);
     if (st) {
-      stats_.last_init_message = fmt::format("static: {:.2f} s still", r->still_s);
+      stats_.last_init_message =
+          fmt::format("static: {:.2f} s still, {}", r->still_s, images.message());
     }
   } else {
     const auto x = groundTruthInitialState(ground_truth_, t_ns, config_.groundtruth_init);
@@ -246,6 +259,7 @@ bool Odometry::tryInitialize(TimeNs t_ns) {
     (void)estimator_.propagate(*last_consumed_);
   }
   static_init_.clear();
+  visual_still_.clear();
   ++stats_.initializations;
   if (!stats_.initialized_at_ns) stats_.initialized_at_ns = t_ns;
   logger()->info("odometry: initialized at {} ({})", sec(t_ns), stats_.last_init_message);
@@ -262,6 +276,7 @@ void Odometry::checkHealthAndReset(TimeNs t_ns) {
 void Odometry::resetFilter(TimeNs t_ns, const std::string& reason) {
   estimator_.reset();
   static_init_.clear();
+  visual_still_.clear();
   ++stats_.resets;
   if (stats_.reset_events.size() < kMaxResetEvents) stats_.reset_events.push_back({t_ns, reason});
   logger()->warn("odometry: reset at {}: {}; re-initializing ({})", sec(t_ns), reason,

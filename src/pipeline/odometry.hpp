@@ -8,7 +8,8 @@
 // sample at or after its time has arrived (or finish() is called).
 //
 // Initialization (OdometryConfig::init): `static` waits for an IMU-detected still period
-// (estimator::StaticInitializer); `groundtruth` takes the state from the ground truth given to
+// (estimator::StaticInitializer) that the images confirm (VisualStillness: an IMU cannot tell
+// rest from constant velocity); `groundtruth` takes the state from the ground truth given to
 // create() at the first frame inside its span. Until then frames are tracked (so features exist
 // at the start) but give outputs with initialized = false.
 //
@@ -43,6 +44,7 @@
 #include "estimator/static_initializer.hpp"
 #include "frontend/stereo_tracker.hpp"
 #include "pipeline/odometry_config.hpp"
+#include "pipeline/visual_stillness.hpp"
 
 namespace dsvio::pipeline {
 
@@ -124,6 +126,7 @@ class Odometry {
   frontend::StereoTracker tracker_;
   estimator::MsckfEstimator estimator_;
   estimator::StaticInitializer static_init_;
+  VisualStillness visual_still_;
   std::vector<GroundTruthState> ground_truth_;
 
   std::deque<ImuSample> imu_;  // pushed, not yet consumed

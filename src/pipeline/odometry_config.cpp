@@ -89,6 +89,11 @@ void addInit(io::ConfigSchema& s, OdometryConfig* c) {
   s.add(p + "sigma_velocity_mps", &st->sigma_velocity_mps);
   s.add(p + "sigma_position_m", &st->sigma_position_m);
   s.add(p + "sigma_yaw_rad", &st->sigma_yaw_rad);
+  s.add(p + "max_image_motion_px", &c->static_init_images.max_image_motion_px,
+        "median feature motion over image_span_frames; 0: IMU alone decides");
+  s.add(p + "image_span_frames", &c->static_init_images.span_frames);
+  s.add(p + "min_image_features", &c->static_init_images.min_features,
+        "frames with fewer tracked features cannot veto");
   GroundTruthInitConfig* g = &c->groundtruth_init;
   p = "init.groundtruth.";
   s.add(p + "velocity_half_window_s", &g->velocity_half_window_s, "without a velocity column");

@@ -16,6 +16,7 @@
 #include "estimator/static_initializer.hpp"
 #include "frontend/tracker_config.hpp"
 #include "io/estimator_config.hpp"
+#include "pipeline/visual_stillness.hpp"
 
 namespace dsvio::pipeline {
 
@@ -64,7 +65,8 @@ struct OdometryConfig {
   double feature_sigma_px = 1.0;
   double max_reprojection_px = 4.58;
   estimator::HealthConfig health;
-  estimator::StaticInitConfig static_init;  // gravity_mps2 follows msckf.gravity_mps2
+  estimator::StaticInitConfig static_init;   // gravity_mps2 follows msckf.gravity_mps2
+  VisualStillnessConfig static_init_images;  // the images must agree that the rig is still
   GroundTruthInitConfig groundtruth_init;
   BufferConfig buffer;
 };

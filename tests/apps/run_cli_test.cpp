@@ -1,0 +1,170 @@
+// End-to-end tests of `dsvio run`: a run on a short simulated sequence (TUM, JSON, progress, ATE),
+// bit-identical reruns, a killed run leaving a valid prefix, one-line errors for a missing dataset
+// and a config typo, and the real EuRoC subsets where present.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "apps/run_cli.hpp"
+#include "common/test_data.hpp"
+#include "io/trajectory_io.hpp"
+
+namespace dsvio::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+size_t lines(const std::string& s) {
+  return static_cast<size_t>(std::count(s.begin(), s.end(), '\n'));
+}
+
+void expectOneLineError(const CliResult& r, const std::string& part) {
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(lines(r.err), 1u) << r.err;
+  EXPECT_EQ(r.err.rfind("dsvio: error: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+// A 3 s simulated sequence at half resolution (60 frames), made once per test that needs it.
+fs::path simulatedSequence(const std::string& name) {
+  const fs::path seq = scratchDir(name) / "seq";
+  const CliResult r = runDsvio("sim --output '" + seq.string() +
+                                   "' --profile mav --duration 3 --seed 2 --resolution-scale 0.5",
+                               name + "_sim");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return seq;
+}
+
+TEST(RunCli, SimulatedSequenceGivesTumJsonProgressAndAte) {
+  const fs::path seq = simulatedSequence("run_cli_sim");
+  const fs::path dir = seq.parent_path();
+  const CliResult r =
+      runDsvio("run --dataset '" + seq.string() + "' --init groundtruth --output '" +
+                   (dir / "traj.txt").string() + "' --json '" + (dir / "run.json").string() + "'",
+               "run_sim");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto poses = io::readTum(dir / "traj.txt");
+  ASSERT_TRUE(poses.isOk()) << poses.message();
+  EXPECT_EQ(poses->size(), 60u);
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir / "run.json"));
+  EXPECT_EQ(j.at("frames").get<int>(), 60);
+  EXPECT_EQ(j.at("poses_written").get<int>(), 60);
+  EXPECT_EQ(j.at("init").get<std::string>(), "groundtruth");
+  EXPECT_NE(j.at("init_note").get<std::string>().find("ground truth"), std::string::npos);
+  EXPECT_DOUBLE_EQ(j.at("initialized_at_s").get<double>(), 0.0);
+  EXPECT_EQ(j.at("resets").get<int>(), 0);
+  EXPECT_EQ(j.at("mode").get<std::string>(), "smsckf");
+  for (const char* stage : {"frontend", "estimator", "frontend_plus_estimator", "image_decode"}) {
+    const auto& t = j.at("timing_ms").at(stage);
+    EXPECT_EQ(t.at("count").get<int>(), 60) << stage;
+    EXPECT_LE(t.at("p50").get<double>(), t.at("p99").get<double>()) << stage;
+    EXPECT_GT(t.at("mean").get<double>(), 0.0) << stage;
+  }
+  EXPECT_GT(j.at("peak_rss_mb").get<double>(), 1.0);
+  EXPECT_EQ(j.at("estimator").at("frames").get<int>(), 60);
+  EXPECT_GT(j.at("estimator").at("updates").get<int>(), 0);
+  const double ate = j.at("ate").at("se3").at("ate_rmse_m").get<double>();
+  EXPECT_LT(ate, 0.10);
+  EXPECT_NE(r.out.find("ATE RMSE (se3 alignment)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ATE RMSE (posyaw alignment)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("initialized (groundtruth)"), std::string::npos) << r.out;
+  // Not a terminal: a progress line per 10 %, no carriage returns.
+  EXPECT_NE(r.err.find("dsvio run: 60/60 frames (100%)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("dsvio run: 6/60 frames (10%)"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos);
+
+  // Determinism: a second run writes the same bytes.
+  const CliResult again =
+      runDsvio("run --dataset '" + seq.string() + "' --init groundtruth --output '" +
+                   (dir / "traj2.txt").string() + "'",
+               "run_sim2");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_TRUE(slurp(dir / "traj.txt") == slurp(dir / "traj2.txt"));
+
+  // Killed at any moment, the file is valid TUM and a prefix of the full run's.
+  const std::string exe = DSVIO_EXE;
+  const std::string cmd = "timeout -s KILL 0.7 " + exe + " run --dataset '" + seq.string() +
+                          "' --init groundtruth --output '" + (dir / "killed.txt").string() +
+                          "' 2>/dev/null";
+  (void)std::system(cmd.c_str());
+  const std::string killed = slurp(dir / "killed.txt");
+  const auto partial = io::readTum(dir / "killed.txt");
+  ASSERT_TRUE(partial.isOk()) << partial.message();
+  EXPECT_EQ(slurp(dir / "traj.txt").compare(0, killed.size(), killed), 0);
+}
+
+// The mav profile cruises at about 1 m/s in a slow turn: the IMU alone cannot tell that from rest
+// (constant velocity, low rate variance), the images can.
+TEST(RunCli, StaticInitOnASequenceThatNeverRestsSaysSo) {
+  const fs::path seq = simulatedSequence("run_cli_static");
+  const CliResult r = runDsvio("run --dataset '" + seq.string() + "'", "run_static");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("0 poses"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("never initialized (static): "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the images move"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ATE: not computed"), std::string::npos) << r.out;
+}
+
+TEST(RunCli, MissingDatasetAndBadConfigFailWithOneLine) {
+  const fs::path dir = scratchDir("run_cli_bad");
+  expectOneLineError(runDsvio("run --dataset '" + (dir / "none").string() + "'", "run_missing"),
+                     (dir / "none").string());
+  std::ofstream(dir / "typo.yaml") << "tracker:\n  grid_rows: 4\n  grid_colls: 5\n";
+  expectOneLineError(runDsvio("run --dataset '" + (dir / "none").string() + "' --config '" +
+                                  (dir / "typo.yaml").string() + "'",
+                              "run_typo"),
+                     "typo.yaml:3: unknown key 'tracker.grid_colls' (did you mean "
+                     "'tracker.grid_cols'?)");
+  expectOneLineError(runDsvio("run", "run_nodataset"), "--dataset is required");
+  const CliResult init = runDsvio("run --dataset x --init dynamic", "run_init");
+  EXPECT_EQ(init.exit_code, 2);
+  EXPECT_NE(init.err.find("unknown initialization mode 'dynamic' (available: static, groundtruth)"),
+            std::string::npos)
+      << init.err;
+  EXPECT_EQ(runDsvio("run --dataset x --mode dsvio", "run_mode").exit_code, 2);
+}
+
+TEST(RunCli, PrintConfigReadsBackAndMergesAFile) {
+  const fs::path dir = scratchDir("run_cli_config");
+  const CliResult defaults = runDsvio("run --print-config", "run_printcfg");
+  ASSERT_EQ(defaults.exit_code, 0) << defaults.err;
+  EXPECT_NE(defaults.out.find("  window: 20"), std::string::npos) << defaults.out;
+  std::ofstream(dir / "all.yaml") << defaults.out;
+  std::ofstream(dir / "one.yaml") << "estimator:\n  window: 12\n";
+  const CliResult same = runDsvio(
+      "run --print-config --config '" + (dir / "all.yaml").string() + "'", "run_printcfg2");
+  ASSERT_EQ(same.exit_code, 0) << same.err;
+  EXPECT_EQ(same.out, defaults.out);
+  const CliResult one = runDsvio(
+      "run --print-config --config '" + (dir / "one.yaml").string() + "'", "run_printcfg3");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_NE(one.out.find("  window: 12"), std::string::npos);
+}
+
+TEST(RunCli, RealEurocSubsets) {
+  DSVIO_REQUIRE_EUROC(mh, "MH_01_easy_0to10s");
+  DSVIO_REQUIRE_EUROC(v1, "V1_01_easy_2s5");
+  const fs::path dir = scratchDir("run_cli_real");
+  const CliResult r = runDsvio("run --dataset '" + mh.string() + "' --init groundtruth --json '" +
+                                   (dir / "mh.json").string() + "'",
+                               "run_mh");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir / "mh.json"));
+  EXPECT_LE(j.at("ate").at("se3").at("ate_rmse_m").get<double>(), 0.012);
+  EXPECT_EQ(j.at("poses_written").get<int>(), 200);
+  const CliResult s = runDsvio(
+      "run --dataset '" + v1.string() + "' --json '" + (dir / "v1.json").string() + "'", "run_v1");
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  const nlohmann::json k = nlohmann::json::parse(slurp(dir / "v1.json"));
+  EXPECT_EQ(k.at("init").get<std::string>(), "static");
+  EXPECT_NEAR(k.at("initialized_at_s").get<double>(), 1.0, 0.2);
+  EXPECT_EQ(k.at("resets").get<int>(), 0);
+}
+
+}  // namespace
+}  // namespace dsvio::test
