@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "estimator/attitude_filter.hpp"
+#include "estimator/gravity_update.hpp"
 #include "estimator/msckf_estimator.hpp"
 #include "sim_world.hpp"
 
@@ -116,7 +117,34 @@ void BM_AttitudeFilterFrame(benchmark::State& state) {
   }
 }
 
+// Joint coupling: one gravity update inside stage 2 with a full window (20 clones, 135 states);
+// a frame costs 10 of these at 200 Hz / 20 Hz.
+void BM_JointGravityUpdate(benchmark::State& state) {
+  const test::SimData& s = sim();
+  MsckfEstimator est(benchConfig());
+  const ImuState x0 = test::truthImuState(s, 0);
+  (void)est.initialize(x0.t_ns, x0.q_GtoI, x0.b_g, x0.v_IinG, x0.b_a, x0.p_IinG,
+                       initialCovariance());
+  size_t k = 1, f = 0;
+  while (est.state().clones().size() < 20 && k < s.imu.size()) {
+    (void)est.propagate(s.imu[k]);
+    while (f < s.frames.size() && s.frames[f].t_ns <= s.imu[k].t_ns) {
+      (void)est.processFrame(s.frames[f++]);
+    }
+    ++k;
+  }
+  const ImuSample& sample = s.imu[k - 1];
+  const double s2 = sensorVarianceFor(s.config.imu_noise, s.config.imu_rate_hz);
+  const auto m = jointGravityMeasurement(est.imuState(), sample.a_mps2, 9.81, s2, {});
+  // The same measurement applied repeatedly: the cost does not depend on the values.
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(est.applyUpdate(m->blocks, m->H, m->r, m->R).isOk());
+  }
+  state.counters["states"] = est.state().dim();
+}
+
 BENCHMARK(BM_ProcessFrame)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_JointGravityUpdate)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AttitudeFilterFrame)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PropagateImu)->Unit(benchmark::kMillisecond)->Iterations(2);
 

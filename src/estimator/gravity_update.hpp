@@ -35,7 +35,9 @@ struct GravityUpdateConfig {
   double gate_mps2 = 0.5;          // skip samples with | ‖a_m‖ - g | above this
   double motion_sigma_mps2 = 0.1;  // per-axis, added to the sensor noise
   double inflation = 1.0;          // σ² += inflation · | ‖a_m‖² - g² |
-  int every_n_samples = 1;         // update with every n-th IMU sample (1: all)
+  // Update with every n-th IMU sample (1: all). AttitudeFilter::processImu applies it; joint-mode
+  // callers of applyJointGravityUpdate decimate themselves (one stage-2 update costs O(n²)).
+  int every_n_samples = 1;
 
   Status validate() const;
 };
