@@ -315,6 +315,54 @@ TEST(Odometry, StaticInitializationWaitsForStillnessAndRecoversTiltAndGyroBias) 
   EXPECT_EQ(last.init, InitMode::kStatic);
 }
 
+TEST(Odometry, CameraTimeIsMovedOntoTheImuClockByTheTimeshift) {
+  const Motion m;
+  StereoRigCalibration rig = smallRig();
+  rig.timeshift_cam_imu_ns = 3'000'000;  // t_imu = t_cam + 3 ms
+  auto created = Odometry::create(rig, groundTruthConfig(), m.groundTruth(kT0 + kNsPerSec, true));
+  ASSERT_TRUE(created.isOk()) << created.message();
+  Odometry odo = std::move(*created);
+  for (TimeNs t = kT0; t <= kT0 + kFrameDt; t += kImuDt) ASSERT_TRUE(odo.pushImu(m.imu(t)).isOk());
+  // Camera stamp kT0 + 45 ms is kT0 + 48 ms on the IMU clock: covered, processed at once.
+  ASSERT_TRUE(odo.pushFrame(blankFrame(rig, kT0 + kFrameDt - 5'000'000)).isOk());
+  // Camera stamp kT0 + 50 ms is kT0 + 53 ms: held until an IMU sample at or after it.
+  ASSERT_TRUE(odo.pushFrame(blankFrame(rig, kT0 + kFrameDt)).isOk());
+  EXPECT_EQ(odo.pendingFrames(), 1u);
+  ASSERT_TRUE(odo.pushImu(m.imu(kT0 + kFrameDt + kImuDt)).isOk());
+  const auto out = odo.takeOutputs();
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].t_ns, kT0 + kFrameDt - 2'000'000);
+  EXPECT_EQ(out[1].t_ns, kT0 + kFrameDt + 3'000'000);
+  for (const auto& o : out) {
+    ASSERT_TRUE(o.initialized);
+    EXPECT_LT((o.pose.p_IinG - m.position(o.t_ns)).norm(), 1e-6);  // the truth at the IMU time
+  }
+}
+
+TEST(Odometry, NonFiniteGroundTruthIsNotUsedToInitialize) {
+  const Motion m;
+  std::vector<GroundTruthState> gt = m.groundTruth(kT0 + kNsPerSec, true);
+  for (auto& g : gt) {
+    if (g.t_ns >= kT0 - kImuDt && g.t_ns <= kT0 + kImuDt) g.pose.p_IinG.x() = std::nan("");
+  }
+  auto created = Odometry::create(smallRig(), groundTruthConfig(), gt);
+  ASSERT_TRUE(created.isOk()) << created.message();
+  Odometry odo = std::move(*created);
+  for (TimeNs t = kT0; t <= kT0 + kFrameDt; t += kImuDt) {
+    ASSERT_TRUE(odo.pushImu(m.imu(t)).isOk());
+    if ((t - kT0) % kFrameDt == 0) {
+      ASSERT_TRUE(odo.pushFrame(blankFrame(smallRig(), t)).isOk());
+    }
+  }
+  odo.finish();
+  const auto out = odo.takeOutputs();
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_FALSE(out[0].initialized);  // NaN rows around the first frame
+  EXPECT_NE(odo.stats().initialized_at_ns, std::optional<TimeNs>(kT0));
+  ASSERT_TRUE(out[1].initialized);  // the next frame has clean rows
+  EXPECT_LT((out[1].pose.p_IinG - m.position(out[1].t_ns)).norm(), 1e-9);
+}
+
 TEST(Odometry, CreateRefusesGroundTruthModeWithoutGroundTruthAndUnknownModes) {
   OdometryConfig config;
   config.init = InitMode::kGroundTruth;
