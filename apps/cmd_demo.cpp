@@ -146,7 +146,7 @@ void addDemoCommand(CLI::App& app, CommandAction& action) {
       "\n(found from $DSVIO_SHARED_DATA_DIR or beside the repository; else the built-in 'mav'\n"
       "profile) into DIR/sequence, runs `dsvio run --init groundtruth` on it and evaluates\n"
       "against the exact ground truth. Writes DIR/trajectory.txt (TUM), DIR/plot.svg and\n"
-      "DIR/stats.json (run statistics, timing, ATE). Same seed, same bytes.");
+      "DIR/stats.json (run statistics, timing, ATE). Same seed, same sequence and trajectory.");
   cmd->add_option("--output,-o", args->output, "Output folder DIR")->capture_default_str();
   cmd->add_option("--duration", args->duration_s, "Seconds to simulate")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the simulation")->capture_default_str();

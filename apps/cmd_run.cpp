@@ -119,6 +119,8 @@ void buildJson(const RunOptions& o, const io::EurocDataset& dataset, RunResult* 
   j["timing_note"] = "wall time per frame on one thread; image decode is not in the stages";
   j["wall_s"] = r->wall_s;
   j["peak_rss_mb"] = r->peak_rss_mb;
+  j["peak_rss_after_open_mb"] = r->peak_rss_after_open_mb;  // the dataset index (CSV parsing)
+  j["rss_end_mb"] = r->rss_end_mb;
   j["decode_failures"] = r->decode_failures;
   j["odometry"] = odometryJson(s);
   j["estimator"] = estimatorJson(r->estimator);
@@ -156,6 +158,7 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
   if (!o.calib.empty()) open_options.calibration.camchain = o.calib;
   auto dataset = io::EurocDataset::open(o.dataset, open_options);
   if (!dataset) return dataset.error();
+  const double rss_after_open_mb = peakRssMb();  // io's CSV parsing peaks here on long files
   if (dataset->frames().empty()) return makeError(o.dataset.string(), "no stereo frames");
   config.init = o.init;
   std::vector<GroundTruthState> gt;
@@ -229,6 +232,8 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
   r.total = summarizeTimes(total_ms);
   r.decode = summarizeTimes(decode_ms);
   r.peak_rss_mb = peakRssMb();
+  r.peak_rss_after_open_mb = rss_after_open_mb;
+  r.rss_end_mb = procStatusMb("VmRSS:");
   if (o.evaluate) evaluateRun(*dataset, &r);
   buildJson(o, *dataset, &r);
   return r;
@@ -302,8 +307,11 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
       "IMU samples and stereo frames are merged in time order (camera stamps moved onto the IMU\n"
       "clock with the calibration's timeshift). Each pose is appended to the TUM file as soon as\n"
       "it exists; frames before initialization give no pose.\n"
-      "--init static waits for a still period detected from the IMU; --init groundtruth takes\n"
-      "the first state from the dataset's ground truth (for evaluation; stated in the outputs).\n"
+      "--init static waits for a still period detected from the IMU and confirmed by the images\n"
+      "(features not moving); --init groundtruth takes the first state from the dataset's ground\n"
+      "truth (for evaluation; stated in the outputs). A failing filter (non-finite, covariance\n"
+      "not positive semidefinite, position std too large, starved of features) is reset and\n"
+      "re-initialized the same way; resets are counted.\n"
       "--config: a YAML file in the form of config/euroc.yaml (missing keys take the defaults,\n"
       "unknown keys are an error). IMU noise comes from the calibration unless set there.\n"
       "Example: dsvio run --dataset MH_01_easy --output traj.txt --json stats.json");

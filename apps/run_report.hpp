@@ -56,15 +56,18 @@ inline nlohmann::ordered_json toJson(const TimingSummary& s) {
           {"max", s.max_ms}};
 }
 
-// Peak resident set size (VmHWM of /proc/self/status) in MB; 0 where /proc is absent.
-inline double peakRssMb() {
+// A "kB" line of /proc/self/status ("VmHWM:", "VmRSS:") in MB; 0 where /proc is absent.
+inline double procStatusMb(const std::string& key) {
   std::ifstream status("/proc/self/status");
   std::string line;
   while (std::getline(status, line)) {
-    if (line.rfind("VmHWM:", 0) == 0) return std::strtod(line.c_str() + 6, nullptr) / 1024.0;
+    if (line.rfind(key, 0) == 0) return std::strtod(line.c_str() + key.size(), nullptr) / 1024.0;
   }
   return 0.0;
 }
+
+// Peak resident set size so far (VmHWM) in MB.
+inline double peakRssMb() { return procStatusMb("VmHWM:"); }
 
 // Progress on stderr: one carriage-return-updated line on a terminal, else a line per 10 %.
 class ProgressLine {
@@ -119,7 +122,9 @@ struct RunResult {
   estimator::EstimatorStats estimator;
   TimingSummary frontend, estimator_time, total, decode;
   double wall_s = 0;
-  double peak_rss_mb = 0;
+  double peak_rss_mb = 0;               // VmHWM at the end of the run
+  double peak_rss_after_open_mb = 0;    // VmHWM once the dataset is opened (before processing)
+  double rss_end_mb = 0;                // VmRSS at the end
   std::vector<StampedPose> trajectory;  // every pose written
   std::optional<eval::EvalResult> ate_se3, ate_posyaw;
   std::string eval_problem;     // why there is no ATE
