@@ -12,7 +12,7 @@
 
 #include "commands.hpp"
 #include "core/log.hpp"
-#include "eval/text_file.hpp"
+#include "core/text_file.hpp"
 #include "io/euroc_dataset.hpp"
 #include "io/trajectory_io.hpp"
 #include "run_report.hpp"
@@ -168,6 +168,8 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
     }
     gt = dataset->groundTruth();
   }
+  // One thread: the per-frame figures are single-core ones and runs are sequential by design.
+  frontend::setOpenCvThreads(1);
   auto odometry = pipeline::Odometry::create(dataset->calibration(), config, std::move(gt));
   if (!odometry) return odometry.error();
   io::TumWriter writer;
@@ -272,7 +274,7 @@ int runRun(const RunArgs& args) {
   if (!result) return fail(result.message());
   const RunResult& r = *result;
   if (!args.json.empty()) {
-    const Status st = eval::writeTextFileAtomic(args.json, r.json.dump(2) + "\n");
+    const Status st = writeFileAtomically(args.json, r.json.dump(2) + "\n");
     if (!st) return fail(st.message());
   }
   const auto& s = r.odometry;

@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "frontend/klt.hpp"
 #include "io/euroc_dataset.hpp"
 #include "pipeline/odometry.hpp"
 #include "sim/simulate.hpp"
@@ -88,6 +89,7 @@ void runOdometry(benchmark::State& state, const Loaded& data) {
     state.SkipWithError(data.problem.c_str());
     return;
   }
+  frontend::setOpenCvThreads(1);  // single-core figures
   pipeline::OdometryConfig config;
   config.init = pipeline::InitMode::kGroundTruth;
   double frontend_ms = 0, estimator_ms = 0;
