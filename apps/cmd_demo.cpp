@@ -16,7 +16,7 @@
 
 #include "commands.hpp"
 #include "eval/svg_plot.hpp"
-#include "eval/text_file.hpp"
+#include "core/text_file.hpp"
 #include "run_report.hpp"
 #include "sim/simulate.hpp"
 
@@ -118,7 +118,7 @@ int runDemo(const DemoArgs& args) {
                                 {"duration_s", summary->duration_s},
                                 {"seed", args.seed},
                                 {"sequence", sequence.string()}};
-  if (const Status st = eval::writeTextFileAtomic(stats, result->json.dump(2) + "\n"); !st) {
+  if (const Status st = writeFileAtomically(stats, result->json.dump(2) + "\n"); !st) {
     return fail(st.message());
   }
 

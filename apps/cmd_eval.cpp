@@ -10,7 +10,7 @@
 #include "commands.hpp"
 #include "eval/evaluate.hpp"
 #include "eval/svg_plot.hpp"
-#include "eval/text_file.hpp"
+#include "core/text_file.hpp"
 #include "io/trajectory_io.hpp"
 
 namespace dsvio::app {
@@ -66,7 +66,7 @@ int runEval(const EvalArgs& args) {
     if (!st) return fail(st.message());
   }
   if (!args.json.empty()) {
-    const Status st = eval::writeTextFileAtomic(args.json, report.toJson().dump(2) + "\n");
+    const Status st = writeFileAtomically(args.json, report.toJson().dump(2) + "\n");
     if (!st) return fail(st.message());
   }
   std::cout << eval::formatReportTable(report);

@@ -22,7 +22,7 @@
 #include "frontend/track_scoring.hpp"
 #include "frontend/track_statistics.hpp"
 #include "io/euroc_dataset.hpp"
-#include "io/text_file.hpp"
+#include "core/text_file.hpp"
 
 namespace dsvio::app {
 namespace {
@@ -188,7 +188,7 @@ int runTrack(const TrackArgs& args) {
   const frontend::TrackStatistics summary = stats.summary();
   if (!args.json.empty()) {
     const Status st =
-        io::writeFileAtomically(args.json, toJson(summary, stats, score, all).dump(2) + "\n");
+        writeFileAtomically(args.json, toJson(summary, stats, score, all).dump(2) + "\n");
     if (!st) return fail(st.message());
   }
   std::cout << summaryText(summary, score);

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <string>
 
-#include "eval/text_file.hpp"
+#include "core/text_file.hpp"
 
 namespace dsvio::eval {
 namespace {
@@ -212,7 +212,7 @@ std::string renderSvgPlot(const std::vector<PosePair>& aligned_pairs,
 Status writeSvgPlot(const std::filesystem::path& path, const std::vector<PosePair>& aligned_pairs,
                     const SvgPlotOptions& options) {
   if (aligned_pairs.empty()) return makeError(path.string(), "no matched poses to plot");
-  return writeTextFileAtomic(path, renderSvgPlot(aligned_pairs, options));
+  return writeFileAtomically(path, renderSvgPlot(aligned_pairs, options));
 }
 
 }  // namespace dsvio::eval

@@ -3,7 +3,7 @@
 #include <system_error>
 
 #include "io/calibration_yaml.hpp"
-#include "io/text_file.hpp"
+#include "core/text_file.hpp"
 #include "io/yaml_util.hpp"
 
 namespace dsvio::io {

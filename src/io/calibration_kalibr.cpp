@@ -4,7 +4,7 @@
 
 #include "core/rotation.hpp"
 #include "io/calibration_yaml.hpp"
-#include "io/text_file.hpp"
+#include "core/text_file.hpp"
 #include "io/yaml_util.hpp"
 
 namespace dsvio::io {

@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "io/csv.hpp"
-#include "io/text_file.hpp"
+#include "core/text_file.hpp"
 
 namespace dsvio::io {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "core/status.hpp"
 
-namespace dsvio::io {
+namespace dsvio {
 
 Status writeFileAtomically(const std::filesystem::path& path, const std::string& text);
 
@@ -15,4 +15,4 @@ Status writeFileAtomically(const std::filesystem::path& path, const std::string&
 // YAML/Python readers see a float ("1.0", "0.002", "1.76187114e-05").
 std::string formatDoubleRoundTrip(double value);
 
-}  // namespace dsvio::io
+}  // namespace dsvio

@@ -1,10 +1,10 @@
-#include "io/text_file.hpp"
+#include "core/text_file.hpp"
 
 #include <charconv>
 #include <cstdio>
 #include <system_error>
 
-namespace dsvio::io {
+namespace dsvio {
 
 Status writeFileAtomically(const std::filesystem::path& path, const std::string& text) {
   const std::string where = path.string();
@@ -30,4 +30,4 @@ std::string formatDoubleRoundTrip(double value) {
   return s;
 }
 
-}  // namespace dsvio::io
+}  // namespace dsvio
