@@ -363,6 +363,26 @@ TEST(Odometry, NonFiniteGroundTruthIsNotUsedToInitialize) {
   EXPECT_LT((out[1].pose.p_IinG - m.position(out[1].t_ns)).norm(), 1e-9);
 }
 
+TEST(Odometry, BuffersAreBounded) {
+  const Motion m;
+  OdometryConfig config = groundTruthConfig();
+  config.buffer.max_pending_frames = 3;
+  Odometry odo = makeOdometry(config, m, kT0 + 3 * kNsPerSec);
+  // IMU without frames: only buffer.max_imu_buffer_s (1 s) of it is kept.
+  for (TimeNs t = kT0; t <= kT0 + 2 * kNsPerSec; t += kImuDt) {
+    ASSERT_TRUE(odo.pushImu(m.imu(t)).isOk());
+  }
+  EXPECT_EQ(odo.pendingImu(), 201u);
+  // Frames while the IMU stalls: at most 3 wait; the oldest beyond that is processed with the
+  // IMU there is (here: none close enough, so it is skipped and counted).
+  for (int k = 1; k <= 6; ++k) {
+    ASSERT_TRUE(odo.pushFrame(blankFrame(smallRig(), kT0 + 2 * kNsPerSec + k * kFrameDt)).isOk());
+    EXPECT_LE(odo.pendingFrames(), 3u);
+  }
+  EXPECT_EQ(odo.stats().frames_without_imu, 3u);
+  EXPECT_TRUE(odo.takeOutputs().empty());
+}
+
 TEST(Odometry, CreateRefusesGroundTruthModeWithoutGroundTruthAndUnknownModes) {
   OdometryConfig config;
   config.init = InitMode::kGroundTruth;
