@@ -30,6 +30,15 @@ inline std::optional<std::filesystem::path> sharedDataDir() {
   return root;
 }
 
+// A file of ../shared/data/trajectories (e.g. "euroc_MH_01_easy.txt"), or nullopt when absent.
+inline std::optional<std::filesystem::path> sharedTrajectory(const std::string& file_name) {
+  const auto shared = sharedDataDir();
+  if (!shared) return std::nullopt;
+  const std::filesystem::path file = *shared / "trajectories" / file_name;
+  if (!std::filesystem::exists(file)) return std::nullopt;
+  return file;
+}
+
 // A fresh, empty folder under <build>/test_scratch, one per test name.
 inline std::filesystem::path scratchDir(const std::string& test_name) {
   const std::filesystem::path dir =

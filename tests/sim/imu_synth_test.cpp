@@ -162,11 +162,9 @@ TEST(ImuSynth, DeadReckoningReproducesGroundTruthAggressive) {
 }
 
 TEST(ImuSynth, DeadReckoningReproducesGroundTruthMH01) {
-  const auto shared = test::sharedDataDir();
-  const std::filesystem::path file = shared ? *shared / "trajectories/euroc_MH_01_easy.txt" : "";
-  if (!shared || !std::filesystem::exists(file))
-    GTEST_SKIP() << "shared trajectories not available";
-  const Expected<std::vector<StampedPose>> poses = io::readTum(file);
+  const auto file = test::sharedTrajectory("euroc_MH_01_easy.txt");
+  if (!file) GTEST_SKIP() << "shared trajectories not available";
+  const Expected<std::vector<StampedPose>> poses = io::readTum(*file);
   ASSERT_TRUE(poses.isOk()) << poses.message();
   const Trajectory traj = fitOrDie(*poses);
   expectDeadReckoningMatches(traj, traj.startNs() + secToNs(40.0), 20.0);  // in flight

@@ -215,11 +215,9 @@ TEST(Trajectory, BadInputGivesClearErrors) {
 }
 
 TEST(Trajectory, SmoothsRealMocapTrajectory) {
-  const auto shared = test::sharedDataDir();
-  const std::filesystem::path file = shared ? *shared / "trajectories/euroc_MH_01_easy.txt" : "";
-  if (!shared || !std::filesystem::exists(file))
-    GTEST_SKIP() << "shared trajectories not available";
-  const Expected<std::vector<StampedPose>> poses = io::readTum(file);
+  const auto file = test::sharedTrajectory("euroc_MH_01_easy.txt");
+  if (!file) GTEST_SKIP() << "shared trajectories not available";
+  const Expected<std::vector<StampedPose>> poses = io::readTum(*file);
   ASSERT_TRUE(poses.isOk()) << poses.message();
   const Trajectory traj = fitOrDie(*poses);
   double max_a = 0, max_w = 0, sum_p2 = 0, sum_deg2 = 0;
@@ -243,11 +241,9 @@ TEST(Trajectory, SmoothsRealMocapTrajectory) {
 }
 
 TEST(Trajectory, FitsTumFileWithExtraColumns) {
-  const auto shared = test::sharedDataDir();
-  const std::filesystem::path file = shared ? *shared / "trajectories/udel_gore.txt" : "";
-  if (!shared || !std::filesystem::exists(file))
-    GTEST_SKIP() << "shared trajectories not available";
-  const Expected<std::vector<StampedPose>> poses = io::readTum(file);
+  const auto file = test::sharedTrajectory("udel_gore.txt");
+  if (!file) GTEST_SKIP() << "shared trajectories not available";
+  const Expected<std::vector<StampedPose>> poses = io::readTum(*file);
   ASSERT_TRUE(poses.isOk()) << poses.message();
   const Trajectory traj = fitOrDie(*poses);
   EXPECT_EQ(traj.startNs(), poses->front().t_ns);
