@@ -5,9 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <iostream>
 #include <random>
 
@@ -310,26 +308,6 @@ TEST(AttitudeFilter, RefusesBadInput) {
   EXPECT_FALSE(AttitudeFilter(bad)
                    .initialize(0, jplIdentity(), Eigen::Vector3d::Zero(), Mat6::Identity())
                    .isOk());
-}
-
-TEST(AttitudeFilter, CostPerFrameReport) {
-  if (std::getenv("DSVIO_ATT_BENCH") == nullptr) GTEST_SKIP() << "set DSVIO_ATT_BENCH=1";
-  AttitudeFilter f(AttitudeFilterConfig{});
-  ASSERT_TRUE(
-      f.initialize(0, jplIdentity(), Eigen::Vector3d::Zero(), 1e-4 * Mat6::Identity()).isOk());
-  const int n = 200000;
-  ImuSample s;
-  s.w_radps = Eigen::Vector3d(0.01, 0.02, -0.01);
-  s.a_mps2 = Eigen::Vector3d(0.05, -0.02, kG);
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 1; k <= n; ++k) {
-    s.t_ns = k * kDtNs;
-    ASSERT_TRUE(f.processImu(s).isOk());
-  }
-  const double us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / n;
-  std::cout << "AttitudeFilter propagate+update: " << us << " us/sample, " << 10 * us / 1000
-            << " ms per frame (10 samples)\n";
 }
 
 }  // namespace
