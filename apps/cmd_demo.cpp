@@ -15,8 +15,8 @@
 #include <string>
 
 #include "commands.hpp"
-#include "eval/svg_plot.hpp"
 #include "core/text_file.hpp"
+#include "eval/svg_plot.hpp"
 #include "run_report.hpp"
 #include "sim/simulate.hpp"
 

@@ -8,9 +8,9 @@
 #include <string>
 
 #include "commands.hpp"
+#include "core/text_file.hpp"
 #include "eval/evaluate.hpp"
 #include "eval/svg_plot.hpp"
-#include "core/text_file.hpp"
 #include "io/trajectory_io.hpp"
 
 namespace dsvio::app {

@@ -16,13 +16,13 @@
 #include <string>
 
 #include "commands.hpp"
+#include "core/text_file.hpp"
 #include "frontend/klt.hpp"
 #include "frontend/stereo_tracker.hpp"
 #include "frontend/track_drawing.hpp"
 #include "frontend/track_scoring.hpp"
 #include "frontend/track_statistics.hpp"
 #include "io/euroc_dataset.hpp"
-#include "core/text_file.hpp"
 
 namespace dsvio::app {
 namespace {

@@ -11,8 +11,8 @@ Status validateTransform(const Eigen::Isometry3d& T, const std::string& where,
   const Eigen::Matrix3d R = T.linear();
   const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (err > 1e-4 || R.determinant() < 0) {
-    return makeError(where, name + " rotation is not orthonormal (|R^T R - I| = " +
-                                std::to_string(err) + ")");
+    return makeError(
+        where, name + " rotation is not orthonormal (|R^T R - I| = " + std::to_string(err) + ")");
   }
   return Status::ok();
 }

@@ -28,7 +28,8 @@ struct StereoRigCalibration {
 
 // Consistency checks a wrong file would fail: both cameras valid and of equal resolution, rotations
 // orthonormal to 1e-4 (printed files carry rounding), a stereo baseline
-// between 1 mm and 2 m, positive finite noise densities and IMU rate. `where` names the source file.
+// between 1 mm and 2 m, positive finite noise densities and IMU rate. `where` names the source
+// file.
 Status validate(const StereoRigCalibration& rig, const std::string& where);
 
 }  // namespace dsvio

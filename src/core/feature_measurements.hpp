@@ -12,7 +12,7 @@
 namespace dsvio {
 
 struct FeatureObservation {
-  std::uint64_t id = 0;  // stable across frames while the track lives
+  std::uint64_t id = 0;                           // stable across frames while the track lives
   Eigen::Vector2d xy0 = Eigen::Vector2d::Zero();  // (X/Z, Y/Z) in C0
   Eigen::Vector2d xy1 = Eigen::Vector2d::Zero();  // (X/Z, Y/Z) in C1
 };

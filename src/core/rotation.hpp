@@ -1,8 +1,8 @@
 // Rotation helpers and the one quaternion convention scheme of dsvio.
 //
 // Frames: G global (gravity-aligned, z up), I IMU/body, C0/C1 cameras. R_AtoB maps a vector's
-// coordinates in A to coordinates in B (v_B = R_AtoB * v_A); p_XinY is X's origin in Y; T_AtoB is the
-// rigid transform with p_B = T_AtoB * p_A.
+// coordinates in A to coordinates in B (v_B = R_AtoB * v_A); p_XinY is X's origin in Y; T_AtoB is
+// the rigid transform with p_B = T_AtoB * p_A.
 //
 // Inside the estimator quaternions are JPL (Trawny & Roumeliotis 2005), stored as Vector4d
 // [x, y, z, w], named q_GtoI with jplToRot(q_GtoI) == R_GtoI; the error state is

@@ -20,7 +20,7 @@ Error makeError(const std::string& where, const std::string& what, long line = 0
 
 class [[nodiscard]] Status {
  public:
-  Status() = default;  // OK
+  Status() = default;                        // OK
   Status(Error e) : error_(std::move(e)) {}  // NOLINT(google-explicit-constructor): failure
   static Status ok() { return Status(); }
 
@@ -61,8 +61,8 @@ class [[nodiscard]] Expected {
 }  // namespace dsvio
 
 // Early return of a failed Status/Expected from a function that returns Status or Expected<U>.
-#define DSVIO_RETURN_IF_ERROR(expr)                   \
-  do {                                                \
-    auto dsvio_status_ = (expr);                      \
+#define DSVIO_RETURN_IF_ERROR(expr)                          \
+  do {                                                       \
+    auto dsvio_status_ = (expr);                             \
     if (!dsvio_status_.isOk()) return dsvio_status_.error(); \
   } while (0)

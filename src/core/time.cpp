@@ -47,8 +47,8 @@ std::optional<TimeNs> parseSecondsToNs(std::string_view text) {
 
 std::string formatNsAsSeconds(TimeNs t_ns) {
   const bool negative = t_ns < 0;
-  const unsigned long long a =
-      negative ? 0ULL - static_cast<unsigned long long>(t_ns) : static_cast<unsigned long long>(t_ns);
+  const unsigned long long a = negative ? 0ULL - static_cast<unsigned long long>(t_ns)
+                                        : static_cast<unsigned long long>(t_ns);
   char buf[48];
   std::snprintf(buf, sizeof(buf), "%s%llu.%09llu", negative ? "-" : "", a / 1000000000ULL,
                 a % 1000000000ULL);

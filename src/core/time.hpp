@@ -20,7 +20,8 @@ inline TimeNs secToNs(double t_s) {
 }
 
 // Parses decimal seconds ("1403636580.838555392", "1.5e-3", "-2") to ns without going through a
-// double when the text is plain decimal, so epoch stamps keep every digit. Rounds to the nearest ns.
+// double when the text is plain decimal, so epoch stamps keep every digit. Rounds to the nearest
+// ns.
 std::optional<TimeNs> parseSecondsToNs(std::string_view text);
 
 // Formats ns as seconds with all nine decimals ("1403636580.838555392"): exact and reversible.

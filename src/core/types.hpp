@@ -51,17 +51,17 @@ struct StampedPose {
 struct GroundTruthState {
   TimeNs t_ns = 0;
   Pose pose;
-  std::optional<Eigen::Vector3d> v_IinG;   // [m/s]
-  std::optional<Eigen::Vector3d> b_g;      // gyro bias [rad/s]
-  std::optional<Eigen::Vector3d> b_a;      // accel bias [m/s²]
+  std::optional<Eigen::Vector3d> v_IinG;  // [m/s]
+  std::optional<Eigen::Vector3d> b_g;     // gyro bias [rad/s]
+  std::optional<Eigen::Vector3d> b_a;     // accel bias [m/s²]
 };
 
 // Kalibr's continuous-time IMU noise densities (discretized by whoever uses them).
 struct ImuNoise {
-  double gyro_noise_density = 1.6968e-04;   // [rad/s/√Hz]
-  double gyro_random_walk = 1.9393e-05;     // [rad/s²/√Hz]
-  double accel_noise_density = 2.0e-3;      // [m/s²/√Hz]
-  double accel_random_walk = 3.0e-3;        // [m/s³/√Hz]
+  double gyro_noise_density = 1.6968e-04;  // [rad/s/√Hz]
+  double gyro_random_walk = 1.9393e-05;    // [rad/s²/√Hz]
+  double accel_noise_density = 2.0e-3;     // [m/s²/√Hz]
+  double accel_random_walk = 3.0e-3;       // [m/s³/√Hz]
 };
 
 constexpr double kDefaultGravity_mps2 = 9.81;

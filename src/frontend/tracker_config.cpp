@@ -9,10 +9,11 @@ namespace dsvio::frontend {
 #define DSVIO_TRACKER_CONFIG_FIELDS(X)                                                             \
   X(grid_rows)                                                                                     \
   X(grid_cols)                                                                                     \
-  X(min_features_per_cell) X(max_features_per_cell) X(min_distance_px) X(border_px)                \
-      X(detection_cooldown_frames) X(detector) X(shi_tomasi_quality) X(shi_tomasi_min_eigen)       \
-          X(fast_threshold) X(pyramid_levels) X(predicted_levels) X(stereo_tracked_levels)         \
-              X(patch_size_px) X(klt_max_iterations) X(klt_epsilon) X(forward_backward_check)      \
+  X(min_features_per_cell)                                                                         \
+  X(max_features_per_cell) X(min_distance_px) X(border_px) X(detection_cooldown_frames)            \
+      X(detector) X(shi_tomasi_quality) X(shi_tomasi_min_eigen) X(fast_threshold)                  \
+          X(pyramid_levels) X(predicted_levels) X(stereo_tracked_levels) X(patch_size_px)          \
+              X(klt_max_iterations) X(klt_epsilon) X(forward_backward_check)                       \
                   X(forward_backward_threshold_px) X(use_gyro_prediction)                          \
                       X(use_velocity_prediction) X(refine_rotation) X(gyro_bias_gain)              \
                           X(stereo_seed_depths_m) X(stereo_epipolar_threshold_px) X(use_ransac)    \

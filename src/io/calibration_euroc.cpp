@@ -2,8 +2,8 @@
 #include <cstdio>
 #include <system_error>
 
-#include "io/calibration_yaml.hpp"
 #include "core/text_file.hpp"
+#include "io/calibration_yaml.hpp"
 #include "io/yaml_util.hpp"
 
 namespace dsvio::io {

@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "core/rotation.hpp"
-#include "io/calibration_yaml.hpp"
 #include "core/text_file.hpp"
+#include "io/calibration_yaml.hpp"
 #include "io/yaml_util.hpp"
 
 namespace dsvio::io {

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <utility>
 
-#include "io/csv.hpp"
 #include "core/text_file.hpp"
+#include "io/csv.hpp"
 
 namespace dsvio::io {
 namespace {

@@ -107,7 +107,7 @@ TEST(InfoCli, BadDatasetsAreOneStderrLineAndExit1) {
 
 TEST(InfoCli, UsageErrors) {
   const CliResult usage = runDsvio("info", "info_usage");  // --dataset is required (CLI11)
-  EXPECT_EQ(usage.exit_code, 2);  // a usage error, not a bad-input error
+  EXPECT_EQ(usage.exit_code, 2);                           // a usage error, not a bad-input error
   EXPECT_NE(usage.err.find("--dataset"), std::string::npos);
   const CliResult help = runDsvio("info --help", "info_help");
   EXPECT_EQ(help.exit_code, 0);

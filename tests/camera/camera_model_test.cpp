@@ -43,8 +43,8 @@ TEST_P(CameraModelTest, ProjectJacobianMatchesFiniteDifferences) {
 
 TEST_P(CameraModelTest, DistortionJacobianMatchesFiniteDifferences) {
   const CameraModel cam(GetParam());
-  for (const Eigen::Vector2d& xy : {Eigen::Vector2d(0.4, -0.3), Eigen::Vector2d(-0.6, 0.35),
-                                    Eigen::Vector2d(0.05, 0.0)}) {
+  for (const Eigen::Vector2d& xy :
+       {Eigen::Vector2d(0.4, -0.3), Eigen::Vector2d(-0.6, 0.35), Eigen::Vector2d(0.05, 0.0)}) {
     Eigen::Matrix2d J;
     cam.normalizedToPixel(xy, &J);
     const auto J_num = test::numericJacobian<2, 2>(

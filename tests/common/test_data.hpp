@@ -24,8 +24,7 @@ inline std::optional<std::filesystem::path> eurocDir(const std::string& name) {
 }
 
 inline std::optional<std::filesystem::path> sharedDataDir() {
-  const std::filesystem::path root =
-      testPath("DSVIO_SHARED_DATA_DIR", DSVIO_TEST_SHARED_DATA_DIR);
+  const std::filesystem::path root = testPath("DSVIO_SHARED_DATA_DIR", DSVIO_TEST_SHARED_DATA_DIR);
   if (!std::filesystem::exists(root)) return std::nullopt;
   return root;
 }
@@ -51,7 +50,8 @@ inline std::filesystem::path scratchDir(const std::string& test_name) {
 
 }  // namespace dsvio::test
 
-#define DSVIO_REQUIRE_EUROC(var, name)                                                     \
-  const auto var##_opt = ::dsvio::test::eurocDir(name);                                     \
-  if (!var##_opt) GTEST_SKIP() << "real EuRoC subset " << name << " not available (../shared/data absent)"; \
+#define DSVIO_REQUIRE_EUROC(var, name)                                                        \
+  const auto var##_opt = ::dsvio::test::eurocDir(name);                                       \
+  if (!var##_opt)                                                                             \
+    GTEST_SKIP() << "real EuRoC subset " << name << " not available (../shared/data absent)"; \
   const std::filesystem::path var = *var##_opt
