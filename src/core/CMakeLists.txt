@@ -1,3 +1,3 @@
 dsvio_layer(core
-  SOURCES status.cpp time.cpp rotation.cpp log.cpp text_file.cpp
+  SOURCES status.cpp time.cpp rotation.cpp log.cpp text_file.cpp pose_interpolation.cpp
   DEPS Eigen3::Eigen spdlog::spdlog fmt::fmt)

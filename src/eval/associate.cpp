@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <string>
 
+#include "core/pose_interpolation.hpp"
+
 namespace dsvio::eval {
 namespace {
 
@@ -29,12 +31,7 @@ Status checkIncreasing(const std::vector<StampedPose>& poses, const char* name) 
 
 Pose interpolatePose(const StampedPose& a, const StampedPose& b, TimeNs t_ns) {
   if (b.t_ns <= a.t_ns) return a.pose;
-  // Fraction from integer ns differences: exact for any epoch.
-  const double f = static_cast<double>(t_ns - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
-  Pose p;
-  p.p_IinG = (1.0 - f) * a.pose.p_IinG + f * b.pose.p_IinG;
-  p.q_ItoG = a.pose.q_ItoG.normalized().slerp(f, b.pose.q_ItoG.normalized()).normalized();
-  return p;
+  return dsvio::interpolatePose(a.pose, b.pose, interpolationFraction(a.t_ns, b.t_ns, t_ns));
 }
 
 Expected<std::vector<PosePair>> associate(const std::vector<StampedPose>& estimate,

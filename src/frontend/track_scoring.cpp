@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <map>
 
+#include "core/pose_interpolation.hpp"
 #include "frontend/stereo_geometry.hpp"
 
 namespace dsvio::frontend {
@@ -151,11 +152,7 @@ std::optional<Pose> interpolateGroundTruth(const std::vector<GroundTruthState>& 
   const GroundTruthState& b = *it;
   const GroundTruthState& a = *(it - 1);
   if (b.t_ns - a.t_ns > max_gap_ns) return std::nullopt;
-  const double alpha = static_cast<double>(t_ns - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
-  Pose p;
-  p.p_IinG = (1.0 - alpha) * a.pose.p_IinG + alpha * b.pose.p_IinG;
-  p.q_ItoG = a.pose.q_ItoG.normalized().slerp(alpha, b.pose.q_ItoG.normalized());
-  return p;
+  return interpolatePose(a.pose, b.pose, interpolationFraction(a.t_ns, b.t_ns, t_ns));
 }
 
 }  // namespace dsvio::frontend

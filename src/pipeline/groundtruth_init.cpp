@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/pose_interpolation.hpp"
 #include "core/rotation.hpp"
 
 namespace dsvio::pipeline {
@@ -36,11 +37,10 @@ Expected<GroundTruthState> interpolateGroundTruth(const std::vector<GroundTruthS
   if (hi->t_ns == t_ns) return *hi;
   const GroundTruthState& a = *(hi - 1);
   const GroundTruthState& b = *hi;
-  const double s = static_cast<double>(t_ns - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
+  const double s = interpolationFraction(a.t_ns, b.t_ns, t_ns);
   GroundTruthState out;
   out.t_ns = t_ns;
-  out.pose.p_IinG = (1.0 - s) * a.pose.p_IinG + s * b.pose.p_IinG;
-  out.pose.q_ItoG = a.pose.q_ItoG.normalized().slerp(s, b.pose.q_ItoG.normalized()).normalized();
+  out.pose = interpolatePose(a.pose, b.pose, s);
   out.v_IinG = lerpOptional(a.v_IinG, b.v_IinG, s);
   out.b_g = lerpOptional(a.b_g, b.b_g, s);
   out.b_a = lerpOptional(a.b_a, b.b_a, s);
