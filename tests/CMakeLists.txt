@@ -29,7 +29,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(camera)
-foreach(layer io sim frontend estimator pipeline eval apps robustness)
+foreach(layer io sim frontend estimator pipeline eval apps robustness rosbag)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
