@@ -1,7 +1,8 @@
-// `dsvio run`: the odometry over a EuRoC ASL folder. IMU samples and stereo frames are merged in
-// time order into pipeline::Odometry; every pose is appended to a TUM file as it is produced
-// (flushed per line, so a killed run leaves a valid prefix); --json writes the run's statistics;
-// with ground truth in the dataset the ATE (se3 and posyaw alignment) is printed at the end.
+// `dsvio run`: the odometry over a EuRoC ASL folder or a ROS1 bag. IMU samples and stereo frames
+// are merged in time order into pipeline::Odometry; every pose is appended to a TUM file as it is
+// produced (flushed per line, so a killed run leaves a valid prefix); --json writes the run's
+// statistics; with ground truth in the dataset the ATE (se3 and posyaw alignment) is printed at the
+// end.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -61,14 +62,25 @@ nlohmann::ordered_json odometryJson(const pipeline::OdometryStats& s) {
           {"reset_events", resets}};
 }
 
-std::vector<StampedPose> groundTruthPoses(const io::EurocDataset& dataset) {
+// Frames and samples the run could not use, by cause (the fault-injection tests compare these).
+nlohmann::ordered_json skippedJson(const pipeline::OdometryStats& s, size_t decode_failures) {
+  return {{"imu_non_finite", s.imu_rejected_non_finite},
+          {"imu_out_of_order", s.imu_rejected_out_of_order},
+          {"frames_refused", s.frames_refused},
+          {"frames_decode_failed", decode_failures},
+          {"frames_without_imu", s.frames_without_imu},
+          {"frames_late", s.frames_late},
+          {"frames_failed", s.frames_failed}};
+}
+
+std::vector<StampedPose> groundTruthPoses(const io::StereoSequence& dataset) {
   std::vector<StampedPose> gt;
   gt.reserve(dataset.groundTruth().size());
   for (const auto& g : dataset.groundTruth()) gt.push_back({g.t_ns, g.pose});
   return gt;
 }
 
-void evaluateRun(const io::EurocDataset& dataset, RunResult* r) {
+void evaluateRun(const io::StereoSequence& dataset, RunResult* r) {
   if (dataset.groundTruth().empty()) {
     r->eval_problem = "the dataset has no ground truth";
     return;
@@ -91,9 +103,13 @@ void evaluateRun(const io::EurocDataset& dataset, RunResult* r) {
   r->ate_posyaw = std::move(*posyaw);
 }
 
-void buildJson(const RunOptions& o, const io::EurocDataset& dataset, RunResult* r) {
+void buildJson(const RunOptions& o, const io::StereoSequence& dataset, RunResult* r) {
   nlohmann::ordered_json& j = r->json;
-  j["dataset"] = o.dataset.string();
+  if (o.bag.bag.empty()) {
+    j["dataset"] = o.dataset.string();
+  } else {
+    j["bag"] = o.bag.bag.string();
+  }
   j["calibration"] = dataset.calibrationSource();
   j["config"] = o.config.empty() ? "built-in defaults (config/euroc.yaml)" : o.config.string();
   j["mode"] = o.mode;
@@ -122,6 +138,7 @@ void buildJson(const RunOptions& o, const io::EurocDataset& dataset, RunResult* 
   j["peak_rss_after_open_mb"] = r->peak_rss_after_open_mb;  // the dataset index (CSV parsing)
   j["rss_end_mb"] = r->rss_end_mb;
   j["decode_failures"] = r->decode_failures;
+  j["skipped"] = skippedJson(s, r->decode_failures);
   j["odometry"] = odometryJson(s);
   j["estimator"] = estimatorJson(r->estimator);
   if (r->ate_se3) {
@@ -147,6 +164,16 @@ std::string formatAteLines(const RunResult& r) {
   return buf;
 }
 
+Expected<std::unique_ptr<io::StereoSequence>> openInput(const RunOptions& o) {
+  if (!o.bag.bag.empty()) return openBagSequence(o.bag);
+  io::EurocOpenOptions open_options;
+  if (!o.calib.empty()) open_options.calibration.camchain = o.calib;
+  auto dataset = io::EurocDataset::open(o.dataset, open_options);
+  if (!dataset) return dataset.error();
+  return std::unique_ptr<io::StereoSequence>(
+      std::make_unique<io::EurocDataset>(std::move(*dataset)));
+}
+
 Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
   pipeline::OdometryConfig config;  // first: a bad config fails before any data is read
   if (!o.config.empty()) {
@@ -154,17 +181,16 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
     if (!loaded) return loaded.error();
     config = std::move(*loaded);
   }
-  io::EurocOpenOptions open_options;
-  if (!o.calib.empty()) open_options.calibration.camchain = o.calib;
-  auto dataset = io::EurocDataset::open(o.dataset, open_options);
-  if (!dataset) return dataset.error();
+  auto input = openInput(o);
+  if (!input) return input.error();
+  const io::StereoSequence* dataset = input->get();
   const double rss_after_open_mb = peakRssMb();  // io's CSV parsing peaks here on long files
-  if (dataset->frames().empty()) return makeError(o.dataset.string(), "no stereo frames");
+  if (dataset->size() == 0) return makeError(dataset->sourceName(), "no stereo frames");
   config.init = o.init;
   std::vector<GroundTruthState> gt;
   if (o.init == pipeline::InitMode::kGroundTruth) {
     if (dataset->groundTruth().empty()) {
-      return makeError(o.dataset.string(), "--init groundtruth: the dataset has no ground truth");
+      return makeError(dataset->sourceName(), "--init groundtruth: the input has no ground truth");
     }
     gt = dataset->groundTruth();
   }
@@ -203,7 +229,7 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
   ProgressLine progress(o.progress_label);
   size_t next_imu = 0;
   for (size_t k = 0; k < dataset->size(); ++k) {
-    const TimeNs t_imu = dataset->frames()[k].t_ns + shift;
+    const TimeNs t_imu = dataset->frameTime(k) + shift;
     for (; next_imu < imu.size() && imu[next_imu].t_ns <= t_imu; ++next_imu) {
       (void)odometry->pushImu(imu[next_imu]);  // refusals are counted in the stats
     }
@@ -269,7 +295,9 @@ int printConfig(const RunArgs& args) {
 
 int runRun(const RunArgs& args) {
   if (args.print_config) return printConfig(args);
-  if (args.options.dataset.empty()) return fail("--dataset is required");
+  if (args.options.dataset.empty() == args.options.bag.bag.empty()) {
+    return fail("give one input: --dataset DIR or --bag FILE");
+  }
   const auto result = runOdometryOnDataset(args.options);
   if (!result) return fail(result.message());
   const RunResult& r = *result;
@@ -320,8 +348,19 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--dataset,-d", args->options.dataset,
                   "EuRoC ASL folder (holding mav0/); required");
   cmd->add_option("--config,-c", args->options.config, "Pipeline configuration YAML");
+  cmd->add_option("--bag", args->options.bag.bag,
+                  "ROS1 bag (sensor_msgs/Image mono8, sensor_msgs/Imu) instead of --dataset; needs "
+                  "--calib");
+  cmd->add_option("--cam0-topic", args->options.bag.cam0_topic, "Left image topic of --bag")
+      ->capture_default_str();
+  cmd->add_option("--cam1-topic", args->options.bag.cam1_topic, "Right image topic of --bag")
+      ->capture_default_str();
+  cmd->add_option("--imu-topic", args->options.bag.imu_topic, "IMU topic of --bag")
+      ->capture_default_str();
   cmd->add_option("--calib", args->options.calib,
                   "Kalibr camchain-imucam.yaml (default: the dataset's sensor.yaml files)");
+  cmd->add_option("--imu-calib", args->options.bag.imu_yaml,
+                  "Kalibr imu.yaml for --bag (default: imu.yaml beside --calib)");
   cmd->add_option("--output,-o", args->options.output, "TUM trajectory file to write");
   cmd->add_option("--json", args->json, "Write the run statistics as JSON to FILE");
   cmd->add_option("--mode", args->options.mode, "Estimator: smsckf (stereo MSCKF baseline)")
@@ -338,6 +377,7 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
   cmd->add_flag("--print-config", args->print_config,
                 "Print the configuration (defaults, or --config over them) as YAML and exit");
   cmd->callback([args, &action] {
+    args->options.bag.camchain = args->options.calib;
     args->options.init = *pipeline::parseInitMode(args->init);  // checked by the validator
     action = [args] { return runRun(*args); };
   });

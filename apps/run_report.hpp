@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bag_input.hpp"
 #include "core/status.hpp"
 #include "eval/evaluate.hpp"
 #include "pipeline/odometry.hpp"
@@ -105,10 +106,11 @@ class ProgressLine {
 };
 
 struct RunOptions {
-  std::filesystem::path dataset;
-  std::filesystem::path config;  // empty: built-in defaults (= config/euroc.yaml)
-  std::filesystem::path calib;   // empty: the dataset's sensor.yaml files
-  std::filesystem::path output;  // TUM trajectory; empty: none
+  std::filesystem::path dataset;  // EuRoC ASL folder, or
+  BagInputOptions bag;            // a ROS1 bag (bag.bag not empty)
+  std::filesystem::path config;   // empty: built-in defaults (= config/euroc.yaml)
+  std::filesystem::path calib;    // empty: the dataset's sensor.yaml files
+  std::filesystem::path output;   // TUM trajectory; empty: none
   std::string mode = "smsckf";
   pipeline::InitMode init = pipeline::InitMode::kStatic;
   std::string progress_label = "dsvio run";
@@ -131,7 +133,8 @@ struct RunResult {
   nlohmann::ordered_json json;  // the --json document
 };
 
-// Runs the pipeline over the dataset; errors (one line) for a bad dataset, config or calibration.
+// Runs the pipeline over the dataset (or bag); errors (one line) for a bad dataset, config or
+// calibration.
 Expected<RunResult> runOdometryOnDataset(const RunOptions& options);
 
 // The ATE lines printed by run and demo ("ATE RMSE (se3): 0.034 m over 1180 poses ...").

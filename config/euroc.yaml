@@ -27,6 +27,11 @@ estimator:
     rotation_threshold_rad: 0.2618
     translation_threshold_m: 0.4
     tracking_rate_threshold: 0.5
+  keyframe:
+    min_parallax_px: 10.0  # mean parallax to the last keyframe (VINS-Mono: 10 px at focal 460)
+    min_tracked_features: 50
+    compensate_rotation: true
+    clones_per_removal: 2
   triangulation:
     min_observations: 2  # clones
     min_parallax_rad: 0.01
@@ -61,6 +66,12 @@ init:
     sigma_accel_bias_mps2: 0.02
     sigma_unknown_gyro_bias_radps: 0.05  # biases zero
     sigma_unknown_accel_bias_mps2: 0.1
+attitude:
+  mode: off  # DS-VIO stage-1 coupling
+  gate_mps2: 0.5  # skip | |a_m| - g | above
+  motion_sigma_mps2: 0.1
+  inflation: 1.0  # var += inflation * | |a_m|^2 - g^2 |
+  every_n_samples: 1
 buffer:
   max_imu_buffer_s: 1.0
   max_pending_frames: 20

@@ -17,6 +17,7 @@
 #include "core/types.hpp"
 #include "io/calibration_yaml.hpp"
 #include "io/image_file.hpp"
+#include "io/stereo_sequence.hpp"
 #include "io/trajectory_io.hpp"
 
 namespace dsvio::io {
@@ -31,7 +32,7 @@ struct EurocOpenOptions {
   CalibrationFiles calibration;  // a Kalibr camchain here overrides the sensor.yaml files
 };
 
-class EurocDataset {
+class EurocDataset : public StereoSequence {
  public:
   // `dir` is the folder holding `mav0/`, or `mav0/` itself.
   static Expected<EurocDataset> open(const std::filesystem::path& dir);
@@ -41,25 +42,27 @@ class EurocDataset {
   const std::filesystem::path& mav0Dir() const { return mav0_; }
   // Stereo pairs in time order (frames present in both cameras).
   const std::vector<StereoFrame>& frames() const { return frames_; }
-  std::size_t size() const { return frames_.size(); }
+  std::size_t size() const override { return frames_.size(); }
+  TimeNs frameTime(std::size_t index) const override { return frames_[index].t_ns; }
+  std::string sourceName() const override { return mav0_.parent_path().string(); }
   std::size_t cam0Count() const { return cam0_count_; }  // rows of cam0/data.csv
   std::size_t cam1Count() const { return cam1_count_; }
   std::size_t cam0OnlyCount() const { return cam0_only_; }  // left out of frames()
   std::size_t cam1OnlyCount() const { return cam1_only_; }
 
-  const std::vector<ImuSample>& imu() const { return imu_; }
+  const std::vector<ImuSample>& imu() const override { return imu_; }
   // Empty when the dataset has none (then warnings() says so).
-  const std::vector<GroundTruthState>& groundTruth() const { return ground_truth_; }
+  const std::vector<GroundTruthState>& groundTruth() const override { return ground_truth_; }
   GroundTruthForm groundTruthForm() const { return ground_truth_form_; }
   const std::filesystem::path& groundTruthFile() const { return ground_truth_file_; }
 
-  const StereoRigCalibration& calibration() const { return calibration_; }
-  const std::string& calibrationSource() const { return calibration_source_; }
+  const StereoRigCalibration& calibration() const override { return calibration_; }
+  const std::string& calibrationSource() const override { return calibration_source_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
 
   // Decodes pair `index` as 8-bit grayscale. Errors name the file: missing, corrupt, or a size
   // that differs from the calibration's resolution.
-  Expected<StereoImages> loadStereo(std::size_t index) const;
+  Expected<StereoImages> loadStereo(std::size_t index) const override;
 
  private:
   EurocDataset() = default;

@@ -1,5 +1,5 @@
 # Pipeline layer (DESIGN.md §2): Odometry buffers and time-orders IMU and frames and runs the
 # frontend, then the estimator. It parses no files (the config schema is read by io).
 dsvio_layer(pipeline
-  SOURCES odometry_config.cpp groundtruth_init.cpp odometry.cpp visual_stillness.cpp
+  SOURCES attitude_coupling.cpp odometry_config.cpp groundtruth_init.cpp odometry.cpp visual_stillness.cpp
   DEPS dsvio_frontend dsvio_estimator dsvio_io dsvio_camera dsvio_core)

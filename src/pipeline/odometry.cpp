@@ -23,6 +23,15 @@ double msSince(Clock::time_point t0) {
 
 std::string sec(TimeNs t_ns) { return formatNsAsSeconds(t_ns) + " s"; }
 
+estimator::DynamicInitRig dynamicInitRig(const estimator::MsckfConfig& m) {
+  estimator::DynamicInitRig r;
+  r.T_C0toI = m.T_C0toI;
+  r.T_C0toC1 = m.T_C0toC1;
+  r.imu_noise = m.imu_noise;
+  r.gravity_mps2 = m.gravity_mps2;
+  return r;
+}
+
 }  // namespace
 
 Expected<Odometry> Odometry::create(const StereoRigCalibration& rig, const OdometryConfig& config,
@@ -54,7 +63,17 @@ Odometry::Odometry(const StereoRigCalibration& rig, const OdometryConfig& config
         return c;
       }()),
       visual_still_(config.static_init_images, meanFocalPx(rig)),
+      dynamic_init_(config.dynamic_init, dynamicInitRig(estimator_.config())),
+      attitude_(config.attitude, estimator_.config().imu_noise, config.msckf.gravity_mps2),
       ground_truth_(std::move(ground_truth)) {}
+
+bool Odometry::usesStaticInit() const {
+  return config_.init == InitMode::kStatic || config_.init == InitMode::kAuto;
+}
+
+bool Odometry::usesDynamicInit() const {
+  return config_.init == InitMode::kDynamic || config_.init == InitMode::kAuto;
+}
 
 Status Odometry::pushImu(const ImuSample& sample) {
   if (!sample.w_radps.allFinite() || !sample.a_mps2.allFinite()) {
@@ -130,10 +149,20 @@ void Odometry::consumeImu(const ImuSample& sample) {
   const auto t0 = Clock::now();
   if (estimator_.initialized()) {
     const Status st = estimator_.propagate(sample);
-    if (!st) logger()->debug("{}", st.message());
-  } else if (config_.init == InitMode::kStatic) {
-    const Status st = static_init_.addImu(sample);
-    if (!st) logger()->debug("{}", st.message());
+    if (st) {
+      attitude_.afterImu(estimator_, sample);
+    } else {
+      logger()->debug("{}", st.message());
+    }
+  } else {
+    if (usesStaticInit()) {
+      const Status st = static_init_.addImu(sample);
+      if (!st) logger()->debug("{}", st.message());
+    }
+    if (usesDynamicInit()) {
+      const Status st = dynamic_init_.addImu(sample);
+      if (!st) logger()->debug("{}", st.message());
+    }
   }
   pending_estimator_ms_ += msSince(t0);
   if (tracker_imu_.size() >= kMaxTrackerImu) {
@@ -179,8 +208,9 @@ void Odometry::processFrame(PendingFrame frame) {
   ++stats_.frames_tracked;
   out.features_tracked = static_cast<int>(measurements->features.size());
 
-  if (!estimator_.initialized() && config_.init == InitMode::kStatic) {
-    visual_still_.addFrame(*measurements);
+  if (!estimator_.initialized()) {
+    if (usesStaticInit()) visual_still_.addFrame(*measurements);
+    if (usesDynamicInit()) dynamic_init_.addFrame(*measurements);
   }
   t0 = Clock::now();
   bool frame_ok = estimator_.initialized() || tryInitialize(t);
@@ -190,6 +220,8 @@ void Odometry::processFrame(PendingFrame frame) {
       ++stats_.frames_failed;
       logger()->warn("odometry: {}", st.message());
       frame_ok = false;
+    } else {
+      attitude_.afterFrame(estimator_);
     }
     checkHealthAndReset(t);
   }
@@ -197,7 +229,7 @@ void Odometry::processFrame(PendingFrame frame) {
   pending_estimator_ms_ = 0.0;
   out.initialized = frame_ok && estimator_.initialized();
   if (out.initialized) {
-    out.init = config_.init;
+    out.init = current_init_;
     out.pose = estimator_.pose();
     out.v_IinG = estimator_.imuState().v_IinG;
     out.pose_covariance = estimator_.poseCovariance();
@@ -214,56 +246,105 @@ void Odometry::processFrame(PendingFrame frame) {
 }
 
 bool Odometry::tryInitialize(TimeNs t_ns) {
-  Status st;
   TimeNs t_state = t_ns;
-  if (config_.init == InitMode::kStatic) {
-    const auto r = static_init_.tryInitialize();
-    if (!r) {
-      stats_.last_init_message = r.message();
-      return false;
+  Status st;
+  InitMode used = config_.init;
+  switch (config_.init) {
+    case InitMode::kStatic:
+      st = initializeStatic(t_ns, &t_state);
+      break;
+    case InitMode::kDynamic:
+      st = initializeDynamic(t_ns, &t_state);
+      break;
+    case InitMode::kAuto: {
+      // A still period wins (it also gives the biases cleanly); otherwise start in motion.
+      st = initializeStatic(t_ns, &t_state);
+      used = InitMode::kStatic;
+      if (!st) {
+        const std::string why_not_static = stats_.last_init_message;
+        st = initializeDynamic(t_ns, &t_state);
+        used = InitMode::kDynamic;
+        if (!st) {
+          stats_.last_init_message =
+              "static: " + why_not_static + "; dynamic: " + stats_.last_init_message;
+        }
+      }
+      break;
     }
-    const StillnessVerdict images = visual_still_.judge(
-        r->t_ns - secToNs(config_.static_init.window_s), std::max(t_ns, r->t_ns));
-    if (!images.still) {
-      stats_.last_init_message = fmt::format(
-          "the IMU looks still ({:.2f} s) but the images move: {}", r->still_s, images.message());
-      return false;
-    }
-    t_state = r->t_ns;
-    st = estimator_.initialize(r->t_ns, r->q_GtoI, r->b_g, r->v_IinG, r->b_a, r->p_IinG, r->P0);
-    if (st) {
-      stats_.last_init_message =
-          fmt::format("static: {:.2f} s still, {}", r->still_s, images.message());
-    }
-  } else {
-    const auto x = groundTruthInitialState(ground_truth_, t_ns, config_.groundtruth_init);
-    if (!x) {
-      stats_.last_init_message = x.message();
-      return false;
-    }
-    st = estimator_.initialize(t_ns, x->q_GtoI, x->b_g, x->v_IinG, x->b_a, x->p_IinG, x->P0);
-    if (st) {
-      stats_.last_init_message =
-          std::string("groundtruth: pose") +
-          (x->velocity_from_positions ? ", velocity from positions" : ", velocity") +
-          (x->biases_known ? ", biases" : ", biases zero (not in the ground truth)");
-    }
+    case InitMode::kGroundTruth:
+      st = initializeFromGroundTruth(t_ns, &t_state);
+      break;
   }
-  if (!st) {
-    stats_.last_init_message = st.message();
-    logger()->warn("odometry: initialization failed: {}", st.message());
-    return false;
-  }
+  if (!st) return false;
   // The sample the state starts at gives the estimator its interpolation start.
   if (last_consumed_ && last_consumed_->t_ns == t_state) {
     (void)estimator_.propagate(*last_consumed_);
   }
   static_init_.clear();
   visual_still_.clear();
+  dynamic_init_.clear();
+  attitude_.onInitialized(estimator_);
+  current_init_ = used;
   ++stats_.initializations;
   if (!stats_.initialized_at_ns) stats_.initialized_at_ns = t_ns;
   logger()->info("odometry: initialized at {} ({})", sec(t_ns), stats_.last_init_message);
   return true;
+}
+
+// Records a failure of estimator_.initialize (a bad suggested state) and passes it on.
+Status Odometry::initializeStatic(TimeNs t_ns, TimeNs* t_state) {
+  const auto r = static_init_.tryInitialize();
+  if (!r) {
+    stats_.last_init_message = r.message();
+    return r.error();
+  }
+  const StillnessVerdict images =
+      visual_still_.judge(r->t_ns - secToNs(config_.static_init.window_s), std::max(t_ns, r->t_ns));
+  if (!images.still) {
+    stats_.last_init_message = fmt::format("the IMU looks still ({:.2f} s) but the images move: {}",
+                                           r->still_s, images.message());
+    return makeError(kWhere, stats_.last_init_message);
+  }
+  *t_state = r->t_ns;
+  const Status st =
+      estimator_.initialize(r->t_ns, r->q_GtoI, r->b_g, r->v_IinG, r->b_a, r->p_IinG, r->P0);
+  stats_.last_init_message =
+      st ? fmt::format("static: {:.2f} s still, {}", r->still_s, images.message()) : st.message();
+  if (!st) logger()->warn("odometry: initialization failed: {}", st.message());
+  return st;
+}
+
+Status Odometry::initializeDynamic(TimeNs t_ns, TimeNs* t_state) {
+  (void)t_ns;
+  const auto r = dynamic_init_.tryInitialize();
+  if (!r) {
+    stats_.last_init_message = r.message();
+    return r.error();
+  }
+  *t_state = r->t_ns;
+  const Status st =
+      estimator_.initialize(r->t_ns, r->q_GtoI, r->b_g, r->v_IinG, r->b_a, r->p_IinG, r->P0);
+  stats_.last_init_message = st ? "dynamic: " + r->summary : st.message();
+  if (!st) logger()->warn("odometry: initialization failed: {}", st.message());
+  return st;
+}
+
+Status Odometry::initializeFromGroundTruth(TimeNs t_ns, TimeNs* t_state) {
+  const auto x = groundTruthInitialState(ground_truth_, t_ns, config_.groundtruth_init);
+  if (!x) {
+    stats_.last_init_message = x.message();
+    return x.error();
+  }
+  *t_state = t_ns;
+  const Status st =
+      estimator_.initialize(t_ns, x->q_GtoI, x->b_g, x->v_IinG, x->b_a, x->p_IinG, x->P0);
+  stats_.last_init_message =
+      st ? std::string("groundtruth: pose") +
+               (x->velocity_from_positions ? ", velocity from positions" : ", velocity") +
+               (x->biases_known ? ", biases" : ", biases zero (not in the ground truth)")
+         : st.message();
+  if (!st) logger()->warn("odometry: initialization failed: {}", st.message());
+  return st;
 }
 
 void Odometry::checkHealthAndReset(TimeNs t_ns) {
@@ -277,6 +358,8 @@ void Odometry::resetFilter(TimeNs t_ns, const std::string& reason) {
   estimator_.reset();
   static_init_.clear();
   visual_still_.clear();
+  dynamic_init_.clear();
+  attitude_.onReset();
   ++stats_.resets;
   if (stats_.reset_events.size() < kMaxResetEvents) stats_.reset_events.push_back({t_ns, reason});
   logger()->warn("odometry: reset at {}: {}; re-initializing ({})", sec(t_ns), reason,

@@ -9,9 +9,14 @@
 //
 // Initialization (OdometryConfig::init): `static` waits for an IMU-detected still period
 // (estimator::StaticInitializer) that the images confirm (VisualStillness: an IMU cannot tell
-// rest from constant velocity); `groundtruth` takes the state from the ground truth given to
-// create() at the first frame inside its span. Until then frames are tracked (so features exist
-// at the start) but give outputs with initialized = false.
+// rest from constant velocity); `dynamic` starts in motion (estimator::DynamicInitializer: stereo
+// frames against IMU preintegration); `auto` takes static when a still period is detected, else
+// dynamic; `groundtruth` takes the state from the ground truth given to create() at the first frame
+// inside its span. Until then frames are tracked (so features exist at the start) but give outputs
+// with initialized = false.
+//
+// DS-VIO stage 1 (OdometryConfig::attitude, AttitudeCoupling) sees every IMU sample and frame
+// once the filter is initialized.
 //
 // Health (estimator::checkHealth after every frame: non-finite state, covariance not positive
 // semidefinite, position std above health.max_position_std_m, health.max_frames_without_update
@@ -40,9 +45,11 @@
 #include "camera/rig_calibration.hpp"
 #include "core/status.hpp"
 #include "core/types.hpp"
+#include "estimator/dynamic_initializer.hpp"
 #include "estimator/msckf_estimator.hpp"
 #include "estimator/static_initializer.hpp"
 #include "frontend/stereo_tracker.hpp"
+#include "pipeline/attitude_coupling.hpp"
 #include "pipeline/odometry_config.hpp"
 #include "pipeline/visual_stillness.hpp"
 
@@ -51,7 +58,7 @@ namespace dsvio::pipeline {
 struct OdometryOutput {
   TimeNs t_ns = 0;                    // frame time on the IMU clock
   bool initialized = false;           // false: no valid state (pose fields are not meaningful)
-  InitMode init = InitMode::kStatic;  // how the current state was initialized
+  InitMode init = InitMode::kStatic;  // how the current state was initialized (never kAuto)
   Pose pose;                          // q_ItoG (Hamilton), p_IinG
   Eigen::Vector3d v_IinG = Eigen::Vector3d::Zero();
   Eigen::Matrix<double, 6, 6> pose_covariance = Eigen::Matrix<double, 6, 6>::Zero();  // [δθ, p]
@@ -118,6 +125,13 @@ class Odometry {
   void consumeImu(const ImuSample& sample);
   void processFrame(PendingFrame frame);
   bool tryInitialize(TimeNs t_ns);
+  // One initialization method each: on success the estimator is initialized and *t_state is the
+  // state's time; on failure stats_.last_init_message says why.
+  Status initializeStatic(TimeNs t_ns, TimeNs* t_state);
+  Status initializeDynamic(TimeNs t_ns, TimeNs* t_state);
+  Status initializeFromGroundTruth(TimeNs t_ns, TimeNs* t_state);
+  bool usesStaticInit() const;
+  bool usesDynamicInit() const;
   void checkHealthAndReset(TimeNs t_ns);
   void resetFilter(TimeNs t_ns, const std::string& reason);
 
@@ -127,7 +141,10 @@ class Odometry {
   estimator::MsckfEstimator estimator_;
   estimator::StaticInitializer static_init_;
   VisualStillness visual_still_;
+  estimator::DynamicInitializer dynamic_init_;
+  AttitudeCoupling attitude_;
   std::vector<GroundTruthState> ground_truth_;
+  InitMode current_init_ = InitMode::kStatic;  // the method that gave the current state
 
   std::deque<ImuSample> imu_;  // pushed, not yet consumed
   std::deque<PendingFrame> frames_;

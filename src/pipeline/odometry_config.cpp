@@ -63,10 +63,16 @@ void addEstimator(io::ConfigSchema& s, OdometryConfig* c) {
   s.add(p + "chi2_probability", &m->chi2_probability);
   s.add(p + "max_frame_extrapolation_s", &m->max_frame_extrapolation_s);
   s.add(p + "max_imu_gap_s", &m->max_imu_gap_s, "longer gaps are bridged and counted");
-  s.add(p + "clone_policy", enumChoice(&m->clone_policy, {"smsckf"}));
+  s.add(p + "clone_policy", enumChoice(&m->clone_policy, {"smsckf", "keyframe"}));
   s.add(p + "smsckf.rotation_threshold_rad", &m->smsckf.rotation_threshold_rad);
   s.add(p + "smsckf.translation_threshold_m", &m->smsckf.translation_threshold_m);
   s.add(p + "smsckf.tracking_rate_threshold", &m->smsckf.tracking_rate_threshold);
+  estimator::KeyframePolicyConfig* k = &m->keyframe;
+  s.add(p + "keyframe.min_parallax_px", &c->keyframe_min_parallax_px,
+        "mean parallax to the last keyframe (VINS-Mono: 10 px at focal 460)");
+  s.add(p + "keyframe.min_tracked_features", &k->min_tracked_features);
+  s.add(p + "keyframe.compensate_rotation", &k->compensate_rotation);
+  s.add(p + "keyframe.clones_per_removal", &k->clones_per_removal);
   estimator::TriangulationConfig* t = &m->triangulation;
   s.add(p + "triangulation.min_observations", &t->min_observations, "clones");
   s.add(p + "triangulation.min_parallax_rad", &t->min_parallax_rad);
@@ -109,14 +115,26 @@ void addInit(io::ConfigSchema& s, OdometryConfig* c) {
 }  // namespace
 
 std::string toString(InitMode mode) {
-  return mode == InitMode::kGroundTruth ? "groundtruth" : "static";
+  switch (mode) {
+    case InitMode::kStatic:
+      return "static";
+    case InitMode::kGroundTruth:
+      return "groundtruth";
+    case InitMode::kDynamic:
+      return "dynamic";
+    case InitMode::kAuto:
+      return "auto";
+  }
+  return "static";
 }
 
 Expected<InitMode> parseInitMode(std::string_view name) {
-  if (name == "static") return InitMode::kStatic;
-  if (name == "groundtruth") return InitMode::kGroundTruth;
+  for (InitMode m :
+       {InitMode::kStatic, InitMode::kGroundTruth, InitMode::kDynamic, InitMode::kAuto}) {
+    if (name == toString(m)) return m;
+  }
   return makeError("--init", "unknown initialization mode '" + std::string(name) +
-                                 "' (available: static, groundtruth)");
+                                 "' (available: static, groundtruth, dynamic, auto)");
 }
 
 io::ConfigSchema configSchema(OdometryConfig* c) {
@@ -132,6 +150,13 @@ io::ConfigSchema configSchema(OdometryConfig* c) {
   s.add("health.max_frames_without_update", &c->health.max_frames_without_update,
         "starvation; 0: off");
   addInit(s, c);
+  s.add("attitude.mode", enumChoice(&c->attitude.mode, {"off", "cascade", "joint"}),
+        "DS-VIO stage-1 coupling");
+  s.add("attitude.gate_mps2", &c->attitude.gravity.gate_mps2, "skip | |a_m| - g | above");
+  s.add("attitude.motion_sigma_mps2", &c->attitude.gravity.motion_sigma_mps2);
+  s.add("attitude.inflation", &c->attitude.gravity.inflation,
+        "var += inflation * | |a_m|^2 - g^2 |");
+  s.add("attitude.every_n_samples", &c->attitude.gravity.every_n_samples);
   s.add("buffer.max_imu_buffer_s", &c->buffer.max_imu_buffer_s);
   s.add("buffer.max_pending_frames", &c->buffer.max_pending_frames);
   addTracker(s, &c->tracker);
@@ -166,6 +191,8 @@ estimator::MsckfConfig msckfConfigFor(const StereoRigCalibration& rig,
   const double f = meanFocalPx(rig);
   m.feature_sigma = config.feature_sigma_px / f;
   m.triangulation.max_reprojection = config.max_reprojection_px / f;
+  m.keyframe.min_parallax_normalized = config.keyframe_min_parallax_px / f;
+  m.gravity_update = config.attitude.gravity;
   return m;
 }
 

@@ -11,22 +11,25 @@
 
 #include "camera/rig_calibration.hpp"
 #include "core/status.hpp"
+#include "estimator/dynamic_initializer.hpp"
 #include "estimator/health.hpp"
 #include "estimator/msckf_config.hpp"
 #include "estimator/static_initializer.hpp"
 #include "frontend/tracker_config.hpp"
 #include "io/estimator_config.hpp"
+#include "pipeline/attitude_coupling.hpp"
 #include "pipeline/visual_stillness.hpp"
 
 namespace dsvio::pipeline {
 
-// How the filter gets its first state. (issue 6 adds motion-based modes; until then other names are
-// refused by parseInitMode.)
+// How the filter gets its first state.
 enum class InitMode {
   kStatic,       // IMU-detected still period: roll/pitch from gravity, gyro bias from the mean
   kGroundTruth,  // the dataset's ground truth at the first frame (for evaluation only)
+  kDynamic,      // in motion: stereo frames against IMU preintegration (DynamicInitializer)
+  kAuto,         // static when a still period is detected, else dynamic
 };
-std::string toString(InitMode mode);  // "static", "groundtruth"
+std::string toString(InitMode mode);  // "static", "groundtruth", "dynamic", "auto"
 Expected<InitMode> parseInitMode(std::string_view name);
 
 struct GroundTruthInitConfig {
@@ -57,6 +60,7 @@ struct BufferConfig {
 
 struct OdometryConfig {
   InitMode init = InitMode::kStatic;
+  AttitudeCouplingConfig attitude;  // DS-VIO stage 1 and how it couples to stage 2
   frontend::TrackerConfig tracker;
   // imu_noise, T_C0toI, T_C0toC1, feature_sigma and triangulation.max_reprojection are filled by
   // msckfConfigFor from the rig and the fields below.
@@ -64,10 +68,12 @@ struct OdometryConfig {
   ImuNoiseOverride imu_noise;
   double feature_sigma_px = 1.0;
   double max_reprojection_px = 4.58;
+  double keyframe_min_parallax_px = 10.0;  // keyframe policy, at cam0's focal length
   estimator::HealthConfig health;
   estimator::StaticInitConfig static_init;   // gravity_mps2 follows msckf.gravity_mps2
   VisualStillnessConfig static_init_images;  // the images must agree that the rig is still
   GroundTruthInitConfig groundtruth_init;
+  estimator::DynamicInitConfig dynamic_init;
   BufferConfig buffer;
 };
 
