@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libopencv-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libjxl-tools  # djxl, to unpack the real EuRoC subsets in ../shared/data
+  clang libclang-rt-14-dev lld  # scripts/test_sanitizers.sh and scripts/fuzz.sh (ASan, UBSan, libFuzzer)
   # Optional ROS1 layer (src/rosbag, ros/): bag reading/writing, the node, and roscore for its test.
   librosbag-storage-dev libroscpp-dev libsensor-msgs-dev libnav-msgs-dev libtf2-msgs-dev ros-core
 )
