@@ -1,0 +1,6 @@
+# Tests of the optional ROS1 layer (built only with it): the bag reader/writer, the CLI's --bag
+# paths and, when the node is built, the node against roscore on loopback.
+if(NOT TARGET dsvio_rosbag)
+  return()
+endif()
+dsvio_test(rosbag_test SOURCES bag_sequence_test.cpp DEPS dsvio_rosbag dsvio_io dsvio_ros1_bag_deps)
