@@ -4,23 +4,50 @@
 // (S-MSCKF's static initializer cannot). Stereo depth gives metric scale; the frames' relative
 // poses are compared against IMU preintegration.
 //
+// Method: each frame's features are triangulated by stereo (dynamic_init_vision); consecutive
+// frames give the left camera's relative motion (seeded 3-point RANSAC, then Gauss-Newton on the
+// reprojection errors); the chained poses over the last window_s and the IMU between them are
+// aligned (dynamic_init_alignment: gyro bias, then velocities, gravity and accelerometer bias with
+// |g| fixed). The state is reported at the newest frame with yaw fixed by the least rotation that
+// maps the estimated gravity onto -z of G, position at the first frame's IMU position as origin.
+// Refusals say why: too little data, a broken chain of relative poses, too little motion (a still
+// start is the static initializer's: auto falls back to it), a poor fit or an uncertain result.
+//
 // Interface used by pipeline::Odometry: addImu for every IMU sample, addFrame for every tracked
 // frame (IMU clock), then tryInitialize after each frame: the state at that frame's time, or an
 // error saying why not yet.
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cstdint>
+#include <deque>
+#include <optional>
 #include <string>
 
 #include "core/feature_measurements.hpp"
 #include "core/status.hpp"
 #include "core/types.hpp"
+#include "estimator/dynamic_init_vision.hpp"
 #include "estimator/msckf_types.hpp"
 
 namespace dsvio::estimator {
 
 struct DynamicInitConfig {
-  double window_s = 1.0;  // data used (frames spanning at least this)
+  double window_s = 1.0;         // data used (frames spanning at least this)
+  double max_frame_gap_s = 0.2;  // a longer gap between tracked frames breaks the chain
+  int min_frames = 5;
+  double min_travel_m = 0.05;  // largest camera displacement in the window: below it, refuse
+  double max_gravity_error_mps2 = 1.0;  // | |g free| - g |
+  double max_chi2_per_dof = 100.0;      // of the alignment fit
+  double max_tilt_sigma_rad = 0.035;    // refuse results less certain than this
+  double max_velocity_sigma_mps = 0.1;
+  double sigma_accel_bias_prior_mps2 = 0.1;
+  double sigma_gyro_bias_prior_radps = 0.1;
+  double sigma_position_m = 1e-3;  // suggested 1σ of the (arbitrary) origin and yaw
+  double sigma_yaw_rad = 1e-3;
+  double covariance_inflation = 1.0;  // multiplies the suggested covariance
+  std::uint64_t seed = 1;             // RANSAC
+  StereoVisionConfig vision;
 };
 
 // What the initializer needs of the rig and sensors.
@@ -40,7 +67,11 @@ struct DynamicInitResult {
   Eigen::Vector3d p_IinG = Eigen::Vector3d::Zero();
   Mat15 P0 = Mat15::Identity();  // suggested initial covariance
   double window_s = 0.0;         // span of the data used
-  std::string summary;           // one line for logs (frames used, residuals)
+  int frames = 0;
+  double travel_m = 0.0;           // largest displacement from the first frame
+  double gravity_free_mps2 = 0.0;  // |g| before it was fixed
+  double chi2_per_dof = 0.0;
+  std::string summary;  // one line for logs (frames used, residuals)
 };
 
 class DynamicInitializer {
@@ -53,8 +84,16 @@ class DynamicInitializer {
   void clear();
 
  private:
+  struct Entry {
+    StereoFrame frame;
+    std::optional<RelativePose> from_previous;  // empty: the chain breaks before this frame
+    std::string why_broken;
+  };
   DynamicInitConfig config_;
   DynamicInitRig rig_;
+  std::deque<ImuSample> imu_;
+  std::deque<Entry> frames_;
+  std::uint64_t frames_added_ = 0;  // seeds RANSAC per frame (deterministic)
 };
 
 }  // namespace dsvio::estimator

@@ -11,3 +11,8 @@ dsvio_test(estimator_test
     static_initializer_test.cpp health_test.cpp feature_map_test.cpp
     attitude_filter_test.cpp gravity_update_test.cpp keyframe_policy_test.cpp
   DEPS dsvio_estimator dsvio_test_sim_world)
+
+# The motion initializer (issue 6) in its own target: quick to build and run alone.
+dsvio_test(dynamic_init_test
+  SOURCES dynamic_init_test.cpp
+  DEPS dsvio_estimator dsvio_test_sim_world)
