@@ -66,6 +66,27 @@ init:
     sigma_accel_bias_mps2: 0.02
     sigma_unknown_gyro_bias_radps: 0.05  # biases zero
     sigma_unknown_accel_bias_mps2: 0.1
+  dynamic:
+    window_s: 1.0  # frames spanning at least this
+    max_frame_gap_s: 0.2  # a longer gap restarts the window
+    min_frames: 5
+    min_travel_m: 0.05  # less motion: refuse (a still start is static's)
+    max_gravity_error_mps2: 1.0  # | |g fit| - g |
+    max_chi2_per_dof: 100.0
+    max_tilt_sigma_rad: 0.035
+    max_velocity_sigma_mps: 0.1
+    sigma_accel_bias_prior_mps2: 0.1
+    sigma_gyro_bias_prior_radps: 0.1
+    sigma_position_m: 0.001
+    sigma_yaw_rad: 0.001
+    covariance_inflation: 1.0
+    seed: 1  # RANSAC
+    min_depth_m: 0.2
+    max_depth_m: 30.0
+    max_stereo_error_px: 2.3
+    inlier_threshold_px: 2.3
+    ransac_iterations: 120
+    min_inliers: 15
 attitude:
   mode: off  # DS-VIO stage-1 coupling
   gate_mps2: 0.5  # skip | |a_m| - g | above

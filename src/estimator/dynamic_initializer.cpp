@@ -34,7 +34,14 @@ GlobalState toGlobal(const Eigen::Vector3d& g_V, const Eigen::Matrix3d& R_ItoV,
 }  // namespace
 
 DynamicInitializer::DynamicInitializer(const DynamicInitConfig& config, const DynamicInitRig& rig)
-    : config_(config), rig_(rig) {}
+    : config_(config), rig_(rig) {
+  vision_.min_depth_m = config.min_depth_m;
+  vision_.max_depth_m = config.max_depth_m;
+  vision_.max_stereo_error = config.max_stereo_error_px / rig.focal_px;
+  vision_.inlier_threshold = config.inlier_threshold_px / rig.focal_px;
+  vision_.ransac_iterations = config.ransac_iterations;
+  vision_.min_inliers = config.min_inliers;
+}
 
 Status DynamicInitializer::addImu(const ImuSample& sample) {
   if (!sample.w_radps.allFinite() || !sample.a_mps2.allFinite()) {
@@ -56,7 +63,7 @@ Status DynamicInitializer::addImu(const ImuSample& sample) {
 
 void DynamicInitializer::addFrame(const FeatureMeasurements& frame) {
   Entry e;
-  e.frame = triangulateStereo(frame, rig_.T_C0toC1, config_.vision);
+  e.frame = triangulateStereo(frame, rig_.T_C0toC1, vision_);
   ++frames_added_;
   if (!frames_.empty() && frame.t_ns <= frames_.back().frame.t_ns) {
     return;  // out of order: ignored
@@ -67,7 +74,7 @@ void DynamicInitializer::addFrame(const FeatureMeasurements& frame) {
     e.why_broken = fmt::format("a {:.3f} s gap between frames",
                                nsToSec(frame.t_ns - frames_.back().frame.t_ns));
   } else {
-    auto rel = relativePose(frames_.back().frame, e.frame, rig_.T_C0toC1, config_.vision,
+    auto rel = relativePose(frames_.back().frame, e.frame, rig_.T_C0toC1, vision_,
                             config_.seed * 0x9E3779B97F4A7C15ULL + frames_added_);
     if (rel) {
       e.from_previous = *rel;

@@ -47,7 +47,13 @@ struct DynamicInitConfig {
   double sigma_yaw_rad = 1e-3;
   double covariance_inflation = 1.0;  // multiplies the suggested covariance
   std::uint64_t seed = 1;             // RANSAC
-  StereoVisionConfig vision;
+  // Stereo points and relative poses (dynamic_init_vision); pixel thresholds at rig focal_px.
+  double min_depth_m = 0.2;
+  double max_depth_m = 30.0;
+  double max_stereo_error_px = 2.3;
+  double inlier_threshold_px = 2.3;
+  int ransac_iterations = 120;
+  int min_inliers = 15;
 };
 
 // What the initializer needs of the rig and sensors.
@@ -56,6 +62,7 @@ struct DynamicInitRig {
   Eigen::Isometry3d T_C0toC1 = Eigen::Isometry3d::Identity();
   ImuNoise imu_noise;
   double gravity_mps2 = kDefaultGravity_mps2;
+  double focal_px = 458.0;  // converts the pixel thresholds to normalized coordinates
 };
 
 struct DynamicInitResult {
@@ -91,6 +98,7 @@ class DynamicInitializer {
   };
   DynamicInitConfig config_;
   DynamicInitRig rig_;
+  StereoVisionConfig vision_;
   std::deque<ImuSample> imu_;
   std::deque<Entry> frames_;
   std::uint64_t frames_added_ = 0;  // seeds RANSAC per frame (deterministic)

@@ -23,12 +23,13 @@ double msSince(Clock::time_point t0) {
 
 std::string sec(TimeNs t_ns) { return formatNsAsSeconds(t_ns) + " s"; }
 
-estimator::DynamicInitRig dynamicInitRig(const estimator::MsckfConfig& m) {
+estimator::DynamicInitRig dynamicInitRig(const estimator::MsckfConfig& m, double focal_px) {
   estimator::DynamicInitRig r;
   r.T_C0toI = m.T_C0toI;
   r.T_C0toC1 = m.T_C0toC1;
   r.imu_noise = m.imu_noise;
   r.gravity_mps2 = m.gravity_mps2;
+  r.focal_px = focal_px;
   return r;
 }
 
@@ -63,7 +64,7 @@ Odometry::Odometry(const StereoRigCalibration& rig, const OdometryConfig& config
         return c;
       }()),
       visual_still_(config.static_init_images, meanFocalPx(rig)),
-      dynamic_init_(config.dynamic_init, dynamicInitRig(estimator_.config())),
+      dynamic_init_(config.dynamic_init, dynamicInitRig(estimator_.config(), meanFocalPx(rig))),
       attitude_(config.attitude, estimator_.config().imu_noise, config.msckf.gravity_mps2),
       ground_truth_(std::move(ground_truth)) {}
 

@@ -110,6 +110,28 @@ void addInit(io::ConfigSchema& s, OdometryConfig* c) {
   s.add(p + "sigma_accel_bias_mps2", &g->sigma_accel_bias_mps2);
   s.add(p + "sigma_unknown_gyro_bias_radps", &g->sigma_unknown_gyro_bias_radps, "biases zero");
   s.add(p + "sigma_unknown_accel_bias_mps2", &g->sigma_unknown_accel_bias_mps2);
+  estimator::DynamicInitConfig* d = &c->dynamic_init;
+  p = "init.dynamic.";
+  s.add(p + "window_s", &d->window_s, "frames spanning at least this");
+  s.add(p + "max_frame_gap_s", &d->max_frame_gap_s, "a longer gap restarts the window");
+  s.add(p + "min_frames", &d->min_frames);
+  s.add(p + "min_travel_m", &d->min_travel_m, "less motion: refuse (a still start is static's)");
+  s.add(p + "max_gravity_error_mps2", &d->max_gravity_error_mps2, "| |g fit| - g |");
+  s.add(p + "max_chi2_per_dof", &d->max_chi2_per_dof);
+  s.add(p + "max_tilt_sigma_rad", &d->max_tilt_sigma_rad);
+  s.add(p + "max_velocity_sigma_mps", &d->max_velocity_sigma_mps);
+  s.add(p + "sigma_accel_bias_prior_mps2", &d->sigma_accel_bias_prior_mps2);
+  s.add(p + "sigma_gyro_bias_prior_radps", &d->sigma_gyro_bias_prior_radps);
+  s.add(p + "sigma_position_m", &d->sigma_position_m);
+  s.add(p + "sigma_yaw_rad", &d->sigma_yaw_rad);
+  s.add(p + "covariance_inflation", &d->covariance_inflation);
+  s.add(p + "seed", &d->seed, "RANSAC");
+  s.add(p + "min_depth_m", &d->min_depth_m);
+  s.add(p + "max_depth_m", &d->max_depth_m);
+  s.add(p + "max_stereo_error_px", &d->max_stereo_error_px);
+  s.add(p + "inlier_threshold_px", &d->inlier_threshold_px);
+  s.add(p + "ransac_iterations", &d->ransac_iterations);
+  s.add(p + "min_inliers", &d->min_inliers);
 }
 
 }  // namespace
