@@ -120,10 +120,14 @@ TEST(RunCli, MissingDatasetAndBadConfigFailWithOneLine) {
                               "run_typo"),
                      "typo.yaml:3: unknown key 'tracker.grid_colls' (did you mean "
                      "'tracker.grid_cols'?)");
-  expectOneLineError(runDsvio("run", "run_nodataset"), "--dataset is required");
-  const CliResult init = runDsvio("run --dataset x --init dynamic", "run_init");
+  expectOneLineError(runDsvio("run", "run_nodataset"),
+                     "give one input: --dataset DIR or --bag FILE");
+  expectOneLineError(runDsvio("run --dataset x --bag y.bag", "run_twoinputs"),
+                     "give one input: --dataset DIR or --bag FILE");
+  const CliResult init = runDsvio("run --dataset x --init moving", "run_init");
   EXPECT_EQ(init.exit_code, 2);
-  EXPECT_NE(init.err.find("unknown initialization mode 'dynamic' (available: static, groundtruth)"),
+  EXPECT_NE(init.err.find("unknown initialization mode 'moving' (available: static, groundtruth, "
+                          "dynamic, auto)"),
             std::string::npos)
       << init.err;
   EXPECT_EQ(runDsvio("run --dataset x --mode dsvio", "run_mode").exit_code, 2);

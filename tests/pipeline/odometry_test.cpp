@@ -389,10 +389,15 @@ TEST(Odometry, CreateRefusesGroundTruthModeWithoutGroundTruthAndUnknownModes) {
   const auto odo = Odometry::create(smallRig(), config);
   ASSERT_FALSE(odo.isOk());
   EXPECT_NE(odo.message().find("needs ground truth"), std::string::npos) << odo.message();
-  const auto mode = parseInitMode("dynamic");
+  const auto mode = parseInitMode("moving");
   ASSERT_FALSE(mode.isOk());
   EXPECT_EQ(mode.message(),
-            "--init: unknown initialization mode 'dynamic' (available: static, groundtruth)");
+            "--init: unknown initialization mode 'moving' (available: static, groundtruth, "
+            "dynamic, auto)");
+  for (InitMode m :
+       {InitMode::kStatic, InitMode::kGroundTruth, InitMode::kDynamic, InitMode::kAuto}) {
+    EXPECT_EQ(*parseInitMode(toString(m)), m);
+  }
   EXPECT_EQ(*parseInitMode("groundtruth"), InitMode::kGroundTruth);
   EXPECT_EQ(toString(*parseInitMode("static")), "static");
   config.tracker.patch_size_px = 10;  // even: the tracker refuses it
