@@ -13,6 +13,9 @@ dsvio_layer(sim
     photometric.cpp
     asl_writer.cpp
     simulate.cpp
+    faults_spec.cpp
+    faults_filter.cpp
+    faults_work.cpp
   DEPS
     dsvio_io
     dsvio_camera
