@@ -75,7 +75,7 @@ init:
     max_chi2_per_dof: 100.0
     max_tilt_sigma_rad: 0.035
     max_velocity_sigma_mps: 0.1
-    sigma_accel_bias_prior_mps2: 0.1
+    sigma_accel_bias_prior_mps2: 0.05
     sigma_gyro_bias_prior_radps: 0.1
     sigma_position_m: 0.001
     sigma_yaw_rad: 0.001

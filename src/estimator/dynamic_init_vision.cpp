@@ -121,6 +121,85 @@ bool gaussNewtonStep(const Normal& ne, Eigen::Matrix3d* R, Eigen::Vector3d* t) {
   return true;
 }
 
+struct TwoViewResult {
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+  Eigen::Matrix<double, 6, 6> cov;
+  double rms = 0.0;
+};
+
+// Two-view bundle adjustment: the pose and every point (in A's left camera, from its stereo
+// triangulation) against all four observations of each point, points eliminated by the Schur
+// complement. The maximum-likelihood motion: unlike the fixed-point fits, the stereo depth errors
+// do not bias it.
+TwoViewResult twoViewAdjustment(const std::vector<const Match*>& set, Eigen::Matrix3d R,
+                                Eigen::Vector3d t, const Eigen::Isometry3d& T_C0toC1,
+                                int iterations) {
+  const Eigen::Matrix3d R01 = T_C0toC1.linear();
+  const Eigen::Vector3d t01 = T_C0toC1.translation();
+  std::vector<Eigen::Vector3d> X(set.size());
+  for (size_t i = 0; i < set.size(); ++i) X[i] = set[i]->a->X_C0;
+  using M36 = Eigen::Matrix<double, 3, 6>;
+  using M6 = Eigen::Matrix<double, 6, 6>;
+  using V6 = Eigen::Matrix<double, 6, 1>;
+  M6 S = M6::Identity();
+  double ssr = 0.0;
+  int used = 0;
+  for (int it = 0; it <= iterations; ++it) {
+    S.setZero();
+    V6 b = V6::Zero();
+    ssr = 0.0;
+    used = 0;
+    std::vector<Eigen::Matrix3d> Hpp_inv(set.size());
+    std::vector<M36> Hpx(set.size());
+    std::vector<Eigen::Vector3d> gp(set.size());
+    std::vector<bool> ok(set.size(), false);
+    for (size_t i = 0; i < set.size(); ++i) {
+      const Match& m = *set[i];
+      const Eigen::Vector3d XA1 = R01 * X[i] + t01;
+      const Eigen::Vector3d XB = R * X[i] + t;
+      const Eigen::Vector3d XB1 = R01 * XB + t01;
+      if (X[i].z() <= 0 || XA1.z() <= 0 || XB.z() <= 0 || XB1.z() <= 0) continue;
+      Eigen::Matrix<double, 8, 1> r;
+      r << m.a->xy0 - project(X[i]), m.a->xy1 - project(XA1), m.b->xy0 - project(XB),
+          m.b->xy1 - project(XB1);
+      Eigen::Matrix<double, 8, 3> Jp;
+      Jp << projectJacobian(X[i]), projectJacobian(XA1) * R01, projectJacobian(XB) * R,
+          projectJacobian(XB1) * R01 * R;
+      M36 dXB;
+      dXB << -skew(R * X[i]), Eigen::Matrix3d::Identity();
+      Eigen::Matrix<double, 8, 6> Jx = Eigen::Matrix<double, 8, 6>::Zero();
+      Jx.middleRows<2>(4) = projectJacobian(XB) * dXB;
+      Jx.middleRows<2>(6) = projectJacobian(XB1) * R01 * dXB;
+      const Eigen::Matrix3d Hpp = Jp.transpose() * Jp + 1e-12 * Eigen::Matrix3d::Identity();
+      Hpp_inv[i] = Hpp.inverse();
+      Hpx[i] = Jp.transpose() * Jx;
+      gp[i] = Jp.transpose() * r;
+      ok[i] = true;
+      S += Jx.transpose() * Jx - Hpx[i].transpose() * Hpp_inv[i] * Hpx[i];
+      b += Jx.transpose() * r - Hpx[i].transpose() * Hpp_inv[i] * gp[i];
+      ssr += r.squaredNorm();
+      ++used;
+    }
+    if (it == iterations || used < 3) break;
+    const V6 dx = (S + 1e-12 * M6::Identity()).ldlt().solve(b);
+    if (!dx.allFinite()) break;
+    for (size_t i = 0; i < set.size(); ++i) {
+      if (ok[i]) X[i] += Hpp_inv[i] * (gp[i] - Hpx[i] * dx);
+    }
+    R = orthonormalize(expSO3(dx.head<3>()) * R);
+    t += dx.tail<3>();
+  }
+  TwoViewResult out;
+  out.R = R;
+  out.t = t;
+  // 8 residuals and 3 unknowns per point, 6 for the pose.
+  const int dof = std::max(1, 5 * used - 6);
+  out.cov = (ssr / dof) * S.inverse();
+  out.rms = std::sqrt(ssr / std::max(1, 8 * used));
+  return out;
+}
+
 }  // namespace
 
 StereoFrame triangulateStereo(const FeatureMeasurements& frame, const Eigen::Isometry3d& T_C0toC1,
@@ -239,16 +318,20 @@ Expected<RelativePose> relativePose(const StereoFrame& a, const StereoFrame& b,
     if (it == config.refine_iterations) break;
     if (!gaussNewtonStep(ne, &R, &t)) return makeError(kWhere, "degenerate relative pose");
   }
-  const double ssr = ne.ssr;
-  const int m_res = ne.residuals;
-  const Eigen::Matrix<double, 6, 6> H = ne.H;
-  out.R_AtoB = R;
-  out.p_AinB = t;
-  out.inliers = inliers;
-  const double sigma2 = ssr / std::max(1, m_res - 6);
-  out.rms = std::sqrt(ssr / std::max(1, m_res));
-  // The two directions share each point's depth error: count each match once.
-  out.cov = 2.0 * sigma2 * H.inverse();
+  std::vector<const Match*> in;
+  for (const Match& m : matches) {
+    if (matchError(m, R, t) < config.inlier_threshold) in.push_back(&m);
+  }
+  if (static_cast<int>(in.size()) < config.min_inliers) {
+    return makeError(kWhere, fmt::format("{} inliers after refinement of {} (need {})", in.size(),
+                                         out.common, config.min_inliers));
+  }
+  const TwoViewResult ba = twoViewAdjustment(in, R, t, T_C0toC1, config.bundle_iterations);
+  out.R_AtoB = ba.R;
+  out.p_AinB = ba.t;
+  out.inliers = static_cast<int>(in.size());
+  out.rms = ba.rms;
+  out.cov = ba.cov;
   return out;
 }
 

@@ -1,6 +1,7 @@
 // The visual half of the motion initializer: metric 3D points from one stereo frame, and the rigid
 // motion of the left camera between two stereo frames (3-point RANSAC on the stereo points, then
-// Gauss-Newton on the reprojection errors in both directions and both cameras of each frame).
+// Gauss-Newton on the reprojection errors in both directions and both cameras of each frame, then a
+// two-view bundle adjustment with the points free, which the stereo depth errors do not bias).
 // Coordinates are normalized undistorted (FeatureMeasurements); results are metric (stereo
 // baseline).
 #pragma once
@@ -35,6 +36,7 @@ struct StereoVisionConfig {
   int ransac_iterations = 120;
   int min_inliers = 15;
   int refine_iterations = 6;
+  int bundle_iterations = 4;  // two-view bundle adjustment (points free) after the fits
 };
 
 // Points of `frame` whose left and right rays meet at a plausible depth.

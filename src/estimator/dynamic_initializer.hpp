@@ -41,7 +41,8 @@ struct DynamicInitConfig {
   double max_chi2_per_dof = 100.0;      // of the alignment fit
   double max_tilt_sigma_rad = 0.035;    // refuse results less certain than this
   double max_velocity_sigma_mps = 0.1;
-  double sigma_accel_bias_prior_mps2 = 0.1;
+  double sigma_accel_bias_prior_mps2 =
+      0.05;  // barely observable in a 1 s window: the prior matters
   double sigma_gyro_bias_prior_radps = 0.1;
   double sigma_position_m = 1e-3;  // suggested 1σ of the (arbitrary) origin and yaw
   double sigma_yaw_rad = 1e-3;

@@ -172,7 +172,7 @@ TEST(DynamicInitializer, RecoversGravityAndVelocityOnMovingStarts) {
                    << "speed " << speed << " seed " << seed << ": " << o.result->summary);
       EXPECT_LT(o.gravity_error_deg, 1.0);
       EXPECT_LT(o.velocity_error_mps, 0.05);
-      EXPECT_LT(o.gyro_bias_error, 0.01);
+      EXPECT_LT(o.gyro_bias_error, 0.004);
       // The suggested covariance covers the errors (4σ; tilt σ excludes the yaw direction).
       const Mat15& P = o.result->P0;
       const Eigen::Vector3d up_I = jplToRot(o.result->q_GtoI).col(2);

@@ -5,3 +5,8 @@ dsvio_test(pipeline_test
   DEPS dsvio_pipeline dsvio_sim dsvio_eval dsvio_io)
 # config_test reads the shipped config/euroc.yaml.
 target_compile_definitions(pipeline_test PRIVATE DSVIO_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Initialization in motion (issue 6): rendered moving/still starts and the real MH_01 subset.
+dsvio_test(dynamic_init_pipeline_test
+  SOURCES dynamic_init_pipeline_test.cpp dataset_runner.cpp
+  DEPS dsvio_pipeline dsvio_sim dsvio_eval dsvio_io)
