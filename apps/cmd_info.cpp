@@ -1,5 +1,7 @@
 // `dsvio info`: what a EuRoC ASL dataset holds (stereo frames, IMU, ground truth, calibration) and
 // what is wrong with it, as text or JSON on stdout. Reading and checks are io's; this file formats.
+// `dsvio info --bag`: a ROS1 bag's topics and, with --calib, its stereo frames and IMU as
+// `dsvio run --bag` would read them.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -12,12 +14,18 @@
 #include "commands.hpp"
 #include "io/dataset_summary.hpp"
 #include "io/euroc_dataset.hpp"
+#ifdef DSVIO_HAVE_ROSBAG
+#include "rosbag/bag_sequence.hpp"
+#include "rosbag/bag_summary.hpp"
+#endif
 
 namespace dsvio::app {
 namespace {
 
 struct InfoArgs {
   std::filesystem::path dataset;
+  std::filesystem::path bag;
+  std::string cam0_topic = "/cam0/image_raw", cam1_topic = "/cam1/image_raw", imu_topic = "/imu0";
   std::filesystem::path calib;
   std::filesystem::path imu_calib;
   bool json = false;
@@ -136,7 +144,89 @@ std::string toText(const io::DatasetSummary& s) {
   return o.str();
 }
 
+#ifdef DSVIO_HAVE_ROSBAG
+int runBagInfo(const InfoArgs& args) {
+  const auto summary = bag::summarizeBag(args.bag);
+  if (!summary) {
+    std::cerr << "dsvio: error: " << summary.message() << "\n";
+    return 1;
+  }
+  nlohmann::ordered_json j;
+  j["bag"] = args.bag.string();
+  j["file_bytes"] = summary->file_bytes;
+  j["version"] = summary->version;
+  j["messages"] = summary->messages;
+  j["start_ns"] = summary->first_ns;
+  j["end_ns"] = summary->last_ns;
+  j["topics"] = nlohmann::ordered_json::array();
+  for (const bag::TopicSummary& t : summary->topics) {
+    j["topics"].push_back({{"topic", t.topic},
+                           {"type", t.datatype},
+                           {"messages", t.messages},
+                           {"start_ns", t.first_ns},
+                           {"end_ns", t.last_ns}});
+  }
+  std::ostringstream o;
+  o << "bag            " << args.bag.string() << " (" << fmt("%.1f MB", summary->file_bytes / 1e6)
+    << ", v" << summary->version / 100 << "." << summary->version % 100 << ", " << summary->messages
+    << " messages, " << fmt("%.3f s", nsToSec(summary->last_ns - summary->first_ns)) << ")\n";
+  for (const bag::TopicSummary& t : summary->topics) {
+    o << "  " << t.topic << "  " << t.datatype << "  " << t.messages << " messages, "
+      << fmt("%.3f s", nsToSec(t.last_ns - t.first_ns)) << "\n";
+  }
+  if (!args.calib.empty()) {
+    // What `dsvio run --bag` would read: the topics, paired frames and IMU, checked.
+    bag::BagOpenOptions open;
+    open.bag = args.bag;
+    open.topics = {args.cam0_topic, args.cam1_topic, args.imu_topic};
+    open.calibration = {args.calib, args.imu_calib};
+    const auto seq = bag::BagSequence::open(open);
+    if (!seq) {
+      std::cerr << "dsvio: error: " << seq.message() << "\n";
+      return 1;
+    }
+    std::vector<TimeNs> frame_ns, imu_ns;
+    for (std::size_t k = 0; k < (*seq)->size(); ++k) frame_ns.push_back((*seq)->frameTime(k));
+    for (const ImuSample& s : (*seq)->imu()) imu_ns.push_back(s.t_ns);
+    const io::StreamSummary frames = io::summarizeStream(frame_ns);
+    const io::StreamSummary imu = io::summarizeStream(imu_ns);
+    j["stereo_frames"] = streamJson(frames);
+    j["stereo_frames"]["cam0_images"] = (*seq)->cam0Count();
+    j["stereo_frames"]["cam1_images"] = (*seq)->cam1Count();
+    j["imu"] = streamJson(imu);
+    j["calibration"] = (*seq)->calibrationSource();
+    j["problems"] = (*seq)->warnings();
+    o << "stereo frames  " << frames.count << " (" << args.cam0_topic << " " << (*seq)->cam0Count()
+      << ", " << args.cam1_topic << " " << (*seq)->cam1Count() << "), "
+      << fmt("%.2f Hz", frames.rate_hz) << ", " << span(frames) << "\n";
+    o << "imu            " << imu.count << " samples on " << args.imu_topic << ", "
+      << fmt("%.2f Hz", imu.rate_hz) << ", " << span(imu) << ", largest gap "
+      << fmt("%.4f s", imu.max_gap_s) << "\n";
+    o << "calibration    " << (*seq)->calibrationSource() << "\n";
+    o << "problems       "
+      << ((*seq)->warnings().empty() ? "none found" : std::to_string((*seq)->warnings().size()))
+      << "\n";
+    for (const std::string& p : (*seq)->warnings()) o << "  - " << p << "\n";
+  }
+  if (args.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << o.str();
+  }
+  return 0;
+}
+#endif
+
 int runInfo(const InfoArgs& args) {
+  if (!args.bag.empty()) {
+#ifdef DSVIO_HAVE_ROSBAG
+    return runBagInfo(args);
+#else
+    std::cerr << "dsvio: error: " << args.bag.string()
+              << ": this dsvio was built without ROS bag support (librosbag-storage-dev)\n";
+    return 1;
+#endif
+  }
   io::EurocOpenOptions options;
   options.calibration.camchain = args.calib;
   options.calibration.imu_yaml = args.imu_calib;
@@ -165,14 +255,27 @@ void addInfoCommand(CLI::App& app, CommandAction& action) {
   cmd->footer(
       "Calibration: a Kalibr camchain-imucam.yaml given with --calib (its imu.yaml from\n"
       "--imu-calib or beside it), else the dataset's cam0/cam1/imu0 sensor.yaml files.\n"
-      "Example: dsvio info --dataset MH_01_easy --calib camchain-imucam.yaml --json");
-  cmd->add_option("--dataset,-d", args->dataset, "EuRoC ASL folder (holding mav0/, or mav0/)")
-      ->required();
+      "Example: dsvio info --dataset MH_01_easy --calib camchain-imucam.yaml --json\n"
+      "         dsvio info --bag MH_01_easy.bag --calib camchain-imucam.yaml");
+  CLI::Option* dataset =
+      cmd->add_option("--dataset,-d", args->dataset, "EuRoC ASL folder (holding mav0/, or mav0/)");
+  CLI::Option* bag = cmd->add_option("--bag", args->bag,
+                                     "ROS1 bag instead of --dataset (topics; with --calib, "
+                                     "the stereo frames and IMU as dsvio run reads them)");
+  dataset->excludes(bag);
+  cmd->add_option("--cam0-topic", args->cam0_topic, "Left image topic of --bag")->needs(bag);
+  cmd->add_option("--cam1-topic", args->cam1_topic, "Right image topic of --bag")->needs(bag);
+  cmd->add_option("--imu-topic", args->imu_topic, "IMU topic of --bag")->needs(bag);
   CLI::Option* calib = cmd->add_option("--calib", args->calib,
                                        "Kalibr camchain-imucam.yaml to use instead of sensor.yaml");
   cmd->add_option("--imu-calib", args->imu_calib, "Kalibr imu.yaml (with --calib)")->needs(calib);
   cmd->add_flag("--json", args->json, "Print the summary as JSON instead of text");
-  cmd->callback([args, &action] { action = [args] { return runInfo(*args); }; });
+  cmd->callback([args, dataset, bag, &action] {
+    if (dataset->count() == 0 && bag->count() == 0) {
+      throw CLI::RequiredError("--dataset or --bag");
+    }
+    action = [args] { return runInfo(*args); };
+  });
 }
 
 }  // namespace dsvio::app

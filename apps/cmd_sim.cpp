@@ -16,15 +16,20 @@
 #include <string>
 
 #include "commands.hpp"
+#include "io/euroc_dataset.hpp"
 #include "sim/photometric.hpp"
 #include "sim/profiles.hpp"
 #include "sim/simulate.hpp"
+#ifdef DSVIO_HAVE_ROSBAG
+#include "rosbag/bag_writer.hpp"
+#endif
 
 namespace dsvio::app {
 namespace {
 
 struct SimArgs {
   std::filesystem::path output;
+  std::filesystem::path bag;  // also as a ROS1 bag
   std::filesystem::path trajectory;
   std::string profile;
   double duration_s = 0.0;
@@ -88,7 +93,30 @@ class ProgressLine {
   std::chrono::steady_clock::time_point start_;
 };
 
+// The finished ASL folder, read back and written as a ROS1 bag: the bag holds exactly what the
+// folder's readers see (PNG pixels, CSV values), so both inputs give the same run.
+Expected<std::size_t> writeSimBag(const SimArgs& args) {
+#ifdef DSVIO_HAVE_ROSBAG
+  auto dataset = io::EurocDataset::open(args.output);
+  if (!dataset) return dataset.error();
+  bag::BagWriteOptions options;
+  options.overwrite = args.overwrite;
+  auto written = bag::writeBag(*dataset, args.bag, options);
+  if (!written) return written.error();
+  return written->frames;
+#else
+  return makeError(args.bag.string(),
+                   "this dsvio was built without ROS bag support (librosbag-storage-dev)");
+#endif
+}
+
 int runSim(const SimArgs& args) {
+#ifndef DSVIO_HAVE_ROSBAG
+  if (!args.bag.empty()) return fail(writeSimBag(args).message());  // before simulating
+#endif
+  if (!args.bag.empty() && !args.overwrite && std::filesystem::exists(args.bag)) {
+    return fail(args.bag.string() + ": exists (pass --overwrite to replace it)");
+  }
   sim::SimConfig cfg;
   cfg.trajectory_file = args.trajectory;
   cfg.profile = args.profile.empty() ? "mav" : args.profile;
@@ -119,10 +147,15 @@ int runSim(const SimArgs& args) {
   const auto summary = sim::simulate(
       cfg, args.output, [&](std::size_t done, std::size_t total) { progress.update(done, total); });
   if (!summary) return fail(summary.message());
+  if (!args.bag.empty()) {
+    auto bag_frames = writeSimBag(args);
+    if (!bag_frames) return fail(bag_frames.message());
+  }
   const double seconds = progress.seconds();
   if (args.json) {
     nlohmann::ordered_json j;
     j["output"] = args.output.string();
+    if (!args.bag.empty()) j["bag"] = args.bag.string();
     j["frames"] = summary->frames;
     j["imu_samples"] = summary->imu_samples;
     j["ground_truth_rows"] = summary->ground_truth_rows;
@@ -139,6 +172,8 @@ int runSim(const SimArgs& args) {
         "%s: %zu stereo frames, %zu IMU samples, %.2f s simulated in %.1f s (%.1f frames/s)\n",
         args.output.string().c_str(), summary->frames, summary->imu_samples, summary->duration_s,
         seconds, static_cast<double>(summary->frames) / std::max(seconds, 1e-9));
+    if (!args.bag.empty())
+      std::printf("%s: the same sequence as a ROS1 bag\n", args.bag.string().c_str());
   }
   return 0;
 }
@@ -155,6 +190,9 @@ std::string footer() {
       "  DIR/mav0/imu0/{data.csv,sensor.yaml}                      200 Hz, ADIS16448 noise\n"
       "  DIR/mav0/state_groundtruth_estimate0/data.csv             17 columns: p q v b_w b_a\n"
       "  DIR/camchain-imucam.yaml, DIR/imu.yaml (Kalibr), DIR/simulation.txt\n"
+      "  --bag FILE: also a ROS1 bag of the same data (/cam0/image_raw, /cam1/image_raw mono8,\n"
+      "  /imu0; header stamps = bag time); run it with --bag FILE --calib "
+      "DIR/camchain-imucam.yaml\n"
       "Rig: EuRoC MAV (pinhole + radtan, real intrinsics and extrinsics). Camera stamps lie on an\n"
       "exact 50 ms grid on IMU samples. The same options and seed give the same bytes.\n"
       "\n--photometric OPTIONS: ";
@@ -178,6 +216,8 @@ void addSimCommand(CLI::App& app, CommandAction& action) {
       "ground truth along a trajectory file or a built-in motion profile.");
   cmd->footer(footer());
   cmd->add_option("--output,-o", args->output, "Output folder DIR (must not exist)")->required();
+  cmd->add_option("--bag", args->bag,
+                  "Also write the sequence as a ROS1 bag FILE (needs the ROS bag layer)");
   CLI::Option* traj = cmd->add_option("--trajectory", args->trajectory,
                                       "TUM (or EuRoC CSV) trajectory to fly the rig along");
   cmd->add_option("--profile", args->profile,

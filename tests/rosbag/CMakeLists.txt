@@ -4,3 +4,11 @@ if(NOT TARGET dsvio_rosbag)
   return()
 endif()
 dsvio_test(rosbag_test SOURCES bag_sequence_test.cpp DEPS dsvio_rosbag dsvio_io dsvio_ros1_bag_deps)
+
+# The CLI's --bag paths (they need the dsvio binary).
+if(TARGET dsvio)
+  dsvio_test(rosbag_cli_test SOURCES bag_cli_test.cpp
+             DEPS dsvio_rosbag dsvio_io dsvio_ros1_bag_deps nlohmann_json::nlohmann_json)
+  target_compile_definitions(rosbag_cli_test PRIVATE DSVIO_EXE="$<TARGET_FILE:dsvio>")
+  add_dependencies(rosbag_cli_test dsvio)
+endif()
