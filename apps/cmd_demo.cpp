@@ -31,6 +31,7 @@ struct DemoArgs {
   fs::path output = "out/demo";
   double duration_s = 60.0;
   std::uint64_t seed = 0;
+  std::string mode = "dsvio";
 };
 
 int fail(const std::string& message) {
@@ -97,10 +98,11 @@ int runDemo(const DemoArgs& args) {
   RunOptions run;
   run.dataset = sequence;
   run.output = args.output / "trajectory.txt";
-  run.init = pipeline::InitMode::kGroundTruth;
+  run.estimator.mode = args.mode;
+  run.estimator.init = pipeline::InitMode::kGroundTruth;
   run.progress_label = "dsvio demo: run";
-  std::printf("dsvio demo: running the stereo MSCKF (smsckf, --init groundtruth) on %zu frames\n",
-              summary->frames);
+  std::printf("dsvio demo: running the VIO (--mode %s, --init groundtruth) on %zu frames\n",
+              args.mode.c_str(), summary->frames);
   std::fflush(stdout);
   auto result = runOdometryOnDataset(run);
   if (!result) return fail(result.message());
@@ -150,6 +152,9 @@ void addDemoCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--output,-o", args->output, "Output folder DIR")->capture_default_str();
   cmd->add_option("--duration", args->duration_s, "Seconds to simulate")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the simulation")->capture_default_str();
+  cmd->add_option("--mode", args->mode, "Estimator preset: smsckf or dsvio (as dsvio run)")
+      ->check(CLI::IsMember({"smsckf", "dsvio"}))
+      ->capture_default_str();
   cmd->callback([args, &action] { action = [args] { return runDemo(*args); }; });
 }
 

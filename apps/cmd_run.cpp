@@ -80,30 +80,8 @@ std::vector<StampedPose> groundTruthPoses(const io::StereoSequence& dataset) {
   return gt;
 }
 
-void evaluateRun(const io::StereoSequence& dataset, RunResult* r) {
-  if (dataset.groundTruth().empty()) {
-    r->eval_problem = "the dataset has no ground truth";
-    return;
-  }
-  if (r->trajectory.size() < eval::kMinPosesForAlignment) {
-    r->eval_problem = "too few poses to align";
-    return;
-  }
-  const auto gt = groundTruthPoses(dataset);
-  eval::EvalOptions options;
-  options.alignment.mode = eval::AlignMode::kSe3;
-  auto se3 = eval::evaluate(r->trajectory, gt, options);
-  options.alignment.mode = eval::AlignMode::kPosYaw;
-  auto posyaw = eval::evaluate(r->trajectory, gt, options);
-  if (!se3 || !posyaw) {
-    r->eval_problem = se3 ? posyaw.message() : se3.message();
-    return;
-  }
-  r->ate_se3 = std::move(*se3);
-  r->ate_posyaw = std::move(*posyaw);
-}
-
-void buildJson(const RunOptions& o, const io::StereoSequence& dataset, RunResult* r) {
+void buildJson(const RunOptions& o, const pipeline::OdometryConfig& config,
+               const io::StereoSequence& dataset, RunResult* r) {
   nlohmann::ordered_json& j = r->json;
   if (o.bag.bag.empty()) {
     j["dataset"] = o.dataset.string();
@@ -112,9 +90,11 @@ void buildJson(const RunOptions& o, const io::StereoSequence& dataset, RunResult
   }
   j["calibration"] = dataset.calibrationSource();
   j["config"] = o.config.empty() ? "built-in defaults (config/euroc.yaml)" : o.config.string();
-  j["mode"] = o.mode;
-  j["init"] = pipeline::toString(o.init);
-  if (o.init == pipeline::InitMode::kGroundTruth) {
+  j["mode"] = modeName(config);
+  j["attitude"] = pipeline::toString(config.attitude.mode);
+  j["clone_policy"] = toString(config.msckf.clone_policy);
+  j["init"] = pipeline::toString(config.init);
+  if (config.init == pipeline::InitMode::kGroundTruth) {
     j["init_note"] = "initial state taken from the dataset's ground truth (evaluation only)";
   }
   j["init_detail"] = r->odometry.last_init_message;
@@ -174,21 +154,102 @@ Expected<std::unique_ptr<io::StereoSequence>> openInput(const RunOptions& o) {
       std::make_unique<io::EurocDataset>(std::move(*dataset)));
 }
 
-Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
-  pipeline::OdometryConfig config;  // first: a bad config fails before any data is read
+AteResult evaluateTrajectory(const io::StereoSequence& sequence,
+                             const std::vector<StampedPose>& trajectory) {
+  AteResult a;
+  if (sequence.groundTruth().empty()) {
+    a.problem = "the dataset has no ground truth";
+    return a;
+  }
+  if (trajectory.size() < eval::kMinPosesForAlignment) {
+    a.problem = "too few poses to align";
+    return a;
+  }
+  const auto gt = groundTruthPoses(sequence);
+  eval::EvalOptions options;
+  options.alignment.mode = eval::AlignMode::kSe3;
+  auto se3 = eval::evaluate(trajectory, gt, options);
+  options.alignment.mode = eval::AlignMode::kPosYaw;
+  auto posyaw = eval::evaluate(trajectory, gt, options);
+  if (!se3 || !posyaw) {
+    a.problem = se3 ? posyaw.message() : se3.message();
+    return a;
+  }
+  a.se3 = std::move(*se3);
+  a.posyaw = std::move(*posyaw);
+  return a;
+}
+
+Expected<pipeline::OdometryConfig> resolveRunConfig(const RunOptions& o) {
+  pipeline::OdometryConfig config;
   if (!o.config.empty()) {
     auto loaded = pipeline::loadOdometryConfig(o.config.string());
     if (!loaded) return loaded.error();
     config = std::move(*loaded);
   }
+  applyEstimatorChoice(o.estimator, &config);
+  return config;
+}
+
+Expected<FeedResult> feedSequence(const io::StereoSequence& dataset,
+                                  const std::vector<OdometryRun*>& runs, ProgressLine* progress) {
+  FeedResult f;
+  Status write_status;
+  const auto collect = [&] {
+    for (OdometryRun* run : runs) {
+      for (const pipeline::OdometryOutput& out : run->odometry.takeOutputs()) {
+        run->frontend_ms.push_back(out.frontend_ms);
+        run->estimator_ms.push_back(out.estimator_ms);
+        run->total_ms.push_back(out.frontend_ms + out.estimator_ms);
+        if (!out.initialized) continue;
+        const StampedPose pose{out.t_ns, out.pose};
+        run->trajectory.push_back(pose);
+        if (run->on_pose && write_status) write_status = run->on_pose(pose);
+      }
+    }
+  };
+  const auto& imu = dataset.imu();
+  const TimeNs shift = dataset.calibration().timeshift_cam_imu_ns;
+  size_t next_imu = 0;
+  for (size_t k = 0; k < dataset.size(); ++k) {
+    const TimeNs t_imu = dataset.frameTime(k) + shift;
+    for (; next_imu < imu.size() && imu[next_imu].t_ns <= t_imu; ++next_imu) {
+      for (OdometryRun* run : runs) (void)run->odometry.pushImu(imu[next_imu]);  // counted
+    }
+    const auto t0 = Clock::now();
+    auto images = dataset.loadStereo(k);
+    f.decode_ms.push_back(msSince(t0));
+    if (!images) {
+      ++f.decode_failures;
+      logger()->warn("{}: skipped", images.message());
+    } else {
+      for (size_t i = 0; i + 1 < runs.size(); ++i) (void)runs[i]->odometry.pushFrame(*images);
+      if (!runs.empty()) (void)runs.back()->odometry.pushFrame(std::move(*images));
+    }
+    collect();
+    if (!write_status) return write_status.error();
+    if (progress != nullptr) progress->update(k + 1, dataset.size());
+  }
+  for (; next_imu < imu.size(); ++next_imu) {
+    for (OdometryRun* run : runs) (void)run->odometry.pushImu(imu[next_imu]);
+  }
+  for (OdometryRun* run : runs) run->odometry.finish();
+  collect();
+  if (!write_status) return write_status.error();
+  return f;
+}
+
+Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
+  auto resolved = resolveRunConfig(o);  // first: a bad config fails before any data is read
+  if (!resolved) return resolved.error();
+  const pipeline::OdometryConfig config = std::move(*resolved);
   auto input = openInput(o);
   if (!input) return input.error();
   const io::StereoSequence* dataset = input->get();
   const double rss_after_open_mb = peakRssMb();  // io's CSV parsing peaks here on long files
   if (dataset->size() == 0) return makeError(dataset->sourceName(), "no stereo frames");
-  config.init = o.init;
   std::vector<GroundTruthState> gt;
-  if (o.init == pipeline::InitMode::kGroundTruth) {
+  if (config.init == pipeline::InitMode::kGroundTruth) {
     if (dataset->groundTruth().empty()) {
       return makeError(dataset->sourceName(), "--init groundtruth: the input has no ground truth");
     }
@@ -208,62 +269,35 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
     if (!w) return w.error();
     writer = std::move(*w);
   }
+  OdometryRun run(std::move(*odometry));
+  if (writer.isOpen()) run.on_pose = [&writer](const StampedPose& p) { return writer.append(p); };
 
   RunResult r;
   r.dataset_frames = dataset->size();
-  std::vector<double> frontend_ms, estimator_ms, total_ms, decode_ms;
-  Status write_status;
-  const auto collect = [&] {
-    for (const pipeline::OdometryOutput& out : odometry->takeOutputs()) {
-      frontend_ms.push_back(out.frontend_ms);
-      estimator_ms.push_back(out.estimator_ms);
-      total_ms.push_back(out.frontend_ms + out.estimator_ms);
-      if (!out.initialized) continue;
-      const StampedPose pose{out.t_ns, out.pose};
-      r.trajectory.push_back(pose);
-      if (writer.isOpen() && write_status) write_status = writer.append(pose);
-    }
-  };
-  const auto& imu = dataset->imu();
-  const TimeNs shift = dataset->calibration().timeshift_cam_imu_ns;
   ProgressLine progress(o.progress_label);
-  size_t next_imu = 0;
-  for (size_t k = 0; k < dataset->size(); ++k) {
-    const TimeNs t_imu = dataset->frameTime(k) + shift;
-    for (; next_imu < imu.size() && imu[next_imu].t_ns <= t_imu; ++next_imu) {
-      (void)odometry->pushImu(imu[next_imu]);  // refusals are counted in the stats
-    }
-    const auto t0 = Clock::now();
-    auto images = dataset->loadStereo(k);
-    decode_ms.push_back(msSince(t0));
-    if (!images) {
-      ++r.decode_failures;
-      logger()->warn("{}: skipped", images.message());
-    } else {
-      (void)odometry->pushFrame(std::move(*images));
-    }
-    collect();
-    if (!write_status) return write_status.error();
-    progress.update(k + 1, dataset->size());
-  }
-  for (; next_imu < imu.size(); ++next_imu) (void)odometry->pushImu(imu[next_imu]);
-  odometry->finish();
-  collect();
-  if (!write_status) return write_status.error();
+  auto fed = feedSequence(*dataset, {&run}, &progress);
+  if (!fed) return fed.error();
   if (writer.isOpen()) DSVIO_RETURN_IF_ERROR(writer.close());
 
+  r.decode_failures = fed->decode_failures;
+  r.trajectory = std::move(run.trajectory);
   r.wall_s = progress.seconds();
-  r.odometry = odometry->stats();
-  r.estimator = odometry->estimatorStats();
-  r.frontend = summarizeTimes(frontend_ms);
-  r.estimator_time = summarizeTimes(estimator_ms);
-  r.total = summarizeTimes(total_ms);
-  r.decode = summarizeTimes(decode_ms);
+  r.odometry = run.odometry.stats();
+  r.estimator = run.odometry.estimatorStats();
+  r.frontend = summarizeTimes(run.frontend_ms);
+  r.estimator_time = summarizeTimes(run.estimator_ms);
+  r.total = summarizeTimes(run.total_ms);
+  r.decode = summarizeTimes(fed->decode_ms);
   r.peak_rss_mb = peakRssMb();
   r.peak_rss_after_open_mb = rss_after_open_mb;
   r.rss_end_mb = procStatusMb("VmRSS:");
-  if (o.evaluate) evaluateRun(*dataset, &r);
-  buildJson(o, *dataset, &r);
+  if (o.evaluate) {
+    AteResult a = evaluateTrajectory(*dataset, r.trajectory);
+    r.ate_se3 = std::move(a.se3);
+    r.ate_posyaw = std::move(a.posyaw);
+    r.eval_problem = std::move(a.problem);
+  }
+  buildJson(o, config, *dataset, &r);
   return r;
 }
 
@@ -271,7 +305,7 @@ namespace {
 
 struct RunArgs {
   RunOptions options;
-  std::string init = "static";
+  std::string mode, attitude, clone_policy, init;  // empty: not given
   std::filesystem::path json;
   bool print_config = false;
 };
@@ -281,15 +315,12 @@ int fail(const std::string& message) {
   return 1;
 }
 
-// The effective configuration (defaults, or --config over them) as YAML on stdout.
+// The effective configuration (defaults, or --config over them, then --mode and the estimator
+// flags) as YAML on stdout.
 int printConfig(const RunArgs& args) {
-  pipeline::OdometryConfig config;
-  if (!args.options.config.empty()) {
-    auto loaded = pipeline::loadOdometryConfig(args.options.config.string());
-    if (!loaded) return fail(loaded.message());
-    config = std::move(*loaded);
-  }
-  std::cout << pipeline::configSchema(&config).toYaml();
+  auto config = resolveRunConfig(args.options);
+  if (!config) return fail(config.message());
+  std::cout << pipeline::configSchema(&*config).toYaml();
   return 0;
 }
 
@@ -311,10 +342,10 @@ int runRun(const RunArgs& args) {
               args.options.output.string().c_str());
   if (s.initialized_at_ns && s.first_frame_ns) {
     std::printf("initialized (%s) %.2f s after the first frame: %s\n",
-                pipeline::toString(args.options.init).c_str(),
+                r.json.at("init").get<std::string>().c_str(),
                 nsToSec(*s.initialized_at_ns - *s.first_frame_ns), s.last_init_message.c_str());
   } else {
-    std::printf("never initialized (%s): %s\n", pipeline::toString(args.options.init).c_str(),
+    std::printf("never initialized (%s): %s\n", r.json.at("init").get<std::string>().c_str(),
                 s.last_init_message.c_str());
   }
   std::printf("resets: %llu\n", static_cast<unsigned long long>(s.resets));
@@ -338,8 +369,13 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
       "clock with the calibration's timeshift). Each pose is appended to the TUM file as soon as\n"
       "it exists; frames before initialization give no pose.\n"
       "--init static waits for a still period detected from the IMU and confirmed by the images\n"
-      "(features not moving); --init groundtruth takes the first state from the dataset's ground\n"
-      "truth (for evaluation; stated in the outputs). A failing filter (non-finite, covariance\n"
+      "(features not moving); dynamic starts in motion (stereo frames against IMU\n"
+      "preintegration); auto takes static when a still period is detected, else dynamic;\n"
+      "groundtruth takes the first state from the dataset's ground truth (for evaluation; stated\n"
+      "in the outputs).\n"
+      "--mode smsckf = --attitude off --clone-policy smsckf --init static; --mode dsvio = the\n"
+      "DS-VIO preset (README 'Ablation'). Precedence: defaults < --config < --mode < the explicit\n"
+      "--attitude/--clone-policy/--init flags. A failing filter (non-finite, covariance\n"
       "not positive semidefinite, position std too large, starved of features) is reset and\n"
       "re-initialized the same way; resets are counted.\n"
       "--config: a YAML file in the form of config/euroc.yaml (missing keys take the defaults,\n"
@@ -363,22 +399,38 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
                   "Kalibr imu.yaml for --bag (default: imu.yaml beside --calib)");
   cmd->add_option("--output,-o", args->options.output, "TUM trajectory file to write");
   cmd->add_option("--json", args->json, "Write the run statistics as JSON to FILE");
-  cmd->add_option("--mode", args->options.mode, "Estimator: smsckf (stereo MSCKF baseline)")
-      ->check(CLI::IsMember({"smsckf"}))
-      ->capture_default_str();
-  cmd->add_option("--init", args->init, "Initialization: static or groundtruth")
-      ->check(CLI::Validator(
-          [](std::string& name) {
-            const auto mode = pipeline::parseInitMode(name);
-            return mode ? std::string() : mode.message();
-          },
-          "static|groundtruth"))
-      ->capture_default_str();
+  const auto validated = [](auto parse, const char* names) {
+    return CLI::Validator(
+        [parse](std::string& name) {
+          const auto parsed = parse(name);
+          return parsed ? std::string() : parsed.message();
+        },
+        names);
+  };
+  cmd->add_option("--mode", args->mode,
+                  "Estimator preset: smsckf (S-MSCKF baseline: attitude off, smsckf clone policy, "
+                  "static init) or dsvio (DS-VIO, the settings the ablation found best)")
+      ->check(validated(modePreset, "smsckf|dsvio"));
+  cmd->add_option("--attitude", args->attitude,
+                  "DS-VIO stage-1 coupling: off, cascade or joint (overrides --mode and --config)")
+      ->check(validated(pipeline::parseAttitudeMode, "off|cascade|joint"));
+  cmd->add_option("--clone-policy", args->clone_policy,
+                  "Clone removal: smsckf or keyframe (overrides --mode and --config)")
+      ->check(validated(parseClonePolicy, "smsckf|keyframe"));
+  cmd->add_option("--init", args->init,
+                  "Initialization: static, dynamic, auto or groundtruth (default: the mode's, "
+                  "static without --mode)")
+      ->check(validated(pipeline::parseInitMode, "static|dynamic|auto|groundtruth"));
   cmd->add_flag("--print-config", args->print_config,
                 "Print the configuration (defaults, or --config over them) as YAML and exit");
   cmd->callback([args, &action] {
     args->options.bag.camchain = args->options.calib;
-    args->options.init = *pipeline::parseInitMode(args->init);  // checked by the validator
+    // Values were checked by the validators.
+    EstimatorChoice& c = args->options.estimator;
+    if (!args->mode.empty()) c.mode = args->mode;
+    if (!args->attitude.empty()) c.attitude = *pipeline::parseAttitudeMode(args->attitude);
+    if (!args->clone_policy.empty()) c.clone_policy = *parseClonePolicy(args->clone_policy);
+    if (!args->init.empty()) c.init = *pipeline::parseInitMode(args->init);
     action = [args] { return runRun(*args); };
   });
 }

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -21,7 +22,9 @@
 #include "bag_input.hpp"
 #include "core/status.hpp"
 #include "eval/evaluate.hpp"
+#include "io/stereo_sequence.hpp"
 #include "pipeline/odometry.hpp"
+#include "run_modes.hpp"
 
 namespace dsvio::app {
 
@@ -111,8 +114,7 @@ struct RunOptions {
   std::filesystem::path config;   // empty: built-in defaults (= config/euroc.yaml)
   std::filesystem::path calib;    // empty: the dataset's sensor.yaml files
   std::filesystem::path output;   // TUM trajectory; empty: none
-  std::string mode = "smsckf";
-  pipeline::InitMode init = pipeline::InitMode::kStatic;
+  EstimatorChoice estimator;      // --mode, --attitude, --clone-policy, --init
   std::string progress_label = "dsvio run";
   bool evaluate = true;  // ATE against the dataset's ground truth when it has one
 };
@@ -136,6 +138,39 @@ struct RunResult {
 // Runs the pipeline over the dataset (or bag); errors (one line) for a bad dataset, config or
 // calibration.
 Expected<RunResult> runOdometryOnDataset(const RunOptions& options);
+
+// The pipeline configuration of a run: built-in defaults or the --config file, then the mode
+// preset and explicit flags (run_modes.hpp).
+Expected<pipeline::OdometryConfig> resolveRunConfig(const RunOptions& options);
+
+// One pipeline instance fed by feedSequence, with what it produced.
+struct OdometryRun {
+  explicit OdometryRun(pipeline::Odometry o) : odometry(std::move(o)) {}
+  pipeline::Odometry odometry;
+  std::vector<double> frontend_ms, estimator_ms, total_ms;  // per output frame
+  std::vector<StampedPose> trajectory;                      // every valid pose
+  std::function<Status(const StampedPose&)> on_pose;        // e.g. the TUM writer; may be empty
+};
+
+struct FeedResult {
+  std::vector<double> decode_ms;  // per frame, decoded once for all runs
+  size_t decode_failures = 0;
+};
+
+// Merges the sequence's IMU and frames in time order into every run; each frame is decoded once
+// and handed to all runs (each keeps its own timing). `progress` (may be null) is updated per
+// frame. Errors: an on_pose failure.
+Expected<FeedResult> feedSequence(const io::StereoSequence& sequence,
+                                  const std::vector<OdometryRun*>& runs, ProgressLine* progress);
+
+// ATE of a trajectory against the sequence's ground truth (se3 and posyaw alignment); on failure
+// `problem` says why.
+struct AteResult {
+  std::optional<eval::EvalResult> se3, posyaw;
+  std::string problem;
+};
+AteResult evaluateTrajectory(const io::StereoSequence& sequence,
+                             const std::vector<StampedPose>& trajectory);
 
 // The ATE lines printed by run and demo ("ATE RMSE (se3): 0.034 m over 1180 poses ...").
 std::string formatAteLines(const RunResult& result);

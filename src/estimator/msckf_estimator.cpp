@@ -1,5 +1,6 @@
 #include "estimator/msckf_estimator.hpp"
 
+#include <cmath>
 #include <set>
 #include <string>
 
@@ -70,6 +71,18 @@ Pose MsckfEstimator::pose() const {
 Status MsckfEstimator::applyUpdate(const std::vector<StateBlock>& blocks, const Eigen::MatrixXd& H,
                                    const Eigen::VectorXd& r, const Eigen::MatrixXd& R) {
   return state_.ekfUpdate(blocks, H, r, R);
+}
+
+Status MsckfEstimator::overrideOrientation(const QuatJpl& q_GtoI) {
+  if (!initialized()) return makeError(kWhere, "overrideOrientation before initialize()");
+  if (!q_GtoI.allFinite() || std::abs(q_GtoI.norm() - 1.0) > 1e-6) {
+    return makeError(kWhere, "overrideOrientation: non-finite or non-unit quaternion");
+  }
+  ImuState x = state_.imu();
+  x.q_GtoI = q_GtoI;
+  // A propagation step with Φ = I and Q = 0: the mean (and the OC-EKF null point) moves, P stays.
+  state_.propagate(x, Mat15::Identity(), Mat15::Zero());
+  return Status::ok();
 }
 
 Status MsckfEstimator::propagateTo(const ImuSample& u0, const ImuSample& u1) {

@@ -84,6 +84,13 @@ class MsckfEstimator {
   const MsckfState& state() const { return state_; }
   const FeatureMap& features() const { return features_; }
   const EstimatorStats& stats() const { return stats_; }
+  // Cascade coupling (pipeline/attitude_coupling.hpp): replaces the IMU orientation mean by stage
+  // 1's, so the next propagation integrates velocity and position with it. The covariance is left
+  // as it is: stage 2 takes no credit for the accelerometer information that moved the mean (no
+  // double counting when stage 2's covariance is written back into stage 1). Refused for a
+  // non-finite or non-unit quaternion, or before initialize.
+  Status overrideOrientation(const QuatJpl& q_GtoI);
+
   const MsckfConfig& config() const { return config_; }
   const Status& configStatus() const { return config_status_; }
 

@@ -1,18 +1,40 @@
 // How DS-VIO's stage 1 (estimator::AttitudeFilter, gyro + accelerometer-gravity) couples to the
-// stage-2 MSCKF (DESIGN.md §4):
-//   - off: S-MSCKF baseline, no stage 1;
-//   - cascade: stage 1 runs on every IMU sample and its attitude drives stage 2's propagation;
-//     after each visual update stage 2's orientation, gyro bias and their covariance are written
-//     back into stage 1;
-//   - joint: the gated accelerometer-gravity update applied inside stage 2.
-// pipeline::Odometry calls the hooks below; with `off` they do nothing.
+// stage-2 MSCKF (DESIGN.md §4). pipeline::Odometry calls the hooks below; with `off` they do
+// nothing.
+//
+//   - off: S-MSCKF baseline, no stage 1.
+//   - cascade (the paper as written): stage 1 runs on every IMU sample (gyro propagation, then
+//     the gated accelerometer-gravity update on every every_n_samples-th sample); after each
+//     sample stage 2's orientation mean is replaced by stage 1's, so stage 2's next propagation
+//     step integrates velocity and position with stage 1's attitude. After each frame's visual
+//     update stage 2's orientation, gyro bias and their 6×6 covariance are written back into
+//     stage 1 (estimator::writeBackFromStage2).
+//     Double counting, our choice: the accelerometer information enters the estimate exactly once.
+//     Stage 1 accumulates it between two frames; stage 2 receives only its *mean* effect
+//     (MsckfEstimator::overrideOrientation leaves stage 2's covariance untouched), so stage 2 never
+//     claims it in its covariance; at the write-back stage 1's covariance is replaced by stage 2's,
+//     which therefore holds each accelerometer sample zero times, never twice, and stage 1 goes on
+//     only with samples after the frame. The price: stage 2's orientation covariance is
+//     conservative (it ignores the tilt information) and the cross-covariances of the shifted
+//     orientation with velocity/position are not corrected — the shift is not a Kalman update of
+//     stage 2. The alternative (also importing stage 1's covariance) would count the gyro and the
+//     visual information twice, since stage 1 started from stage 2's covariance at the last
+//     write-back.
+//   - joint: the same gated measurement applied inside stage 2 (estimator::applyJointGravityUpdate:
+//     H over δθ and b̃_a, cross-covariances kept), on every every_n_samples-th IMU sample (one
+//     stage-2 update costs O(n²) in the state size). The statistically consistent form of the idea;
+//     the measurement's white-noise model ignores that the acceleration the gate lets through is
+//     correlated over time, which decimation also tempers.
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
 #include "core/status.hpp"
 #include "core/types.hpp"
+#include "estimator/attitude_filter.hpp"
 #include "estimator/gravity_update.hpp"
 #include "estimator/msckf_estimator.hpp"
 
@@ -25,6 +47,13 @@ Expected<AttitudeMode> parseAttitudeMode(std::string_view name);
 struct AttitudeCouplingConfig {
   AttitudeMode mode = AttitudeMode::kOff;
   estimator::GravityUpdateConfig gravity;  // gate and noise of the accelerometer-gravity update
+};
+
+struct AttitudeCouplingStats {
+  std::uint64_t gravity_updates = 0;  // applied (stage 1 in cascade, stage 2 in joint)
+  std::uint64_t gravity_gated = 0;    // samples the gate skipped
+  std::uint64_t write_backs = 0;      // cascade: stage 2 -> stage 1 after a frame
+  std::uint64_t failures = 0;         // stage-1 or update errors (logged at debug level)
 };
 
 class AttitudeCoupling {
@@ -42,10 +71,21 @@ class AttitudeCoupling {
   // The estimator was reset.
   void onReset();
 
+  const AttitudeCouplingStats& stats() const { return stats_; }
+  // Stage 1 (cascade only; nullptr otherwise or before initialization).
+  const estimator::AttitudeFilter* stage1() const { return stage1_ ? &*stage1_ : nullptr; }
+
  private:
+  void cascadeImu(estimator::MsckfEstimator& estimator, const ImuSample& sample);
+  void jointImu(estimator::MsckfEstimator& estimator, const ImuSample& sample);
+
   AttitudeCouplingConfig config_;
   ImuNoise imu_noise_;
   double gravity_mps2_;
+  std::optional<estimator::AttitudeFilter> stage1_;
+  std::optional<ImuSample> last_sample_;  // joint: for the sample interval (sensor noise)
+  std::uint64_t samples_ = 0;             // joint: decimation counter since initialization
+  AttitudeCouplingStats stats_;
 };
 
 }  // namespace dsvio::pipeline

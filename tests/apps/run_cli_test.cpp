@@ -130,7 +130,7 @@ TEST(RunCli, MissingDatasetAndBadConfigFailWithOneLine) {
                           "dynamic, auto)"),
             std::string::npos)
       << init.err;
-  EXPECT_EQ(runDsvio("run --dataset x --mode dsvio", "run_mode").exit_code, 2);
+  EXPECT_EQ(runDsvio("run --dataset x --mode ekf", "run_mode").exit_code, 2);
 }
 
 TEST(RunCli, PrintConfigReadsBackAndMergesAFile) {

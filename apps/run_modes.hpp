@@ -1,0 +1,84 @@
+// The estimator presets behind `--mode` (one place, used by `dsvio run`, `demo` and `ablation`):
+//   - smsckf: the S-MSCKF baseline: attitude coupling off, S-MSCKF clone policy, static init;
+//   - dsvio:  DS-VIO with the settings the ablation found best (`dsvio ablation`, README
+//   "Ablation"):
+//             see kDsvioPreset below for the values and why.
+// Precedence, lowest first: built-in defaults (config/euroc.yaml, = smsckf), the --config file,
+// the --mode preset, then the explicit --attitude / --clone-policy / --init flags.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "core/status.hpp"
+#include "pipeline/odometry_config.hpp"
+
+namespace dsvio::app {
+
+struct ModePreset {
+  pipeline::AttitudeMode attitude;
+  estimator::ClonePolicyKind clone_policy;
+  pipeline::InitMode init;  // the initialization when --init is not given
+};
+
+inline constexpr ModePreset kSmsckfPreset{
+    pipeline::AttitudeMode::kOff, estimator::ClonePolicyKind::kSmsckf, pipeline::InitMode::kStatic};
+// Chosen from the ablation (README "Ablation"): the coupling and clone policy with the lowest mean
+// ATE over the simulated suite and no sequence worse than smsckf; `auto` initialization starts at
+// rest like smsckf and in motion where smsckf cannot start.
+inline constexpr ModePreset kDsvioPreset{pipeline::AttitudeMode::kJoint,
+                                         estimator::ClonePolicyKind::kKeyframe,
+                                         pipeline::InitMode::kAuto};
+
+inline Expected<ModePreset> modePreset(const std::string& mode) {
+  if (mode == "smsckf") return kSmsckfPreset;
+  if (mode == "dsvio") return kDsvioPreset;
+  return makeError("--mode", "unknown mode '" + mode + "' (smsckf, dsvio)");
+}
+
+inline std::string toString(estimator::ClonePolicyKind kind) {
+  return kind == estimator::ClonePolicyKind::kKeyframe ? "keyframe" : "smsckf";
+}
+
+inline Expected<estimator::ClonePolicyKind> parseClonePolicy(const std::string& name) {
+  if (name == "smsckf") return estimator::ClonePolicyKind::kSmsckf;
+  if (name == "keyframe") return estimator::ClonePolicyKind::kKeyframe;
+  return makeError("--clone-policy", "unknown clone policy '" + name + "' (smsckf, keyframe)");
+}
+
+// What the command line chose (unset: not given).
+struct EstimatorChoice {
+  std::optional<std::string> mode;  // "smsckf" | "dsvio" (validated by the CLI)
+  std::optional<pipeline::AttitudeMode> attitude;
+  std::optional<estimator::ClonePolicyKind> clone_policy;
+  std::optional<pipeline::InitMode> init;
+};
+
+// Applies the preset and the explicit flags over `config` (defaults or --config file) and sets
+// config->init.
+inline void applyEstimatorChoice(const EstimatorChoice& choice, pipeline::OdometryConfig* config) {
+  config->init = pipeline::InitMode::kStatic;
+  if (choice.mode) {
+    const auto preset = modePreset(*choice.mode);
+    if (preset) {
+      config->attitude.mode = preset->attitude;
+      config->msckf.clone_policy = preset->clone_policy;
+      config->init = preset->init;
+    }
+  }
+  if (choice.attitude) config->attitude.mode = *choice.attitude;
+  if (choice.clone_policy) config->msckf.clone_policy = *choice.clone_policy;
+  if (choice.init) config->init = *choice.init;
+}
+
+// The name of the resulting estimator configuration: "smsckf", "dsvio" or "custom".
+inline std::string modeName(const pipeline::OdometryConfig& config) {
+  const auto is = [&](const ModePreset& p) {
+    return config.attitude.mode == p.attitude && config.msckf.clone_policy == p.clone_policy;
+  };
+  if (is(kSmsckfPreset)) return "smsckf";
+  if (is(kDsvioPreset)) return "dsvio";
+  return "custom";
+}
+
+}  // namespace dsvio::app
