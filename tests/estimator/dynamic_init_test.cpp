@@ -4,6 +4,7 @@
 // rest (refuses: a still start is the static initializer's) and for determinism.
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -189,6 +190,48 @@ TEST(DynamicInitializer, RecoversGravityAndVelocityOnMovingStarts) {
           o.gyro_bias_error, o.seconds_used, o.result->summary.c_str());
     }
   }
+}
+
+// NEES of the yaw-free parts of the result against the suggested covariance, over seeds: the
+// gravity direction in I (2 dof) and the velocity in I (3 dof). An honest P0 gives a mean near the
+// dof; an overconfident one, far above (the pipeline's consistency starts here).
+TEST(DynamicInitializer, SuggestedCovarianceIsNotOverconfident) {
+  const int runs = 24;
+  double nees_tilt = 0.0, nees_v = 0.0;
+  for (int i = 0; i < runs; ++i) {
+    const SimData sim = test::simulate(shortSim(1.5, 0.6 + 0.05 * i, 100 + i));
+    const InitOutcome o = runInitializer(sim, DynamicInitConfig());
+    ASSERT_TRUE(o.result.isOk()) << o.result.message();
+    const DynamicInitResult& r = *o.result;
+    const auto& x = sim.imu_truth[imuIndex(sim, r.t_ns)];
+    const Eigen::Matrix3d R = jplToRot(r.q_GtoI);
+    const Eigen::Vector3d down = R * -Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d d = x.R_ItoG.transpose() * -Eigen::Vector3d::UnitZ() - down;
+    // R_true = (I - [δθ]×) R̂: the down vector moves by down × δθ, the velocity in I by
+    // R̂ δv + [v̂_I]× δθ.
+    const Eigen::Matrix3d Ptt = r.P0.block<3, 3>(kOffTheta, kOffTheta);
+    const Eigen::Matrix3d Cd = skew(down) * Ptt * skew(down).transpose();
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(Cd, Eigen::ComputeFullU);
+    const Eigen::Matrix<double, 3, 2> U = svd.matrixU().leftCols<2>();
+    nees_tilt += (U.transpose() * d).dot((U.transpose() * Cd * U).inverse() * (U.transpose() * d));
+    const Eigen::Vector3d v_I = R * r.v_IinG;
+    Eigen::Matrix<double, 3, 6> Jv;
+    Jv << skew(v_I), R;  // in [δθ, δv]
+    Eigen::Matrix<double, 6, 6> Ptv;
+    Ptv << Ptt, r.P0.block<3, 3>(kOffTheta, kOffV), r.P0.block<3, 3>(kOffV, kOffTheta),
+        r.P0.block<3, 3>(kOffV, kOffV);
+    const Eigen::Vector3d dv = x.R_ItoG.transpose() * x.v_IinG - v_I;
+    nees_v += dv.dot((Jv * Ptv * Jv.transpose()).inverse() * dv);
+  }
+  nees_tilt /= runs;
+  nees_v /= runs;
+  std::printf(
+      "mean NEES over %d moving starts: gravity direction %.2f (2 dof), velocity %.2f "
+      "(3 dof)\n",
+      runs, nees_tilt, nees_v);
+  // Upper ends of the two-sided 95 % bands of the mean of 24 χ² samples (χ²(48)/24, χ²(72)/24).
+  EXPECT_LT(nees_tilt, 2.88);
+  EXPECT_LT(nees_v, 4.06);
 }
 
 TEST(DynamicInitializer, RefusesAtRest) {
