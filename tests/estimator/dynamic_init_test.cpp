@@ -241,6 +241,30 @@ TEST(DynamicInitializer, RefusesAtRest) {
   EXPECT_NE(o.result.message().find("too little motion"), std::string::npos) << o.result.message();
 }
 
+TEST(DynamicInitializer, AFrameWithoutFeaturesRestartsTheWindowAndBadImuIsRefused) {
+  SimData sim = test::simulate(shortSim(2.5, 1.0, 41));
+  sim.frames[6].features.clear();  // tracking lost at 0.30 s
+  const InitOutcome o = runInitializer(sim, DynamicInitConfig());
+  ASSERT_TRUE(o.result.isOk()) << o.result.message();
+  // The first window starts at the frame after the break: 0.35 s + 1 s.
+  EXPECT_NEAR(o.seconds_used, 1.35, 1e-6);
+  EXPECT_LT(o.gravity_error_deg, 1.0);
+  EXPECT_LT(o.velocity_error_mps, 0.05);
+
+  DynamicInitializer init(DynamicInitConfig(), rigFor(sim));
+  EXPECT_TRUE(init.addImu(sim.imu[1]).isOk());
+  EXPECT_FALSE(init.addImu(sim.imu[0]).isOk());  // out of order
+  ImuSample bad = sim.imu[2];
+  bad.a_mps2.x() = std::nan("");
+  EXPECT_FALSE(init.addImu(bad).isOk());
+  init.addFrame(sim.frames[0]);
+  EXPECT_FALSE(init.tryInitialize().isOk());  // one frame
+  init.addFrame(sim.frames[1]);
+  const auto r = init.tryInitialize();
+  ASSERT_FALSE(r.isOk());
+  EXPECT_NE(r.message().find("need 1.00 s"), std::string::npos) << r.message();
+}
+
 TEST(DynamicInitializer, IsDeterministic) {
   const SimData sim = test::simulate(shortSim(2.0, 1.0, 31));
   const InitOutcome a = runInitializer(sim, DynamicInitConfig());

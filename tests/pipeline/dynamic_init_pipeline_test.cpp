@@ -147,5 +147,19 @@ TEST(DynamicInitPipeline, RealMh01StartsInMotion) {
   EXPECT_LE(ev->report.ate_rmse_m, 0.006);
 }
 
+TEST(DynamicInitPipeline, RealV101StillStartAutoPicksStaticAndDynamicRefuses) {
+  DSVIO_REQUIRE_EUROC(dir, "V1_01_easy_2s5");
+  const auto run = test::runOnDataset(dir, config(InitMode::kAuto));
+  ASSERT_TRUE(run.isOk()) << run.message();
+  const OdometryOutput* o = firstInitialized(*run);
+  ASSERT_NE(o, nullptr) << run->stats.last_init_message;
+  EXPECT_EQ(o->init, InitMode::kStatic) << run->stats.last_init_message;
+  const auto dyn = test::runOnDataset(dir, config(InitMode::kDynamic));
+  ASSERT_TRUE(dyn.isOk()) << dyn.message();
+  EXPECT_FALSE(dyn->stats.initialized_at_ns.has_value());
+  EXPECT_NE(dyn->stats.last_init_message.find("too little motion"), std::string::npos)
+      << dyn->stats.last_init_message;
+}
+
 }  // namespace
 }  // namespace dsvio::pipeline
