@@ -10,12 +10,13 @@ namespace dsvio::app {
 
 using CommandAction = std::function<int()>;
 
-void addCorruptCommand(CLI::App& app, CommandAction& action);  // cmd_corrupt.cpp
-void addDemoCommand(CLI::App& app, CommandAction& action);     // cmd_demo.cpp
-void addEvalCommand(CLI::App& app, CommandAction& action);     // cmd_eval.cpp
-void addInfoCommand(CLI::App& app, CommandAction& action);     // cmd_info.cpp
-void addRunCommand(CLI::App& app, CommandAction& action);      // cmd_run.cpp
-void addSimCommand(CLI::App& app, CommandAction& action);      // cmd_sim.cpp
-void addTrackCommand(CLI::App& app, CommandAction& action);    // cmd_track.cpp
+void addAblationCommand(CLI::App& app, CommandAction& action);  // cmd_ablation.cpp
+void addCorruptCommand(CLI::App& app, CommandAction& action);   // cmd_corrupt.cpp
+void addDemoCommand(CLI::App& app, CommandAction& action);      // cmd_demo.cpp
+void addEvalCommand(CLI::App& app, CommandAction& action);      // cmd_eval.cpp
+void addInfoCommand(CLI::App& app, CommandAction& action);      // cmd_info.cpp
+void addRunCommand(CLI::App& app, CommandAction& action);       // cmd_run.cpp
+void addSimCommand(CLI::App& app, CommandAction& action);       // cmd_sim.cpp
+void addTrackCommand(CLI::App& app, CommandAction& action);     // cmd_track.cpp
 
 }  // namespace dsvio::app

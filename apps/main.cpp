@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
 
   dsvio::app::CommandAction action;
   // Subcommands register here, one line each.
+  dsvio::app::addAblationCommand(app, action);
   dsvio::app::addCorruptCommand(app, action);
   dsvio::app::addDemoCommand(app, action);
   dsvio::app::addEvalCommand(app, action);
