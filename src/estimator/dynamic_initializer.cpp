@@ -176,6 +176,15 @@ Expected<DynamicInitResult> DynamicInitializer::tryInitialize() {
     J.block<3, 1>(0, c) = -logSO3(sp.R_GtoI * s.R_GtoI.transpose()) / kEps;
     J.block<3, 1>(3, c) = (sp.v_IinG - s.v_IinG) / kEps;
   }
+  // A change of the gravity estimate also turns the least-angle yaw: take that out, so that the
+  // yaw error is the fixed gauge alone (σ_yaw below), uncorrelated with the tilt. Turning G by α
+  // about z adds α·up_I to δθ and α·(z × v_G) to the velocity.
+  const Eigen::Vector3d up_I = s.R_GtoI.col(2);
+  for (int c = 3; c < 5; ++c) {
+    const double alpha = up_I.dot(J.block<3, 1>(0, c));
+    J.block<3, 1>(0, c) -= alpha * up_I;
+    J.block<3, 1>(3, c) -= alpha * Eigen::Vector3d::UnitZ().cross(s.v_IinG);
+  }
   J.block<3, 3>(6, 5) = Eigen::Matrix3d::Identity();
   const Eigen::Matrix<double, 9, 9> C = J * a->cov_v_w_ba * J.transpose();
   Mat15 P = Mat15::Zero();
@@ -186,7 +195,6 @@ Expected<DynamicInitResult> DynamicInitializer::tryInitialize() {
   P.block<3, 3>(kOffBg, kOffBg) = a->cov_bg;
   P.block<3, 3>(kOffP, kOffP) =
       config_.sigma_position_m * config_.sigma_position_m * Eigen::Matrix3d::Identity();
-  const Eigen::Vector3d up_I = s.R_GtoI.col(2);
   P.block<3, 3>(kOffTheta, kOffTheta) +=
       std::pow(config_.sigma_yaw_rad, 2) * up_I * up_I.transpose();
   P *= config_.covariance_inflation;

@@ -14,5 +14,5 @@ dsvio_test(estimator_test
 
 # The motion initializer (issue 6) in its own target: quick to build and run alone.
 dsvio_test(dynamic_init_test
-  SOURCES dynamic_init_test.cpp
+  SOURCES dynamic_init_test.cpp dynamic_init_filter_test.cpp sim_runner.cpp
   DEPS dsvio_estimator dsvio_test_sim_world)
