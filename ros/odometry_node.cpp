@@ -14,12 +14,13 @@ namespace dsvio::ros1 {
 
 Expected<std::unique_ptr<OdometryNode>> OdometryNode::create(ros::NodeHandle& nh,
                                                              ros::NodeHandle& private_nh) {
-  std::string calib, imu_calib, config_file;
+  std::string calib, imu_calib, config_file, init = "static";
   Frames frames;
   int image_queue = 200, imu_queue = 2000, max_unpaired = 20;
   private_nh.param<std::string>("calib", calib, "");
   private_nh.param<std::string>("imu_calib", imu_calib, "");
   private_nh.param<std::string>("config", config_file, "");
+  private_nh.param<std::string>("init", init, init);
   private_nh.param<std::string>("world_frame", frames.world, frames.world);
   private_nh.param<std::string>("imu_frame", frames.imu, frames.imu);
   private_nh.param("image_queue", image_queue, image_queue);
@@ -43,6 +44,12 @@ Expected<std::unique_ptr<OdometryNode>> OdometryNode::create(ros::NodeHandle& nh
     if (!loaded) return loaded.error();
     config = std::move(*loaded);
   }
+  // As `dsvio run --init`; groundtruth needs a ground truth the node does not have.
+  auto init_mode = pipeline::parseInitMode(init);
+  if (!init_mode || *init_mode == pipeline::InitMode::kGroundTruth) {
+    return makeError(ns + "/init", "'" + init + "' is not static, dynamic or auto");
+  }
+  config.init = *init_mode;
   // One OpenCV thread, as `dsvio run`: the same input gives the same trajectory.
   frontend::setOpenCvThreads(1);
   auto odometry = pipeline::Odometry::create(rig->rig, config);

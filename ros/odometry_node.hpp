@@ -9,9 +9,9 @@
 //
 // Parameters (private): calib (Kalibr camchain-imucam.yaml, required), imu_calib (Kalibr imu.yaml,
 // default beside calib), config (the CLI's YAML config, pipeline::loadOdometryConfig; optional),
-// world_frame ("world"), imu_frame ("imu"), image_queue (200), imu_queue (2000),
-// max_unpaired (20: images kept waiting for their partner per camera).
-// Subscribed names (remap them): cam0/image_raw, cam1/image_raw, imu0.
+// init (static | dynamic | auto, as `dsvio run --init`; default static), world_frame ("world"),
+// imu_frame ("imu"), image_queue (200), imu_queue (2000), max_unpaired (20: images kept waiting for
+// their partner per camera). Subscribed names (remap them): cam0/image_raw, cam1/image_raw, imu0.
 #pragma once
 
 #include <nav_msgs/Path.h>

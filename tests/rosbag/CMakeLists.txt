@@ -12,3 +12,11 @@ if(TARGET dsvio)
   target_compile_definitions(rosbag_cli_test PRIVATE DSVIO_EXE="$<TARGET_FILE:dsvio>")
   add_dependencies(rosbag_cli_test dsvio)
 endif()
+
+# The node against roscore on loopback (skips without roscore).
+if(TARGET dsvio_node AND TARGET dsvio)
+  dsvio_test(rosbag_node_test SOURCES node_test.cpp DEPS dsvio_ros1)
+  target_compile_definitions(rosbag_node_test PRIVATE DSVIO_EXE="$<TARGET_FILE:dsvio>"
+                                                      DSVIO_NODE_EXE="$<TARGET_FILE:dsvio_node>")
+  add_dependencies(rosbag_node_test dsvio dsvio_node)
+endif()
