@@ -13,6 +13,11 @@ if(TARGET dsvio)
   add_dependencies(rosbag_cli_test dsvio)
 endif()
 
+# The node's message conversions.
+if(TARGET dsvio_ros1)
+  dsvio_test(rosbag_ros_outputs_test SOURCES ros_outputs_test.cpp DEPS dsvio_ros1)
+endif()
+
 # The node against roscore on loopback (skips without roscore).
 if(TARGET dsvio_node AND TARGET dsvio)
   dsvio_test(rosbag_node_test SOURCES node_test.cpp DEPS dsvio_ros1)
