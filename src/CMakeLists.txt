@@ -15,9 +15,10 @@ foreach(layer io sim frontend estimator pipeline eval rosbag)
   endif()
 endforeach()
 
-# Umbrella target for apps, tests and benchmarks.
+# Umbrella target for apps, tests and benchmarks. The optional rosbag layer is not in it: only the
+# targets that read bags link it (and its ROS shared libraries).
 add_library(dsvio_all INTERFACE)
-foreach(layer core camera io sim frontend estimator pipeline eval rosbag)
+foreach(layer core camera io sim frontend estimator pipeline eval)
   if(TARGET dsvio_${layer})
     target_link_libraries(dsvio_all INTERFACE dsvio_${layer})
   endif()

@@ -2,8 +2,16 @@
 # without a ROS master. Built only when the bag libraries and the sensor_msgs headers are found; a
 # machine without ROS builds everything else unchanged. Users test DSVIO_HAVE_ROSBAG (PUBLIC).
 #
+# -DDSVIO_WITH_ROS=OFF leaves it out even where ROS is installed (e.g. sanitizer builds: the ROS
+# libraries are not instrumented).
+#
 # Debian's catkin CMake configs pull in ament's Python helpers and rosbag_storage.pc requires a
 # pluginlib.pc Debian does not ship, so the headers and libraries are located directly.
+option(DSVIO_WITH_ROS "Build the optional ROS1 layer (src/rosbag, ros/) when ROS is found" ON)
+if(NOT DSVIO_WITH_ROS)
+  message(STATUS "dsvio: ROS bag support off (DSVIO_WITH_ROS=OFF)")
+  return()
+endif()
 find_path(DSVIO_ROSBAG_INCLUDE_DIR rosbag/bag.h)
 find_path(DSVIO_SENSOR_MSGS_INCLUDE_DIR sensor_msgs/Image.h)
 find_path(DSVIO_PLUGINLIB_INCLUDE_DIR pluginlib/class_loader.hpp PATH_SUFFIXES pluginlib)
