@@ -9,7 +9,8 @@ dsvio_test(rosbag_test SOURCES bag_sequence_test.cpp DEPS dsvio_rosbag dsvio_io 
 if(TARGET dsvio)
   dsvio_test(rosbag_cli_test SOURCES bag_cli_test.cpp
              DEPS dsvio_rosbag dsvio_io dsvio_ros1_bag_deps nlohmann_json::nlohmann_json)
-  target_compile_definitions(rosbag_cli_test PRIVATE DSVIO_EXE="$<TARGET_FILE:dsvio>")
+  target_compile_definitions(rosbag_cli_test PRIVATE DSVIO_EXE="$<TARGET_FILE:dsvio>"
+                                                     DSVIO_ROS_CONFIG_DIR="${PROJECT_SOURCE_DIR}/ros/config")
   add_dependencies(rosbag_cli_test dsvio)
 endif()
 
