@@ -16,7 +16,7 @@ Expected<std::unique_ptr<OdometryNode>> OdometryNode::create(ros::NodeHandle& nh
                                                              ros::NodeHandle& private_nh) {
   std::string calib, imu_calib, config_file, init = "static";
   Frames frames;
-  int image_queue = 200, imu_queue = 2000, max_unpaired = 20;
+  int image_queue = 200, imu_queue = 2000, max_unpaired = 20, path_max_poses = 20000;
   private_nh.param<std::string>("calib", calib, "");
   private_nh.param<std::string>("imu_calib", imu_calib, "");
   private_nh.param<std::string>("config", config_file, "");
@@ -26,12 +26,14 @@ Expected<std::unique_ptr<OdometryNode>> OdometryNode::create(ros::NodeHandle& nh
   private_nh.param("image_queue", image_queue, image_queue);
   private_nh.param("imu_queue", imu_queue, imu_queue);
   private_nh.param("max_unpaired", max_unpaired, max_unpaired);
+  private_nh.param("path_max_poses", path_max_poses, path_max_poses);
   const std::string ns = private_nh.getNamespace();
   if (calib.empty()) {
     return makeError(ns + "/calib", "parameter missing: a Kalibr camchain-imucam.yaml is required");
   }
-  if (image_queue < 1 || imu_queue < 1 || max_unpaired < 1) {
-    return makeError(ns, "image_queue, imu_queue and max_unpaired must be positive");
+  if (image_queue < 1 || imu_queue < 1 || max_unpaired < 1 || path_max_poses < 1) {
+    return makeError(ns,
+                     "image_queue, imu_queue, max_unpaired and path_max_poses must be positive");
   }
   io::CalibrationFiles files;
   files.camchain = calib;
@@ -57,6 +59,7 @@ Expected<std::unique_ptr<OdometryNode>> OdometryNode::create(ros::NodeHandle& nh
   std::unique_ptr<OdometryNode> node(new OdometryNode(std::move(*odometry), frames));
   node->timeshift_ns_ = rig->rig.timeshift_cam_imu_ns;
   node->max_unpaired_ = static_cast<std::size_t>(max_unpaired);
+  node->path_max_poses_ = static_cast<std::size_t>(path_max_poses);
   node->path_.header.frame_id = frames.world;
   node->odometry_pub_ = private_nh.advertise<nav_msgs::Odometry>("odometry", 100);
   node->path_pub_ = private_nh.advertise<nav_msgs::Path>("path", 10);
@@ -160,6 +163,10 @@ void OdometryNode::publishOutputs() {
     tf_pub_.publish(tf);
     path_.header.stamp = bag::toRosTime(out.t_ns);
     path_.poses.push_back(toPoseStamped(out, frames_));
+    if (path_.poses.size() > path_max_poses_) {  // bounded memory and message size on long runs
+      path_.poses.erase(path_.poses.begin(),
+                        path_.poses.begin() + static_cast<long>(path_.poses.size() / 10));
+    }
     if (path_pub_.getNumSubscribers() > 0) path_pub_.publish(path_);
     auto left = track_left_.find(out.t_ns);
     if (left != track_left_.end()) {

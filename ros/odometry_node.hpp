@@ -1,7 +1,7 @@
 // The dsvio ROS1 node: stereo images (sensor_msgs/Image mono8, paired by identical header stamps)
 // and IMU (sensor_msgs/Imu) in, pipeline::Odometry in the middle, and out:
 //   ~odometry  nav_msgs/Odometry, IMU pose in the world frame with covariance
-//   ~path      nav_msgs/Path of all poses so far
+//   ~path      nav_msgs/Path of the poses so far (bounded, see path_max_poses)
 //   /tf        world -> imu (tf2_msgs/TFMessage, published directly: no tf2_ros needed)
 //   ~tracks    the left image with the frame's feature counts drawn (the pipeline does not expose
 //              the feature positions; see ros/README.md)
@@ -11,7 +11,8 @@
 // default beside calib), config (the CLI's YAML config, pipeline::loadOdometryConfig; optional),
 // init (static | dynamic | auto, as `dsvio run --init`; default static), world_frame ("world"),
 // imu_frame ("imu"), image_queue (200), imu_queue (2000), max_unpaired (20: images kept waiting for
-// their partner per camera). Subscribed names (remap them): cam0/image_raw, cam1/image_raw, imu0.
+// their partner per camera), path_max_poses (20000: beyond it the oldest tenth of ~path is
+// dropped). Subscribed names (remap them): cam0/image_raw, cam1/image_raw, imu0.
 #pragma once
 
 #include <nav_msgs/Path.h>
@@ -54,6 +55,7 @@ class OdometryNode {
   pipeline::Odometry odometry_;
   Frames frames_;
   std::size_t max_unpaired_ = 20;
+  std::size_t path_max_poses_ = 20000;
   TimeNs timeshift_ns_ = 0;               // calibration's t_imu = t_cam + shift
   std::map<TimeNs, ImageU8> pending_[2];  // left, right, by stamp
   std::map<TimeNs, ImageU8> track_left_;  // left images of frames pushed, until their output
