@@ -9,17 +9,19 @@
 //     step integrates velocity and position with stage 1's attitude. After each frame's visual
 //     update stage 2's orientation, gyro bias and their 6×6 covariance are written back into
 //     stage 1 (estimator::writeBackFromStage2).
-//     Double counting, our choice: the accelerometer information enters the estimate exactly once.
-//     Stage 1 accumulates it between two frames; stage 2 receives only its *mean* effect
-//     (MsckfEstimator::overrideOrientation leaves stage 2's covariance untouched), so stage 2 never
-//     claims it in its covariance; at the write-back stage 1's covariance is replaced by stage 2's,
-//     which therefore holds each accelerometer sample zero times, never twice, and stage 1 goes on
-//     only with samples after the frame. The price: stage 2's orientation covariance is
-//     conservative (it ignores the tilt information) and the cross-covariances of the shifted
-//     orientation with velocity/position are not corrected — the shift is not a Kalman update of
-//     stage 2. The alternative (also importing stage 1's covariance) would count the gyro and the
-//     visual information twice, since stage 1 started from stage 2's covariance at the last
-//     write-back.
+//     Double counting, our choice: stage 2 receives only stage 1's *mean*
+//     (MsckfEstimator::overrideOrientation leaves stage 2's covariance untouched); importing stage
+//     1's covariance too would count the gyro and visual information twice, since stage 1 started
+//     from stage 2's covariance at the last write-back. Each accelerometer sample is thus used
+//     once, by stage 1. What this cannot avoid (measured:
+//     tests/pipeline/attitude_coupling_test.cpp, ANEES orientation 47 against the band [1.3, 5.5],
+//     position 8; joint and off are in the band): stage 2's covariance never learns that the
+//     accelerometer has already moved the tilt, so after every write-back stage 1 weighs the next
+//     samples against a prior that ignores all earlier ones, and the shifted orientation's
+//     cross-covariances with velocity, position and the clones are not corrected. The accelerometer
+//     is over-weighted, and its error under acceleration (the norm gate cannot see horizontal
+//     acceleration) goes into the tilt while the covariance claims the visual precision. The
+//     consistent form of the same measurement is joint.
 //   - joint: the same gated measurement applied inside stage 2 (estimator::applyJointGravityUpdate:
 //     H over δθ and b̃_a, cross-covariances kept), on every every_n_samples-th IMU sample (one
 //     stage-2 update costs O(n²) in the state size). The statistically consistent form of the idea;

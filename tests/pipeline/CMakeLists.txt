@@ -10,3 +10,9 @@ target_compile_definitions(pipeline_test PRIVATE DSVIO_TEST_SOURCE_DIR="${PROJEC
 dsvio_test(dynamic_init_pipeline_test
   SOURCES dynamic_init_pipeline_test.cpp dataset_runner.cpp
   DEPS dsvio_pipeline dsvio_sim dsvio_eval dsvio_io)
+
+# DS-VIO couplings on the estimator's synthetic world (tests/estimator/sim_world, sim_runner).
+dsvio_test(attitude_coupling_test
+  SOURCES attitude_coupling_test.cpp ${PROJECT_SOURCE_DIR}/tests/estimator/sim_runner.cpp
+  DEPS dsvio_pipeline dsvio_test_sim_world)
+target_include_directories(attitude_coupling_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/estimator)

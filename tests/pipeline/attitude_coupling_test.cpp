@@ -1,0 +1,194 @@
+// The DS-VIO couplings (pipeline::AttitudeCoupling) driving the stage-2 MSCKF on the synthetic
+// world (exact trajectory, IMU with the true noise, stereo measurements): each mode runs end to end
+// and the Monte-Carlo ANEES of orientation and position over runs is checked against the two-sided
+// 95 % band χ²(3M)/M for off and joint. `cascade` is not a Kalman update of stage 2 (it moves the
+// orientation mean and leaves the covariance: attitude_coupling.hpp) and is overconfident (ANEES
+// orientation about 44): for it the test checks that it runs end to end with a bounded error and
+// that stage 1 is at work; its ANEES is printed.
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <random>
+
+#include "error_state.hpp"
+#include "estimator/chi2.hpp"
+#include "pipeline/attitude_coupling.hpp"
+#include "sim_runner.hpp"
+
+namespace dsvio::pipeline {
+namespace {
+
+namespace et = estimator::test;
+
+struct CoupledRun {
+  std::vector<double> nees_o, nees_p;
+  double ate = 0;
+  int failed_frames = 0;
+  AttitudeCouplingStats stats;
+};
+
+// As et::runOnSim, with the coupling's hooks where pipeline::Odometry calls them.
+CoupledRun runCoupled(const et::SimData& sim, AttitudeMode mode, std::uint64_t init_seed) {
+  CoupledRun out;
+  const estimator::MsckfConfig cfg = et::configFor(sim);
+  estimator::MsckfEstimator est(cfg);
+  AttitudeCouplingConfig cc;
+  cc.mode = mode;
+  AttitudeCoupling coupling(cc, cfg.imu_noise, cfg.gravity_mps2);
+  const estimator::Mat15 P0 = et::smallInitialCovariance();
+  estimator::ImuState x0 = et::truthImuState(sim, 0);
+  std::mt19937_64 rng(init_seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  estimator::Vec15 z;
+  for (int i = 0; i < 15; ++i) z(i) = n(rng);
+  x0 = et::boxplus(x0, P0.llt().matrixL() * z);
+  EXPECT_TRUE(est.initialize(x0.t_ns, x0.q_GtoI, x0.b_g, x0.v_IinG, x0.b_a, x0.p_IinG, P0).isOk());
+  coupling.onInitialized(est);
+  size_t f = 0;
+  double se = 0;
+  for (size_t k = 0; k < sim.imu.size(); ++k) {
+    if (est.propagate(sim.imu[k]).isOk()) coupling.afterImu(est, sim.imu[k]);
+    while (f < sim.frames.size() && sim.frames[f].t_ns <= sim.imu[k].t_ns) {
+      if (est.processFrame(sim.frames[f]).isOk()) {
+        coupling.afterFrame(est);
+      } else {
+        ++out.failed_frames;
+      }
+      const estimator::ImuState truth = et::truthImuState(sim, k);
+      const Eigen::Vector3d dtheta = et::quatError(truth.q_GtoI, est.imuState().q_GtoI);
+      const Eigen::Vector3d dp = truth.p_IinG - est.imuState().p_IinG;
+      const estimator::Mat6 P = est.poseCovariance();
+      out.nees_o.push_back(dtheta.dot(P.topLeftCorner<3, 3>().ldlt().solve(dtheta)));
+      out.nees_p.push_back(dp.dot(P.bottomRightCorner<3, 3>().ldlt().solve(dp)));
+      se += dp.squaredNorm();
+      ++f;
+    }
+  }
+  out.ate = std::sqrt(se / std::max<size_t>(1, out.nees_p.size()));
+  out.stats = coupling.stats();
+  return out;
+}
+
+struct McResult {
+  double anees_o = 0, anees_p = 0, mean_ate = 0;
+  AttitudeCouplingStats stats;
+};
+
+McResult monteCarlo(AttitudeMode mode, int runs, double seconds) {
+  McResult s;
+  std::vector<double> o, p;
+  for (int i = 0; i < runs; ++i) {
+    et::SimConfig sc;
+    sc.duration_s = seconds;
+    sc.seed = 500 + i;
+    const CoupledRun r = runCoupled(et::simulate(sc), mode, 5000 + i);
+    EXPECT_EQ(r.failed_frames, 0) << toString(mode);
+    o.resize(r.nees_o.size(), 0.0);
+    p.resize(r.nees_p.size(), 0.0);
+    for (size_t k = 0; k < r.nees_o.size(); ++k) {
+      o[k] += r.nees_o[k] / runs;
+      p[k] += r.nees_p[k] / runs;
+    }
+    s.mean_ate += r.ate / runs;
+    s.stats.gravity_updates += r.stats.gravity_updates;
+    s.stats.gravity_gated += r.stats.gravity_gated;
+    s.stats.write_backs += r.stats.write_backs;
+    s.stats.failures += r.stats.failures;
+  }
+  for (size_t k = 0; k < o.size(); ++k) {
+    s.anees_o += o[k] / static_cast<double>(o.size());
+    s.anees_p += p[k] / static_cast<double>(p.size());
+  }
+  return s;
+}
+
+TEST(AttitudeCoupling, EachModeRunsEndToEndAndStaysConsistent) {
+  const int runs = 4;
+  const double seconds = 12.0;
+  const double lo = estimator::chi2Quantile(0.025, 3 * runs) / runs;
+  const double hi = estimator::chi2Quantile(0.975, 3 * runs) / runs;
+  for (AttitudeMode mode : {AttitudeMode::kOff, AttitudeMode::kCascade, AttitudeMode::kJoint}) {
+    const McResult s = monteCarlo(mode, runs, seconds);
+    std::cout << toString(mode) << ", " << runs << " runs x " << seconds << " s: ANEES orientation "
+              << s.anees_o << " position " << s.anees_p << " (band " << lo << " .. " << hi
+              << "), ATE mean " << s.mean_ate << " m, gravity updates " << s.stats.gravity_updates
+              << " applied / " << s.stats.gravity_gated << " gated, write-backs "
+              << s.stats.write_backs << "\n";
+    EXPECT_EQ(s.stats.failures, 0u) << toString(mode);
+    EXPECT_LT(s.mean_ate, 0.05) << toString(mode);
+    switch (mode) {
+      case AttitudeMode::kOff:
+        EXPECT_EQ(s.stats.gravity_updates + s.stats.write_backs, 0u);
+        break;
+      case AttitudeMode::kCascade:
+        EXPECT_GT(s.stats.gravity_updates, 0u);
+        EXPECT_GT(s.stats.write_backs, 0u);
+        break;
+      case AttitudeMode::kJoint:
+        EXPECT_GT(s.stats.gravity_updates, 0u);
+        EXPECT_EQ(s.stats.write_backs, 0u);
+        break;
+    }
+    if (mode != AttitudeMode::kCascade) {
+      EXPECT_GT(s.anees_o, lo) << toString(mode);
+      EXPECT_LT(s.anees_o, hi) << toString(mode);
+      EXPECT_GT(s.anees_p, lo) << toString(mode);
+      EXPECT_LT(s.anees_p, hi) << toString(mode);
+    }
+  }
+}
+
+// Cascade: after a frame stage 1 holds exactly stage 2's orientation, gyro bias and covariance
+// block; after each IMU sample stage 2's orientation is stage 1's and its covariance is the one
+// its own propagation gave (the mean shift claims no information).
+TEST(AttitudeCoupling, CascadeWritesBackAndDrivesStageTwo) {
+  et::SimConfig sc;
+  sc.duration_s = 2.0;
+  const et::SimData sim = et::simulate(sc);
+  const estimator::MsckfConfig cfg = et::configFor(sim);
+  estimator::MsckfEstimator est(cfg);
+  AttitudeCouplingConfig cc;
+  cc.mode = AttitudeMode::kCascade;
+  AttitudeCoupling coupling(cc, cfg.imu_noise, cfg.gravity_mps2);
+  const estimator::ImuState x0 = et::truthImuState(sim, 0);
+  const estimator::Mat15 P0 = et::smallInitialCovariance();
+  ASSERT_TRUE(est.initialize(x0.t_ns, x0.q_GtoI, x0.b_g, x0.v_IinG, x0.b_a, x0.p_IinG, P0).isOk());
+  coupling.onInitialized(est);
+  ASSERT_NE(coupling.stage1(), nullptr);
+  size_t f = 0;
+  int checked = 0;
+  for (size_t k = 0; k < sim.imu.size(); ++k) {
+    ASSERT_TRUE(est.propagate(sim.imu[k]).isOk());
+    const Eigen::MatrixXd P_propagated = est.state().covariance();
+    coupling.afterImu(est, sim.imu[k]);
+    EXPECT_EQ(est.imuState().q_GtoI, coupling.stage1()->qGtoI());
+    EXPECT_EQ(est.state().covariance(), P_propagated);
+    while (f < sim.frames.size() && sim.frames[f].t_ns <= sim.imu[k].t_ns) {
+      ASSERT_TRUE(est.processFrame(sim.frames[f]).isOk());
+      coupling.afterFrame(est);
+      const estimator::Mat6 P =
+          est.state().marginalCovariance({estimator::StateBlock::imu()}).topLeftCorner<6, 6>();
+      EXPECT_LT((coupling.stage1()->qGtoI() - est.imuState().q_GtoI).norm(), 1e-15);
+      EXPECT_EQ(coupling.stage1()->gyroBias(), est.imuState().b_g);
+      EXPECT_LT((coupling.stage1()->covariance() - P).norm(), 1e-12 * P.norm());
+      ++checked;
+      ++f;
+    }
+  }
+  EXPECT_GT(checked, 30);
+  EXPECT_GT(coupling.stats().write_backs, 30u);
+}
+
+TEST(AttitudeCoupling, ParsesModeNames) {
+  for (AttitudeMode m : {AttitudeMode::kOff, AttitudeMode::kCascade, AttitudeMode::kJoint}) {
+    const auto parsed = parseAttitudeMode(toString(m));
+    ASSERT_TRUE(parsed.isOk());
+    EXPECT_EQ(*parsed, m);
+  }
+  const auto bad = parseAttitudeMode("dual");
+  ASSERT_FALSE(bad.isOk());
+  EXPECT_NE(bad.message().find("off, cascade, joint"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace dsvio::pipeline
