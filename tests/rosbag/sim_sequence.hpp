@@ -23,7 +23,8 @@ struct SimSequence {
 };
 
 inline SimSequence simSequence() {
-  const auto root = scratchDir("rosbag_sim_sequence_shared").parent_path() / "rosbag_sim_sequence";
+  const auto root = std::filesystem::path(testPath("DSVIO_BINARY_DIR", DSVIO_TEST_BINARY_DIR)) /
+                    "test_scratch" / "rosbag_sim_sequence";
   SimSequence s{root / "asl", root / "asl.bag", root / "asl" / "camchain-imucam.yaml"};
   if (std::filesystem::exists(s.bag)) return s;
   const auto tmp = root.string() + ".tmp" + std::to_string(getpid());
