@@ -14,14 +14,14 @@
 //     1's covariance too would count the gyro and visual information twice, since stage 1 started
 //     from stage 2's covariance at the last write-back. Each accelerometer sample is thus used
 //     once, by stage 1. What this cannot avoid (measured:
-//     tests/pipeline/attitude_coupling_test.cpp, ANEES orientation 47 against the band [1.3, 5.5],
-//     position 8; joint and off are in the band): stage 2's covariance never learns that the
-//     accelerometer has already moved the tilt, so after every write-back stage 1 weighs the next
-//     samples against a prior that ignores all earlier ones, and the shifted orientation's
-//     cross-covariances with velocity, position and the clones are not corrected. The accelerometer
-//     is over-weighted, and its error under acceleration (the norm gate cannot see horizontal
-//     acceleration) goes into the tilt while the covariance claims the visual precision. The
-//     consistent form of the same measurement is joint.
+//     tests/pipeline/attitude_coupling_test.cpp, 4 runs x 12 s: ANEES orientation 44, position 6.2,
+//     band [1.1, 5.8]; off 3.6 / 3.6 and joint 4.3 / 3.3 are in it): stage 2's covariance never
+//     learns that the accelerometer has already moved the tilt, so after every write-back stage 1
+//     weighs the next samples against a prior that ignores all earlier ones, and the shifted
+//     orientation's cross-covariances with velocity, position and the clones are not corrected. The
+//     accelerometer is over-weighted, and its error under acceleration (the norm gate cannot see
+//     horizontal acceleration) goes into the tilt while the covariance claims the visual precision.
+//     The consistent form of the same measurement is joint.
 //   - joint: the same gated measurement applied inside stage 2 (estimator::applyJointGravityUpdate:
 //     H over δθ and b̃_a, cross-covariances kept), on every every_n_samples-th IMU sample (one
 //     stage-2 update costs O(n²) in the state size). The statistically consistent form of the idea;

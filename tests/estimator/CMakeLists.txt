@@ -16,3 +16,8 @@ dsvio_test(estimator_test
 dsvio_test(dynamic_init_test
   SOURCES dynamic_init_test.cpp dynamic_init_filter_test.cpp sim_runner.cpp
   DEPS dsvio_estimator dsvio_test_sim_world)
+
+# Stage 1 alone on the simulator's aggressive profile (needs the sim layer's trajectories and IMU).
+dsvio_test(attitude_aggressive_test
+  SOURCES attitude_aggressive_test.cpp
+  DEPS dsvio_estimator dsvio_sim)
