@@ -34,7 +34,7 @@ inline SimSequence simSequence() {
                                    "/asl --profile static-start --duration 8 "
                                    "--resolution-scale 0.5 --seed 3 --bag " +
                                    tmp + "/asl.bag",
-                               "rosbag_sim");
+                               "rosbag_sim_" + std::to_string(getpid()));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   std::error_code ec;
   std::filesystem::rename(tmp, root, ec);  // fails when another process was first: use theirs
