@@ -5,6 +5,9 @@
 # -DDSVIO_WITH_ROS=OFF leaves it out even where ROS is installed (e.g. sanitizer builds: the ROS
 # libraries are not instrumented).
 #
+# Our headers are "rosbag/bag_*.hpp": src/ comes before /usr/include, so no file here may share a
+# name with ROS's own <rosbag/*.h> (bag.h, view.h, query.h, ...).
+#
 # Debian's catkin CMake configs pull in ament's Python helpers and rosbag_storage.pc requires a
 # pluginlib.pc Debian does not ship, so the headers and libraries are located directly.
 option(DSVIO_WITH_ROS "Build the optional ROS1 layer (src/rosbag, ros/) when ROS is found" ON)
