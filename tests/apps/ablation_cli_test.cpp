@@ -1,0 +1,108 @@
+// `dsvio run`'s estimator flags (--mode, --attitude, --clone-policy: values, precedence, usage
+// errors) and a smoke run of `dsvio ablation` on a tiny suite (one 5 s trajectory, one seed, no
+// real clip): table and JSON structure, finite values, and the rendered sequence reused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "apps/run_cli.hpp"
+#include "common/test_data.hpp"
+
+namespace dsvio::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+TEST(EstimatorFlagsCli, BadValuesAreUsageErrors) {
+  for (const char* args : {"run --dataset x --attitude dual", "run --dataset x --clone-policy lru",
+                           "run --dataset x --mode ekf", "run --dataset x --init moving",
+                           "ablation --seeds", "ablation --jobs two"}) {
+    const CliResult r = runDsvio(args, "flags_bad");
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+  }
+  const CliResult r = runDsvio("run --dataset x --attitude dual", "flags_bad_msg");
+  EXPECT_TRUE(has(r.err, "unknown attitude coupling 'dual' (off, cascade, joint)")) << r.err;
+}
+
+// --print-config shows what a run would use: presets, then explicit flags over them.
+TEST(EstimatorFlagsCli, ModePresetsAndExplicitFlagsInThePrintedConfig) {
+  const auto config = [](const std::string& flags) {
+    const CliResult r = runDsvio("run --print-config " + flags, "flags_cfg");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.out;
+  };
+  const std::string defaults = config("");
+  EXPECT_TRUE(has(defaults, "clone_policy: smsckf")) << defaults;
+  EXPECT_TRUE(has(defaults, "attitude:\n  mode: off")) << defaults;
+  EXPECT_EQ(config("--mode smsckf"), defaults);
+  const std::string dsvio = config("--mode dsvio");
+  EXPECT_TRUE(has(dsvio, "clone_policy: keyframe")) << dsvio;
+  EXPECT_TRUE(has(dsvio, "attitude:\n  mode: joint")) << dsvio;
+  const std::string mixed = config("--mode dsvio --attitude cascade --clone-policy smsckf");
+  EXPECT_TRUE(has(mixed, "clone_policy: smsckf")) << mixed;
+  EXPECT_TRUE(has(mixed, "attitude:\n  mode: cascade")) << mixed;
+  EXPECT_TRUE(has(config("--clone-policy keyframe"), "clone_policy: keyframe"));
+}
+
+TEST(AblationCli, TinySuiteGivesTableAndJson) {
+  const auto trajectory = sharedTrajectory("euroc_V1_01_easy.txt");
+  if (!trajectory) GTEST_SKIP() << "../shared/data/trajectories not found";
+  const fs::path dir = scratchDir("ablation_cli");
+  fs::create_directories(dir / "traj");
+  fs::copy_file(*trajectory, dir / "traj" / "v1.txt", fs::copy_options::overwrite_existing);
+  const std::string args = "ablation --duration 5 --seeds 1 --real none --trajectories '" +
+                           (dir / "traj").string() + "' --work '" + (dir / "work").string() +
+                           "' --output-json '" + (dir / "a.json").string() + "'";
+  const CliResult r = runDsvio(args, "ablation");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Table: header, rule, 7 configuration rows.
+  for (const char* row :
+       {"| smsckf |", "| dsvio off/smsckf |", "| dsvio off/keyframe |", "| dsvio cascade/smsckf |",
+        "| dsvio cascade/keyframe |", "| dsvio joint/smsckf |", "| dsvio joint/keyframe |"}) {
+    EXPECT_TRUE(has(r.out, row)) << row << "\n" << r.out;
+  }
+  EXPECT_TRUE(has(r.out, "| configuration | v1_s0 |")) << r.out;
+  EXPECT_TRUE(has(r.err, "dsvio ablation [1/1] v1_s0: 100/100 frames (100%)")) << r.err;
+  EXPECT_TRUE(has(r.err, "rendering")) << r.err;
+
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir / "a.json"));
+  ASSERT_EQ(j.at("configurations").size(), 7u);
+  ASSERT_EQ(j.at("sequences").size(), 1u);
+  const auto& seq = j.at("sequences").at(0);
+  EXPECT_EQ(seq.at("kind").get<std::string>(), "simulated");
+  EXPECT_EQ(seq.at("frames").get<int>(), 100);
+  double smsckf_ate = 0, same_settings_ate = -1;
+  for (const auto& c : j.at("configurations")) {
+    const std::string name = c.at("name").get<std::string>();
+    const auto& cell = seq.at("results").at(name);
+    for (const char* key : {"ate_se3_m", "ate_posyaw_m", "ms_per_frame"}) {
+      ASSERT_TRUE(cell.at(key).is_number()) << name << " " << key;
+      const double v = cell.at(key).get<double>();
+      EXPECT_TRUE(std::isfinite(v) && v > 0) << name << " " << key << " " << v;
+    }
+    EXPECT_LT(cell.at("ate_se3_m").get<double>(), 0.5) << name;
+    EXPECT_EQ(cell.at("poses").get<int>(), 100) << name;
+    EXPECT_TRUE(std::isfinite(c.at("mean_sim_ate_se3_m").get<double>())) << name;
+    if (name == "smsckf") smsckf_ate = cell.at("ate_se3_m").get<double>();
+    if (name == "dsvio off/smsckf") same_settings_ate = cell.at("ate_se3_m").get<double>();
+  }
+  // With ground-truth init, smsckf and dsvio off/smsckf are the same settings: same trajectory.
+  EXPECT_EQ(smsckf_ate, same_settings_ate);
+
+  // The rendered sequence is reused.
+  const CliResult again = runDsvio(args, "ablation2");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_FALSE(has(again.err, "rendering")) << again.err;
+  EXPECT_EQ(again.out.substr(0, again.out.find("| smsckf |")),
+            r.out.substr(0, r.out.find("| smsckf |")));
+}
+
+}  // namespace
+}  // namespace dsvio::test
