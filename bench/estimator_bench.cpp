@@ -1,6 +1,6 @@
 // Cost of the stage-2 MSCKF: one IMU propagation with a full 20-clone window, and one
 // processFrame (augmentation, ~150 tracked features, update, pruning) on synthetic measurements.
-// Also stage 1 (AttitudeFilter) per frame.
+// Also stage 1 (AttitudeFilter) per frame, and each coupling's per-frame IMU work.
 // The synthetic world is the estimator tests' support code (compiled in here, not a library).
 //
 //   ninja -C build estimator_bench && ./build/bench/estimator_bench
@@ -13,6 +13,7 @@
 #include "estimator/attitude_filter.hpp"
 #include "estimator/gravity_update.hpp"
 #include "estimator/msckf_estimator.hpp"
+#include "pipeline/attitude_coupling.hpp"
 #include "sim_world.hpp"
 
 namespace dsvio::estimator {
@@ -143,6 +144,44 @@ void BM_JointGravityUpdate(benchmark::State& state) {
   state.counters["states"] = est.state().dim();
 }
 
+// One frame's IMU work (10 samples at 200 Hz / 20 Hz) with a full window, with each coupling's
+// hooks as pipeline::Odometry calls them: stage-2 propagation, then AttitudeCoupling::afterImu per
+// sample and afterFrame once (cascade: stage 1 + orientation override + write-back; joint: the
+// gravity update inside stage 2 on every sample). The difference to `off` is what the coupling
+// adds per frame.
+void BM_CouplingFrame(benchmark::State& state) {
+  const auto mode = static_cast<pipeline::AttitudeMode>(state.range(0));
+  const test::SimData& s = sim();
+  MsckfEstimator est(benchConfig());
+  const ImuState x0 = test::truthImuState(s, 0);
+  (void)est.initialize(x0.t_ns, x0.q_GtoI, x0.b_g, x0.v_IinG, x0.b_a, x0.p_IinG,
+                       initialCovariance());
+  size_t k = 1, f = 0;
+  while (est.state().clones().size() < 20 && k < s.imu.size()) {
+    (void)est.propagate(s.imu[k]);
+    while (f < s.frames.size() && s.frames[f].t_ns <= s.imu[k].t_ns) {
+      (void)est.processFrame(s.frames[f++]);
+    }
+    ++k;
+  }
+  pipeline::AttitudeCouplingConfig cc;
+  cc.mode = mode;
+  pipeline::AttitudeCoupling coupling(cc, s.config.imu_noise, 9.81);
+  coupling.onInitialized(est);
+  for (auto _ : state) {
+    for (int i = 0; i < 10; ++i) {
+      ImuSample u = s.imu[k++ % s.imu.size()];  // replayed past the filter time
+      u.t_ns = est.timeNs() + 5'000'000;
+      benchmark::DoNotOptimize(est.propagate(u).isOk());
+      coupling.afterImu(est, u);
+    }
+    coupling.afterFrame(est);
+  }
+  state.SetLabel(pipeline::toString(mode));
+  state.counters["states"] = est.state().dim();
+}
+
+BENCHMARK(BM_CouplingFrame)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ProcessFrame)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_JointGravityUpdate)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AttitudeFilterFrame)->Unit(benchmark::kMicrosecond);
