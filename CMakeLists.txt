@@ -12,6 +12,11 @@ endif()
 option(DSVIO_BUILD_TESTS "Build the unit and integration tests" ON)
 option(DSVIO_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(DSVIO_WERROR "Treat compiler warnings as errors" OFF)
+option(DSVIO_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
+# Coverage instrumentation for libFuzzer in every library (the fuzz targets link the fuzzer).
+if(DSVIO_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Warnings apply to our targets only (not to the Debian-packaged headers, which are SYSTEM).
 add_library(dsvio_warnings INTERFACE)
@@ -31,6 +36,9 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(apps)
+if(DSVIO_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(DSVIO_BUILD_TESTS)
   enable_testing()

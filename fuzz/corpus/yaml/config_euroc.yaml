@@ -1,0 +1,112 @@
+# dsvio pipeline configuration for EuRoC-like rigs (752x480 global-shutter stereo at 20 Hz,
+# ADIS16448-class IMU at 200 Hz). These are the built-in defaults: `dsvio run` without --config
+# uses exactly these values. Copy and edit; keys you leave out take the defaults, unknown keys are
+# an error (so a typo never passes silently). Units are in the key names.
+#
+# IMU noise: Kalibr's continuous-time densities come from the calibration (sensor.yaml or
+# imu.yaml); set a value here to override it, null keeps the calibration's.
+# `dsvio run --print-config` writes this file (the defaults) or a --config file merged over them.
+imu:
+  gravity_mps2: 9.81
+  gyroscope_noise_density: null  # null: from the calibration (Kalibr imu.yaml / sensor.yaml)
+  gyroscope_random_walk: null
+  accelerometer_noise_density: null
+  accelerometer_random_walk: null
+estimator:
+  window: 20  # camera clones N
+  feature_sigma_px: 1.0  # image noise per coordinate
+  min_track_length: 3
+  max_track_length: 20  # live tracks this long are used; 0: off
+  observability_constraint: true  # OC-EKF
+  chi2_gating: true
+  chi2_probability: 0.95
+  max_frame_extrapolation_s: 0.02
+  max_imu_gap_s: 0.05  # longer gaps are bridged and counted
+  clone_policy: smsckf
+  smsckf:
+    rotation_threshold_rad: 0.2618
+    translation_threshold_m: 0.4
+    tracking_rate_threshold: 0.5
+  keyframe:
+    min_parallax_px: 10.0  # mean parallax to the last keyframe (VINS-Mono: 10 px at focal 460)
+    min_tracked_features: 50
+    compensate_rotation: true
+    clones_per_removal: 2
+  triangulation:
+    min_observations: 2  # clones
+    min_parallax_rad: 0.01
+    min_depth_m: 0.1
+    max_depth_m: 100.0
+    max_reprojection_px: 4.58
+    max_iterations: 10
+health:
+  max_position_std_m: 2.0  # largest 1-sigma
+  max_frames_without_update: 40  # starvation; 0: off
+init:
+  static:
+    window_s: 1.0  # shortest still period
+    max_window_s: 30.0
+    block_s: 0.05  # averaging block against vibration
+    max_gyro_std_radps: 0.02
+    max_accel_norm_std_mps2: 0.1
+    max_gravity_error_mps2: 0.5
+    sigma_accel_bias_mps2: 0.1
+    sigma_velocity_mps: 0.01
+    sigma_position_m: 0.001
+    sigma_yaw_rad: 0.001
+    max_image_motion_px: 1.5  # median feature motion over image_span_frames; 0: IMU alone decides
+    image_span_frames: 5
+    min_image_features: 10  # frames with fewer tracked features cannot veto
+  groundtruth:
+    velocity_half_window_s: 0.025  # without a velocity column
+    sigma_theta_rad: 0.005
+    sigma_velocity_mps: 0.02
+    sigma_position_m: 0.001
+    sigma_gyro_bias_radps: 0.002  # biases from ground truth
+    sigma_accel_bias_mps2: 0.02
+    sigma_unknown_gyro_bias_radps: 0.05  # biases zero
+    sigma_unknown_accel_bias_mps2: 0.1
+attitude:
+  mode: off  # DS-VIO stage-1 coupling
+  gate_mps2: 0.5  # skip | |a_m| - g | above
+  motion_sigma_mps2: 0.1
+  inflation: 1.0  # var += inflation * | |a_m|^2 - g^2 |
+  every_n_samples: 1
+buffer:
+  max_imu_buffer_s: 1.0
+  max_pending_frames: 20
+tracker:
+  grid_rows: 4
+  grid_cols: 5
+  min_features_per_cell: 7  # thinner cells get detections
+  max_features_per_cell: 10
+  min_distance_px: 15.0
+  border_px: 8.0
+  detection_cooldown_frames: 5
+  detector: fast
+  shi_tomasi_quality: 0.01
+  shi_tomasi_min_eigen: 0.0003
+  fast_threshold: 15
+  pyramid_levels: 3
+  predicted_levels: 1
+  stereo_tracked_levels: 0
+  patch_size_px: 11  # odd
+  klt_max_iterations: 30
+  klt_epsilon: 0.01  # px
+  forward_backward_check: true
+  forward_backward_threshold_px: 0.5
+  use_gyro_prediction: true
+  use_velocity_prediction: true
+  refine_rotation: true
+  gyro_bias_gain: 0.2
+  stereo_seed_depths_m: [5.0, 1.5, 0.6]
+  stereo_epipolar_threshold_px: 2.0
+  use_ransac: true
+  ransac_threshold_px: 1.5
+  ransac_max_iterations: 100
+  ransac_confidence: 0.995
+  ransac_seed: 42
+  photometric: match_right_to_left
+  clahe_clip_limit: 2.0
+  clahe_tiles: 8
+  max_track_length: 20  # frames; 0: no limit

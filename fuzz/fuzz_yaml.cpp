@@ -1,0 +1,24 @@
+// libFuzzer target: the YAML readers: EuRoC sensor.yaml (camera and IMU), Kalibr camchain and
+// imu.yaml, and the pipeline configuration (config/euroc.yaml schema) on arbitrary bytes.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "fuzz_input.hpp"
+#include "io/calibration_yaml.hpp"
+#include "io/estimator_config.hpp"
+#include "pipeline/odometry_config.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string path = dsvio::fuzz::asFile(data, size);
+  if (path.empty()) return 0;
+  using namespace dsvio::io;
+  (void)readEurocCameraSensor(path);
+  (void)readEurocImuSensor(path);
+  (void)readKalibrImu(path);
+  (void)readKalibrCamchain(path);
+  dsvio::pipeline::OdometryConfig config;
+  const ConfigSchema schema = dsvio::pipeline::configSchema(&config);
+  (void)readConfigText(std::string(reinterpret_cast<const char*>(data), size), "fuzz", schema);
+  return 0;
+}
