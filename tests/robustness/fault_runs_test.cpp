@@ -11,6 +11,7 @@
 // so they run as soon as the reader keeps going.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>

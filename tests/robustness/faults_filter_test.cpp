@@ -6,18 +6,27 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "io/csv.hpp"
 #include "io/euroc_dataset.hpp"
 #include "io/image_file.hpp"
-#include "robustness/robustness_fixture.hpp"
+#include "robustness/robustness_shared.hpp"
 #include "sim/faults_filter.hpp"
 
 namespace dsvio::test {
 namespace {
 
 constexpr TimeNs kFramePeriodNs = 50'000'000;  // 20 Hz
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
 
 class FaultFilter : public ::testing::Test {
  protected:

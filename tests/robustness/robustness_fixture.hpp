@@ -1,57 +1,20 @@
-// Shared inputs of the robustness tests: rendered sequences made once per build tree (the first
-// test process renders under a file lock, the others wait and reuse), runs of `dsvio run` on them,
-// and readers of what `dsvio corrupt` and `dsvio run` report.
+// What the end-to-end robustness tests share: the clean 16 s rendered sequence (made once per
+// build tree with `dsvio sim`), runs of `dsvio run` on it and on faulted copies, and readers of
+// what `dsvio corrupt` and `dsvio run` report.
 #pragma once
-
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
-#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "apps/run_cli.hpp"
-#include "common/test_data.hpp"
 #include "core/types.hpp"
 #include "io/trajectory_io.hpp"
+#include "robustness/robustness_shared.hpp"
 
 namespace dsvio::test {
-
-namespace fs = std::filesystem;
-
-// <build>/test_scratch/robustness_shared: not wiped between tests (unlike scratchDir).
-inline fs::path robustnessSharedDir() {
-  const fs::path dir = fs::path(testPath("DSVIO_BINARY_DIR", DSVIO_TEST_BINARY_DIR)) /
-                       "test_scratch" / "robustness_shared";
-  fs::create_directories(dir);
-  return dir;
-}
-
-// Runs `make` under an exclusive lock on <shared>/<name>.lock unless <shared>/<name>.done exists.
-// Returns "" or the failure text of `make` (which is then retried by the next caller).
-inline std::string onceUnderLock(const std::string& name,
-                                 const std::function<std::string()>& make) {
-  const fs::path shared = robustnessSharedDir();
-  const fs::path done = shared / (name + ".done");
-  const int fd = ::open((shared / (name + ".lock")).c_str(), O_CREAT | O_RDWR, 0644);
-  if (fd < 0) return "cannot open the lock file";
-  ::flock(fd, LOCK_EX);
-  std::string failure;
-  if (!fs::exists(done)) {
-    failure = make();
-    if (failure.empty()) {
-      std::FILE* f = std::fopen(done.c_str(), "w");
-      if (f != nullptr) std::fclose(f);
-    }
-  }
-  ::flock(fd, LOCK_UN);
-  ::close(fd);
-  return failure;
-}
 
 // A rendered sequence `name` made with `sim_args` (once per build tree).
 inline fs::path sharedSequence(const std::string& name, const std::string& sim_args,
@@ -63,12 +26,6 @@ inline fs::path sharedSequence(const std::string& name, const std::string& sim_a
     return r.exit_code == 0 ? "" : "dsvio sim failed: " + r.err;
   });
   return seq;
-}
-
-// 4 s at half resolution: for checks of the written files (no odometry run).
-inline fs::path smallSequence(std::string* failure) {
-  return sharedSequence("small", "--profile mav --duration 4 --seed 5 --resolution-scale 0.5",
-                        failure);
 }
 
 // 16 s at full resolution (320 stereo frames): the clean sequence every fault run is compared to.
