@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (issue 7), in its own build
+# folder: -fsanitize=address,undefined -fno-omit-frame-pointer -O1 -g, any UB report fatal.
+# With clang the same build also holds the libFuzzer targets (DSVIO_FUZZ=ON), so scripts/fuzz.sh
+# can reuse it: `scripts/fuzz.sh 30 build-asan`.
+#
+# Left out for time (the slowest tests of the Release suite, 3-40 s each there and several times
+# that under ASan; the code they run is covered by shorter tests that do run): the end-to-end
+# fault runs (RobustnessRun.*: 16 s sequences through dsvio run), the 60 s rendered end-to-end run,
+# the Monte-Carlo consistency runs, the rendered frontend accuracy runs, the real-data CLI
+# runs and the long statistical sampling tests of the motion profiles and the IMU bias walk. Set DSVIO_ASAN_EXCLUDE to change the list ("" runs everything).
+#
+# Built: every *_test target except the CLI ones (cli_test, robustness_cli_test: they run the dsvio
+# binary over the same library code, and the dsvio app with its CLI11 units is a quarter of the
+# build time) and the frontend's long rendered/real-data runs (frontend_sim_test,
+# frontend_real_data_test; frontend_test covers the same code on short inputs), plus the fuzz
+# targets. DSVIO_ASAN_SKIP_TARGETS changes that list ("" builds all).
+#
+# usage: scripts/test_sanitizers.sh [BUILD_DIR]   (default: build-asan)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-$root/build-asan}
+jobs=${DSVIO_JOBS:-$(nproc)}
+exclude=${DSVIO_ASAN_EXCLUDE-'RobustnessRun\.|Profiles\.(StayWithin|Handheld|Aggressive)|ImuSynth\.BiasRandomWalk|PipelineEndToEnd\.RenderedSequence|MonteCarlo|JointGravityUpdate\.Consistent|FrontendSim\.|RunCli\.RealEuroc|DemoCli\.'}
+compiler=()
+fuzz=OFF
+if command -v clang++ >/dev/null 2>&1; then
+  compiler=(-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++)
+  fuzz=ON
+fi
+flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g"
+start=$(date +%s)
+cmake -S "$root" -B "$build" -G Ninja "${compiler[@]}" -DCMAKE_BUILD_TYPE=None \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+  -DDSVIO_BUILD_BENCHMARKS=OFF -DDSVIO_FUZZ=$fuzz >/dev/null
+skip=" ${DSVIO_ASAN_SKIP_TARGETS-cli_test robustness_cli_test frontend_sim_test frontend_real_data_test} "
+targets=()
+for t in $(ninja -C "$build" -t targets all | grep -v '^cmake_' | sed -n 's/^\([A-Za-z0-9_]*_test\|fuzz_[a-z]*\): phony$/\1/p'); do
+  [[ "$skip" == *" $t "* ]] || targets+=("$t")
+done
+cmake --build "$build" --parallel "$jobs" --target "${targets[@]}"
+built=$(date +%s)
+# detect_leaks: the tests must not leak either; abort_on_error gives a core-style stack.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+ctest_args=(--test-dir "$build" --output-on-failure --parallel "$jobs" --timeout 900)
+# Targets not built register as <target>_NOT_BUILT: leave those out too.
+exclude="${exclude:+$exclude|}_NOT_BUILT"
+ctest_args+=(-E "$exclude")
+ctest "${ctest_args[@]}"
+echo "test_sanitizers: build $((built - start)) s, tests $(($(date +%s) - built)) s (excluded: '${exclude}')"
