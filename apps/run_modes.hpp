@@ -1,8 +1,7 @@
 // The estimator presets behind `--mode` (one place, used by `dsvio run`, `demo` and `ablation`):
 //   - smsckf: the S-MSCKF baseline: attitude coupling off, S-MSCKF clone policy, static init;
-//   - dsvio:  DS-VIO with the settings the ablation found best (`dsvio ablation`, README
-//   "Ablation"):
-//             see kDsvioPreset below for the values and why.
+//   - dsvio: DS-VIO with the settings the ablation found best (README "Ablation"): keyframe clone
+//     removal, attitude coupling off, auto init; kDsvioPreset says why.
 // Precedence, lowest first: built-in defaults (config/euroc.yaml, = smsckf), the --config file,
 // the --mode preset, then the explicit --attitude / --clone-policy / --init flags.
 #pragma once
@@ -23,12 +22,15 @@ struct ModePreset {
 
 inline constexpr ModePreset kSmsckfPreset{
     pipeline::AttitudeMode::kOff, estimator::ClonePolicyKind::kSmsckf, pipeline::InitMode::kStatic};
-// Chosen from the ablation (README "Ablation"): the coupling and clone policy with the lowest mean
-// ATE over the simulated suite and no sequence worse than smsckf; `auto` initialization starts at
-// rest like smsckf and in motion where smsckf cannot start.
-inline constexpr ModePreset kDsvioPreset{pipeline::AttitudeMode::kJoint,
-                                         estimator::ClonePolicyKind::kKeyframe,
-                                         pipeline::InitMode::kAuto};
+// Chosen from the ablation (`dsvio ablation`, README "Ablation": 4 trajectories x 3 seeds x 60 s
+// rendered, ground-truth init): keyframe clone removal is what pays: mean ATE se3 0.0101 m against
+// smsckf's 0.0130 m (-22 %), worse on 1 of 12 sequences (MH_01 seed 1: 0.0079 vs 0.0065 m).
+// joint/keyframe scores 0.0104 m (same sequence worse); joint alone gives nothing (0.0133 m) and
+// costs stage-2 updates; the paper's cascade makes it worse (0.0255 m; 0.0126 m with keyframes, 5
+// of 12 worse) and is overconfident. So the DS-VIO default couples no attitude filter. `auto`
+// initialization starts at rest like smsckf and in motion where smsckf cannot start.
+inline constexpr ModePreset kDsvioPreset{
+    pipeline::AttitudeMode::kOff, estimator::ClonePolicyKind::kKeyframe, pipeline::InitMode::kAuto};
 
 inline Expected<ModePreset> modePreset(const std::string& mode) {
   if (mode == "smsckf") return kSmsckfPreset;

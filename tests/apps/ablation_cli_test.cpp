@@ -43,8 +43,11 @@ TEST(EstimatorFlagsCli, ModePresetsAndExplicitFlagsInThePrintedConfig) {
   EXPECT_TRUE(has(defaults, "attitude:\n  mode: off")) << defaults;
   EXPECT_EQ(config("--mode smsckf"), defaults);
   const std::string dsvio = config("--mode dsvio");
+  // The preset the ablation chose (README "Ablation"): keyframe clone removal, no attitude
+  // coupling.
   EXPECT_TRUE(has(dsvio, "clone_policy: keyframe")) << dsvio;
-  EXPECT_TRUE(has(dsvio, "attitude:\n  mode: joint")) << dsvio;
+  EXPECT_TRUE(has(dsvio, "attitude:\n  mode: off")) << dsvio;
+  EXPECT_TRUE(has(config("--mode dsvio --attitude joint"), "attitude:\n  mode: joint"));
   const std::string mixed = config("--mode dsvio --attitude cascade --clone-policy smsckf");
   EXPECT_TRUE(has(mixed, "clone_policy: smsckf")) << mixed;
   EXPECT_TRUE(has(mixed, "attitude:\n  mode: cascade")) << mixed;
