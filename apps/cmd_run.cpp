@@ -97,6 +97,9 @@ void buildJson(const RunOptions& o, const pipeline::OdometryConfig& config,
   if (config.init == pipeline::InitMode::kGroundTruth) {
     j["init_note"] = "initial state taken from the dataset's ground truth (evaluation only)";
   }
+  if (r->odometry.first_init_method) {
+    j["init_method"] = pipeline::toString(*r->odometry.first_init_method);
+  }
   j["init_detail"] = r->odometry.last_init_message;
   j["frames"] = r->dataset_frames;
   j["poses_written"] = r->trajectory.size();
@@ -341,9 +344,10 @@ int runRun(const RunArgs& args) {
               args.options.output.empty() ? "" : " written to ",
               args.options.output.string().c_str());
   if (s.initialized_at_ns && s.first_frame_ns) {
-    std::printf("initialized (%s) %.2f s after the first frame: %s\n",
-                r.json.at("init").get<std::string>().c_str(),
-                nsToSec(*s.initialized_at_ns - *s.first_frame_ns), s.last_init_message.c_str());
+    std::printf(
+        "initialized (%s) %.2f s after the first frame: %s\n",
+        pipeline::toString(s.first_init_method.value_or(pipeline::InitMode::kStatic)).c_str(),
+        nsToSec(*s.initialized_at_ns - *s.first_frame_ns), s.last_init_message.c_str());
   } else {
     std::printf("never initialized (%s): %s\n", r.json.at("init").get<std::string>().c_str(),
                 s.last_init_message.c_str());

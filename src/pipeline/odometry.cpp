@@ -287,7 +287,10 @@ bool Odometry::tryInitialize(TimeNs t_ns) {
   attitude_.onInitialized(estimator_);
   current_init_ = used;
   ++stats_.initializations;
-  if (!stats_.initialized_at_ns) stats_.initialized_at_ns = t_ns;
+  if (!stats_.initialized_at_ns) {
+    stats_.initialized_at_ns = t_ns;
+    stats_.first_init_method = used;
+  }
   logger()->info("odometry: initialized at {} ({})", sec(t_ns), stats_.last_init_message);
   return true;
 }

@@ -86,10 +86,11 @@ struct OdometryStats {
   std::uint64_t frames_failed = 0;
   std::uint64_t initializations = 0;
   std::uint64_t resets = 0;
-  std::optional<TimeNs> initialized_at_ns;  // first initialization (IMU clock)
-  std::optional<TimeNs> first_frame_ns;     // first frame pushed (IMU clock)
-  std::vector<ResetEvent> reset_events;     // the first 100
-  std::string last_init_message;            // why static initialization is still waiting, etc.
+  std::optional<TimeNs> initialized_at_ns;    // first initialization (IMU clock)
+  std::optional<InitMode> first_init_method;  // how it was done (auto: static or dynamic)
+  std::optional<TimeNs> first_frame_ns;       // first frame pushed (IMU clock)
+  std::vector<ResetEvent> reset_events;       // the first 100
+  std::string last_init_message;              // why static initialization is still waiting, etc.
 };
 
 class Odometry {
