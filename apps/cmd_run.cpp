@@ -151,8 +151,10 @@ Expected<std::unique_ptr<io::StereoSequence>> openInput(const RunOptions& o) {
   if (!o.bag.bag.empty()) return openBagSequence(o.bag);
   io::EurocOpenOptions open_options;
   if (!o.calib.empty()) open_options.calibration.camchain = o.calib;
+  open_options.lenient = true;  // a damaged log is run as far as it goes, with counts
   auto dataset = io::EurocDataset::open(o.dataset, open_options);
   if (!dataset) return dataset.error();
+  for (const std::string& w : dataset->warnings()) logger()->warn("{}", w);
   return std::unique_ptr<io::StereoSequence>(
       std::make_unique<io::EurocDataset>(std::move(*dataset)));
 }

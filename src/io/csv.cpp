@@ -76,7 +76,8 @@ Expected<CsvTable> readCsv(const std::filesystem::path& path, CsvSeparator separ
   size_t pos = 0;
   while (pos < text.size()) {
     size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
+    const bool unterminated = end == std::string::npos;
+    if (unterminated) end = text.size();
     std::string line = text.substr(pos, end - pos);
     pos = end + 1;
     ++line_no;
@@ -95,6 +96,7 @@ Expected<CsvTable> readCsv(const std::filesystem::path& path, CsvSeparator separ
     }
     seen_data_or_header = true;
     table.rows.push_back(CsvRow{line_no, splitCsvLine(trimmed, separator)});
+    table.last_row_unterminated = unterminated;
   }
   return table;
 }

@@ -27,6 +27,7 @@ struct CsvTable {
   std::string where;         // the file as named in error messages
   std::string header;        // first `#` comment line (without `#`), or a leading text line
   std::vector<CsvRow> rows;  // data rows, in file order
+  bool last_row_unterminated = false;  // the file ends inside the last row (no newline after it)
 };
 
 // Reads the whole file. A first non-comment line that starts with a letter is taken as a header

@@ -36,7 +36,8 @@ Expected<fs::path> findMav0(const fs::path& dir) {
   return makeError(dir.string(), "not a EuRoC ASL folder (no mav0/ or cam0/ inside)");
 }
 
-Expected<std::vector<ImageEntry>> readImageList(const fs::path& cam_dir) {
+Expected<std::vector<ImageEntry>> readImageList(const fs::path& cam_dir, bool lenient,
+                                                std::vector<std::string>* warnings) {
   const fs::path csv = cam_dir / "data.csv";
   if (!isFile(csv))
     return makeError(csv.string(), "missing (image list of " + cam_dir.string() + ")");
@@ -44,7 +45,17 @@ Expected<std::vector<ImageEntry>> readImageList(const fs::path& cam_dir) {
   if (!table) return table.error();
   std::vector<ImageEntry> entries;
   entries.reserve(table->rows.size());
-  for (const CsvRow& row : table->rows) {
+  std::size_t missing = 0;
+  for (std::size_t i = 0; i < table->rows.size(); ++i) {
+    const CsvRow& row = table->rows[i];
+    // A truncated file ends inside its last row: left out when incomplete or naming no file.
+    const bool may_be_truncated =
+        lenient && i + 1 == table->rows.size() && i > 0 && table->last_row_unterminated;
+    if (may_be_truncated && (row.fields.size() != 2 || !isFile(cam_dir / "data" / row.fields[1]))) {
+      warnings->push_back(table->where + ":" + std::to_string(row.line) +
+                          ": incomplete last row left out (truncated file?)");
+      break;
+    }
     DSVIO_RETURN_IF_ERROR(checkColumnCount(*table, row, 2));
     auto t_ns = parseNsField(*table, row, 0, "timestamp [ns]");
     if (!t_ns) return t_ns.error();
@@ -58,9 +69,16 @@ Expected<std::vector<ImageEntry>> readImageList(const fs::path& cam_dir) {
     }
     const fs::path file = cam_dir / "data" / row.fields[1];
     if (!isFile(file)) {
-      return makeError(table->where, "image " + file.string() + " does not exist", row.line);
+      if (!lenient) {
+        return makeError(table->where, "image " + file.string() + " does not exist", row.line);
+      }
+      ++missing;
     }
     entries.push_back(ImageEntry{*t_ns, file, row.line});
+  }
+  if (missing > 0) {
+    warnings->push_back(table->where + ": " + std::to_string(missing) +
+                        " listed image file(s) missing (those frames will be skipped)");
   }
   if (entries.empty()) return makeError(table->where, "lists no images");
   return entries;
@@ -109,9 +127,9 @@ Expected<EurocDataset> EurocDataset::open(const fs::path& dir, const EurocOpenOp
   ds.calibration_ = calib->rig;
   ds.calibration_source_ = calib->source;
 
-  auto left = readImageList(ds.mav0_ / "cam0");
+  auto left = readImageList(ds.mav0_ / "cam0", options.lenient, &ds.warnings_);
   if (!left) return left.error();
-  auto right = readImageList(ds.mav0_ / "cam1");
+  auto right = readImageList(ds.mav0_ / "cam1", options.lenient, &ds.warnings_);
   if (!right) return right.error();
   ds.cam0_count_ = left->size();
   ds.cam1_count_ = right->size();
@@ -142,7 +160,7 @@ Expected<EurocDataset> EurocDataset::open(const fs::path& dir, const EurocOpenOp
 
   const fs::path imu_csv = ds.mav0_ / "imu0" / "data.csv";
   if (!isFile(imu_csv)) return makeError(imu_csv.string(), "missing (IMU data)");
-  auto imu = readEurocImu(imu_csv);
+  auto imu = readEurocImu(imu_csv, options.lenient, &ds.warnings_);
   if (!imu) return imu.error();
   ds.imu_ = std::move(*imu);
 

@@ -30,6 +30,10 @@ struct StereoFrame {
 
 struct EurocOpenOptions {
   CalibrationFiles calibration;  // a Kalibr camchain here overrides the sensor.yaml files
+  // For running on damaged logs (`dsvio run`): IMU rows that are not finite or not increasing are
+  // kept for the odometry to skip and count, an incomplete last CSV row is left out, and a listed
+  // image file that is missing stays in frames() (loadStereo then fails on it). Each is a warning.
+  bool lenient = false;
 };
 
 class EurocDataset : public StereoSequence {

@@ -223,23 +223,65 @@ Expected<std::vector<StampedPose>> readTrajectory(const std::filesystem::path& p
   return poses;
 }
 
-Expected<std::vector<ImuSample>> readEurocImu(const std::filesystem::path& csv) {
+Expected<std::vector<ImuSample>> readEurocImu(const std::filesystem::path& csv, bool lenient,
+                                              std::vector<std::string>* warnings) {
   auto table = readCsv(csv, CsvSeparator::kComma);
   if (!table) return table.error();
   std::vector<ImuSample> samples;
   samples.reserve(table->rows.size());
-  for (const CsvRow& row : table->rows) {
-    DSVIO_RETURN_IF_ERROR(checkColumnCount(*table, row, 7));
+  std::size_t kept_not_finite = 0, kept_not_increasing = 0;
+  for (std::size_t i = 0; i < table->rows.size(); ++i) {
+    const CsvRow& row = table->rows[i];
+    // A truncated file ends inside its last row: that row is left out when it does not parse.
+    const bool may_be_truncated =
+        lenient && i + 1 == table->rows.size() && i > 0 && table->last_row_unterminated;
+    const auto truncated = [&](const Error& e) {
+      if (!may_be_truncated) return false;
+      if (warnings) {
+        warnings->push_back(table->where + ":" + std::to_string(row.line) +
+                            ": incomplete last row left out (truncated file?): " + e.message);
+      }
+      return true;
+    };
+    if (const Status st = checkColumnCount(*table, row, 7); !st) {
+      if (truncated(st.error())) break;
+      return st.error();
+    }
     auto t_ns = parseNsField(*table, row, 0, kImuColumns[0]);
-    if (!t_ns) return t_ns.error();
+    if (!t_ns) {
+      if (truncated(t_ns.error())) break;
+      return t_ns.error();
+    }
     double v[6];
-    DSVIO_RETURN_IF_ERROR(parseDoubles(*table, row, 1, 6, kImuColumns, v));
-    DSVIO_RETURN_IF_ERROR(checkIncreasing(*table, row, !samples.empty(),
-                                          samples.empty() ? 0 : samples.back().t_ns, *t_ns));
+    bool finite = true;
+    Status values;
+    for (std::size_t k = 0; k < 6 && values; ++k) {
+      if (lenient && parseDouble(row.fields[1 + k], &v[k]) && !std::isfinite(v[k])) {
+        finite = false;
+        continue;
+      }
+      auto value = parseDoubleField(*table, row, 1 + k, kImuColumns[1 + k]);
+      if (value) v[k] = *value;
+      values = value.status();
+    }
+    if (!values) {
+      if (truncated(values.error())) break;
+      return values.error();
+    }
+    const Status increasing = checkIncreasing(*table, row, !samples.empty(),
+                                              samples.empty() ? 0 : samples.back().t_ns, *t_ns);
+    if (!increasing && !lenient) return increasing.error();
+    kept_not_finite += finite ? 0 : 1;
+    kept_not_increasing += increasing ? 0 : 1;
     samples.push_back(
         ImuSample{*t_ns, Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5])});
   }
   DSVIO_RETURN_IF_ERROR(checkNotEmpty(*table, samples.size(), "IMU samples"));
+  if (warnings && (kept_not_finite > 0 || kept_not_increasing > 0)) {
+    warnings->push_back(table->where + ": " + std::to_string(kept_not_finite) +
+                        " row(s) not finite and " + std::to_string(kept_not_increasing) +
+                        " not after the previous row kept (the odometry skips them)");
+  }
   return samples;
 }
 

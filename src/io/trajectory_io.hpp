@@ -57,6 +57,12 @@ Expected<std::vector<GroundTruthState>> readEurocGroundTruth(const std::filesyst
 // EuRoC CSV (comma separated, ns) or TUM (space separated, s), detected from the first data line.
 Expected<std::vector<StampedPose>> readTrajectory(const std::filesystem::path& path);
 
-Expected<std::vector<ImuSample>> readEurocImu(const std::filesystem::path& csv);
+// EuRoC imu0/data.csv. Strict (default): any bad row fails the read. Lenient (for running on
+// damaged logs): rows with non-finite values or a time not after the previous row are kept, for
+// the pipeline to refuse and count, and an incomplete last row (a truncated file) is dropped; one
+// warning each is appended to `warnings`.
+Expected<std::vector<ImuSample>> readEurocImu(const std::filesystem::path& csv,
+                                              bool lenient = false,
+                                              std::vector<std::string>* warnings = nullptr);
 
 }  // namespace dsvio::io
