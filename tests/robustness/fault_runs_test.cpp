@@ -6,9 +6,8 @@
 // row of the table fault -> ATE clean, ATE faulted, resets to <build>/test_scratch/
 // robustness_shared/table/ (scripts/robustness_table.sh prints it).
 //
-// Faults the io reader refuses today (NaN/duplicate/out-of-order IMU rows, truncated CSV, a listed
-// image file that is missing: EurocDataset::open fails with exit 1) are skipped with that message,
-// so they run as soon as the reader keeps going.
+// NaN/duplicate/out-of-order IMU rows, a truncated CSV and a listed image file that is missing go
+// through `dsvio run`'s lenient open (io::EurocOpenOptions::lenient) and are counted by the run.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -84,12 +83,6 @@ void expectRecovered(const std::string& name, const std::string& spec, const Fau
   recordRow(name, spec, fr);
 }
 
-// The io reader refuses files with such rows today (exit 1 naming the file): skip, with why.
-#define SKIP_IF_IO_REFUSES(fr, file)                                                   \
-  if ((fr).run.cli.exit_code == 1 && (fr).run.cli.err.find(file) != std::string::npos) \
-  GTEST_SKIP() << "io::EurocDataset::open refuses the faulted " << file                \
-               << " (the run should skip and count the bad rows instead): " << (fr).run.cli.err
-
 TEST(RobustnessRun, DroppedFramesSingleAndOneSecondBurst) {
   const std::string spec = "drop_frames@5,drop_frames@8:1";
   const FaultRun fr = runFault("drop_frames", spec);
@@ -115,7 +108,6 @@ TEST(RobustnessRun, MissingRightImageFileListedInTheCsv) {
   const FaultRun fr = runFault("drop_right_file", spec);
   ASSERT_FALSE(fr.injected.is_null());
   EXPECT_EQ(expected(fr, "missing_image_files"), 1);
-  SKIP_IF_IO_REFUSES(fr, "cam1/data.csv");
   expectRecovered("drop_right_file", spec, fr);
   // Left out when opening, or a frame that fails to decode: either way one frame, counted.
   EXPECT_EQ(frames(fr.clean) - frames(fr.run) + skippedCount(fr.run.json, "frames_decode_failed"),
@@ -144,7 +136,6 @@ TEST(RobustnessRun, DuplicatedImuRows) {
   ASSERT_FALSE(fr.injected.is_null());
   EXPECT_EQ(injectedCount(fr, 0), 20);
   EXPECT_EQ(expected(fr, "imu_out_of_order"), 20);
-  SKIP_IF_IO_REFUSES(fr, "imu0/data.csv");
   expectRecovered("imu_dup", spec, fr);
   EXPECT_EQ(skippedCount(fr.run.json, "imu_out_of_order"), 20);
 }
@@ -155,7 +146,6 @@ TEST(RobustnessRun, OutOfOrderImuRows) {
   ASSERT_FALSE(fr.injected.is_null());
   EXPECT_EQ(injectedCount(fr, 0), 10);  // pairs in 0.1 s of 200 Hz rows
   EXPECT_EQ(expected(fr, "imu_out_of_order"), 10);
-  SKIP_IF_IO_REFUSES(fr, "imu0/data.csv");
   expectRecovered("imu_swap", spec, fr);
   EXPECT_EQ(skippedCount(fr.run.json, "imu_out_of_order"), 10);
 }
@@ -167,7 +157,6 @@ TEST(RobustnessRun, NanAndInfImuValues) {
   EXPECT_EQ(injectedCount(fr, 0), 10);
   EXPECT_EQ(injectedCount(fr, 1), 1);
   EXPECT_EQ(expected(fr, "imu_non_finite"), 11);
-  SKIP_IF_IO_REFUSES(fr, "imu0/data.csv");
   expectRecovered("nan_inf_imu", spec, fr);
   EXPECT_EQ(skippedCount(fr.run.json, "imu_non_finite"), 11);
 }
@@ -236,7 +225,6 @@ TEST(RobustnessRun, TruncatedImuCsv) {
   const std::string spec = "truncate_csv@12";
   const FaultRun fr = runFault("truncate_imu_csv", spec);
   ASSERT_FALSE(fr.injected.is_null());
-  SKIP_IF_IO_REFUSES(fr, "imu0/data.csv");
   expectRecovered("truncate_imu_csv", spec, fr);
   // No IMU after 12 s: no pose after the last sample (+ the 20 ms extrapolation).
   const TimeNs cut = fr.injected.at("first_frame_ns").get<TimeNs>() + 12'000'000'000;
@@ -248,7 +236,6 @@ TEST(RobustnessRun, TruncatedImageCsv) {
   const FaultRun fr = runFault("truncate_cam_csv", spec);
   ASSERT_FALSE(fr.injected.is_null());
   EXPECT_EQ(expected(fr, "stereo_frames"), 240);  // complete rows before 12 s
-  SKIP_IF_IO_REFUSES(fr, "cam0/data.csv");
   expectRecovered("truncate_cam_csv", spec, fr);
   EXPECT_EQ(frames(fr.run), 240);
 }
