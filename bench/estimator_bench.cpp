@@ -118,10 +118,9 @@ void BM_AttitudeFilterFrame(benchmark::State& state) {
   }
 }
 
-// Joint coupling: one gravity update inside stage 2 with a full window (20 clones, 135 states);
-// a frame costs 10 of these at 200 Hz / 20 Hz.
-void BM_JointGravityUpdate(benchmark::State& state) {
-  const test::SimData& s = sim();
+// An estimator run along the simulation until its window holds 20 clones; *next_imu is the index
+// of the first IMU sample not yet propagated.
+MsckfEstimator fullWindowEstimator(const test::SimData& s, size_t* next_imu) {
   MsckfEstimator est(benchConfig());
   const ImuState x0 = test::truthImuState(s, 0);
   (void)est.initialize(x0.t_ns, x0.q_GtoI, x0.b_g, x0.v_IinG, x0.b_a, x0.p_IinG,
@@ -134,6 +133,16 @@ void BM_JointGravityUpdate(benchmark::State& state) {
     }
     ++k;
   }
+  *next_imu = k;
+  return est;
+}
+
+// Joint coupling: one gravity update inside stage 2 with a full window (20 clones, 135 states);
+// a frame costs 10 of these at 200 Hz / 20 Hz.
+void BM_JointGravityUpdate(benchmark::State& state) {
+  const test::SimData& s = sim();
+  size_t k = 0;
+  MsckfEstimator est = fullWindowEstimator(s, &k);
   const ImuSample& sample = s.imu[k - 1];
   const double s2 = sensorVarianceFor(s.config.imu_noise, s.config.imu_rate_hz);
   const auto m = jointGravityMeasurement(est.imuState(), sample.a_mps2, 9.81, s2, {});
@@ -152,18 +161,8 @@ void BM_JointGravityUpdate(benchmark::State& state) {
 void BM_CouplingFrame(benchmark::State& state) {
   const auto mode = static_cast<pipeline::AttitudeMode>(state.range(0));
   const test::SimData& s = sim();
-  MsckfEstimator est(benchConfig());
-  const ImuState x0 = test::truthImuState(s, 0);
-  (void)est.initialize(x0.t_ns, x0.q_GtoI, x0.b_g, x0.v_IinG, x0.b_a, x0.p_IinG,
-                       initialCovariance());
-  size_t k = 1, f = 0;
-  while (est.state().clones().size() < 20 && k < s.imu.size()) {
-    (void)est.propagate(s.imu[k]);
-    while (f < s.frames.size() && s.frames[f].t_ns <= s.imu[k].t_ns) {
-      (void)est.processFrame(s.frames[f++]);
-    }
-    ++k;
-  }
+  size_t k = 0;
+  MsckfEstimator est = fullWindowEstimator(s, &k);
   pipeline::AttitudeCouplingConfig cc;
   cc.mode = mode;
   pipeline::AttitudeCoupling coupling(cc, s.config.imu_noise, 9.81);
