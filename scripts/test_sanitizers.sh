@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (issue 7), in its own build
-# folder: -fsanitize=address,undefined -fno-omit-frame-pointer -O1 -g, any UB report fatal.
+# folder: -fsanitize=address,undefined -fno-omit-frame-pointer -O1 with line tables, any UB report
+# fatal, the optional ROS layer left out (its bag code is Debian ROS C++ more than ours).
 # With clang the same build also holds the libFuzzer targets (DSVIO_FUZZ=ON), so scripts/fuzz.sh
 # can reuse it: `scripts/fuzz.sh 30 build-asan`.
 #
@@ -13,7 +14,9 @@
 # Built: every *_test target except the CLI ones (cli_test, robustness_cli_test: they run the dsvio
 # binary over the same library code, and the dsvio app with its CLI11 units is a quarter of the
 # build time) and the frontend's long rendered/real-data runs (frontend_sim_test,
-# frontend_real_data_test; frontend_test covers the same code on short inputs), plus the fuzz
+# frontend_real_data_test; frontend_test covers the same code on short inputs), the pipeline's
+# end-to-end initialization and coupling runs (dynamic_init_pipeline_test, attitude_coupling_test:
+# 15-60 s each in Release; pipeline_test runs the same Odometry code on short inputs), plus the fuzz
 # targets. DSVIO_ASAN_SKIP_TARGETS changes that list ("" builds all).
 #
 # usage: scripts/test_sanitizers.sh [BUILD_DIR]   (default: build-asan)
@@ -28,12 +31,15 @@ if command -v clang++ >/dev/null 2>&1; then
   compiler=(-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++)
   fuzz=ON
 fi
-flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g"
+# Line tables only: symbolized stacks at a fraction of full debug info's compile and link time.
+debug=-g1
+[ ${#compiler[@]} -gt 0 ] && debug=-gline-tables-only
+flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 $debug"
 start=$(date +%s)
 cmake -S "$root" -B "$build" -G Ninja "${compiler[@]}" -DCMAKE_BUILD_TYPE=None \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DDSVIO_BUILD_BENCHMARKS=OFF -DDSVIO_FUZZ=$fuzz >/dev/null
-skip=" ${DSVIO_ASAN_SKIP_TARGETS-cli_test robustness_cli_test frontend_sim_test frontend_real_data_test} "
+  -DDSVIO_BUILD_BENCHMARKS=OFF -DDSVIO_WITH_ROS=OFF -DDSVIO_FUZZ=$fuzz >/dev/null
+skip=" ${DSVIO_ASAN_SKIP_TARGETS-cli_test robustness_cli_test frontend_sim_test frontend_real_data_test dynamic_init_pipeline_test attitude_coupling_test} "
 targets=()
 for t in $(ninja -C "$build" -t targets all | grep -v '^cmake_' | sed -n 's/^\([A-Za-z0-9_]*_test\|fuzz_[a-z]*\): phony$/\1/p'); do
   [[ "$skip" == *" $t "* ]] || targets+=("$t")
