@@ -17,6 +17,7 @@
 
 #include "commands.hpp"
 #include "io/euroc_dataset.hpp"
+#include "sim/calibration_error.hpp"
 #include "sim/photometric.hpp"
 #include "sim/profiles.hpp"
 #include "sim/simulate.hpp"
@@ -38,6 +39,11 @@ struct SimArgs {
   std::string imu_noise = "euroc";
   std::string photometric;
   double resolution_scale = 1.0;
+  std::filesystem::path replay;
+  double replay_knots_s = 0.0;
+  double timeshift_ms = 0.0;
+  std::string extrinsic_error;
+  bool clean = false;
   bool overwrite = false;
   bool json = false;
 };
@@ -133,8 +139,18 @@ int runSim(const SimArgs& args) {
   if (!(args.resolution_scale >= 0.1 && args.resolution_scale <= 1.0)) {
     return fail("--resolution-scale must be in [0.1, 1]");
   }
-  if (args.resolution_scale != 1.0) cfg.rig = sim::scaledRig(cfg.rig, args.resolution_scale);
-  if (args.trajectory.empty()) {
+  cfg.resolution_scale = args.resolution_scale;
+  cfg.replay_dir = args.replay;
+  cfg.replay_knot_spacing_s = args.replay_knots_s;
+  cfg.clean = args.clean;
+  cfg.timeshift_ms = args.timeshift_ms;
+  if (!args.extrinsic_error.empty()) {
+    const Status parsed = sim::parseExtrinsicError(args.extrinsic_error, &cfg.extrinsic_error_deg,
+                                                   &cfg.extrinsic_error_mm);
+    if (!parsed) return fail(parsed.message());
+    cfg.extrinsic_error_set = true;
+  }
+  if (args.trajectory.empty() && args.replay.empty()) {
     const auto names = sim::profileNames();
     if (std::find(names.begin(), names.end(), cfg.profile) == names.end()) {
       std::string known;
@@ -195,6 +211,16 @@ std::string footer() {
       "DIR/camchain-imucam.yaml\n"
       "Rig: EuRoC MAV (pinhole + radtan, real intrinsics and extrinsics). Camera stamps lie on an\n"
       "exact 50 ms grid on IMU samples. The same options and seed give the same bytes.\n"
+      "The written calibration is not exact: images are rendered with a true rig off by "
+      "Kalibr-size\n"
+      "errors drawn from the seed (0.1-0.3 px intrinsics, stereo 0.02-0.05 deg / 0.1-0.3 mm,\n"
+      "camera-IMU 0.05-0.1 deg / 0.5-1 mm), recorded in simulation.txt; --clean makes it exact.\n"
+      "\n--replay DIR: a EuRoC ASL recording (images not needed: imu0, ground truth, cam0/cam1\n"
+      "data.csv, sensor.yaml). The rig flies DIR's ground truth (spline, 25 ms knots); OUT holds\n"
+      "DIR's IMU and ground-truth rows byte for byte and images at DIR's camera stamps, all "
+      "inside\n"
+      "the ground truth's span and the --start/--duration window (from the first ground-truth "
+      "row).\n"
       "\n--photometric OPTIONS: ";
   s += sim::photometricHelp();
   s += "\n\n--imu-noise: euroc (ADIS16448 datasheet densities, random-walk biases, initial\n"
@@ -202,7 +228,9 @@ std::string footer() {
        "\nExamples:\n"
        "  dsvio sim --output sim_mav --duration 60\n"
        "  dsvio sim --output sim_mh01 --trajectory euroc_MH_01_easy.txt --start 10 --duration 60\n"
-       "  dsvio sim --output sim_v203 --profile aggressive --photometric gain1=1.6,blur=0.005";
+       "  dsvio sim --output sim_v203 --profile aggressive --photometric gain1=1.6,blur=0.005\n"
+       "  dsvio sim --output replay_v201 --replay ../shared/data/euroc_sensors/V2_01_easy\n"
+       "  dsvio sim --output shifted --profile mav --timeshift-ms 5 --extrinsic-error 0.5,2";
   return s;
 }
 
@@ -223,6 +251,21 @@ void addSimCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--profile", args->profile,
                   "Built-in motion: static-start, mav, handheld, aggressive (default mav)")
       ->excludes(traj);
+  CLI::Option* replay = cmd->add_option(
+      "--replay", args->replay,
+      "Replay a real EuRoC recording DIR: fly its ground truth, keep its IMU rows and camera "
+      "stamps, write its calibration");
+  replay->excludes(traj);
+  cmd->get_option("--profile")->excludes(replay);
+  cmd->add_option("--replay-knots", args->replay_knots_s,
+                  "Knot spacing in s of the replay's ground-truth fit (default 0.025)");
+  cmd->add_option("--timeshift-ms", args->timeshift_ms,
+                  "True camera-IMU time shift in ms (t_imu = t_cam + shift; written as 0)");
+  cmd->add_option("--extrinsic-error", args->extrinsic_error,
+                  "DEG,MM: written camera-IMU extrinsics off by DEG degrees and MM mm (axis from "
+                  "the seed; stereo extrinsics unchanged)");
+  cmd->add_flag("--clean", args->clean,
+                "The clean world: exact calibration, no IMU vibration, the old clean images");
   cmd->add_option("--duration", args->duration_s,
                   "Seconds to simulate (default: the rest of the file; 30 for a profile)");
   cmd->add_option("--start", args->start_s, "Seconds of the trajectory to skip (default 0)");

@@ -13,6 +13,9 @@ dsvio_layer(sim
     photometric.cpp
     asl_writer.cpp
     simulate.cpp
+    replay.cpp
+    calibration_error.cpp
+    imu_vibration.cpp
     faults_spec.cpp
     faults_filter.cpp
     faults_work.cpp

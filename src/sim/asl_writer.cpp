@@ -94,6 +94,12 @@ Status writeTruthCsv(const fs::path& path, const std::vector<GroundTruthState>& 
   return f.close();
 }
 
+Status writeBytes(const fs::path& path, const std::string& bytes) {
+  TextFile f(path);
+  if (f.get()) std::fwrite(bytes.data(), 1, bytes.size(), f.get());
+  return f.close();
+}
+
 Error errorFromCode(const fs::path& path, const std::string& what, const std::error_code& ec) {
   return makeError(path.string(), what + ": " + ec.message());
 }
@@ -130,6 +136,9 @@ AslWriter::AslWriter(AslWriter&& other) noexcept
       active_(other.active_) {
   stamps_[0] = std::move(other.stamps_[0]);
   stamps_[1] = std::move(other.stamps_[1]);
+  verbatim_ = other.verbatim_;
+  imu_csv_ = std::move(other.imu_csv_);
+  truth_csv_ = std::move(other.truth_csv_);
   other.active_ = false;
 }
 
@@ -157,6 +166,12 @@ Status AslWriter::writeImage(int camera, TimeNs t_ns, const ImageU8& image) {
   return Status::ok();
 }
 
+void AslWriter::setVerbatimCsv(std::string imu_csv, std::string truth_csv) {
+  verbatim_ = true;
+  imu_csv_ = std::move(imu_csv);
+  truth_csv_ = std::move(truth_csv);
+}
+
 Status AslWriter::finish(const StereoRigCalibration& rig, double camera_rate_hz,
                          const std::vector<ImuSample>& imu,
                          const std::vector<GroundTruthState>& truth, const std::string& notes) {
@@ -164,8 +179,15 @@ Status AslWriter::finish(const StereoRigCalibration& rig, double camera_rate_hz,
   const fs::path mav0 = partial_ / "mav0";
   DSVIO_RETURN_IF_ERROR(writeCameraCsv(mav0 / "cam0" / "data.csv", stamps_[0]));
   DSVIO_RETURN_IF_ERROR(writeCameraCsv(mav0 / "cam1" / "data.csv", stamps_[1]));
-  DSVIO_RETURN_IF_ERROR(writeImuCsv(mav0 / "imu0" / "data.csv", imu));
-  DSVIO_RETURN_IF_ERROR(writeTruthCsv(mav0 / "state_groundtruth_estimate0" / "data.csv", truth));
+  const fs::path imu_csv = mav0 / "imu0" / "data.csv";
+  const fs::path truth_csv = mav0 / "state_groundtruth_estimate0" / "data.csv";
+  if (verbatim_) {
+    DSVIO_RETURN_IF_ERROR(writeBytes(imu_csv, imu_csv_));
+    DSVIO_RETURN_IF_ERROR(writeBytes(truth_csv, truth_csv_));
+  } else {
+    DSVIO_RETURN_IF_ERROR(writeImuCsv(imu_csv, imu));
+    DSVIO_RETURN_IF_ERROR(writeTruthCsv(truth_csv, truth));
+  }
   DSVIO_RETURN_IF_ERROR(io::writeEurocCalibration(mav0, rig, camera_rate_hz));
   DSVIO_RETURN_IF_ERROR(io::writeKalibrCamchain(partial_ / "camchain-imucam.yaml", rig));
   DSVIO_RETURN_IF_ERROR(io::writeKalibrImu(partial_ / "imu.yaml", rig));

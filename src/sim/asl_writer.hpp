@@ -39,6 +39,10 @@ class AslWriter {
   // Writes mav0/cam<camera>/data/<t_ns>.png and remembers the row for data.csv.
   Status writeImage(int camera, TimeNs t_ns, const ImageU8& image);
 
+  // Replays: finish() writes these bytes as imu0/data.csv and the ground-truth data.csv instead
+  // of formatting its `imu` and `truth` arguments (real rows copied byte for byte).
+  void setVerbatimCsv(std::string imu_csv, std::string truth_csv);
+
   // Writes the CSV and YAML files, then renames DIR.partial to DIR (replacing an existing DIR
   // when created with `overwrite`). `notes` goes into DIR/simulation.txt (how it was made).
   Status finish(const StereoRigCalibration& rig, double camera_rate_hz,
@@ -52,6 +56,8 @@ class AslWriter {
   bool overwrite_ = false;
   bool active_ = false;  // owns partial_ (removed on destruction unless finished)
   std::vector<TimeNs> stamps_[2];
+  bool verbatim_ = false;
+  std::string imu_csv_, truth_csv_;
 };
 
 }  // namespace dsvio::sim

@@ -8,9 +8,13 @@
 #include "core/log.hpp"
 #include "io/trajectory_io.hpp"
 #include "sim/asl_writer.hpp"
+#include "sim/calibration_error.hpp"
 #include "sim/imu_synth.hpp"
+#include "sim/imu_vibration.hpp"
 #include "sim/profiles.hpp"
 #include "sim/renderer.hpp"
+#include "sim/replay.hpp"
+#include "sim/sequence_plan.hpp"
 #include "sim/texture.hpp"
 #include "sim/trajectory.hpp"
 
@@ -43,26 +47,27 @@ CameraIntrinsics eurocCamera(double fx, double fy, double cx, double cy,
   return K;
 }
 
-std::string formatNotes(const SimConfig& c, const SimSummary& s, const StereoRigCalibration& rig) {
+std::string formatNotes(const SimConfig& c, const SimSummary& s, const SequencePlan& plan,
+                        const std::string& calibration_notes) {
   const PhotometricConfig& p = c.photometric;
+  const StereoRigCalibration& rig = plan.rig;
   const char* kinds[] = {"constant", "ramp", "step"};
+  char noise[64];
+  std::snprintf(noise, sizeof noise, "%.9g", c.imu_noise_scale);
   char buf[1024];
   std::snprintf(buf, sizeof buf,
-                "generator: dsvio sim\n"
-                "trajectory: %s\n"
-                "start_s: %.9g\nduration_s: %.9g\nseed: %llu\nimu_noise_scale: %.9g\n"
+                "start_s: %.9g\nduration_s: %.9g\nseed: %llu\nimu_noise_scale: %s\n"
                 "camera_rate_hz: %.9g\nimu_rate_hz: %.9g\nresolution: %dx%d\n"
                 "photometric: gain0=%.9g gain1=%.9g brightness=%s:%.9g step_at_s=%.9g "
                 "blur_exposure_s=%.9g blur_subframes=%d noise_sigma=%.9g\n"
                 "frames: %zu\nimu_samples: %zu\nobstacles: %zu\n",
-                c.trajectory_file.empty() ? ("profile " + c.profile).c_str()
-                                          : c.trajectory_file.string().c_str(),
-                c.start_s, s.duration_s, static_cast<unsigned long long>(c.seed), c.imu_noise_scale,
-                c.camera_rate_hz, c.imu_rate_hz, rig.cam0.width, rig.cam0.height, p.gain[0],
-                p.gain[1], kinds[static_cast<int>(p.brightness)], p.brightness_factor, p.step_at_s,
+                c.start_s, s.duration_s, static_cast<unsigned long long>(c.seed),
+                c.replay_dir.empty() ? noise : "real IMU (replayed)", plan.camera_rate_hz,
+                rig.imu_rate_hz, rig.cam0.width, rig.cam0.height, p.gain[0], p.gain[1],
+                kinds[static_cast<int>(p.brightness)], p.brightness_factor, p.step_at_s,
                 p.blur_exposure_s, blurSubframes(p), p.noise_sigma, s.frames, s.imu_samples,
                 s.obstacles);
-  return buf;
+  return "generator: dsvio sim\n" + plan.notes + buf + calibration_notes;
 }
 
 // Poses to fit: the file's, or the profile's (long enough for start + duration), with profile
@@ -109,21 +114,20 @@ StereoRigCalibration scaledRig(const StereoRigCalibration& rig, double scale) {
   return out;
 }
 
-Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& out,
-                              const SimProgress& progress) {
+namespace {
+
+// The synthetic sequence: the trajectory or profile fitted, frames on an exact grid, the IMU
+// synthesized along it.
+Expected<SequencePlan> planSynthetic(const SimConfig& c) {
   const std::string where =
       c.trajectory_file.empty() ? "profile " + c.profile : c.trajectory_file.string();
   if (!(c.camera_rate_hz > 0.0 && c.imu_rate_hz > 0.0 && std::isfinite(c.camera_rate_hz) &&
         std::isfinite(c.imu_rate_hz))) {
     return makeError("simulator", "camera and IMU rates must be positive");
   }
-  if (!(c.start_s >= 0.0 && c.duration_s >= 0.0 && std::isfinite(c.start_s + c.duration_s))) {
-    return makeError("simulator", "start and duration must be finite and not negative");
-  }
   if (!(c.imu_noise_scale >= 0.0 && std::isfinite(c.imu_noise_scale))) {
     return makeError("simulator", "the IMU noise scale must be finite and not negative");
   }
-  DSVIO_RETURN_IF_ERROR(validate(c.rig, "simulator rig"));
   const TimeNs imu_period = std::llround(1e9 / c.imu_rate_hz);
   const TimeNs cam_period = std::llround(1e9 / c.camera_rate_hz);
   if (cam_period % imu_period != 0) {
@@ -178,32 +182,108 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
   imu_cfg.seed = hashMix(c.seed ^ 0x1B873593ull);
   auto imu = synthesizeImu(traj, t0, t_end - imu_period, imu_cfg);
   if (!imu) return makeError(where, imu.message());
-  const std::vector<GroundTruthState> truth = groundTruthAtImu(traj, *imu);
+  ImuVibrationConfig vibration = eurocMavVibration();
+  vibration.scale = c.clean ? 0.0 : c.imu_vibration_scale * c.imu_noise_scale;
+  vibration.seed = hashMix(c.seed ^ 0x7EB1A7E5ull);
+  if (vibration.scale > 0.0) {
+    DSVIO_RETURN_IF_ERROR(addVibration(vibration, c.imu_rate_hz, &imu->imu));
+  }
+
+  SequencePlan plan;
+  plan.rig = c.resolution_scale != 1.0 ? scaledRig(c.rig, c.resolution_scale) : c.rig;
+  plan.camera_rate_hz = c.camera_rate_hz;
+  plan.t0_ns = t0;
+  plan.t_end_ns = t_end;
+  for (std::int64_t j = 0; j < n_frames; ++j) plan.frames.push_back({t0 + j * cam_period});
+  plan.truth = groundTruthAtImu(traj, *imu);
+  plan.imu = std::move(imu->imu);
+  plan.imu_rows = plan.imu.size();
+  plan.truth_rows = plan.truth.size();
+  plan.notes = "trajectory: " + where + "\n";
+  plan.traj = std::move(*fitted);
+  return plan;
+}
+
+}  // namespace
+
+Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& out,
+                              const SimProgress& progress) {
+  if (!(c.start_s >= 0.0 && c.duration_s >= 0.0 && std::isfinite(c.start_s + c.duration_s))) {
+    return makeError("simulator", "start and duration must be finite and not negative");
+  }
+  if (!(c.resolution_scale > 0.0 && c.resolution_scale <= 1.0)) {
+    return makeError("simulator", "the resolution scale must be in (0, 1]");
+  }
+  if (!std::isfinite(c.timeshift_ms) || std::abs(c.timeshift_ms) > 1000.0) {
+    return makeError("simulator", "the time shift must be finite and at most 1000 ms");
+  }
+  DSVIO_RETURN_IF_ERROR(validate(c.rig, "simulator rig"));
+  const TimeNs shift_ns = std::llround(c.timeshift_ms * 1e6);  // true t_imu = t_cam + shift
+
+  Expected<SequencePlan> planned = Error{};
+  if (c.replay_dir.empty()) {
+    planned = planSynthetic(c);
+  } else {
+    auto source = readReplaySource(c.replay_dir);
+    if (!source) return source.error();
+    if (c.resolution_scale != 1.0) source->rig = scaledRig(source->rig, c.resolution_scale);
+    ReplayOptions options;
+    options.start_s = c.start_s;
+    options.duration_s = c.duration_s;
+    options.render_shift_ns = shift_ns;
+    if (c.replay_knot_spacing_s > 0.0) options.knot_spacing_s = c.replay_knot_spacing_s;
+    planned = planReplay(*source, options);
+  }
+  if (!planned) return planned.error();
+  SequencePlan& plan = *planned;
+  const Trajectory& traj = *plan.traj;
+  const std::string where = plan.notes.substr(0, plan.notes.find('\n'));
+
+  // The rig the images see against the calibration written.
+  CalibrationErrorConfig calib_cfg;
+  calib_cfg.kalibr_errors = !c.clean;
+  calib_cfg.extrinsic_error_set = c.extrinsic_error_set;
+  calib_cfg.extrinsic_error_deg = c.extrinsic_error_deg;
+  calib_cfg.extrinsic_error_mm = c.extrinsic_error_mm;
+  calib_cfg.timeshift_ns = shift_ns;
+  calib_cfg.pixel_scale = c.resolution_scale;
+  calib_cfg.seed = c.seed;
+  auto rigs = drawRigTruth(plan.rig, calib_cfg);
+  if (!rigs) return rigs.error();
+  // Images show the pose at stamp + shift: frames whose instant the trajectory lacks are dropped.
+  const auto uncovered = [&](const FrameStamp& f) {
+    return f.t_ns + shift_ns < traj.startNs() || f.t_ns + shift_ns > traj.endNs();
+  };
+  plan.frames.erase(std::remove_if(plan.frames.begin(), plan.frames.end(), uncovered),
+                    plan.frames.end());
+  if (plan.frames.empty()) return makeError(where, "no frame inside the trajectory");
 
   // Scene around the simulated stretch of the path.
   std::vector<Eigen::Vector3d> path;
-  for (TimeNs t = t0; t <= t_end; t += kScenePathStepNs) {
-    path.push_back(traj.evaluate(std::min(t, traj.endNs())).pose.p_IinG);
+  for (TimeNs t = plan.t0_ns; t <= plan.t_end_ns; t += kScenePathStepNs) {
+    path.push_back(
+        traj.evaluate(std::clamp(t + shift_ns, traj.startNs(), traj.endNs())).pose.p_IinG);
   }
   SceneConfig scene_cfg = c.scene;
   scene_cfg.seed = hashMix(c.seed ^ 0xE6546B64ull);
   auto scene = buildScene(path, scene_cfg);
   if (!scene) return makeError(where, scene.message());
   const RenderScene render_scene = compileScene(*scene);
-  auto cam0 = CameraRenderer::create(c.rig.cam0, c.rig.T_C0toI);
+  const StereoRigCalibration& true_rig = rigs->truth;
+  auto cam0 = CameraRenderer::create(true_rig.cam0, true_rig.T_C0toI);
   if (!cam0) return cam0.error();
-  auto cam1 = CameraRenderer::create(c.rig.cam1, c.rig.T_C1toI);
+  auto cam1 = CameraRenderer::create(true_rig.cam1, true_rig.T_C1toI);
   if (!cam1) return cam1.error();
   const CameraRenderer* cams[2] = {&*cam0, &*cam1};
 
   auto writer = AslWriter::create(out, c.overwrite);
   if (!writer) return writer.error();
   SimSummary summary;
-  summary.frames = static_cast<std::size_t>(n_frames);
-  summary.imu_samples = imu->imu.size();
-  summary.ground_truth_rows = truth.size();
-  summary.t0_ns = t0;
-  summary.duration_s = static_cast<double>(t_end - t0) / 1e9;  // exact for whole ms
+  summary.frames = plan.frames.size();
+  summary.imu_samples = plan.imu_rows;
+  summary.ground_truth_rows = plan.truth_rows;
+  summary.t0_ns = plan.frames.front().t_ns;
+  summary.duration_s = static_cast<double>(plan.t_end_ns - plan.t0_ns) / 1e9;
   summary.obstacles = scene->boxes.size();
   logger()->info("sim: {} frames, {} IMU samples, {} obstacles, output {}", summary.frames,
                  summary.imu_samples, summary.obstacles, writer->finalDir().string());
@@ -213,26 +293,29 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
   const int subframes = blurSubframes(photo);
   const double exposure_ns = photo.blur_exposure_s * 1e9;
   std::vector<float> radiance;
-  for (std::int64_t j = 0; j < n_frames; ++j) {
-    const TimeNs t = t0 + j * cam_period;
-    const double brightness = brightnessFactor(photo, nsToSec(t - t0), summary.duration_s);
+  for (std::size_t j = 0; j < plan.frames.size(); ++j) {
+    const TimeNs t = plan.frames[j].t_ns;
+    const TimeNs t_pose = t + shift_ns;
+    const double brightness = brightnessFactor(photo, nsToSec(t - plan.t0_ns), summary.duration_s);
     for (int cam = 0; cam < 2; ++cam) {
+      if (!plan.frames[j].camera[cam]) continue;
       radiance.assign(static_cast<size_t>(cams[cam]->width()) * cams[cam]->height(), 0.0f);
       for (int s = 0; s < subframes; ++s) {
         const double offset = subframes == 1 ? 0.0 : exposure_ns * ((s + 0.5) / subframes - 0.5);
         const TimeNs ts =
-            std::clamp<TimeNs>(t + std::llround(offset), traj.startNs(), traj.endNs());
+            std::clamp<TimeNs>(t_pose + std::llround(offset), traj.startNs(), traj.endNs());
         cams[cam]->accumulate(render_scene, traj.evaluate(ts).pose, 1.0f / subframes, &radiance);
       }
-      const ImageU8 image = radianceToImage(radiance, cams[cam]->width(), cams[cam]->height(),
-                                            photo.gain[cam] * brightness, photo.noise_sigma,
-                                            hashCell(c.seed, j, cam, 0x5E45));
+      const ImageU8 image = radianceToImage(
+          radiance, cams[cam]->width(), cams[cam]->height(), photo.gain[cam] * brightness,
+          photo.noise_sigma, hashCell(c.seed, static_cast<std::int64_t>(j), cam, 0x5E45));
       DSVIO_RETURN_IF_ERROR(writer->writeImage(cam, t, image));
     }
-    if (progress) progress(static_cast<size_t>(j + 1), summary.frames);
+    if (progress) progress(j + 1, summary.frames);
   }
-  DSVIO_RETURN_IF_ERROR(
-      writer->finish(c.rig, c.camera_rate_hz, imu->imu, truth, formatNotes(c, summary, c.rig)));
+  if (!plan.imu_csv.empty()) writer->setVerbatimCsv(plan.imu_csv, plan.truth_csv);
+  DSVIO_RETURN_IF_ERROR(writer->finish(rigs->written, plan.camera_rate_hz, plan.imu, plan.truth,
+                                       formatNotes(c, summary, plan, rigs->notes)));
   return summary;
 }
 

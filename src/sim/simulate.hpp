@@ -1,6 +1,9 @@
 // The whole simulator run behind `dsvio sim`: trajectory (TUM/EuRoC file or built-in profile) ->
 // SE(3) spline -> exact IMU with EuRoC noise -> scene around the path -> rendered stereo images ->
-// EuRoC ASL folder (asl_writer.hpp).
+// EuRoC ASL folder (asl_writer.hpp). Or the replay of a real recording (replay.hpp): its ground
+// truth fitted, its real IMU and camera stamps kept. Either way the images are rendered with a
+// true rig that differs from the written calibration as a real one does (calibration_error.hpp)
+// unless `clean`.
 //
 // Timing: the first camera/IMU stamp is the trajectory's start plus `start_s`, rounded up to a
 // whole IMU period; images then come on an exact 1/camera_rate grid that falls on IMU samples
@@ -41,6 +44,9 @@ struct SimConfig {
   double duration_s = 0.0;       // 0: the rest of a file, kDefaultProfileDurationS for a profile
   std::uint64_t seed = 0;        // IMU noise, biases, scene, textures, profile, sensor noise
   double imu_noise_scale = 1.0;  // × EuRoC datasheet densities and initial biases; 0: noise-free
+  // × the airframe vibration fitted to the real MH_01 IMU (imu_vibration.hpp), also × the noise
+  // scale; none when `clean`.
+  double imu_vibration_scale = 1.0;
   double initial_gyro_bias_std = 0.005;  // [rad/s] at noise scale 1
   double initial_accel_bias_std = 0.05;  // [m/s²] at noise scale 1
   double camera_rate_hz = 20.0;
@@ -49,6 +55,18 @@ struct SimConfig {
   PhotometricConfig photometric;
   SceneConfig scene;       // its seed is derived from `seed`
   bool overwrite = false;  // replace an existing output folder (only once the new one is done)
+  // A real EuRoC ASL recording to replay (replay.hpp). Then trajectory_file, profile, the IMU
+  // options and camera_rate_hz are unused, and `rig` is replaced by the recording's.
+  std::filesystem::path replay_dir;
+  double replay_knot_spacing_s = 0.0;  // knots of the replay's ground-truth fit; 0: the default
+  double resolution_scale = 1.0;  // render at this fraction of the rig's resolution (scaledRig)
+  // The clean world: exact calibration (no Kalibr-like errors) and the old clean look; shared
+  // with the photometric side, which keys its realism on the same flag.
+  bool clean = false;
+  double timeshift_ms = 0.0;         // true timeshift_cam_imu (the written calibration says 0)
+  bool extrinsic_error_set = false;  // camera-IMU extrinsics written off by exactly:
+  double extrinsic_error_deg = 0.0;
+  double extrinsic_error_mm = 0.0;
 };
 
 struct SimSummary {

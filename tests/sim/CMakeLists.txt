@@ -11,6 +11,9 @@ dsvio_test(sim_test
     render_blur_test.cpp
     asl_writer_test.cpp
     simulate_test.cpp
+    replay_test.cpp
+    calibration_error_test.cpp
+    imu_vibration_test.cpp
   DEPS
     dsvio_sim
     dsvio_io

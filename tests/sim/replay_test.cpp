@@ -1,0 +1,279 @@
+// `dsvio sim --replay`: the replayed IMU rows, ground-truth rows and camera stamps are the
+// recording's own (bytes compared with the source file's lines, selected here independently of
+// the code under test), the rendered poses follow the ground truth, one seed gives identical
+// bytes, and a recording without IMU, ground truth or camera stamps, or with spans that do not
+// overlap, is a one-line error naming the file. The recording is made by the simulator itself
+// (tiny images) and then roughened the way real files are: CRLF line ends, long decimals, camera
+// gaps and a frame only one camera has.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/test_data.hpp"
+#include "io/trajectory_io.hpp"
+#include "sim/replay.hpp"
+#include "sim/simulate.hpp"
+
+namespace dsvio::sim {
+namespace {
+namespace fs = std::filesystem;
+
+std::string readFile(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+void writeFile(const fs::path& p, const std::string& s) {
+  std::ofstream f(p, std::ios::binary);
+  f << s;
+}
+
+// Lines with their line ends.
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const std::size_t eol = text.find('\n', pos);
+    const std::size_t next = eol == std::string::npos ? text.size() : eol + 1;
+    out.push_back(text.substr(pos, next - pos));
+    pos = next;
+  }
+  return out;
+}
+
+long long stampOf(const std::string& line) { return std::stoll(line.substr(0, line.find(','))); }
+
+// Header plus the data lines with stamps in [lo, hi]: the expected replayed file.
+std::string expectedRows(const std::string& text, long long lo, long long hi) {
+  std::string out;
+  for (const std::string& l : lines(text)) {
+    if (l[0] == '#') {
+      out += l;
+    } else if (stampOf(l) >= lo && stampOf(l) <= hi) {
+      out += l;
+    }
+  }
+  return out;
+}
+
+std::map<std::string, std::string> readTree(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (e.is_regular_file()) files[fs::relative(e.path(), root).string()] = readFile(e.path());
+  }
+  return files;
+}
+
+// A small "real" recording: simulated, images removed, tables roughened.
+fs::path makeRecording(const fs::path& root) {
+  SimConfig c;
+  c.profile = "handheld";
+  c.duration_s = 3.0;
+  c.seed = 11;
+  c.clean = true;
+  c.resolution_scale = 0.125;  // 94×60
+  const fs::path rec = root / "rec";
+  auto made = simulate(c, rec);
+  EXPECT_TRUE(made.isOk()) << made.message();
+  fs::remove_all(rec / "mav0" / "cam0" / "data");
+  fs::remove_all(rec / "mav0" / "cam1" / "data");
+  // IMU: CRLF and a different number format, as EuRoC's own files have.
+  std::string imu;
+  for (const std::string& l : lines(readFile(rec / "mav0/imu0/data.csv"))) {
+    std::string s = l.substr(0, l.size() - 1);
+    if (s[0] != '#') s += "0001";  // extra digits a reformatting writer would lose
+    imu += s + "\r\n";
+  }
+  writeFile(rec / "mav0/imu0/data.csv", imu);
+  // Cameras: drop frames 10-12 in both (a gap) and frame 20 in cam0 only.
+  for (int cam = 0; cam < 2; ++cam) {
+    const fs::path csv = rec / "mav0" / (cam == 0 ? "cam0" : "cam1") / "data.csv";
+    std::string out;
+    int k = -1;
+    for (const std::string& l : lines(readFile(csv))) {
+      if (l[0] != '#') ++k;
+      if ((k >= 10 && k <= 12) || (cam == 0 && k == 20)) continue;
+      out += l;
+    }
+    writeFile(csv, out);
+  }
+  return rec;
+}
+
+SimConfig replayConfig(const fs::path& rec, std::uint64_t seed) {
+  SimConfig c;
+  c.replay_dir = rec;
+  c.start_s = 0.2;
+  c.duration_s = 2.0;
+  c.seed = seed;
+  return c;
+}
+
+TEST(Replay, CopiesRealRowsAndStampsByteForByte) {
+  const fs::path root = test::scratchDir("replay_bytes");
+  const fs::path rec = makeRecording(root);
+  const fs::path out = root / "out";
+  auto summary = simulate(replayConfig(rec, 3), out);
+  ASSERT_TRUE(summary.isOk()) << summary.message();
+
+  const std::string gt_src = readFile(rec / "mav0/state_groundtruth_estimate0/data.csv");
+  const long long lo = stampOf(lines(gt_src)[1]) + 200'000'000;
+  const long long hi = lo + 2'000'000'000 - 1;
+  EXPECT_EQ(readFile(out / "mav0/imu0/data.csv"),
+            expectedRows(readFile(rec / "mav0/imu0/data.csv"), lo, hi));
+  EXPECT_EQ(readFile(out / "mav0/state_groundtruth_estimate0/data.csv"),
+            expectedRows(gt_src, lo, hi));
+  for (const char* cam : {"cam0", "cam1"}) {
+    const std::string expected = expectedRows(readFile(rec / "mav0" / cam / "data.csv"), lo, hi);
+    EXPECT_EQ(readFile(out / "mav0" / cam / "data.csv"), expected) << cam;
+    for (const std::string& l : lines(expected)) {
+      if (l[0] == '#') continue;
+      EXPECT_TRUE(fs::exists(out / "mav0" / cam / "data" / (std::to_string(stampOf(l)) + ".png")))
+          << l;
+    }
+  }
+  // The calibration written is the recording's (same sensor.yaml files).
+  for (const char* f :
+       {"mav0/cam0/sensor.yaml", "mav0/cam1/sensor.yaml", "mav0/imu0/sensor.yaml"}) {
+    EXPECT_EQ(readFile(out / f), readFile(rec / f)) << f;
+  }
+  const std::string notes = readFile(out / "simulation.txt");
+  EXPECT_NE(notes.find("replay: "), std::string::npos) << notes;
+  EXPECT_NE(notes.find("replay_fit_deviation:"), std::string::npos) << notes;
+}
+
+TEST(Replay, SameSeedSameBytesOtherSeedOtherImages) {
+  const fs::path root = test::scratchDir("replay_seed");
+  const fs::path rec = makeRecording(root);
+  SimConfig c = replayConfig(rec, 5);
+  c.duration_s = 1.0;
+  ASSERT_TRUE(simulate(c, root / "a").isOk());
+  ASSERT_TRUE(simulate(c, root / "b").isOk());
+  c.seed = 6;
+  ASSERT_TRUE(simulate(c, root / "c").isOk());
+  const auto a = readTree(root / "a"), b = readTree(root / "b"), other = readTree(root / "c");
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, other);
+  EXPECT_EQ(a.at("mav0/imu0/data.csv"), other.at("mav0/imu0/data.csv"));  // the real IMU
+}
+
+TEST(Replay, FitFollowsTheGroundTruth) {
+  const fs::path root = test::scratchDir("replay_fit");
+  const fs::path rec = makeRecording(root);
+  auto src = readReplaySource(rec);
+  ASSERT_TRUE(src.isOk()) << src.message();
+  ReplayOptions o;
+  auto plan = planReplay(*src, o);
+  ASSERT_TRUE(plan.isOk()) << plan.message();
+  // The recording's ground truth is itself a smooth spline: the replay fit reproduces it.
+  const FitDeviation d = fitDeviation(*plan->traj, src->truth_poses, plan->t0_ns, plan->t_end_ns);
+  EXPECT_GT(d.samples, 500u);
+  EXPECT_LT(d.max_position_m, 1e-4);
+  EXPECT_LT(d.max_rotation_deg, 0.005);
+  // 60 frames, 3 dropped from both cameras, 1 from cam0 only.
+  EXPECT_EQ(plan->frames.size(), 57u);
+  int cam0 = 0, cam1 = 0;
+  for (const FrameStamp& f : plan->frames) {
+    cam0 += f.camera[0];
+    cam1 += f.camera[1];
+  }
+  EXPECT_EQ(cam0, 56);
+  EXPECT_EQ(cam1, 57);
+}
+
+// One line, naming `file`, no output left behind.
+void expectReplayError(const fs::path& rec, const fs::path& out, const std::string& file) {
+  auto r = simulate(replayConfig(rec, 1), out);
+  ASSERT_FALSE(r.isOk());
+  EXPECT_EQ(r.message().find('\n'), std::string::npos) << r.message();
+  EXPECT_NE(r.message().find(file), std::string::npos) << r.message();
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+}
+
+TEST(Replay, BadRecordingsAreOneLineErrorsNamingTheFile) {
+  const fs::path root = test::scratchDir("replay_bad");
+  const fs::path good = makeRecording(root);
+  const auto variant = [&](const std::string& name) {
+    const fs::path dir = root / name;
+    fs::copy(good, dir, fs::copy_options::recursive);
+    return dir;
+  };
+  fs::path d = variant("no_imu");
+  fs::remove(d / "mav0/imu0/data.csv");
+  expectReplayError(d, root / "out1", "imu0/data.csv");
+
+  d = variant("no_gt");
+  fs::remove_all(d / "mav0/state_groundtruth_estimate0");
+  expectReplayError(d, root / "out2", "state_groundtruth_estimate0/data.csv");
+
+  d = variant("no_cam");
+  fs::remove(d / "mav0/cam1/data.csv");
+  expectReplayError(d, root / "out3", "cam1/data.csv");
+
+  // Ground truth 1000 s after everything else: no IMU row inside its span.
+  d = variant("apart");
+  {
+    const fs::path gt = d / "mav0/state_groundtruth_estimate0/data.csv";
+    std::string out;
+    for (const std::string& l : lines(readFile(gt))) {
+      if (l[0] == '#') {
+        out += l;
+      } else {
+        out += std::to_string(stampOf(l) + 1'000'000'000'000LL) + l.substr(l.find(','));
+      }
+    }
+    writeFile(gt, out);
+  }
+  expectReplayError(d, root / "out4", "imu0/data.csv");
+
+  // Camera stamps all before the ground truth.
+  d = variant("cam_apart");
+  {
+    const fs::path csv = d / "mav0/cam0/data.csv";
+    std::string out;
+    for (const std::string& l : lines(readFile(csv))) {
+      out += l[0] == '#' ? l : std::to_string(stampOf(l) - 1'000'000'000'000LL) + ",x.png\n";
+    }
+    writeFile(csv, out);
+  }
+  expectReplayError(d, root / "out5", "cam0/data.csv");
+}
+
+// The real whole-sequence streams: a short replay keeps EuRoC's own IMU rows (CRLF and all).
+TEST(Replay, RealV201RowsAreCopiedUnchanged) {
+  const auto shared = test::sharedDataDir();
+  if (!shared || !fs::exists(*shared / "euroc_sensors/V2_01_easy/mav0/imu0/data.csv")) {
+    GTEST_SKIP() << "../shared/data/euroc_sensors absent";
+  }
+  const fs::path rec = *shared / "euroc_sensors/V2_01_easy";
+  const fs::path root = test::scratchDir("replay_real");
+  SimConfig c;
+  c.replay_dir = rec;
+  c.start_s = 10.0;
+  c.duration_s = 0.5;
+  c.resolution_scale = 0.25;
+  auto r = simulate(c, root / "out");
+  ASSERT_TRUE(r.isOk()) << r.message();
+  const std::string gt_src = readFile(rec / "mav0/state_groundtruth_estimate0/data.csv");
+  const long long lo = stampOf(lines(gt_src)[1]) + 10'000'000'000LL;
+  const long long hi = lo + 500'000'000 - 1;
+  EXPECT_EQ(readFile(root / "out/mav0/imu0/data.csv"),
+            expectedRows(readFile(rec / "mav0/imu0/data.csv"), lo, hi));
+  EXPECT_EQ(readFile(root / "out/mav0/state_groundtruth_estimate0/data.csv"),
+            expectedRows(gt_src, lo, hi));
+  const std::string cams = readFile(root / "out/mav0/cam0/data.csv");
+  EXPECT_EQ(cams, expectedRows(readFile(rec / "mav0/cam0/data.csv"), lo, hi));
+  EXPECT_EQ(r->frames, 10u);
+}
+
+}  // namespace
+}  // namespace dsvio::sim
