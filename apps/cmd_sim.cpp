@@ -216,7 +216,7 @@ std::string footer() {
       "errors drawn from the seed (0.1-0.3 px intrinsics, stereo 0.02-0.05 deg / 0.1-0.3 mm,\n"
       "camera-IMU 0.05-0.1 deg / 0.5-1 mm), recorded in simulation.txt; --clean makes it exact.\n"
       "\n--replay DIR: a EuRoC ASL recording (images not needed: imu0, ground truth, cam0/cam1\n"
-      "data.csv, sensor.yaml). The rig flies DIR's ground truth (spline, 25 ms knots); OUT holds\n"
+      "data.csv, sensor.yaml). The rig flies DIR's ground truth (spline, 15 ms knots); OUT holds\n"
       "DIR's IMU and ground-truth rows byte for byte and images at DIR's camera stamps, all "
       "inside\n"
       "the ground truth's span and the --start/--duration window (from the first ground-truth "
@@ -258,7 +258,7 @@ void addSimCommand(CLI::App& app, CommandAction& action) {
   replay->excludes(traj);
   cmd->get_option("--profile")->excludes(replay);
   cmd->add_option("--replay-knots", args->replay_knots_s,
-                  "Knot spacing in s of the replay's ground-truth fit (default 0.025)");
+                  "Knot spacing in s of the replay's ground-truth fit (default 0.015)");
   cmd->add_option("--timeshift-ms", args->timeshift_ms,
                   "True camera-IMU time shift in ms (t_imu = t_cam + shift; written as 0)");
   cmd->add_option("--extrinsic-error", args->extrinsic_error,

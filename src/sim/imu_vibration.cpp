@@ -42,22 +42,25 @@ Resonator makeResonator(double centre_hz, double bandwidth_hz, double rate_hz, d
 }  // namespace
 
 ImuVibrationConfig eurocMavVibration() {
-  // Fitted to the real MH_01 clip, 0-10 s (see the file comment of imu_vibration_test.cpp for how
-  // the figures were measured): successive-difference std of the real IMU minus that of the
-  // synthetic IMU along the spline of the clip's ground truth, split between a broad 8-24 Hz band
-  // (most of the power of the differences; hand-held and airframe motion faster than the spline)
-  // and a narrow resonance near 65 Hz.
+  // Fitted to the real MH_01 clip (0-10 s; the 12.4 s of IMU the clip's ground truth covers).
+  // Std of successive differences, real IMU: gyro 0.0096 0.0072 0.0110 rad/s, accel 0.092 0.080
+  // 0.058 m/s²; `dsvio sim --trajectory` along the clip's ground truth without vibration
+  // (datasheet noise + the spline's motion): 0.0061 0.0065 0.0051, 0.051 0.052 0.065. Each axis
+  // gets the missing sqrt(real² - synthetic²), split as the real differences' spectrum is: ~15 %
+  // of the accelerometer's difference power (a few % of the gyro's) in a narrow resonance near
+  // 65 Hz, the rest in a broad 9-21 Hz band (motion faster than the 0.1 s spline follows). The
+  // synthetic z accelerometer already exceeds the real one: it only gets the 65 Hz line.
   ImuVibrationConfig c;
   VibrationBand low;
   low.centre_hz = 15.0;
   low.bandwidth_hz = 12.0;
-  low.gyro_diff_std = Eigen::Vector3d(0.0060, 0.0040, 0.0085);
-  low.accel_diff_std = Eigen::Vector3d(0.065, 0.055, 0.040);
+  low.gyro_diff_std = Eigen::Vector3d(0.0072, 0.0027, 0.0096);
+  low.accel_diff_std = Eigen::Vector3d(0.068, 0.052, 0.0);
   VibrationBand high;
   high.centre_hz = 65.0;
   high.bandwidth_hz = 8.0;
-  high.gyro_diff_std = Eigen::Vector3d(0.0020, 0.0020, 0.0020);
-  high.accel_diff_std = Eigen::Vector3d(0.030, 0.030, 0.020);
+  high.gyro_diff_std = Eigen::Vector3d(0.0015, 0.0015, 0.0015);
+  high.accel_diff_std = Eigen::Vector3d(0.035, 0.031, 0.020);
   c.bands = {low, high};
   return c;
 }
