@@ -21,8 +21,8 @@ struct Range {
   double lo, hi;
 };
 constexpr Range kPixelErrorPx = {0.1, 0.3};  // fx, fy, cx, cy at full resolution
-constexpr Range kRadialError = {1e-4, 5e-4};
-constexpr Range kTangentialError = {1e-5, 5e-5};
+constexpr Range kRadialError = {5e-5, 2e-4};
+constexpr Range kTangentialError = {5e-6, 2e-5};
 constexpr Range kStereoDeg = {0.02, 0.05}, kStereoMm = {0.1, 0.3};
 constexpr Range kCamImuDeg = {0.05, 0.1}, kCamImuMm = {0.5, 1.0};
 

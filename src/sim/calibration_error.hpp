@@ -5,7 +5,8 @@
 // true rig that differs from it by errors of that size, drawn from the seed:
 //
 //   intrinsics (each camera): fx, fy, cx, cy off by 0.1-0.3 px each (random sign); radtan
-//     k1, k2 off by 1-5e-4 and p1, p2 by 1-5e-5 (together ~0.1-0.4 px at the image corners);
+//     k1, k2 off by 0.5-2e-4 and p1, p2 by 0.5-2e-5 (up to ~0.2 px at the image corners);
+//     in all ~0.2-0.4 px rms over the image between the true and the written model;
 //   stereo (cam0 -> cam1): 0.02-0.05 deg about a random axis, 0.1-0.3 mm in a random direction;
 //   camera-IMU (both cameras together, stereo unchanged): 0.05-0.1 deg, 0.5-1 mm (at cam0).
 //

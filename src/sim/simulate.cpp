@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/log.hpp"
+#include "io/calibration_yaml.hpp"
 #include "io/trajectory_io.hpp"
 #include "sim/asl_writer.hpp"
 #include "sim/calibration_error.hpp"
@@ -314,6 +315,9 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
     if (progress) progress(j + 1, summary.frames);
   }
   if (!plan.imu_csv.empty()) writer->setVerbatimCsv(plan.imu_csv, plan.truth_csv);
+  // The rig the images were really taken with, as a Kalibr camchain (true time shift included).
+  DSVIO_RETURN_IF_ERROR(io::writeKalibrCamchain(
+      writer->partialDir() / "simulation_true_camchain-imucam.yaml", rigs->truth));
   DSVIO_RETURN_IF_ERROR(writer->finish(rigs->written, plan.camera_rate_hz, plan.imu, plan.truth,
                                        formatNotes(c, summary, plan, rigs->notes)));
   return summary;

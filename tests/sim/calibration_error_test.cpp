@@ -12,6 +12,7 @@
 
 #include "common/test_data.hpp"
 #include "core/rotation.hpp"
+#include "io/calibration_yaml.hpp"
 #include "io/trajectory_io.hpp"
 #include "sim/calibration_error.hpp"
 #include "sim/profiles.hpp"
@@ -50,8 +51,8 @@ TEST(CalibrationError, DefaultErrorsHaveKalibrSizes) {
         EXPECT_GE(std::abs(d), 0.1 - 1e-9);
         EXPECT_LE(std::abs(d), 0.3 + 1e-9);
       }
-      EXPECT_LE(std::abs(Kw.coeffs[0] - Kt.coeffs[0]), 5e-4 + 1e-12);
-      EXPECT_LE(std::abs(Kw.coeffs[2] - Kt.coeffs[2]), 5e-5 + 1e-12);
+      EXPECT_LE(std::abs(Kw.coeffs[0] - Kt.coeffs[0]), 2e-4 + 1e-12);
+      EXPECT_LE(std::abs(Kw.coeffs[2] - Kt.coeffs[2]), 2e-5 + 1e-12);
     }
     const Eigen::Isometry3d stereo = w.T_C0toC1() * t.T_C0toC1().inverse();
     EXPECT_GE(angleDeg(stereo), 0.02 - 1e-9);
@@ -139,6 +140,14 @@ TEST(CalibrationError, TimeShiftRendersThePoseAtStampPlusShift) {
   }
   EXPECT_NE(readFile(root / "shifted/simulation.txt").find("timeshift_cam_imu_true_ms: 50"),
             std::string::npos);
+  // The true rig is written beside the calibration, with its time shift.
+  auto truth = io::readKalibrCamchain(root / "shifted/simulation_true_camchain-imucam.yaml");
+  ASSERT_TRUE(truth.isOk()) << truth.message();
+  EXPECT_EQ(truth->timeshift_cam_imu_ns, 50'000'000);
+  auto written = io::readKalibrCamchain(root / "shifted/camchain-imucam.yaml");
+  ASSERT_TRUE(written.isOk()) << written.message();
+  EXPECT_EQ(written->timeshift_cam_imu_ns, 0);
+  EXPECT_NE(truth->cam0.fx, written->cam0.fx);  // default: not an exact calibration
 }
 
 }  // namespace
