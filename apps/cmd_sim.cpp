@@ -177,7 +177,7 @@ int runSim(const SimArgs& args) {
     j["ground_truth_rows"] = summary->ground_truth_rows;
     j["duration_s"] = summary->duration_s;
     j["first_stamp_ns"] = summary->t0_ns;
-    j["resolution"] = {cfg.rig.cam0.width, cfg.rig.cam0.height};
+    j["resolution"] = {summary->width, summary->height};
     j["obstacles"] = summary->obstacles;
     j["seed"] = cfg.seed;
     j["seconds"] = seconds;

@@ -286,6 +286,8 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
   summary.t0_ns = plan.frames.front().t_ns;
   summary.duration_s = static_cast<double>(plan.t_end_ns - plan.t0_ns) / 1e9;
   summary.obstacles = scene->boxes.size();
+  summary.width = true_rig.cam0.width;
+  summary.height = true_rig.cam0.height;
   logger()->info("sim: {} frames, {} IMU samples, {} obstacles, output {}", summary.frames,
                  summary.imu_samples, summary.obstacles, writer->finalDir().string());
 

@@ -76,6 +76,7 @@ struct SimSummary {
   TimeNs t0_ns = 0;           // first stamp
   double duration_s = 0.0;    // frames / camera rate
   std::size_t obstacles = 0;  // boxes in the scene
+  int width = 0, height = 0;  // rendered resolution
 };
 
 // Called after each stereo frame with (frames done, frames in total).

@@ -19,6 +19,7 @@ std::filesystem::path simulateSequence(const std::string& name, const std::strin
   config.profile = profile;
   config.duration_s = duration_s;
   config.seed = 3;
+  config.clean = true;  // exact calibration: the scores measure the tracker, not the rig's errors
   config.photometric = *sim::parsePhotometric(photometric);
   const auto out = test::scratchDir("frontend_sim_" + name) / "seq";
   const auto summary = sim::simulate(config, out);
