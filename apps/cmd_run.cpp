@@ -4,7 +4,6 @@
 // statistics; with ground truth in the dataset the ATE (se3 and posyaw alignment) is printed at the
 // end.
 #include <CLI/CLI.hpp>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -15,17 +14,12 @@
 #include "core/log.hpp"
 #include "core/text_file.hpp"
 #include "io/euroc_dataset.hpp"
+#include "io/stereo_prefetch.hpp"
 #include "io/trajectory_io.hpp"
 #include "run_report.hpp"
 
 namespace dsvio::app {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 nlohmann::ordered_json estimatorJson(const estimator::EstimatorStats& s) {
   return {{"frames", s.frames},
@@ -114,9 +108,18 @@ void buildJson(const RunOptions& o, const pipeline::OdometryConfig& config,
   j["timing_ms"] = {{"frontend", toJson(r->frontend)},
                     {"estimator", toJson(r->estimator_time)},
                     {"frontend_plus_estimator", toJson(r->total)},
-                    {"image_decode", toJson(r->decode)}};
-  j["timing_note"] = "wall time per frame on one thread; image decode is not in the stages";
+                    {"image_decode", toJson(r->decode)},
+                    {"image_wait", toJson(r->decode_wait)}};
+  j["timing_note"] =
+      "wall time per frame on one thread; image decode is not in the stages (image_wait: how long "
+      "the frame thread waited for a decoded pair; all of image_decode without prefetch)";
+  j["prefetch"] = o.prefetch;
+  j["timing_cpu_ms"] = {{"frontend", toJson(r->frontend_cpu)},
+                        {"estimator", toJson(r->estimator_cpu)},
+                        {"frontend_plus_estimator", toJson(r->total_cpu)}};
   j["wall_s"] = r->wall_s;
+  j["process_cpu_s"] = r->process_cpu_s;
+  j["shared_libraries_mapped"] = r->shared_libraries;
   j["peak_rss_mb"] = r->peak_rss_mb;
   j["peak_rss_after_open_mb"] = r->peak_rss_after_open_mb;  // the dataset index (CSV parsing)
   j["rss_end_mb"] = r->rss_end_mb;
@@ -197,7 +200,8 @@ Expected<pipeline::OdometryConfig> resolveRunConfig(const RunOptions& o) {
 }
 
 Expected<FeedResult> feedSequence(const io::StereoSequence& dataset,
-                                  const std::vector<OdometryRun*>& runs, ProgressLine* progress) {
+                                  const std::vector<OdometryRun*>& runs, ProgressLine* progress,
+                                  size_t prefetch_depth) {
   FeedResult f;
   Status write_status;
   const auto collect = [&] {
@@ -206,6 +210,9 @@ Expected<FeedResult> feedSequence(const io::StereoSequence& dataset,
         run->frontend_ms.push_back(out.frontend_ms);
         run->estimator_ms.push_back(out.estimator_ms);
         run->total_ms.push_back(out.frontend_ms + out.estimator_ms);
+        run->frontend_cpu_ms.push_back(out.frontend_cpu_ms);
+        run->estimator_cpu_ms.push_back(out.estimator_cpu_ms);
+        run->total_cpu_ms.push_back(out.frontend_cpu_ms + out.estimator_cpu_ms);
         if (!out.initialized) continue;
         const StampedPose pose{out.t_ns, out.pose};
         run->trajectory.push_back(pose);
@@ -216,14 +223,16 @@ Expected<FeedResult> feedSequence(const io::StereoSequence& dataset,
   const auto& imu = dataset.imu();
   const TimeNs shift = dataset.calibration().timeshift_cam_imu_ns;
   size_t next_imu = 0;
+  io::StereoPrefetcher prefetcher(dataset, prefetch_depth);
   for (size_t k = 0; k < dataset.size(); ++k) {
     const TimeNs t_imu = dataset.frameTime(k) + shift;
     for (; next_imu < imu.size() && imu[next_imu].t_ns <= t_imu; ++next_imu) {
       for (OdometryRun* run : runs) (void)run->odometry.pushImu(imu[next_imu]);  // counted
     }
-    const auto t0 = Clock::now();
-    auto images = dataset.loadStereo(k);
-    f.decode_ms.push_back(msSince(t0));
+    io::PrefetchedFrame frame = prefetcher.take();
+    f.decode_ms.push_back(frame.decode_ms);
+    f.wait_ms.push_back(frame.wait_ms);
+    auto& images = frame.images;
     if (!images) {
       ++f.decode_failures;
       logger()->warn("{}: skipped", images.message());
@@ -280,7 +289,7 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
   RunResult r;
   r.dataset_frames = dataset->size();
   ProgressLine progress(o.progress_label);
-  auto fed = feedSequence(*dataset, {&run}, &progress);
+  auto fed = feedSequence(*dataset, {&run}, &progress, o.prefetch);
   if (!fed) return fed.error();
   if (writer.isOpen()) DSVIO_RETURN_IF_ERROR(writer.close());
 
@@ -293,6 +302,12 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
   r.estimator_time = summarizeTimes(run.estimator_ms);
   r.total = summarizeTimes(run.total_ms);
   r.decode = summarizeTimes(fed->decode_ms);
+  r.decode_wait = summarizeTimes(fed->wait_ms);
+  r.frontend_cpu = summarizeTimes(run.frontend_cpu_ms);
+  r.estimator_cpu = summarizeTimes(run.estimator_cpu_ms);
+  r.total_cpu = summarizeTimes(run.total_cpu_ms);
+  r.process_cpu_s = processCpuSeconds();
+  r.shared_libraries = mappedSharedLibraries();
   r.peak_rss_mb = peakRssMb();
   r.peak_rss_after_open_mb = rss_after_open_mb;
   r.rss_end_mb = procStatusMb("VmRSS:");
@@ -427,6 +442,10 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
                   "Initialization: static, dynamic, auto or groundtruth (default: the mode's, "
                   "static without --mode)")
       ->check(validated(pipeline::parseInitMode, "static|dynamic|auto|groundtruth"));
+  cmd->add_option("--prefetch", args->options.prefetch,
+                  "Stereo pairs decoded ahead on a second thread (0: decode on the frame thread); "
+                  "the output is the same either way")
+      ->capture_default_str();
   cmd->add_flag("--print-config", args->print_config,
                 "Print the configuration (defaults, or --config over them) as YAML and exit");
   cmd->callback([args, &action] {

@@ -1,12 +1,47 @@
 // dsvio: stereo visual-inertial odometry (DS-VIO) command-line tool, git-style subcommands.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 #include <exception>
+#include <filesystem>
 #include <iostream>
+#include <string>
 
 #include "commands.hpp"
 #include "core/log.hpp"
 
+#ifdef DSVIO_BAG_HELPER
+namespace {
+
+// This dsvio has no ROS in it (so that runs on folders map no ROS libraries); a command that reads
+// or writes a bag is handed, unchanged, to the dsvio-bag built beside it. Returns only when there
+// is no bag argument or no helper (then the command reports that bags are unsupported).
+void execBagHelperIfNeeded(char** argv) {
+  bool bag = false;
+  for (char** a = argv + 1; *a != nullptr; ++a) {
+    bag = bag || std::strcmp(*a, "--bag") == 0 || std::strncmp(*a, "--bag=", 6) == 0;
+  }
+  if (!bag) return;
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return;
+  const std::string helper = (self.parent_path() / DSVIO_BAG_HELPER).string();
+  if (access(helper.c_str(), X_OK) != 0) return;
+  execv(helper.c_str(), argv);
+  std::cerr << "dsvio: error: cannot run " << helper << ": " << std::strerror(errno) << "\n";
+  std::exit(1);
+}
+
+}  // namespace
+#endif
+
 int main(int argc, char** argv) {
+#ifdef DSVIO_BAG_HELPER
+  execBagHelperIfNeeded(argv);
+#endif
   CLI::App app{"dsvio: stereo visual-inertial odometry (DS-VIO dual-stage EKF)"};
   app.require_subcommand(1);
   bool verbose = false;

@@ -3,6 +3,7 @@
 // peak RSS, the stderr progress line. Header-only helpers; the apps' CMake builds cmd_*.cpp only.
 #pragma once
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -73,6 +75,28 @@ inline double procStatusMb(const std::string& key) {
 // Peak resident set size so far (VmHWM) in MB.
 inline double peakRssMb() { return procStatusMb("VmHWM:"); }
 
+// User + system CPU time of the whole process so far (every thread), in s.
+inline double processCpuSeconds() {
+  rusage u{};
+  if (getrusage(RUSAGE_SELF, &u) != 0) return 0.0;
+  const auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * t.tv_usec; };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
+
+// Distinct shared objects (".so" files) mapped into this process; 0 where /proc is absent.
+inline size_t mappedSharedLibraries() {
+  std::ifstream maps("/proc/self/maps");
+  std::set<std::string> libs;
+  std::string line;
+  while (std::getline(maps, line)) {
+    const size_t slash = line.find('/');
+    if (slash == std::string::npos) continue;
+    const std::string path = line.substr(slash);
+    if (path.find(".so") != std::string::npos) libs.insert(path);
+  }
+  return libs.size();
+}
+
 // Progress on stderr: one carriage-return-updated line on a terminal, else a line per 10 %.
 class ProgressLine {
  public:
@@ -117,6 +141,7 @@ struct RunOptions {
   EstimatorChoice estimator;      // --mode, --attitude, --clone-policy, --init
   std::string progress_label = "dsvio run";
   bool evaluate = true;  // ATE against the dataset's ground truth when it has one
+  size_t prefetch = 2;   // stereo pairs decoded ahead on a second thread; 0: none
 };
 
 struct RunResult {
@@ -124,8 +149,11 @@ struct RunResult {
   size_t decode_failures = 0;
   pipeline::OdometryStats odometry;
   estimator::EstimatorStats estimator;
-  TimingSummary frontend, estimator_time, total, decode;
+  TimingSummary frontend, estimator_time, total, decode, decode_wait;  // wall time
+  TimingSummary frontend_cpu, estimator_cpu, total_cpu;   // the frame thread's CPU time
   double wall_s = 0;
+  double process_cpu_s = 0;      // user + system, all threads
+  size_t shared_libraries = 0;   // mapped at the end of the run
   double peak_rss_mb = 0;               // VmHWM at the end of the run
   double peak_rss_after_open_mb = 0;    // VmHWM once the dataset is opened (before processing)
   double rss_end_mb = 0;                // VmRSS at the end
@@ -148,20 +176,24 @@ struct OdometryRun {
   explicit OdometryRun(pipeline::Odometry o) : odometry(std::move(o)) {}
   pipeline::Odometry odometry;
   std::vector<double> frontend_ms, estimator_ms, total_ms;  // per output frame
+  std::vector<double> frontend_cpu_ms, estimator_cpu_ms, total_cpu_ms;
   std::vector<StampedPose> trajectory;                      // every valid pose
   std::function<Status(const StampedPose&)> on_pose;        // e.g. the TUM writer; may be empty
 };
 
 struct FeedResult {
   std::vector<double> decode_ms;  // per frame, decoded once for all runs
+  std::vector<double> wait_ms;    // per frame, the feeding thread waiting for its decode
   size_t decode_failures = 0;
 };
 
 // Merges the sequence's IMU and frames in time order into every run; each frame is decoded once
-// and handed to all runs (each keeps its own timing). `progress` (may be null) is updated per
-// frame. Errors: an on_pose failure.
+// and handed to all runs (each keeps its own timing), `prefetch_depth` pairs decoded ahead on a
+// second thread (io/stereo_prefetch.hpp; 0: none). `progress` (may be null) is updated per frame.
+// Errors: an on_pose failure.
 Expected<FeedResult> feedSequence(const io::StereoSequence& sequence,
-                                  const std::vector<OdometryRun*>& runs, ProgressLine* progress);
+                                  const std::vector<OdometryRun*>& runs, ProgressLine* progress,
+                                  size_t prefetch_depth = 2);
 
 // ATE of a trajectory against the sequence's ground truth (se3 and posyaw alignment); on failure
 // `problem` says why.

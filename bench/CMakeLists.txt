@@ -8,7 +8,9 @@ foreach(src ${DSVIO_BENCH_SOURCES})
     continue()
   endif()
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE dsvio_all benchmark::benchmark benchmark::benchmark_main dsvio_warnings)
+  # opencv_imgcodecs: the PNG benchmarks compare against OpenCV (the library uses libpng).
+  target_link_libraries(${name} PRIVATE dsvio_all benchmark::benchmark benchmark::benchmark_main dsvio_warnings
+                                        opencv_imgcodecs)
 endforeach()
 if(TARGET estimator_bench)
   target_link_libraries(estimator_bench PRIVATE dsvio_test_sim_world)

@@ -12,7 +12,9 @@ set_tests_properties(unpack_euroc_subsets PROPERTIES FIXTURES_SETUP euroc_data)
 
 add_library(dsvio_test_common INTERFACE)
 target_include_directories(dsvio_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dsvio_test_common INTERFACE GTest::gtest GTest::gtest_main Eigen3::Eigen)
+# Tests write and read fixture images with OpenCV (the library itself uses libpng, io/png_codec).
+target_link_libraries(dsvio_test_common INTERFACE GTest::gtest GTest::gtest_main Eigen3::Eigen
+                                                  opencv_imgcodecs)
 
 function(dsvio_test name)
   cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})

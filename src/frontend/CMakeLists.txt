@@ -17,10 +17,10 @@ dsvio_layer(frontend
     track_statistics.cpp
     track_drawing.cpp
   DEPS
+    dsvio_io
     dsvio_camera
     dsvio_core
     opencv_core
     opencv_imgproc
     opencv_video
-    opencv_features2d
-    opencv_imgcodecs)
+    opencv_features2d)

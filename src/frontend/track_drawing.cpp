@@ -1,11 +1,11 @@
 #include "frontend/track_drawing.hpp"
 
 #include <algorithm>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "camera/camera_model.hpp"
 #include "frontend/image_view.hpp"
+#include "io/png_codec.hpp"
 
 namespace dsvio::frontend {
 
@@ -60,14 +60,10 @@ cv::Mat TrackDrawer::draw(const StereoImages& images, const FeatureMeasurements&
 }
 
 Status writePng(const std::filesystem::path& path, const cv::Mat& image) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path.string(), image);
-  } catch (const cv::Exception& e) {
-    return makeError(path.string(), std::string("cannot write PNG: ") + e.what());
+  if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
+    return makeError(path.string(), "cannot write PNG: not an 8-bit gray or BGR image");
   }
-  if (!ok) return makeError(path.string(), "cannot write PNG");
-  return Status::ok();
+  return io::writePng(path, image.data, image.cols, image.rows, image.channels(), image.step);
 }
 
 }  // namespace dsvio::frontend

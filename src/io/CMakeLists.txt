@@ -1,5 +1,8 @@
+find_package(Threads REQUIRED)  # stereo_prefetch.cpp
+find_package(PNG REQUIRED)      # png_codec.cpp (libpng-dev), instead of OpenCV imgcodecs
+find_package(ZLIB REQUIRED)
 dsvio_layer(io
   SOURCES csv.cpp trajectory_io.cpp yaml_util.cpp calibration_euroc.cpp
           calibration_kalibr.cpp euroc_dataset.cpp image_file.cpp
-          dataset_summary.cpp estimator_config.cpp
-  DEPS dsvio_camera dsvio_core yaml-cpp opencv_core opencv_imgcodecs)
+          dataset_summary.cpp estimator_config.cpp stereo_prefetch.cpp png_codec.cpp
+  DEPS dsvio_camera dsvio_core yaml-cpp opencv_core PNG::PNG ZLIB::ZLIB Threads::Threads)

@@ -1,33 +1,23 @@
 #include "io/image_file.hpp"
 
+#include <zlib.h>
+
 #include <array>
 #include <fstream>
 #include <iterator>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <system_error>
+
+#include "io/png_codec.hpp"
 
 namespace dsvio::io {
 namespace {
 
 constexpr std::array<std::uint8_t, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 
-std::array<std::uint32_t, 256> makeCrcTable() {
-  std::array<std::uint32_t, 256> table{};
-  for (std::uint32_t n = 0; n < 256; ++n) {
-    std::uint32_t c = n;
-    for (int k = 0; k < 8; ++k) c = (c & 1U) ? 0xEDB88320U ^ (c >> 1) : c >> 1;
-    table[n] = c;
-  }
-  return table;
-}
-
-// CRC-32 as PNG defines it (ISO 3309), over `n` bytes.
-std::uint32_t crc32(const std::uint8_t* data, size_t n) {
-  static const std::array<std::uint32_t, 256> kTable = makeCrcTable();  // immutable after init
-  std::uint32_t c = 0xFFFFFFFFU;
-  for (size_t i = 0; i < n; ++i) c = kTable[(c ^ data[i]) & 0xFFU] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFU;
+// CRC-32 as PNG defines it (ISO 3309), over `n` bytes: zlib's (table-sliced, much faster than a
+// byte loop; zlib is there for libpng anyway).
+std::uint32_t pngCrc32(const std::uint8_t* data, size_t n) {
+  return static_cast<std::uint32_t>(::crc32(0L, data, static_cast<uInt>(n)));
 }
 
 std::uint32_t bigEndian32(const std::uint8_t* p) {
@@ -54,7 +44,7 @@ std::string checkPngStructure(const std::vector<std::uint8_t>& bytes) {
     const std::string name(reinterpret_cast<const char*>(type), 4);
     if (first && name != "IHDR") return "PNG file does not start with an IHDR chunk";
     first = false;
-    if (crc32(type, 4 + size_t{length}) != bigEndian32(type + 4 + length)) {
+    if (pngCrc32(type, 4 + size_t{length}) != bigEndian32(type + 4 + length)) {
       return "PNG chunk " + name + " has a bad CRC (corrupt file)";
     }
     pos += 12 + size_t{length};
@@ -76,24 +66,8 @@ Expected<ImageU8> readGrayImage(const std::filesystem::path& path) {
     const std::string problem = checkPngStructure(bytes);
     if (!problem.empty()) return makeError(where, "cannot decode image: " + problem);
   }
-  cv::Mat mat;
-  try {
-    mat = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, bytes.data()),
-                       cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception& e) {
-    return makeError(where, "cannot decode image: " + e.msg);
-  }
-  if (mat.empty()) return makeError(where, "cannot decode image (corrupt or not an image)");
-  if (mat.type() != CV_8UC1) return makeError(where, "image is not 8-bit grayscale");
-  ImageU8 img;
-  img.width = mat.cols;
-  img.height = mat.rows;
-  img.pixels.resize(static_cast<size_t>(mat.cols) * static_cast<size_t>(mat.rows));
-  for (int y = 0; y < mat.rows; ++y) {
-    const std::uint8_t* src = mat.ptr<std::uint8_t>(y);
-    std::copy(src, src + mat.cols, img.pixels.begin() + static_cast<std::ptrdiff_t>(y) * mat.cols);
-  }
-  return img;
+  if (!hasPngSignature(bytes)) return makeError(where, "cannot decode image (corrupt or not an image)");
+  return decodePngGray(bytes, where);
 }
 
 }  // namespace dsvio::io

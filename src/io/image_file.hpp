@@ -1,4 +1,4 @@
-// Reading one image file as 8-bit grayscale (OpenCV's decoder), with errors as values.
+// Reading one PNG image file as 8-bit grayscale (libpng, io/png_codec.hpp), with errors as values.
 //
 // PNG files are checked first (signature, every chunk's length and CRC, an IEND at the end), so a
 // truncated or garbage file gives "FILE: ..." here instead of libpng printing to stderr.

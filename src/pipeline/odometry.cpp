@@ -1,7 +1,6 @@
 #include "pipeline/odometry.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <utility>
 
 #include "core/log.hpp"
@@ -14,12 +13,6 @@ namespace {
 constexpr const char* kWhere = "odometry";
 constexpr size_t kMaxResetEvents = 100;
 constexpr size_t kMaxTrackerImu = 4096;  // gyro samples kept between frames (20 s at 200 Hz)
-
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 std::string sec(TimeNs t_ns) { return formatNsAsSeconds(t_ns) + " s"; }
 
@@ -147,7 +140,7 @@ void Odometry::drain(bool flush) {
 }
 
 void Odometry::consumeImu(const ImuSample& sample) {
-  const auto t0 = Clock::now();
+  const StageTimer timer;
   if (estimator_.initialized()) {
     const Status st = estimator_.propagate(sample);
     if (st) {
@@ -165,7 +158,7 @@ void Odometry::consumeImu(const ImuSample& sample) {
       if (!st) logger()->debug("{}", st.message());
     }
   }
-  pending_estimator_ms_ += msSince(t0);
+  pending_estimator_ += timer.elapsed();
   if (tracker_imu_.size() >= kMaxTrackerImu) {
     tracker_imu_.erase(tracker_imu_.begin(), tracker_imu_.begin() + kMaxTrackerImu / 2);
   }
@@ -196,11 +189,13 @@ void Odometry::processFrame(PendingFrame frame) {
   std::vector<ImuSample> gyro = std::move(tracker_imu_);
   tracker_imu_.clear();
   if (!imu_.empty()) gyro.push_back(imu_.front());
-  auto t0 = Clock::now();
+  const StageTimer frontend_timer;
   auto measurements = tracker_.track(frame.images, gyro);
   OdometryOutput out;
   out.t_ns = t;
-  out.frontend_ms = msSince(t0);
+  const StageTime frontend = frontend_timer.elapsed();
+  out.frontend_ms = frontend.wall_ms;
+  out.frontend_cpu_ms = frontend.cpu_ms;
   if (!measurements) {
     ++stats_.frames_failed;
     logger()->warn("odometry: frontend: {}", measurements.message());
@@ -213,7 +208,7 @@ void Odometry::processFrame(PendingFrame frame) {
     if (usesStaticInit()) visual_still_.addFrame(*measurements);
     if (usesDynamicInit()) dynamic_init_.addFrame(*measurements);
   }
-  t0 = Clock::now();
+  const StageTimer estimator_timer;
   bool frame_ok = estimator_.initialized() || tryInitialize(t);
   if (frame_ok) {
     const Status st = estimator_.processFrame(*measurements);
@@ -226,8 +221,10 @@ void Odometry::processFrame(PendingFrame frame) {
     }
     checkHealthAndReset(t);
   }
-  out.estimator_ms = pending_estimator_ms_ + msSince(t0);
-  pending_estimator_ms_ = 0.0;
+  pending_estimator_ += estimator_timer.elapsed();
+  out.estimator_ms = pending_estimator_.wall_ms;
+  out.estimator_cpu_ms = pending_estimator_.cpu_ms;
+  pending_estimator_ = StageTime{};
   out.initialized = frame_ok && estimator_.initialized();
   if (out.initialized) {
     out.init = current_init_;

@@ -43,6 +43,7 @@
 #include <vector>
 
 #include "camera/rig_calibration.hpp"
+#include "core/stage_timer.hpp"
 #include "core/status.hpp"
 #include "core/types.hpp"
 #include "estimator/dynamic_initializer.hpp"
@@ -64,6 +65,8 @@ struct OdometryOutput {
   Eigen::Matrix<double, 6, 6> pose_covariance = Eigen::Matrix<double, 6, 6>::Zero();  // [δθ, p]
   double frontend_ms = 0.0;   // StereoTracker::track (wall time; diagnostics only)
   double estimator_ms = 0.0;  // propagation since the last frame + frame update + health check
+  double frontend_cpu_ms = 0.0;   // the same two as this thread's CPU time (core/stage_timer.hpp)
+  double estimator_cpu_ms = 0.0;
   int features_tracked = 0;   // frontend output
   int features_used = 0;      // in this frame's estimator update
 };
@@ -153,7 +156,7 @@ class Odometry {
   std::optional<TimeNs> newest_frame_ns_;  // IMU clock
   std::optional<ImuSample> last_consumed_;
   std::vector<ImuSample> tracker_imu_;  // consumed since the last frame, for the gyro prediction
-  double pending_estimator_ms_ = 0.0;   // propagation time since the last frame
+  StageTime pending_estimator_;         // propagation time since the last frame
   std::vector<OdometryOutput> outputs_;
   OdometryStats stats_;
 };

@@ -20,8 +20,7 @@ dsvio_layer(sim
     dsvio_io
     dsvio_camera
     dsvio_core
-    opencv_core
-    opencv_imgcodecs)
+    opencv_core)
 # The renderer's 8-lane vectors are internal (-Wpsabi notes do not apply); no FMA contraction, so
 # the AVX2 and portable code paths give identical bits.
 target_compile_options(dsvio_sim PRIVATE -Wno-psabi -ffp-contract=off)

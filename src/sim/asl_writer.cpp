@@ -1,12 +1,11 @@
 #include "sim/asl_writer.hpp"
 
 #include <cstdio>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <system_error>
 
 #include "core/log.hpp"
 #include "io/calibration_yaml.hpp"
+#include "io/png_codec.hpp"
 
 namespace dsvio::sim {
 namespace fs = std::filesystem;
@@ -146,13 +145,7 @@ Status AslWriter::writeImage(int camera, TimeNs t_ns, const ImageU8& image) {
   }
   const fs::path path = partial_ / "mav0" / (camera == 0 ? "cam0" : "cam1") / "data" /
                         (std::to_string(t_ns) + ".png");
-  try {
-    const cv::Mat mat(image.height, image.width, CV_8UC1,
-                      const_cast<std::uint8_t*>(image.pixels.data()));  // header only, no copy
-    if (!cv::imwrite(path.string(), mat)) return makeError(path.string(), "cannot write PNG");
-  } catch (const cv::Exception& e) {
-    return makeError(path.string(), std::string("cannot write PNG: ") + e.what());
-  }
+  DSVIO_RETURN_IF_ERROR(io::writePng(path, image));
   stamps_[camera].push_back(t_ns);
   return Status::ok();
 }

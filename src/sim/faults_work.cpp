@@ -1,12 +1,13 @@
 #include "sim/faults_work.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iterator>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <system_error>
 
 #include "io/csv.hpp"
+#include "io/png_codec.hpp"
 
 namespace dsvio::sim {
 namespace fs = std::filesystem;
@@ -113,20 +114,20 @@ Status FaultWork::changePixels(int cam_index, const CamRowText& r, FaultKind kin
   const fs::path rel = imagePath(cam_index, r);
   auto bytes = currentBytes(rel);
   if (!bytes) return bytes.error();
-  std::vector<std::uint8_t> out;
-  try {
-    cv::Mat image = cv::imdecode(*bytes, cv::IMREAD_GRAYSCALE);
-    if (image.empty()) return makeError((mav0 / rel).string(), "cannot decode the image");
-    if (kind == FaultKind::kBlack) image.setTo(0);
-    if (kind == FaultKind::kSaturate) image.setTo(255);
-    if (kind == FaultKind::kBrightness) image.convertTo(image, CV_8U, brightness);
-    if (!cv::imencode(".png", image, out)) {
-      return makeError((mav0 / rel).string(), "cannot encode the image");
+  const std::string where = (mav0 / rel).string();
+  auto image = io::decodePngGray(*bytes, where);
+  if (!image) return makeError(where, "cannot decode the image");
+  for (std::uint8_t& p : image->pixels) {
+    if (kind == FaultKind::kBlack) p = 0;
+    if (kind == FaultKind::kSaturate) p = 255;
+    // As OpenCV's convertTo(CV_8U, scale): round half to even, saturate.
+    if (kind == FaultKind::kBrightness) {
+      p = static_cast<std::uint8_t>(std::clamp(std::nearbyint(p * brightness), 0.0, 255.0));
     }
-  } catch (const cv::Exception& e) {
-    return makeError((mav0 / rel).string(), std::string("OpenCV: ") + e.what());
   }
-  new_files_[rel] = std::move(out);
+  auto out = io::encodePng(*image, where);
+  if (!out) return makeError(where, "cannot encode the image");
+  new_files_[rel] = std::move(*out);
   damaged_.erase(rel);
   return Status::ok();
 }

@@ -1,0 +1,36 @@
+// PNG encode/decode with libpng, for 8-bit grayscale and 8-bit BGR images.
+//
+// Why not OpenCV's imgcodecs: Debian's libopencv-imgcodecs pulls in GDAL and about 140 shared
+// libraries, which every process linking it maps at start (most of `dsvio`'s memory before any data
+// is read), and its PNG path is slower than libpng's simplified API on the EuRoC images
+// (bench/png_decode_bench: 5.1 vs 4.0 ms per 752x480 image). The pixels are the same (PNG is
+// lossless). Errors are values: libpng's warnings and errors never reach stderr.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/status.hpp"
+#include "core/types.hpp"
+
+namespace dsvio::io {
+
+// Decodes a PNG of any colour type and bit depth to 8-bit grayscale (colour is converted with
+// libpng's luminance weights). `where` names the file in errors.
+Expected<ImageU8> decodePngGray(const std::vector<std::uint8_t>& bytes, const std::string& where);
+
+// Encodes `channels` (1: gray, 3: BGR as OpenCV stores it) interleaved 8-bit pixels, rows
+// `stride` bytes apart. Fast zlib settings (the simulator writes many images).
+Expected<std::vector<std::uint8_t>> encodePng(const std::uint8_t* pixels, int width, int height,
+                                              int channels, std::size_t stride,
+                                              const std::string& where);
+Expected<std::vector<std::uint8_t>> encodePng(const ImageU8& image, const std::string& where);
+
+// encodePng and a write of the bytes to `path` (errors name the path).
+Status writePng(const std::filesystem::path& path, const std::uint8_t* pixels, int width,
+                int height, int channels, std::size_t stride);
+Status writePng(const std::filesystem::path& path, const ImageU8& image);
+
+}  // namespace dsvio::io
