@@ -58,8 +58,11 @@ for i in range(repeats):
     j["_md5"] = hashlib.md5(open(traj, "rb").read()).hexdigest()
     runs.append(j)
 
+NAN = float("nan")
 med = lambda f: statistics.median(f(r) for r in runs)
-cpu = lambda k: med(lambda r: r["timing_cpu_ms"]["frontend_plus_estimator"][k])
+# Older binaries have no CPU timing or decode wait: those figures are nan.
+cpu_of = lambda r, stage, k: r.get("timing_cpu_ms", {}).get(stage, {}).get(k, NAN)
+cpu = lambda k: med(lambda r: cpu_of(r, "frontend_plus_estimator", k))
 wall = lambda k: med(lambda r: r["timing_ms"]["frontend_plus_estimator"][k])
 libs, help_rss = bare_process()
 ate = runs[0]["ate"]["se3"]["ate_rmse_m"] if runs[0].get("ate") else float("nan")
@@ -67,16 +70,17 @@ res = {
     "dataset": dataset, "mode": mode, "flags": extra, "repeats": repeats,
     "frames": runs[0]["frames"], "poses": runs[0]["poses_written"],
     "cpu_mean_ms": cpu("mean"), "cpu_p99_ms": cpu("p99"), "cpu_max_ms": cpu("max"),
-    "cpu_frontend_mean_ms": med(lambda r: r["timing_cpu_ms"]["frontend"]["mean"]),
-    "cpu_estimator_mean_ms": med(lambda r: r["timing_cpu_ms"]["estimator"]["mean"]),
-    "cpu_estimator_p99_ms": med(lambda r: r["timing_cpu_ms"]["estimator"]["p99"]),
-    "cpu_estimator_max_ms": med(lambda r: r["timing_cpu_ms"]["estimator"]["max"]),
+    "cpu_frontend_mean_ms": med(lambda r: cpu_of(r, "frontend", "mean")),
+    "cpu_estimator_mean_ms": med(lambda r: cpu_of(r, "estimator", "mean")),
+    "cpu_estimator_p99_ms": med(lambda r: cpu_of(r, "estimator", "p99")),
+    "cpu_estimator_max_ms": med(lambda r: cpu_of(r, "estimator", "max")),
     "wall_mean_ms": wall("mean"), "wall_p99_ms": wall("p99"), "wall_max_ms": wall("max"),
     "decode_wall_mean_ms": med(lambda r: r["timing_ms"]["image_decode"]["mean"]),
+    "decode_wait_mean_ms": med(lambda r: r["timing_ms"].get("image_wait", r["timing_ms"]["image_decode"])["mean"]),
     "run_wall_s": med(lambda r: r["_wall"]), "run_cpu_s": med(lambda r: r["_cpu"]),
     "peak_rss_mb": med(lambda r: r["peak_rss_mb"]),
     "peak_rss_after_open_mb": med(lambda r: r["peak_rss_after_open_mb"]),
-    "run_shared_libraries": runs[0].get("shared_libraries_mapped"),
+    "run_shared_libraries": runs[0].get("shared_libraries_mapped", "n/a"),
     "help_shared_libraries": libs, "help_peak_rss_mb": help_rss,
     "ate_se3_m": ate, "identical_trajectories": len({r["_md5"] for r in runs}) == 1,
 }
@@ -95,7 +99,8 @@ print(f"| max per frame (ratio to mean) | {r['cpu_max_ms']:.2f} ms ({r['cpu_max_
       f"| {r['wall_max_ms']:.2f} ms ({r['wall_max_ms'] / r['wall_mean_ms']:.2f}x) |")
 print(f"| estimator alone: mean / p99 / max | {r['cpu_estimator_mean_ms']:.2f} / "
       f"{r['cpu_estimator_p99_ms']:.2f} / {r['cpu_estimator_max_ms']:.2f} ms | |")
-print(f"| image decode per stereo pair (on the frame thread's path) | | {r['decode_wall_mean_ms']:.2f} ms |")
+print(f"| image decode per stereo pair: decode / frame thread waiting for it | | "
+      f"{r['decode_wall_mean_ms']:.2f} / {r['decode_wait_mean_ms']:.2f} ms |")
 print(f"| whole `dsvio run` | {r['run_cpu_s']:.2f} s (all threads) | {r['run_wall_s']:.2f} s |")
 print(f"| peak RSS (after opening the dataset) | {r['peak_rss_mb']:.1f} MB ({r['peak_rss_after_open_mb']:.1f} MB) | |")
 print(f"| `dsvio --help`: shared libraries, peak RSS | {r['help_shared_libraries']} libs, "
