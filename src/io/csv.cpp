@@ -4,7 +4,6 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
-#include <sstream>
 
 namespace dsvio::io {
 namespace {
@@ -60,44 +59,77 @@ std::vector<std::string> splitCsvLine(const std::string& line, CsvSeparator sepa
   return fields;
 }
 
-Expected<CsvTable> readCsv(const std::filesystem::path& path, CsvSeparator separator) {
-  CsvTable table;
-  table.where = path.string();
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return makeError(table.where, "cannot open file");
-  std::stringstream buffer;
-  buffer << file.rdbuf();
-  if (file.bad()) return makeError(table.where, "read error");
-  std::string text = buffer.str();
-  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // UTF-8 BOM
+Expected<CsvReader> CsvReader::open(const std::filesystem::path& path, CsvSeparator separator) {
+  CsvReader r;
+  r.table_.where = path.string();
+  r.separator_ = separator;
+  r.file_ = std::make_unique<std::ifstream>(path, std::ios::binary);
+  if (!*r.file_) return makeError(r.table_.where, "cannot open file");
+  r.have_ahead_ = r.readRow(&r.ahead_, &r.ahead_unterminated_);
+  if (!r.status_) return r.status_.error();
+  return r;
+}
 
-  bool seen_data_or_header = false;
-  long line_no = 0;
-  size_t pos = 0;
-  while (pos < text.size()) {
-    size_t end = text.find('\n', pos);
-    const bool unterminated = end == std::string::npos;
-    if (unterminated) end = text.size();
-    std::string line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::string trimmed = trim(line);
+// The next data row after blank lines, comments and the header, as readCsv splits it.
+bool CsvReader::readRow(CsvRow* row, bool* unterminated) {
+  while (std::getline(*file_, line_)) {
+    *unterminated = file_->eof();  // getline stopped at the end, not at a '\n'
+    ++line_no_;
+    if (line_no_ == 1 && line_.compare(0, 3, "\xEF\xBB\xBF") == 0) line_.erase(0, 3);  // BOM
+    if (!line_.empty() && line_.back() == '\r') line_.pop_back();
+    const std::string trimmed = trim(line_);
     if (trimmed.empty()) continue;
     if (trimmed[0] == '#') {
-      if (!seen_data_or_header) table.header = trim(trimmed.substr(1));
-      seen_data_or_header = true;
+      if (!seen_data_or_header_) table_.header = trim(trimmed.substr(1));
+      seen_data_or_header_ = true;
       continue;
     }
-    if (!seen_data_or_header && std::isalpha(static_cast<unsigned char>(trimmed[0]))) {
-      table.header = trimmed;
-      seen_data_or_header = true;
+    if (!seen_data_or_header_ && std::isalpha(static_cast<unsigned char>(trimmed[0]))) {
+      table_.header = trimmed;
+      seen_data_or_header_ = true;
       continue;
     }
-    seen_data_or_header = true;
-    table.rows.push_back(CsvRow{line_no, splitCsvLine(trimmed, separator)});
-    table.last_row_unterminated = unterminated;
+    seen_data_or_header_ = true;
+    row->line = line_no_;
+    row->fields = splitCsvLine(trimmed, separator_);
+    return true;
   }
+  if (file_->bad()) status_ = makeError(table_.where, "read error");
+  return false;
+}
+
+std::size_t CsvReader::countLines(const std::filesystem::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::size_t lines = 0;
+  char buf[1 << 16];
+  while (file) {
+    file.read(buf, sizeof buf);
+    const std::streamsize n = file.gcount();
+    for (std::streamsize i = 0; i < n; ++i) lines += buf[i] == '\n' ? 1 : 0;
+  }
+  return lines + 1;  // the last line may lack its '\n'
+}
+
+bool CsvReader::next(CsvRow* row, bool* is_last) {
+  if (!have_ahead_) return false;
+  *row = std::move(ahead_);
+  const bool unterminated = ahead_unterminated_;
+  have_ahead_ = readRow(&ahead_, &ahead_unterminated_);
+  if (!have_ahead_) table_.last_row_unterminated = unterminated;
+  if (is_last != nullptr) *is_last = !have_ahead_;
+  return true;
+}
+
+Expected<CsvTable> readCsv(const std::filesystem::path& path, CsvSeparator separator) {
+  auto reader = CsvReader::open(path, separator);
+  if (!reader) return reader.error();
+  CsvTable table;
+  CsvRow row;
+  while (reader->next(&row)) table.rows.push_back(std::move(row));
+  if (!reader->status()) return reader->status().error();
+  table.where = reader->table().where;
+  table.header = reader->table().header;
+  table.last_row_unterminated = reader->table().last_row_unterminated;
   return table;
 }
 

@@ -8,6 +8,8 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,37 @@ struct CsvTable {
   std::string header;        // first `#` comment line (without `#`), or a leading text line
   std::vector<CsvRow> rows;  // data rows, in file order
   bool last_row_unterminated = false;  // the file ends inside the last row (no newline after it)
+};
+
+// Reads a file row by row without holding it (IMU and ground-truth files of long sequences are
+// hundreds of MB as text). Rows, header and line numbers are those readCsv gives; table() has the
+// file name and header for the field parsers below (its `rows` stay empty).
+class CsvReader {
+ public:
+  static Expected<CsvReader> open(const std::filesystem::path& path,
+                                  CsvSeparator separator = CsvSeparator::kComma);
+  // The next data row; false at the end (or on a read error: then status() says so). `is_last`
+  // (may be null) tells whether no data row follows it.
+  bool next(CsvRow* row, bool* is_last = nullptr);
+  const Status& status() const { return status_; }
+  // where, header; last_row_unterminated once the last row has been returned.
+  const CsvTable& table() const { return table_; }
+  // Lines in the file (an upper bound on the data rows, to reserve once instead of growing a
+  // vector to twice its size); 0 when it cannot be read.
+  static std::size_t countLines(const std::filesystem::path& path);
+
+ private:
+  bool readRow(CsvRow* row, bool* unterminated);
+
+  std::unique_ptr<std::ifstream> file_;
+  CsvSeparator separator_ = CsvSeparator::kComma;
+  CsvTable table_;
+  Status status_;
+  long line_no_ = 0;
+  bool seen_data_or_header_ = false;
+  bool have_ahead_ = false, ahead_unterminated_ = false;
+  CsvRow ahead_;
+  std::string line_;
 };
 
 // Reads the whole file. A first non-comment line that starts with a letter is taken as a header

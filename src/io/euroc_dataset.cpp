@@ -41,16 +41,17 @@ Expected<std::vector<ImageEntry>> readImageList(const fs::path& cam_dir, bool le
   const fs::path csv = cam_dir / "data.csv";
   if (!isFile(csv))
     return makeError(csv.string(), "missing (image list of " + cam_dir.string() + ")");
-  auto table = readCsv(csv);
-  if (!table) return table.error();
+  auto reader = CsvReader::open(csv);
+  if (!reader) return reader.error();
+  const CsvTable* table = &reader->table();  // where and header; rows are streamed
   std::vector<ImageEntry> entries;
-  entries.reserve(table->rows.size());
+  entries.reserve(CsvReader::countLines(csv));
   std::size_t missing = 0;
-  for (std::size_t i = 0; i < table->rows.size(); ++i) {
-    const CsvRow& row = table->rows[i];
+  CsvRow row;
+  bool is_last = false;
+  for (std::size_t i = 0; reader->next(&row, &is_last); ++i) {
     // A truncated file ends inside its last row: left out when incomplete or naming no file.
-    const bool may_be_truncated =
-        lenient && i + 1 == table->rows.size() && i > 0 && table->last_row_unterminated;
+    const bool may_be_truncated = lenient && is_last && i > 0 && table->last_row_unterminated;
     if (may_be_truncated && (row.fields.size() != 2 || !isFile(cam_dir / "data" / row.fields[1]))) {
       warnings->push_back(table->where + ":" + std::to_string(row.line) +
                           ": incomplete last row left out (truncated file?)");
@@ -76,6 +77,7 @@ Expected<std::vector<ImageEntry>> readImageList(const fs::path& cam_dir, bool le
     }
     entries.push_back(ImageEntry{*t_ns, file, row.line});
   }
+  DSVIO_RETURN_IF_ERROR(reader->status());
   if (missing > 0) {
     warnings->push_back(table->where + ": " + std::to_string(missing) +
                         " listed image file(s) missing (those frames will be skipped)");

@@ -95,11 +95,14 @@ Expected<std::vector<StampedPose>> readTumTable(const CsvTable& table) {
   return poses;
 }
 
-Expected<std::vector<GroundTruthState>> readGroundTruthTable(const CsvTable& table) {
+// Streams the rows (a long sequence's ground truth is hundreds of MB as text).
+Expected<std::vector<GroundTruthState>> readGroundTruthRows(CsvReader& reader) {
+  const CsvTable& table = reader.table();
   std::vector<GroundTruthState> states;
-  states.reserve(table.rows.size());
+  states.reserve(CsvReader::countLines(table.where));
   std::size_t columns = 0;
-  for (const CsvRow& row : table.rows) {
+  CsvRow row;
+  while (reader.next(&row)) {
     if (columns == 0) {
       DSVIO_RETURN_IF_ERROR(checkColumnCount(table, row, 8, 17));
       columns = row.fields.size();
@@ -124,6 +127,7 @@ Expected<std::vector<GroundTruthState>> readGroundTruthTable(const CsvTable& tab
     }
     states.push_back(s);
   }
+  DSVIO_RETURN_IF_ERROR(reader.status());
   DSVIO_RETURN_IF_ERROR(checkNotEmpty(table, states.size(), "ground-truth rows"));
   return states;
 }
@@ -205,17 +209,23 @@ std::string toString(GroundTruthForm form) {
 }
 
 Expected<std::vector<GroundTruthState>> readEurocGroundTruth(const std::filesystem::path& csv) {
-  auto table = readCsv(csv, CsvSeparator::kComma);
-  if (!table) return table.error();
-  return readGroundTruthTable(*table);
+  auto reader = CsvReader::open(csv, CsvSeparator::kComma);
+  if (!reader) return reader.error();
+  return readGroundTruthRows(*reader);
 }
 
 Expected<std::vector<StampedPose>> readTrajectory(const std::filesystem::path& path) {
-  auto table = readCsv(path, CsvSeparator::kComma);
-  if (!table) return table.error();
-  const bool comma_separated = !table->rows.empty() && table->rows.front().fields.size() > 1;
+  bool comma_separated = false;
+  {
+    auto probe = CsvReader::open(path, CsvSeparator::kComma);
+    if (!probe) return probe.error();
+    CsvRow first;
+    comma_separated = probe->next(&first) && first.fields.size() > 1;
+  }
   if (!comma_separated) return readTum(path);
-  auto states = readGroundTruthTable(*table);
+  auto reader = CsvReader::open(path, CsvSeparator::kComma);
+  if (!reader) return reader.error();
+  auto states = readGroundTruthRows(*reader);
   if (!states) return states.error();
   std::vector<StampedPose> poses;
   poses.reserve(states->size());
@@ -225,16 +235,17 @@ Expected<std::vector<StampedPose>> readTrajectory(const std::filesystem::path& p
 
 Expected<std::vector<ImuSample>> readEurocImu(const std::filesystem::path& csv, bool lenient,
                                               std::vector<std::string>* warnings) {
-  auto table = readCsv(csv, CsvSeparator::kComma);
-  if (!table) return table.error();
+  auto reader = CsvReader::open(csv, CsvSeparator::kComma);
+  if (!reader) return reader.error();
+  const CsvTable* table = &reader->table();  // where and header; rows are streamed
   std::vector<ImuSample> samples;
-  samples.reserve(table->rows.size());
+  samples.reserve(CsvReader::countLines(csv));
   std::size_t kept_not_finite = 0, kept_not_increasing = 0;
-  for (std::size_t i = 0; i < table->rows.size(); ++i) {
-    const CsvRow& row = table->rows[i];
+  CsvRow row;
+  bool is_last = false;
+  for (std::size_t i = 0; reader->next(&row, &is_last); ++i) {
     // A truncated file ends inside its last row: that row is left out when it does not parse.
-    const bool may_be_truncated =
-        lenient && i + 1 == table->rows.size() && i > 0 && table->last_row_unterminated;
+    const bool may_be_truncated = lenient && is_last && i > 0 && table->last_row_unterminated;
     const auto truncated = [&](const Error& e) {
       if (!may_be_truncated) return false;
       if (warnings) {
@@ -276,6 +287,7 @@ Expected<std::vector<ImuSample>> readEurocImu(const std::filesystem::path& csv, 
     samples.push_back(
         ImuSample{*t_ns, Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5])});
   }
+  DSVIO_RETURN_IF_ERROR(reader->status());
   DSVIO_RETURN_IF_ERROR(checkNotEmpty(*table, samples.size(), "IMU samples"));
   if (warnings && (kept_not_finite > 0 || kept_not_increasing > 0)) {
     warnings->push_back(table->where + ": " + std::to_string(kept_not_finite) +
