@@ -4,7 +4,6 @@
 
 #include <array>
 #include <fstream>
-#include <iterator>
 #include <system_error>
 
 #include "io/png_codec.hpp"
@@ -58,10 +57,16 @@ Expected<ImageU8> readGrayImage(const std::filesystem::path& path) {
   if (!std::filesystem::is_regular_file(path, ec)) {
     return makeError(where, "image file does not exist");
   }
-  std::ifstream file(path, std::ios::binary);
+  std::ifstream file(path, std::ios::binary | std::ios::ate);
   if (!file) return makeError(where, "cannot open image file");
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(file)),
-                                  std::istreambuf_iterator<char>());
+  // One read of the whole file (an istreambuf_iterator copy costs about 1 ms per EuRoC image).
+  const std::streamoff size = file.tellg();
+  if (size < 0) return makeError(where, "cannot read image file");
+  std::vector<std::uint8_t> bytes(static_cast<size_t>(size));
+  file.seekg(0);
+  if (!file.read(reinterpret_cast<char*>(bytes.data()), size)) {
+    return makeError(where, "cannot read image file");
+  }
   if (hasPngSignature(bytes)) {
     const std::string problem = checkPngStructure(bytes);
     if (!problem.empty()) return makeError(where, "cannot decode image: " + problem);
