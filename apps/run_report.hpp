@@ -150,10 +150,10 @@ struct RunResult {
   pipeline::OdometryStats odometry;
   estimator::EstimatorStats estimator;
   TimingSummary frontend, estimator_time, total, decode, decode_wait;  // wall time
-  TimingSummary frontend_cpu, estimator_cpu, total_cpu;   // the frame thread's CPU time
+  TimingSummary frontend_cpu, estimator_cpu, total_cpu;  // the frame thread's CPU time
   double wall_s = 0;
-  double process_cpu_s = 0;      // user + system, all threads
-  size_t shared_libraries = 0;   // mapped at the end of the run
+  double process_cpu_s = 0;             // user + system, all threads
+  size_t shared_libraries = 0;          // mapped at the end of the run
   double peak_rss_mb = 0;               // VmHWM at the end of the run
   double peak_rss_after_open_mb = 0;    // VmHWM once the dataset is opened (before processing)
   double rss_end_mb = 0;                // VmRSS at the end
@@ -177,8 +177,8 @@ struct OdometryRun {
   pipeline::Odometry odometry;
   std::vector<double> frontend_ms, estimator_ms, total_ms;  // per output frame
   std::vector<double> frontend_cpu_ms, estimator_cpu_ms, total_cpu_ms;
-  std::vector<StampedPose> trajectory;                      // every valid pose
-  std::function<Status(const StampedPose&)> on_pose;        // e.g. the TUM writer; may be empty
+  std::vector<StampedPose> trajectory;                // every valid pose
+  std::function<Status(const StampedPose&)> on_pose;  // e.g. the TUM writer; may be empty
 };
 
 struct FeedResult {

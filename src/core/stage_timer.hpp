@@ -1,8 +1,8 @@
 // Timing of one processing stage in both wall time and the calling thread's CPU time.
 //
-// Wall time is what a live system sees; thread CPU time is what the stage costs, and the only one of
-// the two that means anything on a loaded, shared machine (a preempted frame shows a wall spike but
-// no CPU spike). Both in milliseconds.
+// Wall time is what a live system sees; thread CPU time is what the stage costs, and the only one
+// of the two that means anything on a loaded, shared machine (a preempted frame shows a wall spike
+// but no CPU spike). Both in milliseconds.
 #pragma once
 
 #include <time.h>

@@ -71,7 +71,9 @@ Expected<ImageU8> readGrayImage(const std::filesystem::path& path) {
     const std::string problem = checkPngStructure(bytes);
     if (!problem.empty()) return makeError(where, "cannot decode image: " + problem);
   }
-  if (!hasPngSignature(bytes)) return makeError(where, "cannot decode image (corrupt or not an image)");
+  if (!hasPngSignature(bytes)) {
+    return makeError(where, "cannot decode image (corrupt or not an image)");
+  }
   return decodePngGray(bytes, where);
 }
 

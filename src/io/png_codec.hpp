@@ -3,8 +3,8 @@
 // Why not OpenCV's imgcodecs: Debian's libopencv-imgcodecs pulls in GDAL and about 140 shared
 // libraries, which every process linking it maps at start (most of `dsvio`'s memory before any data
 // is read), and its PNG path is slower than libpng's simplified API on the EuRoC images
-// (bench/png_decode_bench: 5.1 vs 4.0 ms per 752x480 image). The pixels are the same (PNG is
-// lossless). Errors are values: libpng's warnings and errors never reach stderr.
+// (bench/png_decode_bench, CPU per 752x480 image: 4.65 vs 3.96 ms). The pixels are the same (PNG
+// is lossless; tests/io/png_codec_test). Errors are values: libpng's messages never reach stderr.
 #pragma once
 
 #include <cstdint>

@@ -63,12 +63,12 @@ struct OdometryOutput {
   Pose pose;                          // q_ItoG (Hamilton), p_IinG
   Eigen::Vector3d v_IinG = Eigen::Vector3d::Zero();
   Eigen::Matrix<double, 6, 6> pose_covariance = Eigen::Matrix<double, 6, 6>::Zero();  // [δθ, p]
-  double frontend_ms = 0.0;   // StereoTracker::track (wall time; diagnostics only)
-  double estimator_ms = 0.0;  // propagation since the last frame + frame update + health check
-  double frontend_cpu_ms = 0.0;   // the same two as this thread's CPU time (core/stage_timer.hpp)
+  double frontend_ms = 0.0;      // StereoTracker::track (wall time; diagnostics only)
+  double estimator_ms = 0.0;     // propagation since the last frame + frame update + health check
+  double frontend_cpu_ms = 0.0;  // the same two as this thread's CPU time (core/stage_timer.hpp)
   double estimator_cpu_ms = 0.0;
-  int features_tracked = 0;   // frontend output
-  int features_used = 0;      // in this frame's estimator update
+  int features_tracked = 0;  // frontend output
+  int features_used = 0;     // in this frame's estimator update
 };
 
 struct ResetEvent {

@@ -5,12 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <cstring>
 
 #include "common/test_data.hpp"
 
@@ -100,8 +100,7 @@ TEST(PngCodec, RealEurocImagesDecodeAsOpenCvDecodesThem) {
     ASSERT_TRUE(ours.isOk()) << ours.message();
     const cv::Mat theirs = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
     ASSERT_EQ(theirs.total(), ours->pixels.size());
-    EXPECT_EQ(0, std::memcmp(theirs.data, ours->pixels.data(), ours->pixels.size()))
-        << e.path();
+    EXPECT_EQ(0, std::memcmp(theirs.data, ours->pixels.data(), ours->pixels.size())) << e.path();
   }
   EXPECT_EQ(checked, 11);
 }
