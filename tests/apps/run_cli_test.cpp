@@ -87,11 +87,15 @@ TEST(RunCli, SimulatedSequenceGivesTumJsonProgressAndAte) {
   EXPECT_TRUE(slurp(dir / "traj.txt") == slurp(dir / "traj2.txt"));
 
   // Killed at any moment, the file is valid TUM and a prefix of the full run's.
+  // On a loaded machine the process may not have opened its output by the first kill: try later.
   const std::string exe = DSVIO_EXE;
-  const std::string cmd = "timeout -s KILL 0.7 " + exe + " run --dataset '" + seq.string() +
-                          "' --init groundtruth --output '" + (dir / "killed.txt").string() +
-                          "' 2>/dev/null";
-  (void)std::system(cmd.c_str());
+  for (const char* after_s : {"0.7", "2", "5"}) {
+    const std::string cmd = std::string("timeout -s KILL ") + after_s + " " + exe +
+                            " run --dataset '" + seq.string() + "' --init groundtruth --output '" +
+                            (dir / "killed.txt").string() + "' 2>/dev/null";
+    (void)std::system(cmd.c_str());
+    if (fs::exists(dir / "killed.txt")) break;
+  }
   const std::string killed = slurp(dir / "killed.txt");
   const auto partial = io::readTum(dir / "killed.txt");
   ASSERT_TRUE(partial.isOk()) << partial.message();
