@@ -93,6 +93,10 @@ attitude:
   motion_sigma_mps2: 0.1
   inflation: 1.0  # var += inflation * | |a_m|^2 - g^2 |
   every_n_samples: 1
+  window_s: 0.05  # accelerometer mean over this span, noise from its history; 0: every sample
+  history_s: 2.0
+  correlation_s: 0.5
+  cascade_consistent: true  # cascade: stage 2 conditioned on stage 1's updates
 buffer:
   max_imu_buffer_s: 1.0
   max_pending_frames: 20

@@ -66,6 +66,7 @@ Status AttitudeFilter::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eige
   DSVIO_RETURN_IF_ERROR(setState(q_GtoI, b_g, P));
   t_ns_ = t_ns;
   have_rate_ = false;
+  window_.clear();
   initialized_ = true;
   return Status::ok();
 }
@@ -121,11 +122,14 @@ Expected<bool> AttitudeFilter::updateGravity(const Eigen::Vector3d& a_m_mps2) {
     ++stats_.gated;
     return false;
   }
-  const Eigen::Matrix3d R_GtoI = jplToRot(q_GtoI_);
+  const Eigen::Vector3d r = a_m_mps2 - predictedGravityReading(jplToRot(q_GtoI_), g);
+  DSVIO_RETURN_IF_ERROR(correct(r, *sigma2 * Eigen::Matrix3d::Identity()));
+  return true;
+}
+
+Status AttitudeFilter::correct(const Eigen::Vector3d& r, const Eigen::Matrix3d& R) {
   Eigen::Matrix<double, 3, 6> H = Eigen::Matrix<double, 3, 6>::Zero();
-  H.leftCols<3>() = gravityReadingJacobian(R_GtoI, g);
-  const Eigen::Vector3d r = a_m_mps2 - predictedGravityReading(R_GtoI, g);
-  const Eigen::Matrix3d R = *sigma2 * Eigen::Matrix3d::Identity();
+  H.leftCols<3>() = gravityReadingJacobian(jplToRot(q_GtoI_), config_.gravity_mps2);
   const Eigen::Matrix3d S = H * P_ * H.transpose() + R;
   const Eigen::Matrix<double, 6, 3> K = P_ * H.transpose() * S.inverse();
   const Eigen::Matrix<double, 6, 1> dx = K * r;
@@ -136,10 +140,33 @@ Expected<bool> AttitudeFilter::updateGravity(const Eigen::Vector3d& a_m_mps2) {
   q_GtoI_ = jplNormalize(jplMultiply(jplFromSmallAngle(dx.head<3>()), q_GtoI_));
   b_g_ += dx.tail<3>();
   ++stats_.updates;
-  return true;
+  return Status::ok();
+}
+
+Expected<std::optional<WindowedGravity>> AttitudeFilter::propagateAndMeasure(
+    const ImuSample& sample) {
+  DSVIO_RETURN_IF_ERROR(propagate(sample));
+  const std::uint64_t gated_before = window_.gated();
+  std::optional<WindowedGravity> m = window_.add(sample, rGtoI(), b_a_);
+  stats_.gated += window_.gated() - gated_before;
+  return m;
+}
+
+Status AttitudeFilter::updateWindowed(const WindowedGravity& m) {
+  if (!initialized_) return makeError(kWhere, "update before initialize");
+  const Eigen::Vector3d r =
+      m.z_mps2 - predictedGravityReading(jplToRot(q_GtoI_), config_.gravity_mps2) - b_a_;
+  return correct(r, m.R);
 }
 
 Expected<bool> AttitudeFilter::processImu(const ImuSample& sample) {
+  if (config_.gravity.window_s > 0) {
+    const auto m = propagateAndMeasure(sample);
+    if (!m) return m.error();
+    if (!*m) return false;
+    DSVIO_RETURN_IF_ERROR(updateWindowed(**m));
+    return true;
+  }
   DSVIO_RETURN_IF_ERROR(propagate(sample));
   if (samples_seen_++ % static_cast<std::uint64_t>(config_.gravity.every_n_samples) != 0) {
     return false;

@@ -21,11 +21,13 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 
 #include "core/rotation.hpp"
 #include "core/status.hpp"
 #include "core/types.hpp"
 #include "estimator/gravity_update.hpp"
+#include "estimator/gravity_window.hpp"
 
 namespace dsvio::estimator {
 
@@ -51,15 +53,27 @@ void attitudeTransition(const Eigen::Vector3d& omega_hat_radps, double h_s, cons
 
 class AttitudeFilter {
  public:
-  explicit AttitudeFilter(const AttitudeFilterConfig& config) : config_(config) {}
+  explicit AttitudeFilter(const AttitudeFilterConfig& config)
+      : config_(config),
+        window_(config.gravity, config.imu_noise.accel_noise_density, config.gravity_mps2) {}
 
   // Starts at t_ns with the given mean and 6×6 covariance over [δθ, b̃_g].
   Status initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eigen::Vector3d& b_g, const Mat6& P);
   bool initialized() const { return initialized_; }
 
-  // propagate(sample), then updateGravity(sample.a_mps2) on every n-th sample
-  // (GravityUpdateConfig::every_n_samples). True when the update was applied.
+  // propagate(sample), then the gravity update: with GravityUpdateConfig::window_s > 0 the
+  // windowed measurement (gravity_window.hpp) when a window completes, else
+  // updateGravity(sample.a_mps2) on every n-th sample (every_n_samples). True when applied.
   Expected<bool> processImu(const ImuSample& sample);
+  // propagate(sample) and the sample into the window; the completed window's measurement, not
+  // applied (the consistent cascade applies it to stage 2 and writes the result back).
+  Expected<std::optional<WindowedGravity>> propagateAndMeasure(const ImuSample& sample);
+  // The windowed measurement at the current time: r = z̄ - R̂ g_up - b̂_a, H over δθ.
+  Status updateWindowed(const WindowedGravity& m);
+  // The accelerometer bias the windowed measurement subtracts (stage 2's estimate in cascade;
+  // zero by default: the paper's stage 1 has none).
+  void setAccelBias(const Eigen::Vector3d& b_a) { b_a_ = b_a; }
+  const Eigen::Vector3d& accelBias() const { return b_a_; }
   // Gyro propagation to sample.t_ns (must be after the state time, except the first sample after
   // initialize, which may be at the state time and only records the rate).
   Status propagate(const ImuSample& sample);
@@ -80,12 +94,17 @@ class AttitudeFilter {
   const AttitudeFilterConfig& config() const { return config_; }
 
  private:
+  // EKF correction with the gravity residual r (3) and its covariance R; H over δθ.
+  Status correct(const Eigen::Vector3d& r, const Eigen::Matrix3d& R);
+
   AttitudeFilterConfig config_;
   bool initialized_ = false;
   bool have_rate_ = false;
   TimeNs t_ns_ = 0;
   QuatJpl q_GtoI_ = QuatJpl(0, 0, 0, 1);
   Eigen::Vector3d b_g_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d b_a_ = Eigen::Vector3d::Zero();
+  GravityWindow window_;
   Eigen::Vector3d last_w_m_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d omega_hat_ = Eigen::Vector3d::Zero();
   double last_dt_s_ = 0.005;

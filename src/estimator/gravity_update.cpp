@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/rotation.hpp"
+#include "estimator/gravity_window.hpp"
 #include "estimator/msckf_estimator.hpp"
 
 namespace dsvio::estimator {
@@ -13,6 +14,9 @@ Status GravityUpdateConfig::validate() const {
   if (!(motion_sigma_mps2 >= 0)) return makeError(where, "motion_sigma_mps2 must be >= 0");
   if (!(inflation >= 0)) return makeError(where, "inflation must be >= 0");
   if (every_n_samples < 1) return makeError(where, "every_n_samples must be at least 1");
+  if (!(window_s >= 0) || !(history_s > 0) || !(correlation_s >= 0)) {
+    return makeError(where, "window_s and correlation_s must be >= 0, history_s positive");
+  }
   return Status::ok();
 }
 
@@ -65,6 +69,22 @@ Expected<bool> applyJointGravityUpdate(MsckfEstimator& estimator, const ImuSampl
   if (!m) return false;
   DSVIO_RETURN_IF_ERROR(estimator.applyUpdate(m->blocks, m->H, m->r, m->R));
   return true;
+}
+
+Status applyWindowedGravityUpdate(MsckfEstimator& estimator, const WindowedGravity& m) {
+  const char* where = "windowed gravity update";
+  if (!estimator.initialized()) return makeError(where, "estimator not initialized");
+  if (estimator.timeNs() != m.t_ns) {
+    return makeError(where, "estimator time differs from the window's end (propagate first)");
+  }
+  const ImuState& imu = estimator.imuState();
+  const double g = estimator.config().gravity_mps2;
+  const Eigen::Matrix3d R_GtoI = jplToRot(imu.q_GtoI);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3, kImuErrorDim);
+  H.block<3, 3>(0, kOffTheta) = gravityReadingJacobian(R_GtoI, g);
+  H.block<3, 3>(0, kOffBa) = Eigen::Matrix3d::Identity();
+  const Eigen::VectorXd r = m.z_mps2 - predictedGravityReading(R_GtoI, g) - imu.b_a;
+  return estimator.applyUpdate({StateBlock::imu()}, H, r, m.R);
 }
 
 }  // namespace dsvio::estimator

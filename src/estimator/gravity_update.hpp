@@ -38,6 +38,14 @@ struct GravityUpdateConfig {
   // Update with every n-th IMU sample (1: all). AttitudeFilter::processImu applies it; joint-mode
   // callers of applyJointGravityUpdate decimate themselves (one stage-2 update costs O(n²)).
   int every_n_samples = 1;
+  // Windowed measurement (gravity_window.hpp): the accelerometer averaged over window_s, its
+  // noise from the previous history_s of window deviations, windows within correlation_s counting
+  // as one measurement. 0: the single-sample form above (the paper's: every sample, fixed noise).
+  // In the windowed form the gate applies to the window mean and motion_sigma_mps2 / inflation /
+  // every_n_samples are not used.
+  double window_s = 0.05;
+  double history_s = 2.0;
+  double correlation_s = 0.5;
 
   Status validate() const;
 };
@@ -71,6 +79,11 @@ std::optional<GravityMeasurement> jointGravityMeasurement(const ImuState& imu,
 // sensor_sigma2 = accel_noise_density² / dt (see sensorVarianceFor).
 Expected<bool> applyJointGravityUpdate(MsckfEstimator& estimator, const ImuSample& sample,
                                        double sensor_sigma2, const GravityUpdateConfig& config);
+
+struct WindowedGravity;
+// The windowed measurement (gravity_window.hpp) inside stage 2: r = z̄ - (R̂ g_up + b̂_a), H over
+// δθ and b̃_a as above, covariance m.R. The estimator's time must be m.t_ns.
+Status applyWindowedGravityUpdate(MsckfEstimator& estimator, const WindowedGravity& m);
 
 // White-noise variance of one accelerometer sample at the given rate: density² · rate.
 inline double sensorVarianceFor(const ImuNoise& noise, double rate_hz) {

@@ -38,6 +38,7 @@
 #include "core/types.hpp"
 #include "estimator/attitude_filter.hpp"
 #include "estimator/gravity_update.hpp"
+#include "estimator/gravity_window.hpp"
 #include "estimator/msckf_estimator.hpp"
 
 namespace dsvio::pipeline {
@@ -49,6 +50,9 @@ Expected<AttitudeMode> parseAttitudeMode(std::string_view name);
 struct AttitudeCouplingConfig {
   AttitudeMode mode = AttitudeMode::kOff;
   estimator::GravityUpdateConfig gravity;  // gate and noise of the accelerometer-gravity update
+  // Cascade with the windowed measurement: stage 2 is conditioned on each of stage 1's
+  // accelerometer updates (see "consistent cascade" above). false: the paper's mean-only hand-over.
+  bool cascade_consistent = true;
 };
 
 struct AttitudeCouplingStats {
@@ -79,12 +83,14 @@ class AttitudeCoupling {
 
  private:
   void cascadeImu(estimator::MsckfEstimator& estimator, const ImuSample& sample);
+  void cascadeImuConsistent(estimator::MsckfEstimator& estimator, const ImuSample& sample);
   void jointImu(estimator::MsckfEstimator& estimator, const ImuSample& sample);
 
   AttitudeCouplingConfig config_;
   ImuNoise imu_noise_;
   double gravity_mps2_;
   std::optional<estimator::AttitudeFilter> stage1_;
+  std::optional<estimator::GravityWindow> joint_window_;  // joint with window_s > 0
   std::optional<ImuSample> last_sample_;  // joint: for the sample interval (sensor noise)
   std::uint64_t samples_ = 0;             // joint: decimation counter since initialization
   AttitudeCouplingStats stats_;

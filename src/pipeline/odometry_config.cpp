@@ -179,6 +179,12 @@ io::ConfigSchema configSchema(OdometryConfig* c) {
   s.add("attitude.inflation", &c->attitude.gravity.inflation,
         "var += inflation * | |a_m|^2 - g^2 |");
   s.add("attitude.every_n_samples", &c->attitude.gravity.every_n_samples);
+  s.add("attitude.window_s", &c->attitude.gravity.window_s,
+        "accelerometer mean over this span, noise from its history; 0: every sample");
+  s.add("attitude.history_s", &c->attitude.gravity.history_s);
+  s.add("attitude.correlation_s", &c->attitude.gravity.correlation_s);
+  s.add("attitude.cascade_consistent", &c->attitude.cascade_consistent,
+        "cascade: stage 2 conditioned on stage 1's updates");
   s.add("buffer.max_imu_buffer_s", &c->buffer.max_imu_buffer_s);
   s.add("buffer.max_pending_frames", &c->buffer.max_pending_frames);
   addTracker(s, &c->tracker);

@@ -21,3 +21,8 @@ dsvio_test(dynamic_init_test
 dsvio_test(attitude_aggressive_test
   SOURCES attitude_aggressive_test.cpp
   DEPS dsvio_estimator dsvio_sim)
+
+# Stage 1 alone on EuRoC's real IMU streams (../shared/data/euroc_sensors) against ground truth.
+dsvio_test(attitude_real_imu_test
+  SOURCES attitude_real_imu_test.cpp
+  DEPS dsvio_estimator dsvio_io)
