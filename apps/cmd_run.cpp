@@ -415,8 +415,9 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
   };
   cmd->add_option("--mode", args->mode,
                   "Estimator preset: smsckf (S-MSCKF baseline: attitude off, smsckf clone policy, "
-                  "static init) or dsvio (DS-VIO, the settings the ablation found best)")
-      ->check(validated(modePreset, "smsckf|dsvio"));
+                  "static init), dsvio (DS-VIO, the settings the ablation found best) or paper "
+                  "(DS-VIO as the paper writes it, errata fixed)")
+      ->check(validated(modePreset, "smsckf|dsvio|paper"));
   cmd->add_option("--attitude", args->attitude,
                   "DS-VIO stage-1 coupling: off, cascade or joint (overrides --mode and --config)")
       ->check(validated(pipeline::parseAttitudeMode, "off|cascade|joint"));

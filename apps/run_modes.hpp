@@ -1,7 +1,9 @@
 // The estimator presets behind `--mode` (one place, used by `dsvio run`, `demo` and `ablation`):
 //   - smsckf: the S-MSCKF baseline: attitude coupling off, S-MSCKF clone policy, static init;
 //   - dsvio: DS-VIO with the settings the ablation found best (README "Ablation"): keyframe clone
-//     removal, attitude coupling off, auto init; kDsvioPreset says why.
+//     removal, attitude coupling off, auto init; kDsvioPreset says why;
+//   - paper: DS-VIO as ds-vio.tex writes it, for reproducing the paper's method (kPaperPreset,
+//     applyPaperParameters), with DESIGN.md §4's errata fixed (they are bugs).
 // Precedence, lowest first: built-in defaults (config/euroc.yaml, = smsckf), the --config file,
 // the --mode preset, then the explicit --attitude / --clone-policy / --init flags.
 #pragma once
@@ -32,10 +34,37 @@ inline constexpr ModePreset kSmsckfPreset{
 inline constexpr ModePreset kDsvioPreset{
     pipeline::AttitudeMode::kOff, estimator::ClonePolicyKind::kKeyframe, pipeline::InitMode::kAuto};
 
+// The paper's literal design: the cascade (stage 1 on every IMU sample, its attitude mean handed to
+// stage 2, stage 2's orientation, gyro bias and covariance written back after each frame), the
+// accelerometer update on every sample with the fixed noise σ_a² I₃ (σ_a: the datasheet density
+// at the IMU rate; no motion term), keyframe clone removal with VINS-Mono's two criteria (the
+// paper cites them without numbers: 10 px mean parallax at focal 460, uncompensated; fewer than
+// 20 tracked features), features used once tracked in 3 images. Errata fixed (DESIGN.md §4):
+// Φ_q with h = t_{k+1} - t_k, Φ_b = I, Q₁'s block sizes, our sign of ẑ and H_g, the norm gate
+// with its noise inflation, stage 2's F rows, u = X/Z, the χ² gate. What we changed and why:
+// README "Estimator modes" (on the real MH_01 clip this preset leaves the track: the
+// single-sample update trusts a vibrating IMU at datasheet noise, gravity_window.hpp).
+inline constexpr ModePreset kPaperPreset{pipeline::AttitudeMode::kCascade,
+                                         estimator::ClonePolicyKind::kKeyframe,
+                                         pipeline::InitMode::kAuto};
+
+inline void applyPaperParameters(pipeline::OdometryConfig* config) {
+  estimator::GravityUpdateConfig& g = config->attitude.gravity;
+  g.window_s = 0.0;
+  g.every_n_samples = 1;
+  g.motion_sigma_mps2 = 0.0;
+  config->attitude.cascade_consistent = false;
+  config->msckf.min_track_length = 3;
+  config->keyframe_min_parallax_px = 10.0;
+  config->msckf.keyframe.compensate_rotation = false;
+  config->msckf.keyframe.min_tracked_features = 20;
+}
+
 inline Expected<ModePreset> modePreset(const std::string& mode) {
   if (mode == "smsckf") return kSmsckfPreset;
   if (mode == "dsvio") return kDsvioPreset;
-  return makeError("--mode", "unknown mode '" + mode + "' (smsckf, dsvio)");
+  if (mode == "paper") return kPaperPreset;
+  return makeError("--mode", "unknown mode '" + mode + "' (smsckf, dsvio, paper)");
 }
 
 inline std::string toString(estimator::ClonePolicyKind kind) {
@@ -50,7 +79,7 @@ inline Expected<estimator::ClonePolicyKind> parseClonePolicy(const std::string& 
 
 // What the command line chose (unset: not given).
 struct EstimatorChoice {
-  std::optional<std::string> mode;  // "smsckf" | "dsvio" (validated by the CLI)
+  std::optional<std::string> mode;  // "smsckf" | "dsvio" | "paper" (validated by the CLI)
   std::optional<pipeline::AttitudeMode> attitude;
   std::optional<estimator::ClonePolicyKind> clone_policy;
   std::optional<pipeline::InitMode> init;
@@ -67,17 +96,20 @@ inline void applyEstimatorChoice(const EstimatorChoice& choice, pipeline::Odomet
       config->msckf.clone_policy = preset->clone_policy;
       config->init = preset->init;
     }
+    if (*choice.mode == "paper") applyPaperParameters(config);
   }
   if (choice.attitude) config->attitude.mode = *choice.attitude;
   if (choice.clone_policy) config->msckf.clone_policy = *choice.clone_policy;
   if (choice.init) config->init = *choice.init;
 }
 
-// The name of the resulting estimator configuration: "smsckf", "dsvio" or "custom".
+// The name of the resulting estimator configuration: "smsckf", "dsvio", "paper" or "custom".
 inline std::string modeName(const pipeline::OdometryConfig& config) {
   const auto is = [&](const ModePreset& p) {
     return config.attitude.mode == p.attitude && config.msckf.clone_policy == p.clone_policy;
   };
+  const estimator::GravityUpdateConfig& g = config.attitude.gravity;
+  if (is(kPaperPreset) && g.window_s == 0.0 && !config.attitude.cascade_consistent) return "paper";
   if (is(kSmsckfPreset)) return "smsckf";
   if (is(kDsvioPreset)) return "dsvio";
   return "custom";

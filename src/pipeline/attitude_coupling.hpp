@@ -3,25 +3,33 @@
 // nothing.
 //
 //   - off: S-MSCKF baseline, no stage 1.
-//   - cascade (the paper as written): stage 1 runs on every IMU sample (gyro propagation, then
-//     the gated accelerometer-gravity update on every every_n_samples-th sample); after each
-//     sample stage 2's orientation mean is replaced by stage 1's, so stage 2's next propagation
-//     step integrates velocity and position with stage 1's attitude. After each frame's visual
-//     update stage 2's orientation, gyro bias and their 6×6 covariance are written back into
-//     stage 1 (estimator::writeBackFromStage2).
-//     Double counting, our choice: stage 2 receives only stage 1's *mean*
-//     (MsckfEstimator::overrideOrientation leaves stage 2's covariance untouched); importing stage
-//     1's covariance too would count the gyro and visual information twice, since stage 1 started
-//     from stage 2's covariance at the last write-back. Each accelerometer sample is thus used
-//     once, by stage 1. What this cannot avoid (measured:
-//     tests/pipeline/attitude_coupling_test.cpp, 4 runs x 12 s: ANEES orientation 44, position 6.2,
-//     band [1.1, 5.8]; off 3.6 / 3.6 and joint 4.3 / 3.3 are in it): stage 2's covariance never
-//     learns that the accelerometer has already moved the tilt, so after every write-back stage 1
-//     weighs the next samples against a prior that ignores all earlier ones, and the shifted
-//     orientation's cross-covariances with velocity, position and the clones are not corrected. The
-//     accelerometer is over-weighted, and its error under acceleration (the norm gate cannot see
-//     horizontal acceleration) goes into the tilt while the covariance claims the visual precision.
-//     The consistent form of the same measurement is joint.
+//   - cascade: stage 1 runs on every IMU sample (gyro propagation, accelerometer-gravity update);
+//     after each sample stage 2's orientation mean is replaced by stage 1's, so stage 2's next
+//     propagation step integrates velocity and position with stage 1's attitude. After each
+//     frame's visual update stage 2's orientation, gyro bias and their 6×6 covariance are written
+//     back into stage 1 (estimator::writeBackFromStage2).
+//     Why the paper's form left the track on real data (the real MH_01 clip: ATE 0.43 m from the
+//     ground truth, 1.92 m in-motion init, against 0.0054 / 0.0044 m off): its accelerometer
+//     update takes every sample of a vibrating airframe IMU at datasheet noise. On EuRoC's
+//     ADIS16448 one sample's error is 0.7-1.5 m/s², 25-50x the datasheet's, and the norm gate
+//     passes errors perpendicular to gravity (gravity_window.hpp has the measurements); 200 such
+//     updates a second pull the tilt by degrees while stage 2's covariance, which never sees
+//     them, claims the visual precision. The same cascade with the single-sample noise set to the
+//     measured 1 m/s² stays on the track (0.0053 m): the noise model, not the structure, was the
+//     cause. Two fixes, both on by default:
+//       * the measurement (GravityUpdateConfig::window_s > 0, gravity_window.hpp): the
+//         accelerometer averaged over 50 ms, its covariance from the previous 2 s of window
+//         deviations, windows within the 0.5 s correlation time of the motion counting as one;
+//       * the double counting (cascade_consistent): stage 1's prior is stage 2's marginal since
+//         the last hand-over, and a measurement of the attitude alone conditions the attitude
+//         marginal the same way whether or not the other states are carried along; so stage 1's
+//         update is performed on stage 2's joint covariance (H over δθ and b̃_a, cross-covariances
+//         kept) and stage 1 continues from the result. Stage 2 then knows that the accelerometer
+//         moved its tilt. This is the joint update at window rate, reached through stage 1.
+//     cascade_consistent = false with window_s = 0 is the paper's mean-only hand-over
+//     (`--mode paper`): stage 2 receives only stage 1's mean (MsckfEstimator::overrideOrientation
+//     leaves its covariance untouched), and is overconfident (measured:
+//     tests/pipeline/attitude_coupling_test.cpp, 4 runs x 12 s: ANEES orientation 44).
 //   - joint: the same gated measurement applied inside stage 2 (estimator::applyJointGravityUpdate:
 //     H over δθ and b̃_a, cross-covariances kept), on every every_n_samples-th IMU sample (one
 //     stage-2 update costs O(n²) in the state size). The statistically consistent form of the idea;

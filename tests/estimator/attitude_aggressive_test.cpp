@@ -42,6 +42,7 @@ TiltRun runAggressive(const GravityUpdateConfig& gravity, std::uint64_t seed, do
   AttitudeFilterConfig cfg;
   cfg.imu_noise = ic.noise;
   cfg.gravity = gravity;
+  cfg.gravity.window_s = 0.0;  // the single-sample form (windowed: attitude_real_imu_test.cpp)
   AttitudeFilter f(cfg);
   const sim::KinematicState s0 = traj->evaluate(imu->imu.front().t_ns);
   // Start with a 3° tilt error and zero gyro bias (the truth has ~0.005 rad/s).

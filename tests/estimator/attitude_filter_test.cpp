@@ -1,6 +1,8 @@
 // Stage-1 AttitudeFilter: Jacobians against finite differences, convergence from a 10° tilt error
 // at rest with EuRoC noise, gyro-bias observability, and the gate under strong linear acceleration.
 // DSVIO_ATT_BENCH=1 prints the cost of propagate+update per IMU sample (no timed assertion).
+// These are the single-sample form's properties (GravityUpdateConfig::window_s = 0); the windowed
+// form on the real IMU: attitude_real_imu_test.cpp.
 #include "estimator/attitude_filter.hpp"
 
 #include <gtest/gtest.h>
@@ -101,6 +103,7 @@ struct RestRun {
 // filter starts with a 10° tilt error (σ 10° per axis) and a zero bias estimate.
 RestRun runAtRest(double seconds, std::uint64_t seed) {
   AttitudeFilterConfig cfg;
+  cfg.gravity.window_s = 0.0;
   const ImuNoise& n = cfg.imu_noise;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -179,6 +182,7 @@ TEST(AttitudeFilter, GyroBiasBecomesObservableAboutTheHorizontalAxes) {
 double maxTiltUnderAcceleration(const GravityUpdateConfig& gcfg) {
   AttitudeFilterConfig cfg;
   cfg.gravity = gcfg;
+  cfg.gravity.window_s = 0.0;
   const Eigen::Matrix3d R_true = rpy(0.1, 0.05, 0.3).transpose();
   Mat6 P0 = Mat6::Zero();
   P0.topLeftCorner<3, 3>() = std::pow(1.0 * kDeg, 2) * Eigen::Matrix3d::Identity();
@@ -227,6 +231,7 @@ FlightTilt flightTilt(double speed, const GravityUpdateConfig& gravity) {
   AttitudeFilterConfig cfg;
   cfg.imu_noise = sc.imu_noise;
   cfg.gravity = gravity;
+  cfg.gravity.window_s = 0.0;
   AttitudeFilter f(cfg);
   const ImuState x0 = test::truthImuState(sim, 0);
   Mat6 P0 = Mat6::Zero();

@@ -1,10 +1,9 @@
 // The DS-VIO couplings (pipeline::AttitudeCoupling) driving the stage-2 MSCKF on the synthetic
 // world (exact trajectory, IMU with the true noise, stereo measurements): each mode runs end to end
 // and the Monte-Carlo ANEES of orientation and position over runs is checked against the two-sided
-// 95 % band χ²(3M)/M for off and joint. `cascade` is not a Kalman update of stage 2 (it moves the
-// orientation mean and leaves the covariance: attitude_coupling.hpp) and is overconfident (ANEES
-// orientation about 44): for it the test checks that it runs end to end with a bounded error and
-// that stage 1 is at work; its ANEES is printed.
+// 95 % band χ²(3M)/M for off, joint and cascade (windowed measurement, stage 2 conditioned on
+// stage 1's updates: attitude_coupling.hpp). The paper's cascade (single-sample update, mean-only
+// hand-over) is overconfident (ANEES orientation about 44): it is run and printed, not banded.
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -28,12 +27,21 @@ struct CoupledRun {
 };
 
 // As et::runOnSim, with the coupling's hooks where pipeline::Odometry calls them.
-CoupledRun runCoupled(const et::SimData& sim, AttitudeMode mode, std::uint64_t init_seed) {
+AttitudeCouplingConfig couplingConfig(AttitudeMode mode, bool paper) {
+  AttitudeCouplingConfig cc;
+  cc.mode = mode;
+  if (paper) {
+    cc.gravity.window_s = 0.0;
+    cc.cascade_consistent = false;
+  }
+  return cc;
+}
+
+CoupledRun runCoupled(const et::SimData& sim, const AttitudeCouplingConfig& cc,
+                      std::uint64_t init_seed) {
   CoupledRun out;
   const estimator::MsckfConfig cfg = et::configFor(sim);
   estimator::MsckfEstimator est(cfg);
-  AttitudeCouplingConfig cc;
-  cc.mode = mode;
   AttitudeCoupling coupling(cc, cfg.imu_noise, cfg.gravity_mps2);
   const estimator::Mat15 P0 = et::smallInitialCovariance();
   estimator::ImuState x0 = et::truthImuState(sim, 0);
@@ -74,14 +82,15 @@ struct McResult {
   AttitudeCouplingStats stats;
 };
 
-McResult monteCarlo(AttitudeMode mode, int runs, double seconds) {
+McResult monteCarlo(const AttitudeCouplingConfig& cc, int runs, double seconds) {
+  const AttitudeMode mode = cc.mode;
   McResult s;
   std::vector<double> o, p;
   for (int i = 0; i < runs; ++i) {
     et::SimConfig sc;
     sc.duration_s = seconds;
     sc.seed = 500 + i;
-    const CoupledRun r = runCoupled(et::simulate(sc), mode, 5000 + i);
+    const CoupledRun r = runCoupled(et::simulate(sc), cc, 5000 + i);
     EXPECT_EQ(r.failed_frames, 0) << toString(mode);
     o.resize(r.nees_o.size(), 0.0);
     p.resize(r.nees_p.size(), 0.0);
@@ -108,7 +117,7 @@ TEST(AttitudeCoupling, EachModeRunsEndToEndAndStaysConsistent) {
   const double lo = estimator::chi2Quantile(0.025, 3 * runs) / runs;
   const double hi = estimator::chi2Quantile(0.975, 3 * runs) / runs;
   for (AttitudeMode mode : {AttitudeMode::kOff, AttitudeMode::kCascade, AttitudeMode::kJoint}) {
-    const McResult s = monteCarlo(mode, runs, seconds);
+    const McResult s = monteCarlo(couplingConfig(mode, false), runs, seconds);
     std::cout << toString(mode) << ", " << runs << " runs x " << seconds << " s: ANEES orientation "
               << s.anees_o << " position " << s.anees_p << " (band " << lo << " .. " << hi
               << "), ATE mean " << s.mean_ate << " m, gravity updates " << s.stats.gravity_updates
@@ -129,26 +138,29 @@ TEST(AttitudeCoupling, EachModeRunsEndToEndAndStaysConsistent) {
         EXPECT_EQ(s.stats.write_backs, 0u);
         break;
     }
-    if (mode != AttitudeMode::kCascade) {
-      EXPECT_GT(s.anees_o, lo) << toString(mode);
-      EXPECT_LT(s.anees_o, hi) << toString(mode);
-      EXPECT_GT(s.anees_p, lo) << toString(mode);
-      EXPECT_LT(s.anees_p, hi) << toString(mode);
-    }
+    EXPECT_GT(s.anees_o, lo) << toString(mode);
+    EXPECT_LT(s.anees_o, hi) << toString(mode);
+    EXPECT_GT(s.anees_p, lo) << toString(mode);
+    EXPECT_LT(s.anees_p, hi) << toString(mode);
   }
+  // The paper's form, for the record (overconfident; see the header).
+  const McResult paper = monteCarlo(couplingConfig(AttitudeMode::kCascade, true), runs, seconds);
+  std::cout << "cascade (paper form): ANEES orientation " << paper.anees_o << " position "
+            << paper.anees_p << ", ATE mean " << paper.mean_ate << " m\n";
+  EXPECT_EQ(paper.stats.failures, 0u);
+  EXPECT_GT(paper.stats.gravity_updates, 0u);
 }
 
-// Cascade: after a frame stage 1 holds exactly stage 2's orientation, gyro bias and covariance
-// block; after each IMU sample stage 2's orientation is stage 1's and its covariance is the one
-// its own propagation gave (the mean shift claims no information).
+// The paper's cascade: after a frame stage 1 holds exactly stage 2's orientation, gyro bias and
+// covariance block; after each IMU sample stage 2's orientation is stage 1's and its covariance is
+// the one its own propagation gave (the mean shift claims no information).
 TEST(AttitudeCoupling, CascadeWritesBackAndDrivesStageTwo) {
   et::SimConfig sc;
   sc.duration_s = 2.0;
   const et::SimData sim = et::simulate(sc);
   const estimator::MsckfConfig cfg = et::configFor(sim);
   estimator::MsckfEstimator est(cfg);
-  AttitudeCouplingConfig cc;
-  cc.mode = AttitudeMode::kCascade;
+  const AttitudeCouplingConfig cc = couplingConfig(AttitudeMode::kCascade, true);
   AttitudeCoupling coupling(cc, cfg.imu_noise, cfg.gravity_mps2);
   const estimator::ImuState x0 = et::truthImuState(sim, 0);
   const estimator::Mat15 P0 = et::smallInitialCovariance();
@@ -177,6 +189,48 @@ TEST(AttitudeCoupling, CascadeWritesBackAndDrivesStageTwo) {
   }
   EXPECT_GT(checked, 30);
   EXPECT_GT(coupling.stats().write_backs, 30u);
+}
+
+// The consistent cascade: each windowed accelerometer update is applied to stage 2 (its covariance
+// shrinks, cross-covariances included) and stage 1 continues from stage 2's result, so after every
+// IMU sample stage 1 holds stage 2's orientation and, after an update, its covariance block.
+TEST(AttitudeCoupling, ConsistentCascadeConditionsStageTwo) {
+  et::SimConfig sc;
+  sc.duration_s = 4.0;
+  const et::SimData sim = et::simulate(sc);
+  const estimator::MsckfConfig cfg = et::configFor(sim);
+  estimator::MsckfEstimator est(cfg);
+  const AttitudeCouplingConfig cc = couplingConfig(AttitudeMode::kCascade, false);
+  AttitudeCoupling coupling(cc, cfg.imu_noise, cfg.gravity_mps2);
+  const estimator::ImuState x0 = et::truthImuState(sim, 0);
+  ASSERT_TRUE(est.initialize(x0.t_ns, x0.q_GtoI, x0.b_g, x0.v_IinG, x0.b_a, x0.p_IinG,
+                             et::smallInitialCovariance())
+                  .isOk());
+  coupling.onInitialized(est);
+  size_t f = 0;
+  int shrunk = 0;
+  for (size_t k = 0; k < sim.imu.size(); ++k) {
+    ASSERT_TRUE(est.propagate(sim.imu[k]).isOk());
+    const double trace_before = est.state().covariance().trace();
+    const std::uint64_t updates_before = coupling.stats().gravity_updates;
+    coupling.afterImu(est, sim.imu[k]);
+    ASSERT_NE(coupling.stage1(), nullptr);
+    EXPECT_LT((coupling.stage1()->qGtoI() - est.imuState().q_GtoI).norm(), 1e-12);
+    if (coupling.stats().gravity_updates > updates_before) {
+      EXPECT_LT(est.state().covariance().trace(), trace_before);
+      const estimator::Mat6 P =
+          est.state().marginalCovariance({estimator::StateBlock::imu()}).topLeftCorner<6, 6>();
+      EXPECT_LT((coupling.stage1()->covariance() - P).norm(), 1e-12 * P.norm());
+      ++shrunk;
+    }
+    while (f < sim.frames.size() && sim.frames[f].t_ns <= sim.imu[k].t_ns) {
+      ASSERT_TRUE(est.processFrame(sim.frames[f]).isOk());
+      coupling.afterFrame(est);
+      ++f;
+    }
+  }
+  EXPECT_EQ(coupling.stats().failures, 0u);
+  EXPECT_GT(shrunk, 20);  // 20 windows a second once 1 s of history is there
 }
 
 TEST(AttitudeCoupling, ParsesModeNames) {
