@@ -64,19 +64,19 @@ TEST(EstimatorFlagsCli, PaperModeIsThePapersDesign) {
   const std::string defaults = config("");
   const std::string paper = config("--mode paper");
   for (const char* part :
-       {"attitude:\n  mode: cascade", "clone_policy: keyframe", "  window_s: 0\n",
-        "  motion_sigma_mps2: 0\n", "  every_n_samples: 1\n", "  cascade_consistent: false",
-        "  min_track_length: 3\n", "    min_parallax_px: 10\n", "    compensate_rotation: false",
+       {"attitude:\n  mode: cascade", "clone_policy: keyframe", "  window_s: 0.0  # accelerometer",
+        "  motion_sigma_mps2: 0.0\n", "  every_n_samples: 1\n", "  cascade_consistent: false",
+        "  min_track_length: 3\n", "    min_parallax_px: 10.0", "    compensate_rotation: false",
         "    min_tracked_features: 20\n"}) {
     EXPECT_TRUE(has(paper, part)) << part << "\n" << paper;
   }
   // What we changed is what the defaults hold (README "Estimator modes").
-  EXPECT_TRUE(has(defaults, "  window_s: 0.05")) << defaults;
+  EXPECT_TRUE(has(defaults, "  window_s: 0.05  # accelerometer")) << defaults;
   EXPECT_TRUE(has(defaults, "  cascade_consistent: true")) << defaults;
   const std::string mixed = config("--mode paper --attitude joint --clone-policy smsckf");
   EXPECT_TRUE(has(mixed, "attitude:\n  mode: joint")) << mixed;
   EXPECT_TRUE(has(mixed, "clone_policy: smsckf")) << mixed;
-  EXPECT_TRUE(has(mixed, "  window_s: 0\n")) << mixed;
+  EXPECT_TRUE(has(mixed, "  window_s: 0.0  # accelerometer")) << mixed;
   const CliResult bad = runDsvio("run --dataset x --mode papers", "flags_paper_bad");
   EXPECT_EQ(bad.exit_code, 2) << bad.err;
   EXPECT_TRUE(has(bad.err, "(smsckf, dsvio, paper)")) << bad.err;
