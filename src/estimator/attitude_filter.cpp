@@ -82,6 +82,14 @@ Status AttitudeFilter::setState(const QuatJpl& q_GtoI, const Eigen::Vector3d& b_
   return Status::ok();
 }
 
+Status AttitudeFilter::setStateAt(TimeNs t_ns, const QuatJpl& q_GtoI, const Eigen::Vector3d& b_g,
+                                  const Mat6& P) {
+  if (initialized_ && t_ns < t_ns_) return makeError(kWhere, "setStateAt: before the filter time");
+  DSVIO_RETURN_IF_ERROR(setState(q_GtoI, b_g, P));
+  t_ns_ = t_ns;
+  return Status::ok();
+}
+
 Status AttitudeFilter::propagate(const ImuSample& sample) {
   if (!initialized_) return makeError(kWhere, "propagate before initialize");
   if (!sample.w_radps.allFinite() || !sample.a_mps2.allFinite()) {
@@ -182,7 +190,7 @@ Status writeBackFromStage2(const MsckfEstimator& stage2, AttitudeFilter* stage1)
     return makeError(kWhere, "write-back: stage 2 is behind stage 1");
   }
   const Mat6 P = stage2.state().marginalCovariance({StateBlock::imu()}).topLeftCorner<6, 6>();
-  return stage1->setState(stage2.imuState().q_GtoI, stage2.imuState().b_g, P);
+  return stage1->setStateAt(stage2.timeNs(), stage2.imuState().q_GtoI, stage2.imuState().b_g, P);
 }
 
 }  // namespace dsvio::estimator

@@ -82,6 +82,10 @@ class AttitudeFilter {
 
   // Stage 2 writes back (cascade): orientation, gyro bias and their 6×6 covariance.
   Status setState(const QuatJpl& q_GtoI, const Eigen::Vector3d& b_g, const Mat6& P);
+  // The same, valid at t_ns (not before the filter time), which becomes the filter time: the next
+  // propagation integrates from there.
+  Status setStateAt(TimeNs t_ns, const QuatJpl& q_GtoI, const Eigen::Vector3d& b_g,
+                    const Mat6& P);
 
   TimeNs timeNs() const { return t_ns_; }
   const QuatJpl& qGtoI() const { return q_GtoI_; }
@@ -114,10 +118,13 @@ class AttitudeFilter {
 };
 
 // Cascade write-back (DESIGN.md §4): stage 2's orientation, gyro bias and their 6×6 covariance
-// block ([δθ, b̃_g] are the first six IMU error components) into stage 1. Stage 1 keeps its time;
-// refused when stage 2 is behind it (write back after the frame's update, before the next IMU
-// sample). Stage 2's extrapolation past the last IMU sample (≤ max_frame_extrapolation_s) is
-// accepted as is.
+// block ([δθ, b̃_g] are the first six IMU error components) into stage 1, at stage 2's time;
+// refused when stage 2 is behind stage 1 (write back after the frame's update, before the next IMU
+// sample). Stage 2 may have extrapolated past the last IMU sample to the frame's time (real
+// cameras are not on the IMU's clock grid: up to max_frame_extrapolation_s): stage 1 then moves
+// to that time, so that its next step does not integrate that stretch a second time. (Keeping
+// stage 1's time, as before, added ω·(t_frame - t_imu) to the attitude at every frame: on a
+// real-IMU replay of V2_01, cascade ATE 0.21 m against 0.05 m off.)
 Status writeBackFromStage2(const MsckfEstimator& stage2, AttitudeFilter* stage1);
 
 }  // namespace dsvio::estimator

@@ -297,6 +297,34 @@ TEST(AttitudeFilter, CascadeWriteBackCopiesOrientationBiasAndCovariance) {
   EXPECT_EQ(stage1.timeNs(), 100);
 }
 
+// Real cameras are off the IMU's clock grid: stage 2 extrapolates to the frame time, and the
+// write-back must move stage 1 there, or its next step integrates that stretch a second time.
+TEST(AttitudeFilter, WriteBackAtAnExtrapolatedFrameTimeIntegratesOnce) {
+  const Eigen::Vector3d w(0.3, -0.5, 0.8);  // constant rate, zero bias
+  const TimeNs t_imu = 1'000'000'000, t_frame = t_imu + 4'240'000, t_next = t_imu + 5'000'000;
+  const Eigen::Matrix3d R0 = rpy(0.1, -0.2, 0.4).transpose();
+  const auto truth = [&](TimeNs t) { return Eigen::Matrix3d(expSO3(-w * nsToSec(t - t_imu)) * R0); };
+  AttitudeFilter stage1(AttitudeFilterConfig{});
+  ASSERT_TRUE(stage1.initialize(t_imu, rotToJpl(R0), Eigen::Vector3d::Zero(),
+                                Mat6::Identity() * 1e-4)
+                  .isOk());
+  ImuSample s;
+  s.t_ns = t_imu;
+  s.w_radps = w;
+  ASSERT_TRUE(stage1.propagate(s).isOk());
+  MsckfEstimator stage2(MsckfConfig{});
+  ASSERT_TRUE(stage2
+                  .initialize(t_frame, rotToJpl(truth(t_frame)), Eigen::Vector3d::Zero(),
+                              Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                              Eigen::Vector3d::Zero(), Mat15::Identity() * 1e-4)
+                  .isOk());
+  ASSERT_TRUE(writeBackFromStage2(stage2, &stage1).isOk());
+  EXPECT_EQ(stage1.timeNs(), t_frame);
+  s.t_ns = t_next;
+  ASSERT_TRUE(stage1.propagate(s).isOk());
+  EXPECT_LT(logSO3(stage1.rGtoI() * truth(t_next).transpose()).norm(), 1e-9);
+}
+
 TEST(AttitudeFilter, RefusesBadInput) {
   AttitudeFilter f(AttitudeFilterConfig{});
   ImuSample s;
