@@ -7,7 +7,8 @@
 # Not a test (minutes of CPU). The starvation reset (health.max_frames_without_update, 40 frames
 # = 2 s by default) ends a 3 s outage by re-initializing; CONFIG=FILE passes a --config (e.g. one
 # with a longer starvation limit, to measure what the filter does through the outage).
-# usage: outage_bench.sh SEQ WORK_DIR [START_S ...]   (default starts: 8 18 28)
+# usage: [COUPLINGS="off cascade joint"] [CONFIG=FILE] outage_bench.sh SEQ WORK_DIR [START_S ...]
+# (default starts: 8 18 28)
 set -euo pipefail
 dsvio=${DSVIO:-build/apps/dsvio}
 seq=${1:?sequence folder} work=${2:?work folder}
@@ -28,7 +29,7 @@ done
 json_field() { python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
 echo "| coupling | clean ATE [m] | $(for t in "${starts[@]}"; do printf 'black@%s: ATE / drift during / after [m] / resets | ' "$t"; done)"
 echo "|---|---|$(for t in "${starts[@]}"; do printf -- '---|'; done)"
-for a in off cascade joint; do
+for a in ${COUPLINGS:-off cascade joint}; do
   "$dsvio" run --dataset "$seq" --mode dsvio --attitude "$a" --init groundtruth "${cfg[@]}" \
     --output "$work/${a}_clean.txt" --json "$work/${a}_clean.json" > /dev/null 2>&1
   row="| $a | $(json_field "$work/${a}_clean.json" "'%.4f' % j['ate']['se3']['ate_rmse_m']") |"

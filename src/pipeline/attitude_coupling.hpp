@@ -26,6 +26,11 @@
 //         update is performed on stage 2's joint covariance (H over δθ and b̃_a, cross-covariances
 //         kept) and stage 1 continues from the result. Stage 2 then knows that the accelerometer
 //         moved its tilt. This is the joint update at window rate, reached through stage 1.
+//     A third fault showed only with real stamps (cameras off the IMU's 5 ms grid): the
+//     write-back gave stage 1 stage 2's attitude at the frame time, extrapolated up to 4 ms past
+//     the last IMU sample, while stage 1 kept that sample's time, so every frame added ω·4 ms of
+//     rotation (real-IMU V2_01 replay: ATE 0.21 m, against 0.05 m off, with or without the
+//     accelerometer). The write-back now moves stage 1 to stage 2's time (0.049 m).
 //     cascade_consistent = false with window_s = 0 is the paper's mean-only hand-over
 //     (`--mode paper`): stage 2 receives only stage 1's mean (MsckfEstimator::overrideOrientation
 //     leaves its covariance untouched), and is overconfident (measured:
