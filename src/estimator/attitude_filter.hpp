@@ -84,8 +84,7 @@ class AttitudeFilter {
   Status setState(const QuatJpl& q_GtoI, const Eigen::Vector3d& b_g, const Mat6& P);
   // The same, valid at t_ns (not before the filter time), which becomes the filter time: the next
   // propagation integrates from there.
-  Status setStateAt(TimeNs t_ns, const QuatJpl& q_GtoI, const Eigen::Vector3d& b_g,
-                    const Mat6& P);
+  Status setStateAt(TimeNs t_ns, const QuatJpl& q_GtoI, const Eigen::Vector3d& b_g, const Mat6& P);
 
   TimeNs timeNs() const { return t_ns_; }
   const QuatJpl& qGtoI() const { return q_GtoI_; }

@@ -39,10 +39,10 @@
 namespace dsvio::estimator {
 
 struct WindowedGravity {
-  TimeNs t_ns = 0;                 // the last sample's time (the update's time)
-  Eigen::Vector3d z_mps2;          // z̄, body frame at t_ns
-  Eigen::Matrix3d R;               // its covariance
-  int samples = 0;                 // N
+  TimeNs t_ns = 0;         // the last sample's time (the update's time)
+  Eigen::Vector3d z_mps2;  // z̄, body frame at t_ns
+  Eigen::Matrix3d R;       // its covariance
+  int samples = 0;         // N
 };
 
 class GravityWindow {
@@ -73,8 +73,8 @@ class GravityWindow {
   // Current window.
   int n_ = 0;
   TimeNs first_ns_ = 0, last_ns_ = 0;
-  Eigen::Vector3d sum_G_ = Eigen::Vector3d::Zero();     // Σ R̂_kᵀ a_m,k
-  Eigen::Vector3d sum_b_G_ = Eigen::Vector3d::Zero();   // Σ R̂_kᵀ b̂_a
+  Eigen::Vector3d sum_G_ = Eigen::Vector3d::Zero();    // Σ R̂_kᵀ a_m,k
+  Eigen::Vector3d sum_b_G_ = Eigen::Vector3d::Zero();  // Σ R̂_kᵀ b̂_a
   std::deque<Deviation> history_;
   std::uint64_t gated_ = 0;
 };

@@ -129,8 +129,8 @@ void AttitudeCoupling::jointImu(estimator::MsckfEstimator& estimator, const ImuS
       joint_window_.emplace(config_.gravity, imu_noise_.accel_noise_density, gravity_mps2_);
     }
     const std::uint64_t gated_before = joint_window_->gated();
-    const auto m = joint_window_->add(sample, jplToRot(estimator.imuState().q_GtoI),
-                                      estimator.imuState().b_a);
+    const auto m =
+        joint_window_->add(sample, jplToRot(estimator.imuState().q_GtoI), estimator.imuState().b_a);
     stats_.gravity_gated += joint_window_->gated() - gated_before;
     if (!m) return;
     const Status st = estimator::applyWindowedGravityUpdate(estimator, *m);

@@ -54,7 +54,8 @@ TEST(EstimatorFlagsCli, ModePresetsAndExplicitFlagsInThePrintedConfig) {
   EXPECT_TRUE(has(config("--clone-policy keyframe"), "clone_policy: keyframe"));
 }
 
-// --mode paper: the paper's literal design (apps/run_modes.hpp kPaperPreset), explicit flags over it.
+// --mode paper: the paper's literal design (apps/run_modes.hpp kPaperPreset), explicit flags over
+// it.
 TEST(EstimatorFlagsCli, PaperModeIsThePapersDesign) {
   const auto config = [](const std::string& flags) {
     const CliResult r = runDsvio("run --print-config " + flags, "flags_paper");

@@ -303,11 +303,13 @@ TEST(AttitudeFilter, WriteBackAtAnExtrapolatedFrameTimeIntegratesOnce) {
   const Eigen::Vector3d w(0.3, -0.5, 0.8);  // constant rate, zero bias
   const TimeNs t_imu = 1'000'000'000, t_frame = t_imu + 4'240'000, t_next = t_imu + 5'000'000;
   const Eigen::Matrix3d R0 = rpy(0.1, -0.2, 0.4).transpose();
-  const auto truth = [&](TimeNs t) { return Eigen::Matrix3d(expSO3(-w * nsToSec(t - t_imu)) * R0); };
+  const auto truth = [&](TimeNs t) {
+    return Eigen::Matrix3d(expSO3(-w * nsToSec(t - t_imu)) * R0);
+  };
   AttitudeFilter stage1(AttitudeFilterConfig{});
-  ASSERT_TRUE(stage1.initialize(t_imu, rotToJpl(R0), Eigen::Vector3d::Zero(),
-                                Mat6::Identity() * 1e-4)
-                  .isOk());
+  ASSERT_TRUE(
+      stage1.initialize(t_imu, rotToJpl(R0), Eigen::Vector3d::Zero(), Mat6::Identity() * 1e-4)
+          .isOk());
   ImuSample s;
   s.t_ns = t_imu;
   s.w_radps = w;

@@ -90,10 +90,10 @@ TEST(AttitudeRealImu, StageOneCoversItsTiltErrorOnTheRealEurocImu) {
     if (!std::filesystem::exists(seq / "mav0/imu0/data.csv")) continue;
     const TiltStats windowed = runStageOne(seq, GravityUpdateConfig());
     const TiltStats single = runStageOne(seq, paper);
-    std::cout << name << ": windowed: tilt NEES " << windowed.anees << ", RMS "
-              << windowed.rms_deg << " deg, max " << windowed.max_deg << " deg, "
-              << windowed.updates << " updates; single-sample: NEES " << single.anees << ", RMS "
-              << single.rms_deg << " deg, max " << single.max_deg << " deg\n";
+    std::cout << name << ": windowed: tilt NEES " << windowed.anees << ", RMS " << windowed.rms_deg
+              << " deg, max " << windowed.max_deg << " deg, " << windowed.updates
+              << " updates; single-sample: NEES " << single.anees << ", RMS " << single.rms_deg
+              << " deg, max " << single.max_deg << " deg\n";
     EXPECT_GT(windowed.updates, 100u) << name;
     // Measured: windowed NEES 6.2 / 4.2, RMS 0.75 / 0.92 deg, max 1.4 / 2.0 deg (V2_01 / V1_03);
     // single-sample NEES 26 / 9.1, max 4.4 / 3.3 deg. Bounds with some margin: what is left of

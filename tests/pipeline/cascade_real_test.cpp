@@ -1,9 +1,10 @@
-// The paper's coupling (`cascade`, with keyframe clone removal as `--mode dsvio --attitude cascade`)
-// end to end on the real MH_01 clip (real images, real ADIS16448 IMU), from the ground-truth
-// state: it must stay on the track with the same bound as the baseline's test (end_to_end_test.cpp,
-// RealMh01WithGroundTruthInit). With the single-sample accelerometer update at datasheet noise and
-// the mean-only hand-over (attitude.window_s = 0, cascade_consistent = false: the paper's form) it
-// left the track: ATE 0.43 m (1.92 m with in-motion init), against 0.0054 m without stage 1.
+// The paper's coupling (`cascade`, with keyframe clone removal as `--mode dsvio --attitude
+// cascade`) end to end on the real MH_01 clip (real images, real ADIS16448 IMU), from the
+// ground-truth state: it must stay on the track with the same bound as the baseline's test
+// (end_to_end_test.cpp, RealMh01WithGroundTruthInit). With the single-sample accelerometer update
+// at datasheet noise and the mean-only hand-over (attitude.window_s = 0, cascade_consistent =
+// false: the paper's form) it left the track: ATE 0.43 m (1.92 m with in-motion init), against
+// 0.0054 m without stage 1.
 #include <gtest/gtest.h>
 
 #include "common/test_data.hpp"
@@ -18,7 +19,8 @@ TEST(PipelineCascade, RealMh01CascadeStaysOnTrack) {
   OdometryConfig c;
   c.init = InitMode::kGroundTruth;
   c.attitude.mode = AttitudeMode::kCascade;
-  c.msckf.clone_policy = estimator::ClonePolicyKind::kKeyframe;  // as `--mode dsvio --attitude cascade`
+  c.msckf.clone_policy =
+      estimator::ClonePolicyKind::kKeyframe;  // as `--mode dsvio --attitude cascade`
   const auto run = test::runOnDataset(dir, c);
   ASSERT_TRUE(run.isOk()) << run.message();
   EXPECT_EQ(run->poses.size(), 200u);
