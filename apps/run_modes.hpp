@@ -34,8 +34,8 @@ inline constexpr ModePreset kSmsckfPreset{
 // Re-measured on real IMU (issue 15) after the cascade was fixed (windowed measurement, stage 2
 // conditioned, write-back time): the real MH_01 clip off / cascade / joint 0.0044 / 0.0044 /
 // 0.0044 m; a real-IMU replay of V2_01 (36 s) 0.0504 / 0.0490 / 0.0504 m; with 3 s black-frame
-// outages at 6, 16, 26 s joint is within 0.3 % of off (scripts/outage_bench.sh, README
-// "Ablation"): on a flying MAV the accelerometer's tilt (~1° from motion) is far worse than the
+// outages at 6, 16, 26 s off / cascade / joint 0.0684-0.0746 / 0.0684-0.0750 / 0.0683-0.0746 m,
+// within 0.5 % of each other (scripts/outage_bench.sh, README "Ablation"): on a flying MAV the accelerometer's tilt (~1° from motion) is far worse than the
 // gyro's over 3 s (~0.01°), so stage 1 cannot pay during an outage and the default stays off.
 inline constexpr ModePreset kDsvioPreset{
     pipeline::AttitudeMode::kOff, estimator::ClonePolicyKind::kKeyframe, pipeline::InitMode::kAuto};
