@@ -21,11 +21,13 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 
 #include "core/rotation.hpp"
 #include "core/status.hpp"
 #include "core/types.hpp"
 #include "estimator/gravity_update.hpp"
+#include "estimator/gravity_window.hpp"
 
 namespace dsvio::estimator {
 
@@ -51,15 +53,27 @@ void attitudeTransition(const Eigen::Vector3d& omega_hat_radps, double h_s, cons
 
 class AttitudeFilter {
  public:
-  explicit AttitudeFilter(const AttitudeFilterConfig& config) : config_(config) {}
+  explicit AttitudeFilter(const AttitudeFilterConfig& config)
+      : config_(config),
+        window_(config.gravity, config.imu_noise.accel_noise_density, config.gravity_mps2) {}
 
   // Starts at t_ns with the given mean and 6×6 covariance over [δθ, b̃_g].
   Status initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eigen::Vector3d& b_g, const Mat6& P);
   bool initialized() const { return initialized_; }
 
-  // propagate(sample), then updateGravity(sample.a_mps2) on every n-th sample
-  // (GravityUpdateConfig::every_n_samples). True when the update was applied.
+  // propagate(sample), then the gravity update: with GravityUpdateConfig::window_s > 0 the
+  // windowed measurement (gravity_window.hpp) when a window completes, else
+  // updateGravity(sample.a_mps2) on every n-th sample (every_n_samples). True when applied.
   Expected<bool> processImu(const ImuSample& sample);
+  // propagate(sample) and the sample into the window; the completed window's measurement, not
+  // applied (the consistent cascade applies it to stage 2 and writes the result back).
+  Expected<std::optional<WindowedGravity>> propagateAndMeasure(const ImuSample& sample);
+  // The windowed measurement at the current time: r = z̄ - R̂ g_up - b̂_a, H over δθ.
+  Status updateWindowed(const WindowedGravity& m);
+  // The accelerometer bias the windowed measurement subtracts (stage 2's estimate in cascade;
+  // zero by default: the paper's stage 1 has none).
+  void setAccelBias(const Eigen::Vector3d& b_a) { b_a_ = b_a; }
+  const Eigen::Vector3d& accelBias() const { return b_a_; }
   // Gyro propagation to sample.t_ns (must be after the state time, except the first sample after
   // initialize, which may be at the state time and only records the rate).
   Status propagate(const ImuSample& sample);
@@ -68,6 +82,9 @@ class AttitudeFilter {
 
   // Stage 2 writes back (cascade): orientation, gyro bias and their 6×6 covariance.
   Status setState(const QuatJpl& q_GtoI, const Eigen::Vector3d& b_g, const Mat6& P);
+  // The same, valid at t_ns (not before the filter time), which becomes the filter time: the next
+  // propagation integrates from there.
+  Status setStateAt(TimeNs t_ns, const QuatJpl& q_GtoI, const Eigen::Vector3d& b_g, const Mat6& P);
 
   TimeNs timeNs() const { return t_ns_; }
   const QuatJpl& qGtoI() const { return q_GtoI_; }
@@ -80,12 +97,17 @@ class AttitudeFilter {
   const AttitudeFilterConfig& config() const { return config_; }
 
  private:
+  // EKF correction with the gravity residual r (3) and its covariance R; H over δθ.
+  Status correct(const Eigen::Vector3d& r, const Eigen::Matrix3d& R);
+
   AttitudeFilterConfig config_;
   bool initialized_ = false;
   bool have_rate_ = false;
   TimeNs t_ns_ = 0;
   QuatJpl q_GtoI_ = QuatJpl(0, 0, 0, 1);
   Eigen::Vector3d b_g_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d b_a_ = Eigen::Vector3d::Zero();
+  GravityWindow window_;
   Eigen::Vector3d last_w_m_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d omega_hat_ = Eigen::Vector3d::Zero();
   double last_dt_s_ = 0.005;
@@ -95,10 +117,13 @@ class AttitudeFilter {
 };
 
 // Cascade write-back (DESIGN.md §4): stage 2's orientation, gyro bias and their 6×6 covariance
-// block ([δθ, b̃_g] are the first six IMU error components) into stage 1. Stage 1 keeps its time;
-// refused when stage 2 is behind it (write back after the frame's update, before the next IMU
-// sample). Stage 2's extrapolation past the last IMU sample (≤ max_frame_extrapolation_s) is
-// accepted as is.
+// block ([δθ, b̃_g] are the first six IMU error components) into stage 1, at stage 2's time;
+// refused when stage 2 is behind stage 1 (write back after the frame's update, before the next IMU
+// sample). Stage 2 may have extrapolated past the last IMU sample to the frame's time (real
+// cameras are not on the IMU's clock grid: up to max_frame_extrapolation_s): stage 1 then moves
+// to that time, so that its next step does not integrate that stretch a second time. (Keeping
+// stage 1's time, as before, added ω·(t_frame - t_imu) to the attitude at every frame: on a
+// real-IMU replay of V2_01, cascade ATE 0.21 m against 0.05 m off.)
 Status writeBackFromStage2(const MsckfEstimator& stage2, AttitudeFilter* stage1);
 
 }  // namespace dsvio::estimator

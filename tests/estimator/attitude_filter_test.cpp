@@ -1,6 +1,8 @@
 // Stage-1 AttitudeFilter: Jacobians against finite differences, convergence from a 10° tilt error
 // at rest with EuRoC noise, gyro-bias observability, and the gate under strong linear acceleration.
 // DSVIO_ATT_BENCH=1 prints the cost of propagate+update per IMU sample (no timed assertion).
+// These are the single-sample form's properties (GravityUpdateConfig::window_s = 0); the windowed
+// form on the real IMU: attitude_real_imu_test.cpp.
 #include "estimator/attitude_filter.hpp"
 
 #include <gtest/gtest.h>
@@ -101,6 +103,7 @@ struct RestRun {
 // filter starts with a 10° tilt error (σ 10° per axis) and a zero bias estimate.
 RestRun runAtRest(double seconds, std::uint64_t seed) {
   AttitudeFilterConfig cfg;
+  cfg.gravity.window_s = 0.0;
   const ImuNoise& n = cfg.imu_noise;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -179,6 +182,7 @@ TEST(AttitudeFilter, GyroBiasBecomesObservableAboutTheHorizontalAxes) {
 double maxTiltUnderAcceleration(const GravityUpdateConfig& gcfg) {
   AttitudeFilterConfig cfg;
   cfg.gravity = gcfg;
+  cfg.gravity.window_s = 0.0;
   const Eigen::Matrix3d R_true = rpy(0.1, 0.05, 0.3).transpose();
   Mat6 P0 = Mat6::Zero();
   P0.topLeftCorner<3, 3>() = std::pow(1.0 * kDeg, 2) * Eigen::Matrix3d::Identity();
@@ -227,6 +231,7 @@ FlightTilt flightTilt(double speed, const GravityUpdateConfig& gravity) {
   AttitudeFilterConfig cfg;
   cfg.imu_noise = sc.imu_noise;
   cfg.gravity = gravity;
+  cfg.gravity.window_s = 0.0;
   AttitudeFilter f(cfg);
   const ImuState x0 = test::truthImuState(sim, 0);
   Mat6 P0 = Mat6::Zero();
@@ -290,6 +295,36 @@ TEST(AttitudeFilter, CascadeWriteBackCopiesOrientationBiasAndCovariance) {
   const Mat6 P_expected = P0.topLeftCorner<6, 6>();
   EXPECT_MATRIX_NEAR(stage1.covariance(), P_expected, 1e-15);
   EXPECT_EQ(stage1.timeNs(), 100);
+}
+
+// Real cameras are off the IMU's clock grid: stage 2 extrapolates to the frame time, and the
+// write-back must move stage 1 there, or its next step integrates that stretch a second time.
+TEST(AttitudeFilter, WriteBackAtAnExtrapolatedFrameTimeIntegratesOnce) {
+  const Eigen::Vector3d w(0.3, -0.5, 0.8);  // constant rate, zero bias
+  const TimeNs t_imu = 1'000'000'000, t_frame = t_imu + 4'240'000, t_next = t_imu + 5'000'000;
+  const Eigen::Matrix3d R0 = rpy(0.1, -0.2, 0.4).transpose();
+  const auto truth = [&](TimeNs t) {
+    return Eigen::Matrix3d(expSO3(-w * nsToSec(t - t_imu)) * R0);
+  };
+  AttitudeFilter stage1(AttitudeFilterConfig{});
+  ASSERT_TRUE(
+      stage1.initialize(t_imu, rotToJpl(R0), Eigen::Vector3d::Zero(), Mat6::Identity() * 1e-4)
+          .isOk());
+  ImuSample s;
+  s.t_ns = t_imu;
+  s.w_radps = w;
+  ASSERT_TRUE(stage1.propagate(s).isOk());
+  MsckfEstimator stage2(MsckfConfig{});
+  ASSERT_TRUE(stage2
+                  .initialize(t_frame, rotToJpl(truth(t_frame)), Eigen::Vector3d::Zero(),
+                              Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                              Eigen::Vector3d::Zero(), Mat15::Identity() * 1e-4)
+                  .isOk());
+  ASSERT_TRUE(writeBackFromStage2(stage2, &stage1).isOk());
+  EXPECT_EQ(stage1.timeNs(), t_frame);
+  s.t_ns = t_next;
+  ASSERT_TRUE(stage1.propagate(s).isOk());
+  EXPECT_LT(logSO3(stage1.rGtoI() * truth(t_next).transpose()).norm(), 1e-9);
 }
 
 TEST(AttitudeFilter, RefusesBadInput) {
