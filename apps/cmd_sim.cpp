@@ -40,6 +40,7 @@ struct SimArgs {
   double resolution_scale = 1.0;
   bool overwrite = false;
   bool json = false;
+  bool clean = false;
 };
 
 int fail(const std::string& message) {
@@ -124,6 +125,7 @@ int runSim(const SimArgs& args) {
   cfg.start_s = args.start_s;
   cfg.seed = args.seed;
   cfg.overwrite = args.overwrite;
+  cfg.clean = args.clean;
   if (!parseImuNoise(args.imu_noise, &cfg.imu_noise_scale)) {
     return fail("--imu-noise: '" + args.imu_noise + "' is not euroc, none or a scale >= 0");
   }
@@ -235,6 +237,9 @@ void addSimCommand(CLI::App& app, CommandAction& action) {
   cmd->add_flag("--overwrite", args->overwrite,
                 "Replace an existing DIR (only once the new sequence is complete)");
   cmd->add_flag("--json", args->json, "Print the summary as JSON on stdout");
+  cmd->add_flag("--clean", args->clean,
+                "Exact calibration and the old clean look (busy texture everywhere, fixed "
+                "exposure, no blur, additive noise) instead of the realistic EuRoC-like images");
   cmd->callback([args, &action] { action = [args] { return runSim(*args); }; });
 }
 

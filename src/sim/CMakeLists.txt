@@ -11,6 +11,10 @@ dsvio_layer(sim
     texture.cpp
     renderer.cpp
     photometric.cpp
+    exposure.cpp
+    sensor_model.cpp
+    camera_look.cpp
+    scene_look.cpp
     asl_writer.cpp
     simulate.cpp
     faults_spec.cpp

@@ -104,8 +104,11 @@ std::string photometricHelp() {
          "  brightness=F       global brightness factor; ramp:F goes linearly from 1 to F over\n"
          "                     the sequence; step:F@T switches to F at T seconds\n"
          "  blur=S             motion blur: average sub-frames over an exposure of S seconds\n"
-         "  blur_samples=N     sub-frames per image with blur (default: one per ms, 2..16)\n"
-         "  noise=SIGMA        sensor noise standard deviation in grey levels (default 2)\n"
+         "                     (realistic look: a fixed exposure; automatic gain only)\n"
+         "  blur_samples=N     sub-frames per image with blur (default: one per ms, 2..16;\n"
+         "                     realistic look: as the motion over the exposure needs, 1..6)\n"
+         "  noise=SIGMA        sensor noise standard deviation in grey levels (default 2;\n"
+         "                     realistic look: shot and read noise scaled by SIGMA / 2)\n"
          "  e.g. gain1=1.6,brightness=ramp:0.6,blur=0.005";
 }
 

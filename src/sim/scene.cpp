@@ -91,6 +91,8 @@ Expected<Scene> buildScene(const std::vector<Eigen::Vector3d>& path, const Scene
       Eigen::Vector3d::Constant(config.margin_m);
   scene.room.min_inG = centre - half;
   scene.room.max_inG = centre + half;
+  if (config.floor_margin_m >= 0.0) scene.room.min_inG.z() = lo.z() - config.floor_margin_m;
+  if (config.ceiling_margin_m >= 0.0) scene.room.max_inG.z() = hi.z() + config.ceiling_margin_m;
 
   // Obstacles: seeded rejection sampling against every path sample.
   const double clearance = config.clearance_m + 0.5 * max_gap;

@@ -38,6 +38,8 @@ struct Scene {
 
 struct SceneConfig {
   double margin_m = 2.5;           // room walls this far beyond the path's bounding box
+  double floor_margin_m = -1.0;    // floor this far below the path (< 0: margin_m)
+  double ceiling_margin_m = -1.0;  // ceiling this far above the path (< 0: margin_m)
   double clearance_m = 1.0;        // obstacles at least this far from the path
   double obstacles_per_m2 = 0.12;  // of floor area
   int min_obstacles = 4;

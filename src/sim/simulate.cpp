@@ -8,9 +8,11 @@
 #include "core/log.hpp"
 #include "io/trajectory_io.hpp"
 #include "sim/asl_writer.hpp"
+#include "sim/camera_look.hpp"
 #include "sim/imu_synth.hpp"
 #include "sim/profiles.hpp"
 #include "sim/renderer.hpp"
+#include "sim/scene_look.hpp"
 #include "sim/texture.hpp"
 #include "sim/trajectory.hpp"
 
@@ -54,14 +56,16 @@ std::string formatNotes(const SimConfig& c, const SimSummary& s, const StereoRig
                 "camera_rate_hz: %.9g\nimu_rate_hz: %.9g\nresolution: %dx%d\n"
                 "photometric: gain0=%.9g gain1=%.9g brightness=%s:%.9g step_at_s=%.9g "
                 "blur_exposure_s=%.9g blur_subframes=%d noise_sigma=%.9g\n"
-                "frames: %zu\nimu_samples: %zu\nobstacles: %zu\n",
+                "frames: %zu\nimu_samples: %zu\nobstacles: %zu\nlook: %s\n",
                 c.trajectory_file.empty() ? ("profile " + c.profile).c_str()
                                           : c.trajectory_file.string().c_str(),
                 c.start_s, s.duration_s, static_cast<unsigned long long>(c.seed), c.imu_noise_scale,
                 c.camera_rate_hz, c.imu_rate_hz, rig.cam0.width, rig.cam0.height, p.gain[0],
                 p.gain[1], kinds[static_cast<int>(p.brightness)], p.brightness_factor, p.step_at_s,
                 p.blur_exposure_s, blurSubframes(p), p.noise_sigma, s.frames, s.imu_samples,
-                s.obstacles);
+                s.obstacles,
+                c.clean ? "clean"
+                        : "realistic (auto exposure, motion blur, vignetting, defocus, noise)");
   return buf;
 }
 
@@ -74,6 +78,33 @@ Expected<std::vector<StampedPose>> loadPoses(const SimConfig& c) {
   if (!poses) return poses.error();
   for (StampedPose& p : *poses) p.t_ns += kProfileEpochNs;
   return poses;
+}
+
+// The realistic look's frames (camera_look.hpp): automatic exposure per camera, motion blur over
+// the exposure, the sensor model; the photometric options act as documented in photometricHelp().
+Status renderRealistic(const SimConfig& c, const Trajectory& traj, const RenderScene& scene,
+                       const CameraRenderer* const (&cams)[2], TimeNs t0, TimeNs cam_period,
+                       std::int64_t n_frames, double duration_s, AslWriter* writer,
+                       const SimProgress& progress) {
+  const PhotometricConfig& photo = c.photometric;
+  RealisticCamera look_cams[2] = {RealisticCamera(*cams[0], c.rig.cam0.fx, 0, c.look.sensor),
+                                  RealisticCamera(*cams[1], c.rig.cam1.fx, 1, c.look.sensor)};
+  CaptureOptions options;
+  options.noise_scale = photo.noise_sigma / PhotometricConfig{}.noise_sigma;
+  options.fixed_exposure_s = photo.blur_exposure_s;
+  options.fixed_subframes = photo.blur_samples;
+  for (std::int64_t j = 0; j < n_frames; ++j) {
+    const TimeNs t = t0 + j * cam_period;
+    options.scene_brightness = brightnessFactor(photo, nsToSec(t - t0), duration_s);
+    for (int cam = 0; cam < 2; ++cam) {
+      options.camera_gain = photo.gain[cam];
+      const ImageU8 image = look_cams[cam].capture(scene, traj, t, options,
+                                                   hashCell(c.seed, j, cam, 0x5E45));
+      DSVIO_RETURN_IF_ERROR(writer->writeImage(cam, t, image));
+    }
+    if (progress) progress(static_cast<size_t>(j + 1), static_cast<size_t>(n_frames));
+  }
+  return Status::ok();
 }
 
 }  // namespace
@@ -185,11 +216,16 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
   for (TimeNs t = t0; t <= t_end; t += kScenePathStepNs) {
     path.push_back(traj.evaluate(std::min(t, traj.endNs())).pose.p_IinG);
   }
-  SceneConfig scene_cfg = c.scene;
+  SceneConfig scene_cfg = c.clean ? c.scene : hallSceneConfig(c.scene, c.look.scene);
   scene_cfg.seed = hashMix(c.seed ^ 0xE6546B64ull);
   auto scene = buildScene(path, scene_cfg);
   if (!scene) return makeError(where, scene.message());
-  const RenderScene render_scene = compileScene(*scene);
+  const RenderScene render_scene =
+      c.clean ? compileScene(*scene)
+              : compileHallScene(*scene,
+                                 placeLamps(*scene, path, scene_cfg.clearance_m, c.look.scene,
+                                            hashMix(c.seed ^ 0x27D4EB2Full)),
+                                 c.look.scene);
   auto cam0 = CameraRenderer::create(c.rig.cam0, c.rig.T_C0toI);
   if (!cam0) return cam0.error();
   auto cam1 = CameraRenderer::create(c.rig.cam1, c.rig.T_C1toI);
@@ -208,7 +244,14 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
   logger()->info("sim: {} frames, {} IMU samples, {} obstacles, output {}", summary.frames,
                  summary.imu_samples, summary.obstacles, writer->finalDir().string());
 
-  // Render: each image averages its blur sub-frames, then gain, brightness and noise.
+  if (!c.clean) {
+    DSVIO_RETURN_IF_ERROR(renderRealistic(c, traj, render_scene, cams, t0, cam_period, n_frames,
+                                          summary.duration_s, &*writer, progress));
+    DSVIO_RETURN_IF_ERROR(
+        writer->finish(c.rig, c.camera_rate_hz, imu->imu, truth, formatNotes(c, summary, c.rig)));
+    return summary;
+  }
+  // Clean look: each image averages its blur sub-frames, then gain, brightness and noise.
   const PhotometricConfig& photo = c.photometric;
   const int subframes = blurSubframes(photo);
   const double exposure_ns = photo.blur_exposure_s * 1e9;

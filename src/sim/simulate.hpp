@@ -18,6 +18,7 @@
 
 #include "camera/rig_calibration.hpp"
 #include "core/status.hpp"
+#include "sim/look.hpp"
 #include "sim/photometric.hpp"
 #include "sim/scene.hpp"
 
@@ -48,6 +49,10 @@ struct SimConfig {
   StereoRigCalibration rig = eurocDefaultRig();
   PhotometricConfig photometric;
   SceneConfig scene;       // its seed is derived from `seed`
+  // Exact calibration and the old clean look (busy texture everywhere, fixed exposure, additive
+  // noise); otherwise images have the realistic look (look.hpp), tuned against real EuRoC.
+  bool clean = false;
+  RealisticLook look;
   bool overwrite = false;  // replace an existing output folder (only once the new one is done)
 };
 

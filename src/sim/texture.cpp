@@ -54,6 +54,7 @@ __attribute__((always_inline)) inline void albedoKernel(const SurfaceTexture& te
   // painted coarse to fine: grid k maps the value so far to mean + fade (sharp - mean), with
   // mean = (1 - m) value + m/2 and sharp = (1 - cover) value + cover grey.
   VF fade[kTextureGrids], cover[kTextureGrids], grey[kTextureGrids];
+  VF contrast = one;  // of grids 1.. (quiet cells of grid 0 paint them faintly)
 #pragma GCC unroll 4
   for (int k = 0; k < kTextureGrids; ++k) {
     // Fade: 0 when a cell is under 3 footprints wide, 1 from 6 footprints on.
@@ -61,8 +62,8 @@ __attribute__((always_inline)) inline void albedoKernel(const SurfaceTexture& te
     const VF gx = tex.gx_u[k] * u + tex.gx_v[k] * v + tex.gx_0[k];
     const VF gy = tex.gy_u[k] * u + tex.gy_v[k] * v + tex.gy_0[k];
     const VI ix = simd::floorToInt(gx), iy = simd::floorToInt(gy);
-    const VU h1 = mix32<VU>(tex.key[k] ^ (simd::asUnsigned<VU>(ix) * 0x9E3779B1u) ^
-                            (simd::asUnsigned<VU>(iy) * 0x85EBCA77u));
+    const VU h1 = mix32<VU>(tex.key[k] ^ ((simd::asUnsigned<VU>(ix) & tex.cell_mask[k]) * 0x9E3779B1u) ^
+                            ((simd::asUnsigned<VU>(iy) & tex.cell_mask[k]) * 0x85EBCA77u));
     const VU h2 = mix32<VU>(h1 ^ 0x68E31DA4u);
     // Rectangle corners in [margin, 0.45] and [0.55, 1 - margin] of the cell on each axis.
     const float span = 0.45f - kMargin;
@@ -79,10 +80,16 @@ __attribute__((always_inline)) inline void albedoKernel(const SurfaceTexture& te
     const VF over_x = simd::max(simd::min(lx + half_w, x1) - simd::max(lx - half_w, x0), zero);
     const VF over_y = simd::max(simd::min(ly + half_w, y1) - simd::max(ly - half_w, y0), zero);
     cover[k] = present * (over_x * inv_w) * (over_y * inv_w);
+    if (k == 0) {
+      const VF quiet = unitField<VF>(h1, 20, 8) < tex.quiet_prob ? one : zero;
+      contrast = one + quiet * (tex.quiet_contrast - 1.0f);
+    } else {
+      cover[k] = contrast * cover[k];
+    }
   }
   VF value = simd::splat<VF>(tex.base_grey);
   for (int k = 0; k < kTextureGrids; ++k) {
-    const VF mean = value + kMeanCover * (0.5f - value);
+    const VF mean = value + (k == 0 ? one : contrast) * kMeanCover * (0.5f - value);
     const VF sharp = value + cover[k] * (grey[k] - value);
     value = mean + fade[k] * (sharp - mean);
   }

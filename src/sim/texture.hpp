@@ -34,6 +34,14 @@ inline float hashUnit(std::uint64_t h, int shift) {
 // the grid's hash key.
 struct SurfaceTexture {
   float base_grey = 0.5f;  // under all rectangles: surfaces differ in overall brightness
+  // Realistic look (texture_look.hpp); the defaults are the clean look, where every cell is busy.
+  // A 1 m cell of grid 0 is "quiet" with probability quiet_prob: its finer grids paint with only
+  // quiet_contrast of their contrast, giving large low-texture areas between busy ones.
+  float quiet_prob = 0.0f;
+  float quiet_contrast = 1.0f;
+  // Per grid: the cell index bits that enter the hash (~0: every cell its own pattern; 0: every
+  // cell the same, a repeated pattern like gratings and shelving).
+  std::uint32_t cell_mask[kTextureGrids] = {~0u, ~0u, ~0u, ~0u};
   std::uint32_t key[kTextureGrids] = {};
   float gx_u[kTextureGrids] = {}, gx_v[kTextureGrids] = {}, gx_0[kTextureGrids] = {};
   float gy_u[kTextureGrids] = {}, gy_v[kTextureGrids] = {}, gy_0[kTextureGrids] = {};

@@ -9,6 +9,7 @@ dsvio_test(sim_test
     render_camera_test.cpp
     render_photometric_test.cpp
     render_blur_test.cpp
+    render_look_test.cpp
     asl_writer_test.cpp
     simulate_test.cpp
   DEPS

@@ -166,6 +166,7 @@ TEST(Simulate, PhotometricOptionsShowInTheImages) {
   SimConfig cfg = shortConfig(2);
   cfg.profile = "static-start";
   cfg.duration_s = 1.0;
+  cfg.clean = true;  // fixed exposure: the realistic look's automatic exposure would compensate
   cfg.photometric = *parsePhotometric("gain1=1.3,brightness=ramp:0.5,noise=1");
   ASSERT_TRUE(simulate(cfg, out).isOk());
   auto ds = io::EurocDataset::open(out);

@@ -1,0 +1,63 @@
+// The realistic look of rendered sequences: the parameters that make rendered EuRoC-like images
+// about as hard for a tracker as the real MH_01 ones (measured with `dsvio track` against the real
+// clip; README). The clean look of earlier versions (busy texture everywhere, fixed exposure, no
+// blur, additive Gaussian noise) stays available behind SimConfig::clean.
+//
+// What the realistic look adds, each with its own module:
+// - scene (scene_look.hpp): a machine-hall sized room (far walls), many quiet low-texture areas
+//   with a few busy ones, repeated patterns on some surfaces, light that varies from surface to
+//   surface, and bright lamps that saturate;
+// - exposure (exposure.hpp): automatic exposure and gain per camera that follow the brightness of
+//   what the camera sees, and motion blur integrated over the real exposure time along the
+//   trajectory;
+// - sensor (sensor_model.hpp): vignetting, slight defocus, shot and read noise, 8-bit quantization
+//   with clipping, and a right camera whose response differs a little from the left one's.
+#pragma once
+
+namespace dsvio::sim {
+
+struct SceneLook {
+  double room_margin_m = 7.0;       // walls this far beyond the path: a hall, not a box
+  double obstacles_per_m2 = 0.05;   // of floor area (capped by max_obstacles)
+  int max_obstacles = 40;
+  double quiet_prob = 0.7;          // fraction of 1 m cells that carry almost no fine texture
+  double quiet_contrast = 0.08;     // contrast of their fine texture, relative to a busy cell
+  double repeated_prob = 0.25;      // surfaces with a repeated pattern at one of the finer scales
+  double light_min = 0.35, light_max = 1.25;  // light factor of a surface (albedo multiplier)
+  int lamps = 10;                   // bright lamps under the ceiling and on the walls
+  double lamp_radiance = 6.0;       // far above white: they saturate at any usable exposure
+};
+
+// One camera's sensor response (the two cameras of the rig differ a little).
+struct CameraResponse {
+  double gain = 1.0;          // relative sensitivity
+  double black_level = 0.0;   // [grey levels] added before quantization
+  double vignetting_r2 = -0.32, vignetting_r4 = -0.12;  // 1 + a r² + b r⁴, r = 1 at the corner
+  double centre_dx_px = 0.0, centre_dy_px = 0.0;         // optical centre of the falloff vs image
+  double defocus_sigma_px = 0.55;  // Gaussian blur of the optics
+};
+
+struct SensorLook {
+  // Radiance 1 (white surface in full light) gives 255 grey levels at this exposure and gain 1.
+  double reference_exposure_s = 0.004;
+  double min_exposure_s = 0.0002, max_exposure_s = 0.012;
+  double max_gain = 4.0;
+  double target_grey = 105.0;  // automatic exposure drives the mean grey level towards this
+  double ae_rate = 0.5;        // fraction of the log error corrected per frame
+  // Noise: variance [grey²] = read² + shot_grey_per_electron · gain · grey (photon statistics).
+  double read_noise = 1.0;               // [grey levels]
+  double shot_grey_per_electron = 0.012;  // 255 grey levels ≈ 21000 e⁻ at gain 1
+  double max_blur_step_px = 0.7;  // sub-frame spacing of the exposure integral, in image motion
+  int max_subframes = 6;
+  CameraResponse camera[2] = {
+      CameraResponse{},
+      CameraResponse{0.96, 1.5, -0.36, -0.10, 6.0, -4.0, 0.6},
+  };
+};
+
+struct RealisticLook {
+  SceneLook scene;
+  SensorLook sensor;
+};
+
+}  // namespace dsvio::sim

@@ -1,0 +1,35 @@
+// The scene half of the realistic look (look.hpp): a machine-hall-like world around the path.
+// - a large room (far walls, a high ceiling, the floor close below the path) with obstacles of
+//   the usual kinds (scene.hpp) at a lower density, so depths range from about 1 m to 15 m;
+// - textures (texture.hpp) whose 1 m cells are mostly quiet (almost no fine texture) with a few
+//   busy ones, some surfaces with a repeated pattern, and surface brightness over a wide range;
+// - light that differs from surface to surface, and lamps: thin boxes under the ceiling and
+//   window panes high on the walls, far brighter than any surface, that saturate.
+// Everything is drawn from the seed.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "sim/look.hpp"
+#include "sim/renderer.hpp"
+#include "sim/scene.hpp"
+
+namespace dsvio::sim {
+
+// The scene configuration of the realistic look (room size, obstacle density), seed kept.
+SceneConfig hallSceneConfig(const SceneConfig& base, const SceneLook& look);
+
+// Texture of one surface in the realistic look.
+SurfaceTexture makeHallTexture(std::uint64_t seed, const SceneLook& look);
+
+// Lamps for the scene: none within the scene's obstacle clearance of a path position.
+std::vector<AlignedBox> placeLamps(const Scene& scene, const std::vector<Eigen::Vector3d>& path_inG,
+                                   double clearance_m, const SceneLook& look, std::uint64_t seed);
+
+// compileScene() with hall textures and lights, and the lamps as extra (bright) boxes.
+RenderScene compileHallScene(const Scene& scene, const std::vector<AlignedBox>& lamps,
+                             const SceneLook& look);
+
+}  // namespace dsvio::sim
