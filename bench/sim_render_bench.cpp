@@ -106,7 +106,7 @@ void BM_PngEncode752x480(benchmark::State& state) {
 // with hall textures (the room size of a real run depends on the path).
 void BM_RealisticStereo752x480(benchmark::State& state) {
   const BenchScene& b = benchScene();
-  const RenderScene scene = compileHallScene(*buildScene(benchPath(), SceneConfig{}), {},
+  const RenderScene scene = compileHallScene(*buildScene(benchPath(), SceneConfig{}), HallExtras{},
                                              SceneLook{});
   std::vector<StampedPose> poses;
   for (size_t i = 0; i < b.poses.size(); ++i) {

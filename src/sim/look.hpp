@@ -20,10 +20,14 @@ struct SceneLook {
   double room_margin_m = 7.0;       // walls this far beyond the path: a hall, not a box
   double obstacles_per_m2 = 0.05;   // of floor area (capped by max_obstacles)
   int max_obstacles = 40;
-  double quiet_prob = 0.7;          // fraction of 1 m cells that carry almost no fine texture
-  double quiet_contrast = 0.08;     // contrast of their fine texture, relative to a busy cell
+  double quiet_prob = 0.75;         // fraction of 1 m cells that carry almost no fine texture
+  double quiet_contrast = 0.15;     // mean contrast of their fine texture, relative to a busy cell
   double repeated_prob = 0.25;      // surfaces with a repeated pattern at one of the finer scales
   double light_min = 0.35, light_max = 1.25;  // light factor of a surface (albedo multiplier)
+  int railings = 12;                // railings and fences: posts and two rails, 2-6 m long
+  int pipes = 8;                    // long horizontal pipes high in the hall
+  double sheen_prob = 0.2;          // surfaces with a metal sheen (view-dependent highlight)
+  double sheen_max = 3.0;           // its strongest peak, × albedo
   int lamps = 10;                   // bright lamps under the ceiling and on the walls
   double lamp_radiance = 6.0;       // far above white: they saturate at any usable exposure
 };
@@ -39,7 +43,7 @@ struct CameraResponse {
 
 struct SensorLook {
   // Radiance 1 (white surface in full light) gives 255 grey levels at this exposure and gain 1.
-  double reference_exposure_s = 0.004;
+  double reference_exposure_s = 0.006;
   double min_exposure_s = 0.0002, max_exposure_s = 0.012;
   double max_gain = 4.0;
   double target_grey = 105.0;  // automatic exposure drives the mean grey level towards this
@@ -47,11 +51,11 @@ struct SensorLook {
   // Noise: variance [grey²] = read² + shot_grey_per_electron · gain · grey (photon statistics).
   double read_noise = 1.0;               // [grey levels]
   double shot_grey_per_electron = 0.012;  // 255 grey levels ≈ 21000 e⁻ at gain 1
-  double max_blur_step_px = 0.7;  // sub-frame spacing of the exposure integral, in image motion
-  int max_subframes = 6;
+  double max_blur_step_px = 1.0;  // sub-frame spacing of the exposure integral, in image motion
+  int max_subframes = 4;
   CameraResponse camera[2] = {
       CameraResponse{},
-      CameraResponse{0.96, 1.5, -0.36, -0.10, 6.0, -4.0, 0.6},
+      CameraResponse{0.93, 2.0, -0.40, -0.08, 9.0, -6.0, 0.65},
   };
 };
 

@@ -29,6 +29,7 @@ struct Frame {
 // coordinates on the face and |cos| of the incidence angle.
 struct PacketHits {
   float t[kPacket], u[kPacket], v[kPacket], cos_incidence[kPacket];
+  float d[3][kPacket];  // ray direction in G
   std::int32_t face[kPacket];
 };
 
@@ -106,6 +107,7 @@ __attribute__((always_inline)) inline void traceKernel(const RenderScene& s, con
   simd::store(out->v + lane0, v);
   simd::store(out->cos_incidence + lane0, cos_inc);
   simd::store(out->face + lane0, face);
+  for (int a = 0; a < 3; ++a) simd::store(out->d[a] + lane0, d[a]);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -130,9 +132,29 @@ void tracePacket(const RenderScene& s, const Frame& f, const float* bx, const fl
   traceKernel<simd::F4>(s, f, bx + 4, by + 4, bz + 4, cand, n_cand, out, 4);
 }
 
+// The sheen lobe (n·h)^64 at a hit of face f (the realistic look's view-dependent part).
+float sheen(const RenderScene& s, const Frame& fr, const PacketHits& h, int i, std::int32_t f) {
+  const int axis = (f % 6) / 2;
+  const bool max_side = (f % 2) == 1, room = f < 6;
+  const float sign = (max_side != room) ? 1.0f : -1.0f;  // outward box / inward room normal
+  float l[3], hv[3], l2 = 0.0f, h2 = 0.0f;
+  for (int a = 0; a < 3; ++a) {
+    l[a] = s.key_light[a] - (fr.o[a] + h.t[i] * h.d[a][i]);
+    l2 += l[a] * l[a];
+  }
+  const float inv_l = 1.0f / std::sqrt(std::max(l2, 1e-12f));
+  for (int a = 0; a < 3; ++a) {
+    hv[a] = l[a] * inv_l - h.d[a][i];
+    h2 += hv[a] * hv[a];
+  }
+  float c = std::max(0.0f, sign * hv[axis] / std::sqrt(std::max(h2, 1e-12f)));
+  for (int k = 0; k < 6; ++k) c *= c;
+  return c;
+}
+
 // Radiance of a packet of hits; pixel_angle is the angular size of one sample [rad].
-void shadePacket(const RenderScene& s, const PacketHits& h, float pixel_angle, bool allow_avx2,
-                 float* radiance) {
+void shadePacket(const RenderScene& s, const Frame& fr, const PacketHits& h, float pixel_angle,
+                 bool allow_avx2, float* radiance) {
   float footprint[kPacket], albedo[kPacket], tex[kPacket];
   for (int i = 0; i < kPacket; ++i) {
     // Isotropic footprint: geometric mean of the two axes of the projected pixel.
@@ -158,6 +180,12 @@ void shadePacket(const RenderScene& s, const PacketHits& h, float pixel_angle, b
     const std::int32_t f = h.face[i];
     radiance[i] = f < 0 ? s.discs[static_cast<size_t>(-1 - f)].albedo
                         : s.light[static_cast<size_t>(f)] * albedo[i];
+  }
+  if (s.specular.empty()) return;
+  for (int i = 0; i < kPacket; ++i) {
+    const std::int32_t f = h.face[i];
+    if (f < 0 || s.specular[static_cast<size_t>(f)] <= 0.0f) continue;
+    radiance[i] += s.specular[static_cast<size_t>(f)] * albedo[i] * sheen(s, fr, h, i, f);
   }
 }
 
@@ -356,7 +384,7 @@ void CameraRenderer::accumulate(const RenderScene& scene, const Pose& pose, floa
           if (x0 >= width_) break;
           tracePacket(scene, frame, lut + p, lut + kTile + p, lut + 2 * kTile + p, cand, n_cand,
                       &hits, allow_avx2_);
-          shadePacket(scene, hits, tiles_[t].pixel_angle, allow_avx2_, rad);
+          shadePacket(scene, frame, hits, tiles_[t].pixel_angle, allow_avx2_, rad);
           const int count = std::min(kPacket, width_ - x0);
           const size_t i0 = static_cast<size_t>(y) * width_ + x0;
           for (int i = 0; i < count; ++i) {
@@ -396,7 +424,7 @@ void CameraRenderer::accumulate(const RenderScene& scene, const Pose& pose, floa
       }
       tracePacket(scene, frame, bx, by, bz, items.data() + begin[t], begin[t + 1] - begin[t], &hits,
                   allow_avx2_);
-      shadePacket(scene, hits, 0.5f * tiles_[t].pixel_angle, allow_avx2_, rad);
+      shadePacket(scene, frame, hits, 0.5f * tiles_[t].pixel_angle, allow_avx2_, rad);
       for (int j = 0; j < 2; ++j) {
         radiance[pix[j]] =
             0.25f * ((rad[4 * j] + rad[4 * j + 1]) + (rad[4 * j + 2] + rad[4 * j + 3]));

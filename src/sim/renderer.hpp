@@ -37,6 +37,10 @@ struct RenderScene {
   // Per face: room faces 0..5, then 6 per box; face = 2 * axis + (max side ? 1 : 0).
   std::vector<SurfaceTexture> textures;
   std::vector<float> light;  // view-independent light factor of each face
+  // Realistic look (scene_look.hpp): a view-dependent sheen on some faces, a Blinn-Phong lobe
+  // specular[face] · albedo · (n·h)^64 of a key light at key_light (empty: none, the clean look).
+  std::vector<float> specular;
+  float key_light[3] = {0.0f, 0.0f, 0.0f};
   bool textured = true;
   float flat_albedo = 0.2f;
 };

@@ -11,7 +11,7 @@ namespace {
 
 constexpr double kFloorMargin_m = 1.2;
 constexpr double kCeilingMargin_m = 6.0;
-constexpr int kAttemptsPerLamp = 40;
+constexpr int kAttemptsPerLamp = 40;  // per wanted railing, pipe or lamp
 
 double uniform(std::mt19937_64& rng, double lo, double hi) {
   const double u = static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
@@ -49,6 +49,64 @@ AlignedBox randomLamp(std::mt19937_64& rng, const AlignedBox& room) {
   return b;
 }
 
+// A railing along x or y standing on the floor: posts every 0.4-1 m and a top and a middle rail.
+std::vector<AlignedBox> randomRailing(std::mt19937_64& rng, const AlignedBox& room) {
+  const Eigen::Vector3d lo = room.min_inG, hi = room.max_inG;
+  const int axis = uniform(rng, 0.0, 1.0) < 0.5 ? 0 : 1, other = 1 - axis;
+  const double len = uniform(rng, 2.0, 6.0), height = uniform(rng, 0.9, 1.2);
+  // Every third one a fence or grating: bars a hand apart, a field of occlusion corners.
+  const bool fence = uniform(rng, 0.0, 1.0) < 0.35;
+  const double bar = uniform(rng, 0.02, 0.05);
+  const double spacing = fence ? uniform(rng, 0.1, 0.25) : uniform(rng, 0.4, 1.0);
+  const double start = uniform(rng, lo[axis] + 0.3, std::max(lo[axis] + 0.3, hi[axis] - 0.3 - len));
+  const double at = uniform(rng, lo[other] + 0.5, hi[other] - 0.5);
+  // Some railings stand on a raised platform edge (EuRoC's machine hall has many levels).
+  const double base = lo.z() + (uniform(rng, 0.0, 1.0) < 0.4 ? uniform(rng, 0.5, 2.0) : 0.0);
+  std::vector<AlignedBox> parts;
+  auto add = [&](double a0, double a1, double z0, double z1, double thick) {
+    AlignedBox b;
+    b.min_inG[axis] = a0;
+    b.max_inG[axis] = a1;
+    b.min_inG[other] = at - 0.5 * thick;
+    b.max_inG[other] = at + 0.5 * thick;
+    b.min_inG.z() = z0;
+    b.max_inG.z() = z1;
+    parts.push_back(b);
+  };
+  for (double a = start; a <= start + len + 1e-9; a += spacing) add(a, a + bar, base, base + height, bar);
+  add(start, start + len + bar, base + height - bar, base + height, bar);
+  add(start, start + len + bar, base + 0.5 * height - 0.5 * bar, base + 0.5 * height + 0.5 * bar, bar);
+  return parts;
+}
+
+// A horizontal pipe (square section) high in the hall.
+AlignedBox randomPipe(std::mt19937_64& rng, const AlignedBox& room) {
+  const Eigen::Vector3d lo = room.min_inG, hi = room.max_inG;
+  const int axis = uniform(rng, 0.0, 1.0) < 0.5 ? 0 : 1, other = 1 - axis;
+  const double len = uniform(rng, 4.0, hi[axis] - lo[axis]), d = uniform(rng, 0.12, 0.5);
+  const double start = uniform(rng, lo[axis], hi[axis] - len);
+  const double at = uniform(rng, lo[other] + 0.5, hi[other] - 0.5);
+  const double z = uniform(rng, lo.z() + 2.5, hi.z() - 0.5);
+  AlignedBox b;
+  b.min_inG[axis] = start;
+  b.max_inG[axis] = start + len;
+  b.min_inG[other] = at - 0.5 * d;
+  b.max_inG[other] = at + 0.5 * d;
+  b.min_inG.z() = z - d;
+  b.max_inG.z() = z;
+  return b;
+}
+
+bool clearOfPath(const std::vector<AlignedBox>& parts, const std::vector<Eigen::Vector3d>& path,
+                 double clearance_m) {
+  for (const auto& b : parts) {
+    for (const auto& p : path) {
+      if (distanceToBox(b, p) < clearance_m) return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 SceneConfig hallSceneConfig(const SceneConfig& base, const SceneLook& look) {
@@ -73,32 +131,33 @@ SurfaceTexture makeHallTexture(std::uint64_t seed, const SceneLook& look) {
   return t;
 }
 
-std::vector<AlignedBox> placeLamps(const Scene& scene, const std::vector<Eigen::Vector3d>& path,
-                                   double clearance_m, const SceneLook& look, std::uint64_t seed) {
-  std::vector<AlignedBox> lamps;
+HallExtras placeHallExtras(const Scene& scene, const std::vector<Eigen::Vector3d>& path,
+                           double clearance_m, const SceneLook& look, std::uint64_t seed) {
+  HallExtras extras;
   std::mt19937_64 rng(seed ^ 0x1A3F5C7E9B2D4F60ull);
-  for (int attempt = 0; attempt < look.lamps * kAttemptsPerLamp &&
-                        static_cast<int>(lamps.size()) < look.lamps;
-       ++attempt) {
-    const AlignedBox lamp = randomLamp(rng, scene.room);
-    bool clear = true;
-    for (const auto& p : path) {
-      if (distanceToBox(lamp, p) < clearance_m) {
-        clear = false;
-        break;
-      }
+  auto place = [&](int wanted, auto make, std::vector<AlignedBox>* out) {
+    int placed = 0;
+    for (int attempt = 0; attempt < wanted * kAttemptsPerLamp && placed < wanted; ++attempt) {
+      const std::vector<AlignedBox> parts = make();
+      if (!clearOfPath(parts, path, clearance_m)) continue;
+      out->insert(out->end(), parts.begin(), parts.end());
+      ++placed;
     }
-    if (clear) lamps.push_back(lamp);
-  }
-  return lamps;
+  };
+  place(look.railings, [&] { return randomRailing(rng, scene.room); }, &extras.structures);
+  place(look.pipes, [&] { return std::vector<AlignedBox>{randomPipe(rng, scene.room)}; },
+        &extras.structures);
+  place(look.lamps, [&] { return std::vector<AlignedBox>{randomLamp(rng, scene.room)}; },
+        &extras.lamps);
+  return extras;
 }
 
-RenderScene compileHallScene(const Scene& scene, const std::vector<AlignedBox>& lamps,
-                             const SceneLook& look) {
-  Scene with_lamps = scene;
-  with_lamps.boxes.insert(with_lamps.boxes.end(), lamps.begin(), lamps.end());
-  RenderScene rs = compileScene(with_lamps);
-  const size_t lamp_faces_from = 6 * (1 + scene.boxes.size());
+RenderScene compileHallScene(const Scene& scene, const HallExtras& extras, const SceneLook& look) {
+  Scene all = scene;
+  all.boxes.insert(all.boxes.end(), extras.structures.begin(), extras.structures.end());
+  all.boxes.insert(all.boxes.end(), extras.lamps.begin(), extras.lamps.end());
+  RenderScene rs = compileScene(all);
+  const size_t lamp_faces_from = 6 * (1 + scene.boxes.size() + extras.structures.size());
   for (size_t f = 0; f < rs.textures.size(); ++f) {
     const std::uint64_t seed = hashCell(scene.texture_seed, static_cast<int>(f), 0, 3);
     if (f >= lamp_faces_from) {
@@ -110,6 +169,21 @@ RenderScene compileHallScene(const Scene& scene, const std::vector<AlignedBox>& 
     const float u = hashUnit(hashCell(seed, 1, 0, 23), 0);
     rs.light[f] *= static_cast<float>(look.light_min + (look.light_max - look.light_min) * u);
   }
+  // Metal sheen: some surfaces reflect the key light, so their look changes with the viewpoint.
+  rs.specular.assign(rs.textures.size(), 0.0f);
+  for (size_t f = 0; f < lamp_faces_from; ++f) {
+    const std::uint64_t h = hashCell(scene.texture_seed, static_cast<int>(f), 0, 29);
+    if (hashUnit(h, 0) < look.sheen_prob) {
+      rs.specular[f] = static_cast<float>(look.sheen_max * (0.3 + 0.7 * hashUnit(h, 24)));
+    }
+  }
+  const Eigen::Vector3d key =
+      extras.lamps.empty()
+          ? Eigen::Vector3d(0.5 * (scene.room.min_inG + scene.room.max_inG).x(),
+                            0.5 * (scene.room.min_inG + scene.room.max_inG).y(),
+                            scene.room.max_inG.z() - 0.5)
+          : 0.5 * (extras.lamps.front().min_inG + extras.lamps.front().max_inG);
+  for (int a = 0; a < 3; ++a) rs.key_light[a] = static_cast<float>(key[a]);
   return rs;
 }
 

@@ -24,12 +24,19 @@ SceneConfig hallSceneConfig(const SceneConfig& base, const SceneLook& look);
 // Texture of one surface in the realistic look.
 SurfaceTexture makeHallTexture(std::uint64_t seed, const SceneLook& look);
 
-// Lamps for the scene: none within the scene's obstacle clearance of a path position.
-std::vector<AlignedBox> placeLamps(const Scene& scene, const std::vector<Eigen::Vector3d>& path_inG,
-                                   double clearance_m, const SceneLook& look, std::uint64_t seed);
+// What the hall adds to a scene: thin structures (railings with posts and rails, pipes under the
+// ceiling), whose edges in front of farther surfaces make the occlusion corners real images are
+// full of, and lamps.
+struct HallExtras {
+  std::vector<AlignedBox> structures;
+  std::vector<AlignedBox> lamps;
+};
 
-// compileScene() with hall textures and lights, and the lamps as extra (bright) boxes.
-RenderScene compileHallScene(const Scene& scene, const std::vector<AlignedBox>& lamps,
-                             const SceneLook& look);
+// Railings, pipes and lamps for the scene: none within clearance_m of a path position.
+HallExtras placeHallExtras(const Scene& scene, const std::vector<Eigen::Vector3d>& path_inG,
+                           double clearance_m, const SceneLook& look, std::uint64_t seed);
+
+// compileScene() with hall textures and lights, and the extras as extra boxes (lamps bright).
+RenderScene compileHallScene(const Scene& scene, const HallExtras& extras, const SceneLook& look);
 
 }  // namespace dsvio::sim

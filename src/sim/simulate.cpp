@@ -223,8 +223,8 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
   const RenderScene render_scene =
       c.clean ? compileScene(*scene)
               : compileHallScene(*scene,
-                                 placeLamps(*scene, path, scene_cfg.clearance_m, c.look.scene,
-                                            hashMix(c.seed ^ 0x27D4EB2Full)),
+                                 placeHallExtras(*scene, path, scene_cfg.clearance_m,
+                                                 c.look.scene, hashMix(c.seed ^ 0x27D4EB2Full)),
                                  c.look.scene);
   auto cam0 = CameraRenderer::create(c.rig.cam0, c.rig.T_C0toI);
   if (!cam0) return cam0.error();

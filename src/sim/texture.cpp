@@ -82,7 +82,10 @@ __attribute__((always_inline)) inline void albedoKernel(const SurfaceTexture& te
     cover[k] = present * (over_x * inv_w) * (over_y * inv_w);
     if (k == 0) {
       const VF quiet = unitField<VF>(h1, 20, 8) < tex.quiet_prob ? one : zero;
-      contrast = one + quiet * (tex.quiet_contrast - 1.0f);
+      // A quiet cell's contrast is spread over [0, 2 quiet_contrast): corners of every strength
+      // around a detector's threshold, as on real surfaces.
+      const VF level = (2.0f * tex.quiet_contrast) * unitField<VF>(h1, 28, 4);
+      contrast = one + quiet * (level - one);
     } else {
       cover[k] = contrast * cover[k];
     }

@@ -36,7 +36,8 @@ struct SurfaceTexture {
   float base_grey = 0.5f;  // under all rectangles: surfaces differ in overall brightness
   // Realistic look (texture_look.hpp); the defaults are the clean look, where every cell is busy.
   // A 1 m cell of grid 0 is "quiet" with probability quiet_prob: its finer grids paint with only
-  // quiet_contrast of their contrast, giving large low-texture areas between busy ones.
+  // a fraction of their contrast (uniform in [0, 2 quiet_contrast), per cell), giving large
+  // low-texture areas with weak corners between busy ones.
   float quiet_prob = 0.0f;
   float quiet_contrast = 1.0f;
   // Per grid: the cell index bits that enter the hash (~0: every cell its own pattern; 0: every

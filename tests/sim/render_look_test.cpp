@@ -242,7 +242,7 @@ TEST(RealisticCamera, SameInputsSameBytes) {
   world.room.min_inG = Eigen::Vector3d(-4, -4, -4);
   world.room.max_inG = Eigen::Vector3d(4, 4, 4);
   world.texture_seed = 5;
-  const RenderScene scene = compileHallScene(world, {}, SceneLook{});
+  const RenderScene scene = compileHallScene(world, HallExtras{}, SceneLook{});
   CameraIntrinsics K;
   K.width = 96;
   K.height = 64;
