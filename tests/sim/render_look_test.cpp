@@ -67,7 +67,7 @@ TEST(SensorModel, NoiseVarianceIsShotPlusRead) {
   const int w = 256, h = 256;
   const SensorModel sensor(w, h, plainResponse(), look);
   for (const double gain : {1.0, 3.0}) {
-    for (const float radiance : {0.1f, 0.4f}) {
+    for (const float radiance : {0.1f, 0.25f}) {  // up to 191 grey levels: never clipped
       std::vector<float> flat(static_cast<size_t>(w) * h, radiance);
       const ExposureSetting s = setting(look.reference_exposure_s, gain, look);
       const ImageU8 img = sensor.develop(&flat, s, 7);
@@ -190,6 +190,8 @@ TEST(MotionBlur, EdgeProfileIsTheBoxFilteredStep) {
 
   SensorLook look;
   look.camera[0] = plainResponse();
+  // A dim scene for the fixed 5-10 ms exposures (gain 1): the bright side stays below 255.
+  look.reference_exposure_s = 0.025;
   look.max_blur_step_px = 0.25;
   look.max_subframes = 32;
   const double rate = 1.5, exposure = 0.01;  // 4.5 px of smear
@@ -228,9 +230,10 @@ TEST(MotionBlur, EdgeProfileIsTheBoxFilteredStep) {
   options.fixed_exposure_s = 0.5 * exposure;
   RealisticCamera cam2(*renderer, K.fx, 0, look);
   const ImageU8 img2 = cam2.capture(scene, traj, t_mid, options, 1);
+  const double lo2 = img2.at(10, 20), hi2 = img2.at(K.width - 11, 20);
   int widest_ramp = 0, narrow_ramp = 0;
   for (int x = 0; x < K.width; ++x) {
-    const double a = (img.at(x, 20) - lo) / (hi - lo), b = (img2.at(x, 20) - lo) / (hi - lo);
+    const double a = (img.at(x, 20) - lo) / (hi - lo), b = (img2.at(x, 20) - lo2) / (hi2 - lo2);
     widest_ramp += a > 0.1 && a < 0.9;
     narrow_ramp += b > 0.1 && b < 0.9;
   }
