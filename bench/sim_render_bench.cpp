@@ -106,8 +106,12 @@ void BM_PngEncode752x480(benchmark::State& state) {
 // with hall textures (the room size of a real run depends on the path).
 void BM_RealisticStereo752x480(benchmark::State& state) {
   const BenchScene& b = benchScene();
-  const RenderScene scene = compileHallScene(*buildScene(benchPath(), SceneConfig{}), HallExtras{},
-                                             SceneLook{});
+  auto world = buildScene(benchPath(), SceneConfig{});
+  if (!world) {
+    state.SkipWithError(world.message().c_str());
+    return;
+  }
+  const RenderScene scene = compileHallScene(*world, HallExtras{}, SceneLook{});
   std::vector<StampedPose> poses;
   for (size_t i = 0; i < b.poses.size(); ++i) {
     StampedPose p;
@@ -115,7 +119,12 @@ void BM_RealisticStereo752x480(benchmark::State& state) {
     p.pose = b.poses[i];
     poses.push_back(p);
   }
-  const Trajectory traj = *Trajectory::fit(poses, 1.0);
+  auto fitted = Trajectory::fit(poses, 2.0);
+  if (!fitted) {
+    state.SkipWithError(fitted.message().c_str());
+    return;
+  }
+  const Trajectory& traj = *fitted;
   const StereoRigCalibration rig = eurocDefaultRig();
   auto cam0 = CameraRenderer::create(rig.cam0, rig.T_C0toI);
   auto cam1 = CameraRenderer::create(rig.cam1, rig.T_C1toI);

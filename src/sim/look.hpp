@@ -26,7 +26,7 @@ struct SceneLook {
   double light_min = 0.35, light_max = 1.25;  // light factor of a surface (albedo multiplier)
   int railings = 12;                // railings and fences: posts and two rails, 2-6 m long
   int pipes = 8;                    // long horizontal pipes high in the hall
-  double sheen_prob = 0.2;          // surfaces with a metal sheen (view-dependent highlight)
+  double sheen_prob = 0.1;          // surfaces with a metal sheen (view-dependent highlight)
   double sheen_max = 3.0;           // its strongest peak, × albedo
   int lamps = 10;                   // bright lamps under the ceiling and on the walls
   double lamp_radiance = 6.0;       // far above white: they saturate at any usable exposure
@@ -51,8 +51,8 @@ struct SensorLook {
   // Noise: variance [grey²] = read² + shot_grey_per_electron · gain · grey (photon statistics).
   double read_noise = 1.0;               // [grey levels]
   double shot_grey_per_electron = 0.012;  // 255 grey levels ≈ 21000 e⁻ at gain 1
-  double max_blur_step_px = 1.0;  // sub-frame spacing of the exposure integral, in image motion
-  int max_subframes = 4;
+  double max_blur_step_px = 1.5;  // sub-frame spacing of the exposure integral, in image motion
+  int max_subframes = 2;
   CameraResponse camera[2] = {
       CameraResponse{},
       CameraResponse{0.93, 2.0, -0.40, -0.08, 9.0, -6.0, 0.65},
