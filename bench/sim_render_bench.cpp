@@ -134,7 +134,8 @@ void BM_RealisticStereo752x480(benchmark::State& state) {
   double subframes = 0.0;
   for (auto _ : state) {
     for (RealisticCamera* cam : {&look0, &look1}) {
-      const ImageU8 img = cam->capture(scene, traj, t, CaptureOptions{}, static_cast<std::uint64_t>(t));
+      const ImageU8 img =
+          cam->capture(scene, traj, t, CaptureOptions{}, static_cast<std::uint64_t>(t));
       subframes += cam->lastSubframes();
       benchmark::DoNotOptimize(img.pixels.data());
     }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-
 namespace dsvio::sim {
 namespace {
 
@@ -36,12 +35,13 @@ void RealisticCamera::settle(const std::vector<float>& radiance, const CaptureOp
     double sum = 0.0;
     for (int y = 0; y < sensor_.height(); y += 2) {
       for (int x = 0; x < sensor_.width(); x += 2) {
-        const float g = s * sensor_.vignetting(x, y) *
-                        radiance[static_cast<size_t>(y) * sensor_.width() + x];
+        const float g =
+            s * sensor_.vignetting(x, y) * radiance[static_cast<size_t>(y) * sensor_.width() + x];
         sum += std::min(255.0f, g);
       }
     }
-    const double n = static_cast<double>(((sensor_.height() + 1) / 2) * ((sensor_.width() + 1) / 2));
+    const double n =
+        static_cast<double>(((sensor_.height() + 1) / 2) * ((sensor_.width() + 1) / 2));
     ae_.update(sum / n);
   }
   settled_ = true;
@@ -54,8 +54,8 @@ ImageU8 RealisticCamera::capture(const RenderScene& scene, const Trajectory& tra
   ExposureSetting setting = ae_.setting();
   if (options.fixed_exposure_s > 0.0) {
     setting.exposure_s = options.fixed_exposure_s;
-    setting.gain = std::clamp(ae_.product() * look_.reference_exposure_s / setting.exposure_s,
-                              1.0, look_.max_gain);
+    setting.gain = std::clamp(ae_.product() * look_.reference_exposure_s / setting.exposure_s, 1.0,
+                              look_.max_gain);
   }
   // Motion over the exposure decides how finely it is integrated.
   const TimeNs half_ns = static_cast<TimeNs>(std::llround(0.5e9 * setting.exposure_s));

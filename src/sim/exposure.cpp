@@ -26,8 +26,8 @@ void AutoExposure::settle(double mean_radiance) {
 
 void AutoExposure::update(double measured_grey) {
   const double ratio = look_.target_grey / std::max(measured_grey, 0.5);
-  const double step = std::clamp(std::pow(ratio, look_.ae_rate), 1.0 / kMaxStepFactor,
-                                 kMaxStepFactor);
+  const double step =
+      std::clamp(std::pow(ratio, look_.ae_rate), 1.0 / kMaxStepFactor, kMaxStepFactor);
   product_ = clampProduct(product_ * step);
 }
 

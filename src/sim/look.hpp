@@ -17,28 +17,28 @@
 namespace dsvio::sim {
 
 struct SceneLook {
-  double room_margin_m = 7.0;       // walls this far beyond the path: a hall, not a box
-  double obstacles_per_m2 = 0.05;   // of floor area (capped by max_obstacles)
+  double room_margin_m = 7.0;      // walls this far beyond the path: a hall, not a box
+  double obstacles_per_m2 = 0.05;  // of floor area (capped by max_obstacles)
   int max_obstacles = 40;
-  double quiet_prob = 0.75;         // fraction of 1 m cells that carry almost no fine texture
-  double quiet_contrast = 0.15;     // mean contrast of their fine texture, relative to a busy cell
-  double repeated_prob = 0.25;      // surfaces with a repeated pattern at one of the finer scales
+  double quiet_prob = 0.75;      // fraction of 1 m cells that carry almost no fine texture
+  double quiet_contrast = 0.15;  // mean contrast of their fine texture, relative to a busy cell
+  double repeated_prob = 0.25;   // surfaces with a repeated pattern at one of the finer scales
   double light_min = 0.35, light_max = 1.25;  // light factor of a surface (albedo multiplier)
-  int railings = 12;                // railings and fences: posts and two rails, 2-6 m long
-  int pipes = 8;                    // long horizontal pipes high in the hall
-  double sheen_prob = 0.1;          // surfaces with a metal sheen (view-dependent highlight)
-  double sheen_max = 3.0;           // its strongest peak, × albedo
-  int lamps = 10;                   // bright lamps under the ceiling and on the walls
-  double lamp_radiance = 6.0;       // far above white: they saturate at any usable exposure
+  int railings = 12;           // railings and fences: posts and two rails, 2-6 m long
+  int pipes = 8;               // long horizontal pipes high in the hall
+  double sheen_prob = 0.1;     // surfaces with a metal sheen (view-dependent highlight)
+  double sheen_max = 3.0;      // its strongest peak, × albedo
+  int lamps = 10;              // bright lamps under the ceiling and on the walls
+  double lamp_radiance = 6.0;  // far above white: they saturate at any usable exposure
 };
 
 // One camera's sensor response (the two cameras of the rig differ a little).
 struct CameraResponse {
-  double gain = 1.0;          // relative sensitivity
-  double black_level = 0.0;   // [grey levels] added before quantization
+  double gain = 1.0;                                    // relative sensitivity
+  double black_level = 0.0;                             // [grey levels] added before quantization
   double vignetting_r2 = -0.32, vignetting_r4 = -0.12;  // 1 + a r² + b r⁴, r = 1 at the corner
-  double centre_dx_px = 0.0, centre_dy_px = 0.0;         // optical centre of the falloff vs image
-  double defocus_sigma_px = 0.55;  // Gaussian blur of the optics
+  double centre_dx_px = 0.0, centre_dy_px = 0.0;        // optical centre of the falloff vs image
+  double defocus_sigma_px = 0.55;                       // Gaussian blur of the optics
 };
 
 struct SensorLook {
@@ -49,7 +49,7 @@ struct SensorLook {
   double target_grey = 105.0;  // automatic exposure drives the mean grey level towards this
   double ae_rate = 0.5;        // fraction of the log error corrected per frame
   // Noise: variance [grey²] = read² + shot_grey_per_electron · gain · grey (photon statistics).
-  double read_noise = 1.0;               // [grey levels]
+  double read_noise = 1.0;                // [grey levels]
   double shot_grey_per_electron = 0.012;  // 255 grey levels ≈ 21000 e⁻ at gain 1
   double max_blur_step_px = 1.5;  // sub-frame spacing of the exposure integral, in image motion
   int max_subframes = 2;

@@ -73,9 +73,11 @@ std::vector<AlignedBox> randomRailing(std::mt19937_64& rng, const AlignedBox& ro
     b.max_inG.z() = z1;
     parts.push_back(b);
   };
-  for (double a = start; a <= start + len + 1e-9; a += spacing) add(a, a + bar, base, base + height, bar);
+  for (double a = start; a <= start + len + 1e-9; a += spacing)
+    add(a, a + bar, base, base + height, bar);
   add(start, start + len + bar, base + height - bar, base + height, bar);
-  add(start, start + len + bar, base + 0.5 * height - 0.5 * bar, base + 0.5 * height + 0.5 * bar, bar);
+  add(start, start + len + bar, base + 0.5 * height - 0.5 * bar, base + 0.5 * height + 0.5 * bar,
+      bar);
   return parts;
 }
 
@@ -144,11 +146,14 @@ HallExtras placeHallExtras(const Scene& scene, const std::vector<Eigen::Vector3d
       ++placed;
     }
   };
-  place(look.railings, [&] { return randomRailing(rng, scene.room); }, &extras.structures);
-  place(look.pipes, [&] { return std::vector<AlignedBox>{randomPipe(rng, scene.room)}; },
-        &extras.structures);
-  place(look.lamps, [&] { return std::vector<AlignedBox>{randomLamp(rng, scene.room)}; },
-        &extras.lamps);
+  place(
+      look.railings, [&] { return randomRailing(rng, scene.room); }, &extras.structures);
+  place(
+      look.pipes, [&] { return std::vector<AlignedBox>{randomPipe(rng, scene.room)}; },
+      &extras.structures);
+  place(
+      look.lamps, [&] { return std::vector<AlignedBox>{randomLamp(rng, scene.room)}; },
+      &extras.lamps);
   return extras;
 }
 
@@ -178,11 +183,10 @@ RenderScene compileHallScene(const Scene& scene, const HallExtras& extras, const
     }
   }
   const Eigen::Vector3d key =
-      extras.lamps.empty()
-          ? Eigen::Vector3d(0.5 * (scene.room.min_inG + scene.room.max_inG).x(),
-                            0.5 * (scene.room.min_inG + scene.room.max_inG).y(),
-                            scene.room.max_inG.z() - 0.5)
-          : 0.5 * (extras.lamps.front().min_inG + extras.lamps.front().max_inG);
+      extras.lamps.empty() ? Eigen::Vector3d(0.5 * (scene.room.min_inG + scene.room.max_inG).x(),
+                                             0.5 * (scene.room.min_inG + scene.room.max_inG).y(),
+                                             scene.room.max_inG.z() - 0.5)
+                           : 0.5 * (extras.lamps.front().min_inG + extras.lamps.front().max_inG);
   for (int a = 0; a < 3; ++a) rs.key_light[a] = static_cast<float>(key[a]);
   return rs;
 }

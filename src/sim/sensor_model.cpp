@@ -18,8 +18,8 @@ SensorModel::SensorModel(int width, int height, const CameraResponse& response,
   vignetting_.resize(static_cast<size_t>(width) * height);
   const double cx = 0.5 * (width - 1) + response.centre_dx_px;
   const double cy = 0.5 * (height - 1) + response.centre_dy_px;
-  const double inv_r2 = 1.0 / (0.25 * (static_cast<double>(width) * width +
-                                       static_cast<double>(height) * height));
+  const double inv_r2 =
+      1.0 / (0.25 * (static_cast<double>(width) * width + static_cast<double>(height) * height));
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
       const double r2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) * inv_r2;
@@ -33,7 +33,8 @@ SensorModel::SensorModel(int width, int height, const CameraResponse& response,
     double sum = 0.0;
     std::vector<double> taps;
     for (int k = 0; k <= radius; ++k) {
-      const double w = std::exp(-0.5 * k * k / (response.defocus_sigma_px * response.defocus_sigma_px));
+      const double w =
+          std::exp(-0.5 * k * k / (response.defocus_sigma_px * response.defocus_sigma_px));
       taps.push_back(w);
       sum += k == 0 ? w : 2.0 * w;
     }
@@ -60,7 +61,8 @@ void SensorModel::defocus(std::vector<float>* image) const {
     for (int x = 0; x < w; ++x) {
       float acc = kernel_[0] * row[x];
       for (int k = 1; k <= r; ++k) {
-        acc += kernel_[static_cast<size_t>(k)] * (row[std::max(x - k, 0)] + row[std::min(x + k, w - 1)]);
+        acc += kernel_[static_cast<size_t>(k)] *
+               (row[std::max(x - k, 0)] + row[std::min(x + k, w - 1)]);
       }
       out[x] = acc;
     }

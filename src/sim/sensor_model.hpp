@@ -25,9 +25,7 @@ class SensorModel {
   int width() const { return width_; }
   int height() const { return height_; }
   // Vignetting factor of pixel (x, y).
-  float vignetting(int x, int y) const {
-    return vignetting_[static_cast<size_t>(y) * width_ + x];
-  }
+  float vignetting(int x, int y) const { return vignetting_[static_cast<size_t>(y) * width_ + x]; }
   // Noise standard deviation [grey levels] of a pixel whose noise-free signal is `grey`.
   double noiseSigma(double grey, double gain) const;
 

@@ -49,23 +49,22 @@ std::string formatNotes(const SimConfig& c, const SimSummary& s, const StereoRig
   const PhotometricConfig& p = c.photometric;
   const char* kinds[] = {"constant", "ramp", "step"};
   char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "generator: dsvio sim\n"
-                "trajectory: %s\n"
-                "start_s: %.9g\nduration_s: %.9g\nseed: %llu\nimu_noise_scale: %.9g\n"
-                "camera_rate_hz: %.9g\nimu_rate_hz: %.9g\nresolution: %dx%d\n"
-                "photometric: gain0=%.9g gain1=%.9g brightness=%s:%.9g step_at_s=%.9g "
-                "blur_exposure_s=%.9g blur_subframes=%d noise_sigma=%.9g\n"
-                "frames: %zu\nimu_samples: %zu\nobstacles: %zu\nlook: %s\n",
-                c.trajectory_file.empty() ? ("profile " + c.profile).c_str()
-                                          : c.trajectory_file.string().c_str(),
-                c.start_s, s.duration_s, static_cast<unsigned long long>(c.seed), c.imu_noise_scale,
-                c.camera_rate_hz, c.imu_rate_hz, rig.cam0.width, rig.cam0.height, p.gain[0],
-                p.gain[1], kinds[static_cast<int>(p.brightness)], p.brightness_factor, p.step_at_s,
-                p.blur_exposure_s, blurSubframes(p), p.noise_sigma, s.frames, s.imu_samples,
-                s.obstacles,
-                c.clean ? "clean"
-                        : "realistic (auto exposure, motion blur, vignetting, defocus, noise)");
+  std::snprintf(
+      buf, sizeof buf,
+      "generator: dsvio sim\n"
+      "trajectory: %s\n"
+      "start_s: %.9g\nduration_s: %.9g\nseed: %llu\nimu_noise_scale: %.9g\n"
+      "camera_rate_hz: %.9g\nimu_rate_hz: %.9g\nresolution: %dx%d\n"
+      "photometric: gain0=%.9g gain1=%.9g brightness=%s:%.9g step_at_s=%.9g "
+      "blur_exposure_s=%.9g blur_subframes=%d noise_sigma=%.9g\n"
+      "frames: %zu\nimu_samples: %zu\nobstacles: %zu\nlook: %s\n",
+      c.trajectory_file.empty() ? ("profile " + c.profile).c_str()
+                                : c.trajectory_file.string().c_str(),
+      c.start_s, s.duration_s, static_cast<unsigned long long>(c.seed), c.imu_noise_scale,
+      c.camera_rate_hz, c.imu_rate_hz, rig.cam0.width, rig.cam0.height, p.gain[0], p.gain[1],
+      kinds[static_cast<int>(p.brightness)], p.brightness_factor, p.step_at_s, p.blur_exposure_s,
+      blurSubframes(p), p.noise_sigma, s.frames, s.imu_samples, s.obstacles,
+      c.clean ? "clean" : "realistic (auto exposure, motion blur, vignetting, defocus, noise)");
   return buf;
 }
 
@@ -98,8 +97,8 @@ Status renderRealistic(const SimConfig& c, const Trajectory& traj, const RenderS
     options.scene_brightness = brightnessFactor(photo, nsToSec(t - t0), duration_s);
     for (int cam = 0; cam < 2; ++cam) {
       options.camera_gain = photo.gain[cam];
-      const ImageU8 image = look_cams[cam].capture(scene, traj, t, options,
-                                                   hashCell(c.seed, j, cam, 0x5E45));
+      const ImageU8 image =
+          look_cams[cam].capture(scene, traj, t, options, hashCell(c.seed, j, cam, 0x5E45));
       DSVIO_RETURN_IF_ERROR(writer->writeImage(cam, t, image));
     }
     if (progress) progress(static_cast<size_t>(j + 1), static_cast<size_t>(n_frames));
@@ -223,8 +222,8 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
   const RenderScene render_scene =
       c.clean ? compileScene(*scene)
               : compileHallScene(*scene,
-                                 placeHallExtras(*scene, path, scene_cfg.clearance_m,
-                                                 c.look.scene, hashMix(c.seed ^ 0x27D4EB2Full)),
+                                 placeHallExtras(*scene, path, scene_cfg.clearance_m, c.look.scene,
+                                                 hashMix(c.seed ^ 0x27D4EB2Full)),
                                  c.look.scene);
   auto cam0 = CameraRenderer::create(c.rig.cam0, c.rig.T_C0toI);
   if (!cam0) return cam0.error();

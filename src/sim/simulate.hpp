@@ -48,7 +48,7 @@ struct SimConfig {
   double imu_rate_hz = 200.0;
   StereoRigCalibration rig = eurocDefaultRig();
   PhotometricConfig photometric;
-  SceneConfig scene;       // its seed is derived from `seed`
+  SceneConfig scene;  // its seed is derived from `seed`
   // Exact calibration and the old clean look (busy texture everywhere, fixed exposure, additive
   // noise); otherwise images have the realistic look (look.hpp), tuned against real EuRoC.
   bool clean = false;

@@ -62,8 +62,9 @@ __attribute__((always_inline)) inline void albedoKernel(const SurfaceTexture& te
     const VF gx = tex.gx_u[k] * u + tex.gx_v[k] * v + tex.gx_0[k];
     const VF gy = tex.gy_u[k] * u + tex.gy_v[k] * v + tex.gy_0[k];
     const VI ix = simd::floorToInt(gx), iy = simd::floorToInt(gy);
-    const VU h1 = mix32<VU>(tex.key[k] ^ ((simd::asUnsigned<VU>(ix) & tex.cell_mask[k]) * 0x9E3779B1u) ^
-                            ((simd::asUnsigned<VU>(iy) & tex.cell_mask[k]) * 0x85EBCA77u));
+    const VU h1 =
+        mix32<VU>(tex.key[k] ^ ((simd::asUnsigned<VU>(ix) & tex.cell_mask[k]) * 0x9E3779B1u) ^
+                  ((simd::asUnsigned<VU>(iy) & tex.cell_mask[k]) * 0x85EBCA77u));
     const VU h2 = mix32<VU>(h1 ^ 0x68E31DA4u);
     // Rectangle corners in [margin, 0.45] and [0.55, 1 - margin] of the cell on each axis.
     const float span = 0.45f - kMargin;

@@ -158,7 +158,8 @@ Trajectory turning(double rate) {
     StampedPose p;
     p.t_ns = static_cast<TimeNs>(i) * 5'000'000;
     const double t = 0.005 * i;
-    p.pose.q_ItoG = Eigen::Quaterniond(Eigen::AngleAxisd(rate * (t - 0.5), Eigen::Vector3d::UnitY()));
+    p.pose.q_ItoG =
+        Eigen::Quaterniond(Eigen::AngleAxisd(rate * (t - 0.5), Eigen::Vector3d::UnitY()));
     p.pose.p_IinG = Eigen::Vector3d::Zero();
     poses.push_back(p);
   }
@@ -302,7 +303,8 @@ TEST(HallTexture, MostlyQuietWithBusyCells) {
   // The clean defaults are the identity: same texture as before the look parameters existed.
   SurfaceTexture t = makeSurfaceTexture(3);
   t.quiet_prob = 0.0f;
-  EXPECT_EQ(textureAlbedo(t, 0.31f, -1.7f, 0.002f), textureAlbedo(makeSurfaceTexture(3), 0.31f, -1.7f, 0.002f));
+  EXPECT_EQ(textureAlbedo(t, 0.31f, -1.7f, 0.002f),
+            textureAlbedo(makeSurfaceTexture(3), 0.31f, -1.7f, 0.002f));
 }
 
 }  // namespace
