@@ -130,6 +130,7 @@ int runSim(const SimArgs& args) {
   cfg.start_s = args.start_s;
   cfg.seed = args.seed;
   cfg.overwrite = args.overwrite;
+  cfg.clean = args.clean;
   if (!parseImuNoise(args.imu_noise, &cfg.imu_noise_scale)) {
     return fail("--imu-noise: '" + args.imu_noise + "' is not euroc, none or a scale >= 0");
   }
@@ -142,7 +143,6 @@ int runSim(const SimArgs& args) {
   cfg.resolution_scale = args.resolution_scale;
   cfg.replay_dir = args.replay;
   cfg.replay_knot_spacing_s = args.replay_knots_s;
-  cfg.clean = args.clean;
   cfg.timeshift_ms = args.timeshift_ms;
   if (!args.extrinsic_error.empty()) {
     const Status parsed = sim::parseExtrinsicError(args.extrinsic_error, &cfg.extrinsic_error_deg,
@@ -215,7 +215,7 @@ std::string footer() {
       "Kalibr-size errors drawn from the seed (intrinsics 0.1-0.3 px, stereo 0.02-0.05 deg /\n"
       "0.1-0.3 mm, camera-IMU 0.05-0.1 deg / 0.5-1 mm), recorded in simulation.txt and\n"
       "simulation_true_camchain-imucam.yaml; the synthetic IMU carries airframe vibration\n"
-      "fitted to the real MH_01 IMU. --clean: exact calibration, no vibration.\n"
+      "fitted to the real MH_01 IMU. --clean: exact calibration, no vibration, clean images.\n"
       "\n--replay DIR: a EuRoC ASL recording (no images needed: imu0, ground truth,\n"
       "cam0/cam1 data.csv, sensor.yaml). The rig flies DIR's ground truth (spline, 15 ms\n"
       "knots); OUT holds DIR's IMU and ground-truth rows byte for byte, images at DIR's\n"
@@ -265,7 +265,8 @@ void addSimCommand(CLI::App& app, CommandAction& action) {
                   "DEG,MM: written camera-IMU extrinsics off by DEG degrees and MM mm (axis from "
                   "the seed; stereo extrinsics unchanged)");
   cmd->add_flag("--clean", args->clean,
-                "The clean world: exact calibration, no IMU vibration, the old clean images");
+                "The clean world: exact calibration, no IMU vibration, and the old clean images "
+                "(busy texture everywhere, fixed exposure, no blur, additive noise)");
   cmd->add_option("--duration", args->duration_s,
                   "Seconds to simulate (default: the rest of the file; 30 for a profile)");
   cmd->add_option("--start", args->start_s, "Seconds of the trajectory to skip (default 0)");

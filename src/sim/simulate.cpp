@@ -10,11 +10,13 @@
 #include "io/trajectory_io.hpp"
 #include "sim/asl_writer.hpp"
 #include "sim/calibration_error.hpp"
+#include "sim/camera_look.hpp"
 #include "sim/imu_synth.hpp"
 #include "sim/imu_vibration.hpp"
 #include "sim/profiles.hpp"
 #include "sim/renderer.hpp"
 #include "sim/replay.hpp"
+#include "sim/scene_look.hpp"
 #include "sim/sequence_plan.hpp"
 #include "sim/texture.hpp"
 #include "sim/trajectory.hpp"
@@ -61,13 +63,14 @@ std::string formatNotes(const SimConfig& c, const SimSummary& s, const SequenceP
                 "camera_rate_hz: %.9g\nimu_rate_hz: %.9g\nresolution: %dx%d\n"
                 "photometric: gain0=%.9g gain1=%.9g brightness=%s:%.9g step_at_s=%.9g "
                 "blur_exposure_s=%.9g blur_subframes=%d noise_sigma=%.9g\n"
-                "frames: %zu\nimu_samples: %zu\nobstacles: %zu\n",
+                "frames: %zu\nimu_samples: %zu\nobstacles: %zu\nlook: %s\n",
                 c.start_s, s.duration_s, static_cast<unsigned long long>(c.seed),
                 c.replay_dir.empty() ? noise : "real IMU (replayed)", plan.camera_rate_hz,
                 rig.imu_rate_hz, rig.cam0.width, rig.cam0.height, p.gain[0], p.gain[1],
                 kinds[static_cast<int>(p.brightness)], p.brightness_factor, p.step_at_s,
                 p.blur_exposure_s, blurSubframes(p), p.noise_sigma, s.frames, s.imu_samples,
-                s.obstacles);
+                s.obstacles,
+                c.clean ? "clean" : "realistic (auto exposure, motion blur, vignetting, defocus, noise)");
   return "generator: dsvio sim\n" + plan.notes + buf + calibration_notes;
 }
 
@@ -80,6 +83,35 @@ Expected<std::vector<StampedPose>> loadPoses(const SimConfig& c) {
   if (!poses) return poses.error();
   for (StampedPose& p : *poses) p.t_ns += kProfileEpochNs;
   return poses;
+}
+
+// The realistic look's frames (camera_look.hpp): automatic exposure per camera, motion blur over
+// the exposure, the sensor model; the photometric options act as documented in photometricHelp().
+Status renderRealistic(const SimConfig& c, const StereoRigCalibration& true_rig,
+                       const SequencePlan& plan, TimeNs shift_ns, const Trajectory& traj,
+                       const RenderScene& scene, const CameraRenderer* const (&cams)[2],
+                       double duration_s, AslWriter* writer, const SimProgress& progress) {
+  const PhotometricConfig& photo = c.photometric;
+  RealisticCamera look_cams[2] = {RealisticCamera(*cams[0], true_rig.cam0.fx, 0, c.look.sensor),
+                                  RealisticCamera(*cams[1], true_rig.cam1.fx, 1, c.look.sensor)};
+  CaptureOptions options;
+  options.noise_scale = photo.noise_sigma / PhotometricConfig{}.noise_sigma;
+  options.fixed_exposure_s = photo.blur_exposure_s;
+  options.fixed_subframes = photo.blur_samples;
+  for (std::size_t j = 0; j < plan.frames.size(); ++j) {
+    const TimeNs t = plan.frames[j].t_ns;
+    options.scene_brightness = brightnessFactor(photo, nsToSec(t - plan.t0_ns), duration_s);
+    for (int cam = 0; cam < 2; ++cam) {
+      if (!plan.frames[j].camera[cam]) continue;
+      options.camera_gain = photo.gain[cam];
+      const ImageU8 image = look_cams[cam].capture(scene, traj, t + shift_ns, options,
+                                                   hashCell(c.seed, static_cast<std::int64_t>(j),
+                                                            cam, 0x5E45));
+      DSVIO_RETURN_IF_ERROR(writer->writeImage(cam, t, image));
+    }
+    if (progress) progress(j + 1, plan.frames.size());
+  }
+  return Status::ok();
 }
 
 }  // namespace
@@ -265,11 +297,16 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
     path.push_back(
         traj.evaluate(std::clamp(t + shift_ns, traj.startNs(), traj.endNs())).pose.p_IinG);
   }
-  SceneConfig scene_cfg = c.scene;
+  SceneConfig scene_cfg = c.clean ? c.scene : hallSceneConfig(c.scene, c.look.scene);
   scene_cfg.seed = hashMix(c.seed ^ 0xE6546B64ull);
   auto scene = buildScene(path, scene_cfg);
   if (!scene) return makeError(where, scene.message());
-  const RenderScene render_scene = compileScene(*scene);
+  const RenderScene render_scene =
+      c.clean ? compileScene(*scene)
+              : compileHallScene(*scene,
+                                 placeHallExtras(*scene, path, scene_cfg.clearance_m, c.look.scene,
+                                                 hashMix(c.seed ^ 0x27D4EB2Full)),
+                                 c.look.scene);
   const StereoRigCalibration& true_rig = rigs->truth;
   auto cam0 = CameraRenderer::create(true_rig.cam0, true_rig.T_C0toI);
   if (!cam0) return cam0.error();
@@ -291,12 +328,16 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
   logger()->info("sim: {} frames, {} IMU samples, {} obstacles, output {}", summary.frames,
                  summary.imu_samples, summary.obstacles, writer->finalDir().string());
 
-  // Render: each image averages its blur sub-frames, then gain, brightness and noise.
+  // Clean look: each image averages its blur sub-frames, then gain, brightness and noise.
   const PhotometricConfig& photo = c.photometric;
   const int subframes = blurSubframes(photo);
   const double exposure_ns = photo.blur_exposure_s * 1e9;
   std::vector<float> radiance;
-  for (std::size_t j = 0; j < plan.frames.size(); ++j) {
+  if (!c.clean) {
+    DSVIO_RETURN_IF_ERROR(renderRealistic(c, true_rig, plan, shift_ns, traj, render_scene, cams,
+                                          summary.duration_s, &*writer, progress));
+  }
+  for (std::size_t j = 0; c.clean && j < plan.frames.size(); ++j) {
     const TimeNs t = plan.frames[j].t_ns;
     const TimeNs t_pose = t + shift_ns;
     const double brightness = brightnessFactor(photo, nsToSec(t - plan.t0_ns), summary.duration_s);

@@ -21,6 +21,7 @@
 
 #include "camera/rig_calibration.hpp"
 #include "core/status.hpp"
+#include "sim/look.hpp"
 #include "sim/photometric.hpp"
 #include "sim/scene.hpp"
 
@@ -53,16 +54,18 @@ struct SimConfig {
   double imu_rate_hz = 200.0;
   StereoRigCalibration rig = eurocDefaultRig();
   PhotometricConfig photometric;
-  SceneConfig scene;       // its seed is derived from `seed`
+  SceneConfig scene;  // its seed is derived from `seed`
+  // The clean world: exact calibration (no Kalibr-like errors), no IMU vibration and the old
+  // clean look (busy texture everywhere, fixed exposure, additive noise); otherwise images have
+  // the realistic look (look.hpp), tuned against real EuRoC.
+  bool clean = false;
+  RealisticLook look;
   bool overwrite = false;  // replace an existing output folder (only once the new one is done)
   // A real EuRoC ASL recording to replay (replay.hpp). Then trajectory_file, profile, the IMU
   // options and camera_rate_hz are unused, and `rig` is replaced by the recording's.
   std::filesystem::path replay_dir;
   double replay_knot_spacing_s = 0.0;  // knots of the replay's ground-truth fit; 0: the default
   double resolution_scale = 1.0;  // render at this fraction of the rig's resolution (scaledRig)
-  // The clean world: exact calibration (no Kalibr-like errors) and the old clean look; shared
-  // with the photometric side, which keys its realism on the same flag.
-  bool clean = false;
   double timeshift_ms = 0.0;         // true timeshift_cam_imu (the written calibration says 0)
   bool extrinsic_error_set = false;  // camera-IMU extrinsics written off by exactly:
   double extrinsic_error_deg = 0.0;
