@@ -70,7 +70,7 @@ init:
     window_s: 1.0  # frames spanning at least this
     max_frame_gap_s: 0.2  # a longer gap restarts the window
     min_frames: 5
-    min_travel_m: 0.05  # less motion: refuse (a still start is static's)
+    min_travel_m: 0.0  # less motion: refuse; 0: none (the covariance gates decide)
     max_gravity_error_mps2: 1.0  # | |g fit| - g |
     max_chi2_per_dof: 100.0
     max_tilt_sigma_rad: 0.035

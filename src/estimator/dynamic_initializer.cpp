@@ -129,7 +129,7 @@ Expected<DynamicInitResult> DynamicInitializer::tryInitialize() {
     in.p_C0inV.push_back(p);
     travel = std::max(travel, p.norm());  // net: a sum of steps would grow with noise at rest
   }
-  if (travel < config_.min_travel_m) {
+  if (config_.min_travel_m > 0 && travel < config_.min_travel_m) {
     return makeError(kWhere,
                      fmt::format("too little motion: the camera moved {:.3f} m in {:.2f} s "
                                  "(need {:.3f} m)",

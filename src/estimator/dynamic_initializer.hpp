@@ -10,8 +10,12 @@
 // aligned (dynamic_init_alignment: gyro bias, then velocities, gravity and accelerometer bias with
 // |g| fixed). The state is reported at the newest frame with yaw fixed by the least rotation that
 // maps the estimated gravity onto -z of G, position at the first frame's IMU position as origin.
-// Refusals say why: too little data, a broken chain of relative poses, too little motion (a still
-// start is the static initializer's: auto falls back to it), a poor fit or an uncertain result.
+// Any motion is accepted, rest included: stereo gives metric camera positions, so velocity and
+// gravity are observable whether the rig walks, jitters in a hand, hovers, rotates in place or sits
+// still (at rest tilt and accelerometer bias trade off; the bias prior bounds that and P0 says so).
+// Whether the data support a start is decided by the result's own uncertainty (tilt σ, velocity σ),
+// not by a motion threshold. Refusals say why: too little data, a broken chain of relative poses,
+// less motion than min_travel_m if one is set, a poor fit or an uncertain result.
 //
 // Interface used by pipeline::Odometry: addImu for every IMU sample, addFrame for every tracked
 // frame (IMU clock), then tryInitialize after each frame: the state at that frame's time, or an
@@ -36,7 +40,9 @@ struct DynamicInitConfig {
   double window_s = 1.0;         // data used (frames spanning at least this)
   double max_frame_gap_s = 0.2;  // a longer gap between tracked frames breaks the chain
   int min_frames = 5;
-  double min_travel_m = 0.05;  // largest camera displacement in the window: below it, refuse
+  // Largest camera displacement in the window below which to refuse; 0 (default): none, the
+  // covariance gates below decide (a still or rotating start is fine with stereo depth).
+  double min_travel_m = 0.0;
   double max_gravity_error_mps2 = 1.0;  // | |g free| - g |
   double max_chi2_per_dof = 100.0;      // of the alignment fit
   double max_tilt_sigma_rad = 0.035;    // refuse results less certain than this

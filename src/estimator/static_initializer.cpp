@@ -3,8 +3,11 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
+
+#include "core/rotation.hpp"
 
 namespace dsvio::estimator {
 namespace {
@@ -105,17 +108,50 @@ Expected<StaticInitResult> initializeFrom(const Container& s, const StaticInitCo
     begin = prev;
   }
 
-  Eigen::Vector3d w_mean = Eigen::Vector3d::Zero(), a_mean = Eigen::Vector3d::Zero();
-  const double n = static_cast<double>(s.size() - begin);
-  for (size_t i = begin; i < s.size(); ++i) {
-    w_mean += s[i].w_radps / n;
-    a_mean += s[i].a_mps2 / n;
+  Eigen::Vector3d w_mean = Eigen::Vector3d::Zero();
+  const size_t n_used = s.size() - begin;
+  const double n = static_cast<double>(n_used);
+  for (size_t i = begin; i < s.size(); ++i) w_mean += s[i].w_radps / n;
+  // "Still" is nearly still (a hand, a hovering airframe): the specific force of each sample is
+  // turned into the newest sample's frame with the bias-free gyro before averaging, so that small
+  // rotations during the stretch do not blur the tilt at the state's time. C_k: I_k to I_end.
+  std::vector<Eigen::Vector3d> a_end(n_used);
+  Eigen::Matrix3d C = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d a_mean = Eigen::Vector3d::Zero();
+  for (size_t k = s.size(); k-- > begin;) {
+    if (k + 1 < s.size()) {
+      C = C * expSO3((s[k].w_radps - w_mean) * nsToSec(s[k + 1].t_ns - s[k].t_ns)).transpose();
+    }
+    a_end[k - begin] = C * s[k].a_mps2;
+    a_mean += a_end[k - begin] / n;
   }
+  // Velocity relative to its mean over the newest window, integrated from the specific force
+  // minus its mean: the jitter the zero-velocity guess is wrong by (plus a little integrated
+  // noise, which errs on the safe side).
+  const size_t win_begin = firstAtOrAfter(s, t_end - win_ns);
+  Eigen::Vector3d dv = Eigen::Vector3d::Zero(), dv_sum = Eigen::Vector3d::Zero();
+  Eigen::Vector3d dv_sq = Eigen::Vector3d::Zero(), a_win = Eigen::Vector3d::Zero();
+  for (size_t k = win_begin; k < s.size(); ++k) a_win += a_end[k - begin];
+  a_win /= static_cast<double>(s.size() - win_begin);
+  for (size_t k = win_begin; k + 1 < s.size(); ++k) {
+    dv += (a_end[k - begin] - a_win) * nsToSec(s[k + 1].t_ns - s[k].t_ns);
+    dv_sum += dv;
+    dv_sq += dv.cwiseAbs2();
+  }
+  const double nw = std::max<double>(1.0, static_cast<double>(s.size() - win_begin - 1));
+  const Eigen::Vector3d dv_var = (dv_sq / nw - (dv_sum / nw).cwiseAbs2()).cwiseMax(0.0);
+  // Spread of the specific force (block means, as in the stillness test): the mean's error.
+  Eigen::Vector3d a_var = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& a : a_end) a_var += (a - a_mean).cwiseAbs2() / n;
+  const double dur_s = std::max(nsToSec(t_end - s[begin].t_ns), 1e-3);
+  const double blocks = std::max(1.0, dur_s / cfg.block_s);
+
   StaticInitResult r;
   r.t_ns = t_end;
   r.still_s = nsToSec(t_end - s[begin].t_ns);
   r.gyro_std_radps = newest.gyro_std;
   r.accel_norm_std_mps2 = newest.accel_norm_std;
+  r.velocity_jitter_mps = std::sqrt(dv_var.sum());
   r.b_g = w_mean;
   // At rest a_m = R_GtoI (0 - g_G) + b_a = R_GtoI e_z · g: the mean is G's up axis seen in I.
   const Eigen::Matrix3d R_ItoG =
@@ -124,8 +160,12 @@ Expected<StaticInitResult> initializeFrom(const Container& s, const StaticInitCo
   r.q_GtoI = rotToJpl(R_ItoG.transpose());
 
   // Suggested covariance. Tilt: accel bias / g (the dominant, unobservable-at-rest term) plus
-  // the mean's noise; gyro bias: white noise averaged over the stretch plus its walk.
-  const double tilt = cfg.sigma_accel_bias_mps2 / cfg.gravity_mps2;
+  // the mean's error from the measured spread (vibration and jitter, over independent blocks at
+  // best); gyro bias: white noise averaged over the stretch plus its walk; velocity: the prior plus
+  // the jitter measured in I (turned into G below).
+  const double tilt =
+      std::sqrt(std::pow(cfg.sigma_accel_bias_mps2, 2) + a_var.maxCoeff() / blocks) /
+      cfg.gravity_mps2;
   const double dur = std::max(r.still_s, 1e-3);
   const double bg = 3.0 * newest.gyro_std * std::sqrt(cfg.block_s / dur) + 1e-4;
   Vec15 sd;
@@ -133,6 +173,7 @@ Expected<StaticInitResult> initializeFrom(const Container& s, const StaticInitCo
       cfg.sigma_velocity_mps, cfg.sigma_accel_bias_mps2, cfg.sigma_accel_bias_mps2,
       cfg.sigma_accel_bias_mps2, cfg.sigma_position_m, cfg.sigma_position_m, cfg.sigma_position_m;
   Mat15 P = sd.cwiseAbs2().asDiagonal();
+  P.block<3, 3>(kOffV, kOffV) += R_ItoG * dv_var.asDiagonal() * R_ItoG.transpose();
   // Yaw (about G's z, i.e. about the I-frame up axis) gets its own, small, σ.
   const Eigen::Vector3d up_I = R_ItoG.transpose().col(2);
   P.topLeftCorner<3, 3>() +=

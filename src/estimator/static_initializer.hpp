@@ -9,7 +9,12 @@
 // up to max_window_s).
 //
 // Orientation: yaw is unobservable; we fix it by taking the rotation of least angle that maps the
-// measured "up" direction in I (mean specific force / |.|) onto G's z axis. The accelerometer bias
+// measured "up" direction in I (mean specific force / |.|, each sample turned into the newest
+// sample's frame with the bias-free gyro, so a hand's wobble does not blur it) onto G's z axis.
+// Nearly still is not still: the velocity stays zero, but its covariance adds the jitter measured
+// by integrating the specific force about its mean over the newest window, and the tilt's adds the
+// mean's error from the measured spread (vibration), so that P0 covers a hand-held or hovering
+// start that passes the stillness test. The accelerometer bias
 // cannot be separated from tilt at rest and is set to zero (its uncertainty is in the suggested
 // covariance); velocity and position are zero.
 #pragma once
@@ -49,6 +54,7 @@ struct StaticInitResult {
   double still_s = 0.0;          // length of the still stretch used
   double gyro_std_radps = 0.0;   // stillness statistics of the newest window
   double accel_norm_std_mps2 = 0.0;
+  double velocity_jitter_mps = 0.0;  // RMS velocity about its mean over the newest window (in σ_v)
 };
 
 // Estimate from samples that are all taken as one still stretch (checked window by window).

@@ -12,9 +12,16 @@ constexpr const char* kWhere = "synthesizeImu";
 
 Status checkConfig(const ImuSynthConfig& c) {
   const ImuNoise& n = c.noise;
-  const double values[] = {c.rate_hz,          c.noise_scale,         n.gyro_noise_density,
-                           n.gyro_random_walk, n.accel_noise_density, n.accel_random_walk,
-                           c.initial_b_g_std,  c.initial_b_a_std};
+  const double values[] = {c.rate_hz,
+                           c.noise_scale,
+                           n.gyro_noise_density,
+                           n.gyro_random_walk,
+                           n.accel_noise_density,
+                           n.accel_random_walk,
+                           c.initial_b_g_std,
+                           c.initial_b_a_std,
+                           c.vibration.accel_rms_mps2,
+                           c.vibration.gyro_rms_radps};
   for (double v : values) {
     if (!std::isfinite(v) || v < 0.0) {
       return makeError(kWhere, "IMU configuration has a negative or non-finite value (" +
@@ -50,6 +57,44 @@ GroundTruthState groundTruthRow(const Trajectory& traj, TimeNs t_ns, const Eigen
   return gt;
 }
 
+// Three sinusoids per axis and sensor; a sinusoid of amplitude A has RMS A/√2, three independent
+// ones of equal amplitude A·√(3/2): A = rms·√(2/3).
+class Vibration {
+ public:
+  Vibration(const ImuVibration& v, std::uint64_t seed)
+      : on_(v.accel_rms_mps2 > 0 || v.gyro_rms_radps > 0) {
+    std::mt19937_64 rng(seed ^ 0x5EED0F7A1B2C3D4Eull);
+    std::uniform_real_distribution<double> freq(40.0, 95.0), phase(0.0, 6.283185307179586);
+    const double a = v.accel_rms_mps2 * std::sqrt(2.0 / 3.0),
+                 g = v.gyro_rms_radps * std::sqrt(2.0 / 3.0);
+    for (int s = 0; s < 2; ++s) {
+      for (int axis = 0; axis < 3; ++axis) {
+        for (int k = 0; k < 3; ++k) {
+          const double f = freq(rng);
+          const double ph = phase(rng);
+          waves_[s][axis][k] = {s == 0 ? g : a, 6.283185307179586 * f, ph};
+        }
+      }
+    }
+  }
+  bool on() const { return on_; }
+  void add(double t_s, ImuSample* m) const {
+    for (int axis = 0; axis < 3; ++axis) {
+      for (const Wave& w : waves_[0][axis])
+        m->w_radps(axis) += w.amp * std::sin(w.omega * t_s + w.phase);
+      for (const Wave& w : waves_[1][axis])
+        m->a_mps2(axis) += w.amp * std::sin(w.omega * t_s + w.phase);
+    }
+  }
+
+ private:
+  struct Wave {
+    double amp = 0.0, omega = 0.0, phase = 0.0;
+  };
+  bool on_;
+  Wave waves_[2][3][3];  // [gyro, accel][axis][wave]
+};
+
 }  // namespace
 
 ImuSample idealImu(const KinematicState& state, const Eigen::Vector3d& gravity_G) {
@@ -83,6 +128,7 @@ Expected<SynthesizedImu> synthesizeImu(const Trajectory& traj, TimeNs t0_ns, Tim
   Eigen::Vector3d b_g = config.initial_b_g + config.initial_b_g_std * normal3(rng, n01);
   Eigen::Vector3d b_a = config.initial_b_a + config.initial_b_a_std * normal3(rng, n01);
 
+  const Vibration vib(config.vibration, config.seed);
   const size_t n = static_cast<size_t>((t1_ns - t0_ns) / period_ns) + 1;
   SynthesizedImu out;
   out.imu.reserve(n);
@@ -95,6 +141,7 @@ Expected<SynthesizedImu> synthesizeImu(const Trajectory& traj, TimeNs t0_ns, Tim
     const Eigen::Vector3d n_a = normal3(rng, n01);
     m.w_radps += b_g + sigma_g * n_g;
     m.a_mps2 += b_a + sigma_a * n_a;
+    if (vib.on()) vib.add(nsToSec(t_ns - t0_ns), &m);
     out.imu.push_back(m);
     out.b_g.push_back(b_g);
     out.b_a.push_back(b_a);

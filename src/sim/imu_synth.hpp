@@ -19,6 +19,15 @@
 
 namespace dsvio::sim {
 
+// Airframe vibration (propellers, motors) on top of the white noise: per axis a sum of three
+// sinusoids at seeded frequencies in [40, 95] Hz (blade-pass harmonics, below the 100 Hz Nyquist of
+// a 200 Hz IMU) with seeded phases, scaled to the given RMS. Zero-mean over a few cycles, so block
+// averages remove it, but sample for sample it is far above the datasheet noise.
+struct ImuVibration {
+  double accel_rms_mps2 = 0.0;  // per axis
+  double gyro_rms_radps = 0.0;  // per axis
+};
+
 struct ImuSynthConfig {
   double rate_hz = 200.0;    // sample period rounded to whole ns (200 Hz: exactly 5 ms)
   ImuNoise noise;            // EuRoC datasheet (Kalibr) densities by default
@@ -29,6 +38,7 @@ struct ImuSynthConfig {
   Eigen::Vector3d initial_b_a = Eigen::Vector3d::Zero();  // [m/s²]
   double initial_b_g_std = 0.0;                           // [rad/s]
   double initial_b_a_std = 0.0;                           // [m/s²]
+  ImuVibration vibration;  // none by default; drawn from its own stream (noise draws unchanged)
   std::uint64_t seed = 0;
 };
 

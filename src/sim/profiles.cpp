@@ -179,6 +179,70 @@ std::function<Pose(double)> staticStartMotion(std::uint64_t seed) {
   };
 }
 
+// A hand holding a rig "still": slow drift and physiological sway of a few mm (speeds 5-10 mm/s)
+// and small rotations (~0.3°, rates ~0.01-0.02 rad/s), below 2.5 Hz (the simulator's 0.1 s
+// spline knots keep up to there; faster tremor is sub-millimetre and left out).
+Motion handJitter(WaveMaker& wm) {
+  Motion j;
+  for (Waves* axis : {&j.x, &j.y, &j.z})
+    *axis = wm.make({{0.0020, 1.3}, {0.0006, 4.9}, {0.0002, 14.0}});
+  for (Waves* axis : {&j.yaw, &j.pitch, &j.roll}) *axis = wm.make({{0.004, 1.1}, {0.0012, 6.0}});
+  return j;
+}
+
+// Pose `b` moved by the small motion `j` at time t (translation and a rotation about G's axes).
+Pose perturbed(const Pose& b, const Motion& j, double t) {
+  const Eigen::Quaterniond dq(Eigen::AngleAxisd(value(j.yaw, t), Eigen::Vector3d::UnitZ()) *
+                              Eigen::AngleAxisd(value(j.pitch, t), Eigen::Vector3d::UnitY()) *
+                              Eigen::AngleAxisd(value(j.roll, t), Eigen::Vector3d::UnitX()));
+  Pose out;
+  out.p_IinG = b.p_IinG + Eigen::Vector3d(value(j.x, t), value(j.y, t), value(j.z, t));
+  out.q_ItoG = (dq * b.q_ItoG).normalized();
+  return out;
+}
+
+// Held still by hand for kHandheldStillHoldS, then walking (handheld) with its clock eased in
+// over 2 s; the hand's jitter stays on throughout.
+std::function<Pose(double)> handheldStillMotion(std::uint64_t seed) {
+  WaveMaker wm(seed ^ 0xA5A5A5A5ull);
+  const Motion jitter = handJitter(wm);
+  const auto walk = handheldMotion(seed);
+  const double t_hold = kHandheldStillHoldS, ramp_s = 2.0;
+  return [=](double t) { return perturbed(walk(easeInTime(t, t_hold, ramp_s)), jitter, t); };
+}
+
+// A MAV holding position at 1.5 m: slow position wander of ±2-3 cm (0.2-1 Hz, up to ~5 cm/s),
+// attitude corrections of ±1° (0.5-2 Hz) and a slow yaw hold; the propellers shake the IMU.
+Motion hoverMotion(std::uint64_t seed) {
+  WaveMaker wm(seed);
+  Motion m;
+  m.centre = Eigen::Vector3d(0.0, 0.0, 1.5);
+  m.x = wm.make({{0.020, 1.3}, {0.006, 4.5}});
+  m.y = wm.make({{0.020, 1.6}, {0.006, 5.0}});
+  m.z = wm.make({{0.010, 2.1}, {0.003, 6.3}});
+  m.yaw0 = wm.uniform(-3.14159, 3.14159);
+  m.yaw = wm.make({{0.02, 0.6}});
+  m.pitch = wm.make({{0.012, 3.1}, {0.005, 9.0}});
+  m.roll = wm.make({{0.012, 3.5}, {0.005, 10.0}});
+  return m;
+}
+
+// Turning in place (a hand-held rig swept around, a robot spinning on the spot): yaw at 1.2-2
+// rad/s from the first sample, small nods, and the hand's few-centimetre wander.
+Motion rotateMotion(std::uint64_t seed) {
+  WaveMaker wm(seed);
+  Motion m;
+  m.centre = Eigen::Vector3d(0.0, 0.0, 1.4);
+  m.x = wm.make({{0.015, 1.7}, {0.005, 5.0}});
+  m.y = wm.make({{0.015, 1.9}, {0.005, 5.5}});
+  m.z = wm.make({{0.010, 2.3}});
+  m.yaw0 = wm.uniform(-3.14159, 3.14159);
+  m.yaw = wm.make({{0.25, 1.2}});  // plus the steady turn below
+  m.pitch = wm.make({{0.10, 1.4}, {0.02, 5.0}});
+  m.roll = wm.make({{0.05, 1.1}});
+  return m;
+}
+
 std::vector<StampedPose> sample(double duration_s, const std::function<Pose(double)>& motion) {
   const TimeNs step_ns = static_cast<TimeNs>(std::llround(1e9 / kProfileRateHz));
   const long n = std::lround(duration_s * kProfileRateHz) + 1;
@@ -201,6 +265,15 @@ const std::vector<ProfileInfo>& profileInfos() {
       {"handheld", "walking ~1 m/s around a 5.6x3.8 m ellipse, step bobbing, looking around", 1.6,
        4.0, 2.0},
       {"aggressive", "fast flight up to 3 rad/s and 10 m/s^2 in an 8x6x3 m room", 6.0, 10.0, 3.0},
+      {"handheld-still",
+       "held still by hand for 5 s (5-10 mm/s jitter, ~0.3 deg wobble), then walks like handheld",
+       1.6, 4.0, 2.0},
+      {"hover",
+       "a MAV holding position: +-2-3 cm wander, +-1 deg attitude corrections, propeller "
+       "vibration on the IMU (0.3 m/s^2, 0.015 rad/s RMS per axis)",
+       0.15, 0.5, 0.3, 0.3, 0.015},
+      {"rotate", "turning in place at 1.2-2 rad/s with small nods and a few cm of wander", 0.15,
+       0.5, 2.3},
   };
   return kInfos;
 }
@@ -223,6 +296,20 @@ Expected<std::vector<StampedPose>> makeProfile(const std::string& name, double d
     return sample(duration_s, [&m](double t) { return m.at(t); });
   }
   if (name == "handheld") return sample(duration_s, handheldMotion(seed));
+  if (name == "handheld-still") return sample(duration_s, handheldStillMotion(seed));
+  if (name == "hover") {
+    const Motion m = hoverMotion(seed);
+    return sample(duration_s, [&m](double t) { return m.at(t); });
+  }
+  if (name == "rotate") {
+    const Motion m = rotateMotion(seed);
+    constexpr double kTurnRadps = 1.6;
+    return sample(duration_s, [&m](double t) {
+      Motion turned = m;
+      turned.yaw0 += kTurnRadps * t;
+      return turned.at(t);
+    });
+  }
   if (name == "aggressive") {
     const Motion m = aggressiveMotion(seed);
     return sample(duration_s, [&m](double t) { return m.at(t); });

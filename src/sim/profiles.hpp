@@ -25,6 +25,9 @@ struct ProfileInfo {
   double max_speed_mps = 0.0;
   double max_accel_mps2 = 0.0;  // kinematic acceleration, without gravity
   double max_rate_radps = 0.0;
+  // Airframe vibration the platform puts on its IMU (sim::ImuVibration; 0: none).
+  double imu_vibration_accel_mps2 = 0.0;
+  double imu_vibration_gyro_radps = 0.0;
 };
 
 // All built-in profiles, in a fixed order (for the CLI's help).
@@ -35,6 +38,8 @@ std::vector<std::string> profileNames();
 // a spline with knots <= 0.125 s apart is exactly still for the first 2 s.
 constexpr double kStaticStartHoldS = 2.5;
 constexpr double kProfileRateHz = 200.0;
+// Seconds the handheld-still profile is held by hand (jitter only) before it eases into a walk.
+constexpr double kHandheldStillHoldS = 5.0;
 
 // Poses at 200 Hz over [0, duration_s] (t_ns = k · 5 ms). Errors on an unknown name or a
 // duration that is not finite or outside [1 s, 24 h].

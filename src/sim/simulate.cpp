@@ -65,6 +65,18 @@ std::string formatNotes(const SimConfig& c, const SimSummary& s, const StereoRig
   return buf;
 }
 
+// The airframe vibration of a built-in profile's platform, scaled like the other IMU noise.
+ImuVibration profileVibration(const SimConfig& c) {
+  ImuVibration v;
+  if (!c.trajectory_file.empty()) return v;
+  for (const ProfileInfo& info : profileInfos()) {
+    if (info.name != c.profile) continue;
+    v.accel_rms_mps2 = info.imu_vibration_accel_mps2 * c.imu_noise_scale;
+    v.gyro_rms_radps = info.imu_vibration_gyro_radps * c.imu_noise_scale;
+  }
+  return v;
+}
+
 // Poses to fit: the file's, or the profile's (long enough for start + duration), with profile
 // times moved to an EuRoC-like epoch.
 Expected<std::vector<StampedPose>> loadPoses(const SimConfig& c) {
@@ -176,6 +188,7 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
   imu_cfg.initial_b_g_std = c.initial_gyro_bias_std * c.imu_noise_scale;
   imu_cfg.initial_b_a_std = c.initial_accel_bias_std * c.imu_noise_scale;
   imu_cfg.seed = hashMix(c.seed ^ 0x1B873593ull);
+  imu_cfg.vibration = profileVibration(c);
   auto imu = synthesizeImu(traj, t0, t_end - imu_period, imu_cfg);
   if (!imu) return makeError(where, imu.message());
   const std::vector<GroundTruthState> truth = groundTruthAtImu(traj, *imu);

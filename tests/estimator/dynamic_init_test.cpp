@@ -1,7 +1,7 @@
 // The motion initializer against the simulated world's ground truth: preintegration against the
 // exact trajectory and finite differences, stereo relative poses against the true motion, and the
 // whole initializer on moving starts (gravity direction within 1°, velocity within 0.05 m/s), at
-// rest (refuses: a still start is the static initializer's) and for determinism.
+// rest (it starts there too, inside its covariance) and for determinism.
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
@@ -192,9 +192,38 @@ TEST(DynamicInitializer, RecoversGravityAndVelocityOnMovingStarts) {
   }
 }
 
-// NEES of the yaw-free parts of the result against the suggested covariance, over seeds: the
-// gravity direction in I (2 dof) and the velocity in I (3 dof). An honest P0 gives a mean near the
-// dof; an overconfident one, far above (the pipeline's consistency starts here).
+// NEES of the yaw-free parts of a result against its suggested covariance: the gravity direction
+// in I (2 dof) and the velocity in I (3 dof).
+struct Nees {
+  double tilt = 0.0, velocity = 0.0;
+};
+
+Nees yawFreeNees(const SimData& sim, const DynamicInitResult& r) {
+  const auto& x = sim.imu_truth[imuIndex(sim, r.t_ns)];
+  const Eigen::Matrix3d R = jplToRot(r.q_GtoI);
+  const Eigen::Vector3d down = R * -Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d d = x.R_ItoG.transpose() * -Eigen::Vector3d::UnitZ() - down;
+  // R_true = (I - [δθ]×) R̂: the down vector moves by down × δθ, the velocity in I by
+  // R̂ δv + [v̂_I]× δθ.
+  const Eigen::Matrix3d Ptt = r.P0.block<3, 3>(kOffTheta, kOffTheta);
+  const Eigen::Matrix3d Cd = skew(down) * Ptt * skew(down).transpose();
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(Cd, Eigen::ComputeFullU);
+  const Eigen::Matrix<double, 3, 2> U = svd.matrixU().leftCols<2>();
+  Nees n;
+  n.tilt = (U.transpose() * d).dot((U.transpose() * Cd * U).inverse() * (U.transpose() * d));
+  const Eigen::Vector3d v_I = R * r.v_IinG;
+  Eigen::Matrix<double, 3, 6> Jv;
+  Jv << skew(v_I), R;  // in [δθ, δv]
+  Eigen::Matrix<double, 6, 6> Ptv;
+  Ptv << Ptt, r.P0.block<3, 3>(kOffTheta, kOffV), r.P0.block<3, 3>(kOffV, kOffTheta),
+      r.P0.block<3, 3>(kOffV, kOffV);
+  const Eigen::Vector3d dv = x.R_ItoG.transpose() * x.v_IinG - v_I;
+  n.velocity = dv.dot((Jv * Ptv * Jv.transpose()).inverse() * dv);
+  return n;
+}
+
+// Over seeds: an honest P0 gives a mean near the dof; an overconfident one, far above (the
+// pipeline's consistency starts here).
 TEST(DynamicInitializer, SuggestedCovarianceIsNotOverconfident) {
   const int runs = 24;
   double nees_tilt = 0.0, nees_v = 0.0;
@@ -202,29 +231,10 @@ TEST(DynamicInitializer, SuggestedCovarianceIsNotOverconfident) {
     const SimData sim = test::simulate(shortSim(1.5, 0.6 + 0.05 * i, 100 + i));
     const InitOutcome o = runInitializer(sim, DynamicInitConfig());
     ASSERT_TRUE(o.result.isOk()) << o.result.message();
-    const DynamicInitResult& r = *o.result;
-    const auto& x = sim.imu_truth[imuIndex(sim, r.t_ns)];
-    const Eigen::Matrix3d R = jplToRot(r.q_GtoI);
-    const Eigen::Vector3d down = R * -Eigen::Vector3d::UnitZ();
-    const Eigen::Vector3d d = x.R_ItoG.transpose() * -Eigen::Vector3d::UnitZ() - down;
-    // R_true = (I - [δθ]×) R̂: the down vector moves by down × δθ, the velocity in I by
-    // R̂ δv + [v̂_I]× δθ.
-    const Eigen::Matrix3d Ptt = r.P0.block<3, 3>(kOffTheta, kOffTheta);
-    const Eigen::Matrix3d Cd = skew(down) * Ptt * skew(down).transpose();
-    Eigen::JacobiSVD<Eigen::Matrix3d> svd(Cd, Eigen::ComputeFullU);
-    const Eigen::Matrix<double, 3, 2> U = svd.matrixU().leftCols<2>();
-    nees_tilt += (U.transpose() * d).dot((U.transpose() * Cd * U).inverse() * (U.transpose() * d));
-    const Eigen::Vector3d v_I = R * r.v_IinG;
-    Eigen::Matrix<double, 3, 6> Jv;
-    Jv << skew(v_I), R;  // in [δθ, δv]
-    Eigen::Matrix<double, 6, 6> Ptv;
-    Ptv << Ptt, r.P0.block<3, 3>(kOffTheta, kOffV), r.P0.block<3, 3>(kOffV, kOffTheta),
-        r.P0.block<3, 3>(kOffV, kOffV);
-    const Eigen::Vector3d dv = x.R_ItoG.transpose() * x.v_IinG - v_I;
-    nees_v += dv.dot((Jv * Ptv * Jv.transpose()).inverse() * dv);
+    const Nees n = yawFreeNees(sim, *o.result);
+    nees_tilt += n.tilt / runs;
+    nees_v += n.velocity / runs;
   }
-  nees_tilt /= runs;
-  nees_v /= runs;
   std::printf(
       "mean NEES over %d moving starts: gravity direction %.2f (2 dof), velocity %.2f "
       "(3 dof)\n",
@@ -234,11 +244,31 @@ TEST(DynamicInitializer, SuggestedCovarianceIsNotOverconfident) {
   EXPECT_LT(nees_v, 4.06);
 }
 
-TEST(DynamicInitializer, RefusesAtRest) {
-  const SimData sim = test::simulate(shortSim(2.0, 0.0, 21));
-  const InitOutcome o = runInitializer(sim, DynamicInitConfig());
-  ASSERT_FALSE(o.result.isOk());
-  EXPECT_NE(o.result.message().find("too little motion"), std::string::npos) << o.result.message();
+// At rest too (issue 13: a still or nearly still start must not wait for motion): stereo gives
+// the camera positions, so velocity and gravity are observable; tilt and accelerometer bias trade
+// off, which the bias prior bounds and the covariance states. Within 1 s, honest over seeds.
+TEST(DynamicInitializer, StartsAtRestInsideItsCovariance) {
+  const int runs = 12;
+  double nees_tilt = 0.0, nees_v = 0.0;
+  for (int i = 0; i < runs; ++i) {
+    const SimData sim = test::simulate(shortSim(1.5, 0.0, 21 + i));
+    const InitOutcome o = runInitializer(sim, DynamicInitConfig());
+    ASSERT_TRUE(o.result.isOk()) << o.result.message();
+    EXPECT_LE(o.seconds_used, 1.0 + 1e-6);
+    EXPECT_LT(o.gravity_error_deg, 1.0);
+    EXPECT_LT(o.velocity_error_mps, 0.05);
+    EXPECT_LT(o.gyro_bias_error, 0.002);
+    const Nees n = yawFreeNees(sim, *o.result);
+    nees_tilt += n.tilt / runs;
+    nees_v += n.velocity / runs;
+  }
+  std::printf(
+      "mean NEES over %d starts at rest: gravity direction %.2f (2 dof), velocity %.2f "
+      "(3 dof)\n",
+      runs, nees_tilt, nees_v);
+  // Upper ends of the 95 % bands of the mean of 12 χ² samples (χ²(24)/12, χ²(36)/12).
+  EXPECT_LT(nees_tilt, 3.27);
+  EXPECT_LT(nees_v, 4.53);
 }
 
 TEST(DynamicInitializer, AFrameWithoutFeaturesRestartsTheWindowAndBadImuIsRefused) {

@@ -4,10 +4,12 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 
 #include "common/test_data.hpp"
+#include "core/rotation.hpp"
 #include "sim_world.hpp"
 
 namespace dsvio::estimator {
@@ -142,6 +144,91 @@ TEST(StaticInitializer, RejectsBadSamples) {
   EXPECT_FALSE(init.tryInitialize().isOk());
 }
 
+// A hand holding the IMU "still" at R0: position sway of a few mm (speeds ~5-10 mm/s) and a
+// ~0.3° wobble, as sums of sinusoids with seeded phases; exact specific force, body rate to first
+// order in the (small) wobble, EuRoC white noise. *v_end and *R_end: the truth at the last sample.
+std::vector<ImuSample> jitterSamples(double seconds, const Eigen::Matrix3d& R0, std::uint64_t seed,
+                                     Eigen::Vector3d* v_end, Eigen::Matrix3d* R_end) {
+  const ImuNoise n;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> phase(0.0, 2 * M_PI);
+  struct Wave {
+    double amp, omega, phase;
+  };
+  std::vector<Wave> pos[3], ang[3];
+  for (int a = 0; a < 3; ++a) {
+    pos[a] = {{0.002, 1.3, phase(rng)}, {0.0006, 4.9, phase(rng)}, {0.0002, 14.0, phase(rng)}};
+    ang[a] = {{0.004, 1.1, phase(rng)}, {0.0012, 6.0, phase(rng)}};
+  }
+  const auto eval = [](const std::vector<Wave>& ws, double t, int d) {
+    double s = 0.0;
+    for (const Wave& w : ws) {
+      const double x = w.omega * t + w.phase;
+      s += d == 0   ? w.amp * std::sin(x)
+           : d == 1 ? w.amp * w.omega * std::cos(x)
+                    : -w.amp * w.omega * w.omega * std::sin(x);
+    }
+    return s;
+  };
+  const double dt = 0.005;
+  std::vector<ImuSample> out;
+  for (int k = 0; k < static_cast<int>(seconds / dt); ++k) {
+    const double t = k * dt;
+    Eigen::Vector3d th, dth, acc, vel;
+    for (int a = 0; a < 3; ++a) {
+      th(a) = eval(ang[a], t, 0);
+      dth(a) = eval(ang[a], t, 1);
+      vel(a) = eval(pos[a], t, 1);
+      acc(a) = eval(pos[a], t, 2);
+    }
+    const Eigen::Matrix3d R_ItoG = expSO3(th) * R0;
+    ImuSample s;
+    s.t_ns = static_cast<TimeNs>(k) * 5'000'000;
+    s.w_radps = R_ItoG.transpose() * dth +
+                n.gyro_noise_density / std::sqrt(dt) * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    s.a_mps2 = R_ItoG.transpose() * (acc + Eigen::Vector3d(0, 0, 9.81)) +
+               n.accel_noise_density / std::sqrt(dt) * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    out.push_back(s);
+    *v_end = vel;
+    *R_end = R_ItoG;
+  }
+  return out;
+}
+
+// Issue 13: nearly still is not still. A hand-held start passes the IMU stillness test; the
+// zero velocity and the mean-force tilt are then wrong by the jitter, and P0 must say so: the
+// tilt at the newest sample (the wobble turned out by the gyro) and the velocity inside P0 over
+// seeds (mean NEES of the velocity, 3 dof, inside its band; no tilt error beyond 3σ).
+TEST(StaticInitializer, HandJitterIsCoveredByTheSuggestedCovariance) {
+  const Eigen::Matrix3d R0 = eurocLikeAttitude();
+  const int runs = 16;
+  double nees_v = 0.0, worst_tilt_ratio = 0.0, worst_tilt_deg = 0.0;
+  for (int i = 0; i < runs; ++i) {
+    Eigen::Vector3d v_true;
+    Eigen::Matrix3d R_true;
+    const auto samples = jitterSamples(1.5, R0, 70 + i, &v_true, &R_true);
+    const auto r = staticInitialize(samples, {});
+    ASSERT_TRUE(r.isOk()) << r.message();
+    const double tilt = tiltErrorRad(r->q_GtoI, rotToJpl(R_true.transpose()));
+    const Eigen::Vector3d up = upInI(r->q_GtoI);
+    const Eigen::Matrix3d Ptt = r->P0.topLeftCorner<3, 3>();
+    const double tilt_sigma = std::sqrt((Ptt.trace() - up.dot(Ptt * up)) / 2.0);  // per axis
+    worst_tilt_ratio = std::max(worst_tilt_ratio, tilt / tilt_sigma);
+    worst_tilt_deg = std::max(worst_tilt_deg, tilt / kDeg);
+    const Eigen::Matrix3d Pv = r->P0.block<3, 3>(kOffV, kOffV);
+    nees_v += v_true.dot(Pv.inverse() * v_true) / runs;  // the estimate is zero
+    EXPECT_GT(r->velocity_jitter_mps, 0.002);
+  }
+  std::printf(
+      "hand jitter, %d seeds: worst tilt %.3f deg (%.2f σ), mean velocity NEES %.2f (3 dof)\n",
+      runs, worst_tilt_deg, worst_tilt_ratio, nees_v);
+  EXPECT_LT(worst_tilt_ratio, 3.0);
+  EXPECT_LT(worst_tilt_deg, 0.5);
+  // Upper end of the 95 % band of the mean of 16 χ²(3) samples (χ²(48)/16).
+  EXPECT_LT(nees_v, 4.26);
+}
+
 // The real EuRoC clips: V1_01 starts still (with propeller vibration), MH_01 moves from the start.
 std::vector<ImuSample> readEurocImu(const std::filesystem::path& dir) {
   std::vector<ImuSample> out;
@@ -186,6 +273,66 @@ TEST(StaticInitializer, RealEurocStillAndMovingStarts) {
     ASSERT_TRUE(init.addImu(s).isOk());
     EXPECT_FALSE(init.tryInitialize().isOk()) << "at " << formatNsAsSeconds(s.t_ns);
     if (init.tryInitialize().isOk()) break;
+  }
+}
+
+// Issue 13: the real IMU streams of whole EuRoC sequences (../shared/data/euroc_sensors) start
+// on the ground: V2_01 with the motors running (accelerometer vibration ~0.2 m/s² per sample),
+// V1_03 quiet, then spinning up at ~3 s. The static initializer starts within 1 s of data in both
+// phases, with the ground truth's tilt (it starts 1.3-1.8 s into the IMU; the MAV is still until
+// take-off) inside 3σ of the tilt it claims (the accelerometer bias, 0.1-0.2 m/s² perpendicular
+// to gravity on these units, dominates).
+TEST(StaticInitializer, RealImuGroundStartsOfWholeEurocSequences) {
+  const auto shared = dsvio::test::sharedDataDir();
+  if (!shared || !std::filesystem::exists(*shared / "euroc_sensors")) {
+    GTEST_SKIP() << "../shared/data/euroc_sensors not available";
+  }
+  struct Case {
+    const char* seq;
+    double from_s;  // into the IMU stream
+  };
+  for (const Case c :
+       {Case{"V2_01_easy", 0.0}, Case{"V1_03_difficult", 0.0}, Case{"V1_03_difficult", 4.0}}) {
+    SCOPED_TRACE(std::string(c.seq) + " from " + std::to_string(c.from_s) + " s");
+    const std::filesystem::path dir = *shared / "euroc_sensors" / c.seq;
+    const auto imu = readEurocImu(dir);
+    ASSERT_GT(imu.size(), 2000u);
+    std::ifstream gt(dir / "mav0" / "state_groundtruth_estimate0" / "data.csv");
+    std::string line;
+    std::getline(gt, line);
+    std::getline(gt, line);
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream ss(line);
+    double t, px, py, pz, qw, qx, qy, qz, vx, vy, vz;
+    ss >> t >> px >> py >> pz >> qw >> qx >> qy >> qz >> vx >> vy >> vz;
+    ASSERT_LT(Eigen::Vector3d(vx, vy, vz).norm(), 0.05);  // on the ground
+    const Eigen::Matrix3d R_ItoG =
+        Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+    StaticInitializer init({});
+    const TimeNs t0 = imu.front().t_ns + static_cast<TimeNs>(c.from_s * 1e9);
+    std::optional<StaticInitResult> r;
+    for (const ImuSample& s : imu) {
+      if (s.t_ns < t0) continue;
+      ASSERT_TRUE(init.addImu(s).isOk());
+      const auto got = init.tryInitialize();
+      if (got.isOk()) {
+        r = *got;
+        break;
+      }
+      ASSERT_LT(nsToSec(s.t_ns - t0), 1.5) << got.message();
+    }
+    ASSERT_TRUE(r.has_value());
+    const double t_init = nsToSec(r->t_ns - t0);
+    const double tilt = tiltErrorRad(r->q_GtoI, rotToJpl(R_ItoG.transpose()));
+    const Eigen::Vector3d up = upInI(r->q_GtoI);
+    const Eigen::Matrix3d Ptt = r->P0.topLeftCorner<3, 3>();
+    const double tilt_sigma = std::sqrt((Ptt.trace() - up.dot(Ptt * up)) / 2.0);
+    std::printf(
+        "%s from %.1f s: static after %.2f s, tilt error %.3f deg (σ %.3f deg per axis), "
+        "velocity jitter %.4f m/s\n",
+        c.seq, c.from_s, t_init, tilt / kDeg, tilt_sigma / kDeg, r->velocity_jitter_mps);
+    EXPECT_LE(t_init, 1.0 + 1e-6);
+    EXPECT_LT(tilt, 3.0 * tilt_sigma);
   }
 }
 

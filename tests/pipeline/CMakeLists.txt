@@ -11,6 +11,11 @@ dsvio_test(dynamic_init_pipeline_test
   SOURCES dynamic_init_pipeline_test.cpp dataset_runner.cpp
   DEPS dsvio_pipeline dsvio_sim dsvio_eval dsvio_io)
 
+# Every kind of start (issue 13): still, hand-held, hover, moving, turning in place.
+dsvio_test(start_kinds_test
+  SOURCES start_kinds_test.cpp dataset_runner.cpp
+  DEPS dsvio_pipeline dsvio_sim dsvio_eval dsvio_io)
+
 # DS-VIO couplings on the estimator's synthetic world (tests/estimator/sim_world, sim_runner).
 dsvio_test(attitude_coupling_test
   SOURCES attitude_coupling_test.cpp ${PROJECT_SOURCE_DIR}/tests/estimator/sim_runner.cpp

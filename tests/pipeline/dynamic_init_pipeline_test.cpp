@@ -1,6 +1,7 @@
 // Initialization in motion through the whole pipeline: rendered sequences (a moving start, where
 // `auto` must choose dynamic and recover gravity and velocity; a still start, where `auto` must
-// choose static) and the real MH_01_easy_0to10s, which moves from its first sample.
+// choose static and `dynamic` alone starts too) and the real MH_01_easy_0to10s, which moves from
+// its first sample.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -105,13 +106,17 @@ TEST(DynamicInitPipeline, AutoPicksStaticOnAStillStart) {
   EXPECT_EQ(o->init, InitMode::kStatic) << run->stats.last_init_message;
   // During the still hold (2.5 s): the static initializer needs 1 s of it.
   EXPECT_LT(nsToSec(o->t_ns - *run->stats.first_frame_ns), 2.5);
-  // And `dynamic` alone refuses the still part, starting only once the rig moves.
+  // And `dynamic` alone starts during the still part too (issue 13: it no longer waits for
+  // motion; stereo gives the velocity at rest), within 1 s, at rest.
   const auto dyn = test::runOnDataset(*seq, config(InitMode::kDynamic));
   ASSERT_TRUE(dyn.isOk()) << dyn.message();
   const OdometryOutput* d = firstInitialized(*dyn);
-  if (d != nullptr) {
-    EXPECT_GT(nsToSec(d->t_ns - *dyn->stats.first_frame_ns), 2.5);
-  }
+  ASSERT_NE(d, nullptr) << dyn->stats.last_init_message;
+  EXPECT_LE(nsToSec(d->t_ns - *dyn->stats.first_frame_ns), 1.0 + 1e-6);
+  const auto e = initError(*seq, *d);
+  ASSERT_TRUE(e.isOk()) << e.message();
+  EXPECT_LT(e->tilt_deg, 1.0 + e->bias_tilt_deg);
+  EXPECT_LT(e->velocity_mps, 0.01);
 }
 
 TEST(DynamicInitPipeline, RealMh01StartsInMotion) {
@@ -147,18 +152,31 @@ TEST(DynamicInitPipeline, RealMh01StartsInMotion) {
   EXPECT_LE(ev->report.ate_rmse_m, 0.006);
 }
 
-TEST(DynamicInitPipeline, RealV101StillStartAutoPicksStaticAndDynamicRefuses) {
+TEST(DynamicInitPipeline, RealV101StillStartAutoPicksStaticAndDynamicStartsToo) {
   DSVIO_REQUIRE_EUROC(dir, "V1_01_easy_2s5");
   const auto run = test::runOnDataset(dir, config(InitMode::kAuto));
   ASSERT_TRUE(run.isOk()) << run.message();
   const OdometryOutput* o = firstInitialized(*run);
   ASSERT_NE(o, nullptr) << run->stats.last_init_message;
   EXPECT_EQ(o->init, InitMode::kStatic) << run->stats.last_init_message;
+  EXPECT_LE(nsToSec(o->t_ns - *run->stats.first_frame_ns), 1.0 + 1e-6);
+  // `dynamic` alone used to refuse a still start ("too little motion"); since issue 13 it starts
+  // there too (rest is a motion like any other for a stereo rig), with the tilt of the ground
+  // truth and zero velocity.
   const auto dyn = test::runOnDataset(dir, config(InitMode::kDynamic));
   ASSERT_TRUE(dyn.isOk()) << dyn.message();
-  EXPECT_FALSE(dyn->stats.initialized_at_ns.has_value());
-  EXPECT_NE(dyn->stats.last_init_message.find("too little motion"), std::string::npos)
-      << dyn->stats.last_init_message;
+  const OdometryOutput* d = firstInitialized(*dyn);
+  ASSERT_NE(d, nullptr) << dyn->stats.last_init_message;
+  const double t_dyn = nsToSec(d->t_ns - *dyn->stats.first_frame_ns);
+  const auto e = initError(dir, *d);
+  ASSERT_TRUE(e.isOk()) << e.message();
+  std::printf(
+      "V1_01_easy_2s5 --init dynamic: after %.2f s, tilt error %.3f deg, velocity error "
+      "%.4f m/s (%s)\n",
+      t_dyn, e->tilt_deg, e->velocity_mps, dyn->stats.last_init_message.c_str());
+  EXPECT_LE(t_dyn, 1.0 + 1e-6);
+  EXPECT_LT(e->tilt_deg, 1.0);
+  EXPECT_LT(e->velocity_mps, 0.02);
 }
 
 }  // namespace
