@@ -104,8 +104,19 @@ Expected<FeatureMeasurements> StereoTracker::track(const StereoImages& images,
     const size_t before_prune = kept.size();
     kept = prune(std::move(kept), size);
     stats_.pruned = static_cast<int>(before_prune - kept.size());
-    for (Track& t : kept) {  // in id order, so the fresh ids follow it
-      if (config_.max_track_length > 0 && t.length > config_.max_track_length) {
+    // Renewal (in id order, so the fresh ids follow it, oldest first) is capped per frame: tracks
+    // born together (the first frame's, or all of them after a still spell) would otherwise all
+    // change id on one frame, and a frame with no id in common with the previous one breaks what
+    // relates consecutive frames (the motion initializer's relative poses at a still start). The
+    // cap spreads renewals evenly over max_track_length frames; tracks over the limit wait.
+    const int renew_cap =
+        config_.max_track_length > 0
+            ? static_cast<int>((kept.size() + config_.max_track_length - 1) /
+                               static_cast<size_t>(config_.max_track_length))
+            : 0;
+    for (Track& t : kept) {
+      if (config_.max_track_length > 0 && t.length > config_.max_track_length &&
+          stats_.renewed < renew_cap) {
         t.id = next_id_++;
         t.length = 1;
         ++stats_.renewed;

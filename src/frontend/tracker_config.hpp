@@ -84,7 +84,8 @@ struct TrackerConfig {
   // ---- Track lifetime ------------------------------------------------------------------------
   // A track observed in more frames continues under a fresh id (0 = never): the estimator sees
   // the old track end and a new one start at the same corner, with no detection cost. Keeps
-  // tracks about as long as the estimator's window.
+  // tracks about as long as the estimator's window. At most ceil(tracks / max_track_length) are
+  // renewed per frame (oldest first), so tracks born together do not all change id at once.
   int max_track_length = 20;
 
   bool operator==(const TrackerConfig& other) const;

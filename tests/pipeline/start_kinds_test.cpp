@@ -97,6 +97,10 @@ TEST_P(StartKinds, AutoStartsWithinOneSecondInsideItsCovariance) {
   const auto run = test::runOnDataset(*seq, config);
   ASSERT_TRUE(run.isOk()) << run.message();
   const auto f = firstState(*seq, *run);
+  if (!f.isOk()) {
+    for (const OdometryOutput& o : run->outputs) std::printf("%d ", o.features_tracked);
+    std::printf("features tracked per frame\n");
+  }
   ASSERT_TRUE(f.isOk()) << f.message();
   eval::EvalOptions options;
   options.alignment.mode = eval::AlignMode::kSe3;

@@ -205,6 +205,39 @@ TEST(ImuSynth, WhiteNoiseMatchesDiscretizedDensity) {
   EXPECT_MATRIX_NEAR(b.imu.front().w_radps - w_true, noisy.initial_b_g, 1e-15);
 }
 
+// Airframe vibration: the stated RMS per axis, zero-mean over 0.05 s blocks (what the static
+// initializer averages), from its own random stream (the noise draws are unchanged).
+TEST(ImuSynth, VibrationHasItsRmsAndAveragesOut) {
+  const Trajectory traj = profileTrajectory("static-start", 5.0);
+  ImuSynthConfig quiet = noiseFree();
+  ImuSynthConfig shaken = quiet;
+  shaken.vibration.accel_rms_mps2 = 0.3;
+  shaken.vibration.gyro_rms_radps = 0.015;
+  const TimeNs t0 = traj.startNs(), t1 = t0 + secToNs(2.0);
+  const SynthesizedImu a = synthOrDie(traj, t0, t1, quiet);
+  const SynthesizedImu b = synthOrDie(traj, t0, t1, shaken);
+  ASSERT_EQ(a.imu.size(), b.imu.size());
+  Eigen::Vector3d acc_sq = Eigen::Vector3d::Zero(), gyro_sq = Eigen::Vector3d::Zero();
+  double worst_block = 0.0;
+  Eigen::Vector3d block = Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < a.imu.size(); ++k) {
+    const Eigen::Vector3d da = b.imu[k].a_mps2 - a.imu[k].a_mps2;
+    acc_sq += da.cwiseAbs2() / static_cast<double>(a.imu.size());
+    gyro_sq +=
+        (b.imu[k].w_radps - a.imu[k].w_radps).cwiseAbs2() / static_cast<double>(a.imu.size());
+    block += da / 10.0;
+    if (k % 10 == 9) {
+      worst_block = std::max(worst_block, block.cwiseAbs().maxCoeff());
+      block.setZero();
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(std::sqrt(acc_sq(i)), 0.3, 0.06);
+    EXPECT_NEAR(std::sqrt(gyro_sq(i)), 0.015, 0.003);
+  }
+  EXPECT_LT(worst_block, 0.15);
+}
+
 TEST(ImuSynth, BiasRandomWalkVarianceGrowsLinearly) {
   // A still pose over 1000 s (10 Hz poses, 0.5 s knots), white noise off.
   std::vector<StampedPose> poses(10001);

@@ -51,7 +51,8 @@ const ProfileInfo& info(const std::string& name) {
 
 TEST(Profiles, ListsTheRequiredProfiles) {
   const std::vector<std::string> names = profileNames();
-  for (const char* required : {"static-start", "mav", "handheld", "aggressive"}) {
+  for (const char* required :
+       {"static-start", "mav", "handheld", "aggressive", "handheld-still", "hover", "rotate"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), required), names.end()) << required;
   }
   EXPECT_EQ(names.size(), profileInfos().size());
@@ -130,6 +131,50 @@ TEST(Profiles, StaticStartIsExactlyStillForTwoSeconds) {
   const Extremes e = measure(traj);
   EXPECT_GT(e.max_speed, 0.5);
   EXPECT_GT(traj.evaluate(traj.startNs() + secToNs(kStaticStartHoldS + 0.05)).v_IinG.norm(), 0.0);
+}
+
+// Issue 13's start kinds. Held by hand: jitter of 5-10 mm/s and small rates for 5 s, then a walk.
+TEST(Profiles, HandheldStillJittersThenWalks) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Trajectory traj = fitProfile("handheld-still", 12.0, seed);
+    double max_speed = 0.0, max_rate = 0.0, mean_speed = 0.0;
+    int n = 0;
+    for (TimeNs t = traj.startNs(); t <= traj.startNs() + secToNs(kHandheldStillHoldS);
+         t += 5'000'000, ++n) {
+      const KinematicState s = traj.evaluate(t);
+      max_speed = std::max(max_speed, s.v_IinG.norm());
+      max_rate = std::max(max_rate, s.w_IinI.norm());
+      mean_speed += s.v_IinG.norm();
+    }
+    mean_speed /= n;
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    EXPECT_GT(mean_speed, 0.003);
+    EXPECT_LT(mean_speed, 0.012);
+    EXPECT_LT(max_speed, 0.025);
+    EXPECT_GT(max_rate, 0.005);
+    EXPECT_LT(max_rate, 0.05);
+    EXPECT_GT(traj.evaluate(traj.startNs() + secToNs(kHandheldStillHoldS + 3.0)).v_IinG.norm(),
+              0.3);
+  }
+}
+
+// Hovering: slow wander of a few cm/s; turning in place: 1.2-2 rad/s with little translation.
+TEST(Profiles, HoverHoldsPositionAndRotateTurnsInPlace) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Extremes hover = measure(fitProfile("hover", 20.0, seed));
+    EXPECT_GT(hover.max_speed, 0.02);
+    EXPECT_LT((hover.hi - hover.lo).maxCoeff(), 0.12);
+    const Trajectory rotate = fitProfile("rotate", 20.0, seed);
+    const Extremes r = measure(rotate);
+    EXPECT_LT((r.hi - r.lo).maxCoeff(), 0.1);
+    for (TimeNs t = rotate.startNs(); t <= rotate.endNs(); t += 50'000'000) {
+      const double rate = rotate.evaluate(t).w_IinI.norm();
+      ASSERT_GT(rate, 1.1) << nsToSec(t - rotate.startNs());
+      ASSERT_LT(rate, 2.3) << nsToSec(t - rotate.startNs());
+    }
+  }
+  EXPECT_GT(info("hover").imu_vibration_accel_mps2, 0.0);
+  EXPECT_EQ(info("mav").imu_vibration_accel_mps2, 0.0);
 }
 
 TEST(Profiles, ImuIsMountedLikeEuroc) {
