@@ -152,31 +152,34 @@ TEST(DynamicInitPipeline, RealMh01StartsInMotion) {
   EXPECT_LE(ev->report.ate_rmse_m, 0.006);
 }
 
-TEST(DynamicInitPipeline, RealV101StillStartAutoPicksStaticAndDynamicStartsToo) {
+// The real V1_01 clip: the MAV on the ground, motors running. Before issue 13 `auto` picked static
+// there, but only after 2.05 s: the image-stillness veto sees 1.65 px of vibration jitter in the
+// first second (limit 1.5 px), and `dynamic` refused a still start. Now `dynamic` starts at rest
+// too, so `auto` starts at 1 s (dynamic, as the images move); `static` alone still starts later.
+TEST(DynamicInitPipeline, RealV101StillStartAutoStartsWithinOneSecond) {
   DSVIO_REQUIRE_EUROC(dir, "V1_01_easy_2s5");
   const auto run = test::runOnDataset(dir, config(InitMode::kAuto));
   ASSERT_TRUE(run.isOk()) << run.message();
   const OdometryOutput* o = firstInitialized(*run);
   ASSERT_NE(o, nullptr) << run->stats.last_init_message;
-  EXPECT_EQ(o->init, InitMode::kStatic) << run->stats.last_init_message;
-  EXPECT_LE(nsToSec(o->t_ns - *run->stats.first_frame_ns), 1.0 + 1e-6);
-  // `dynamic` alone used to refuse a still start ("too little motion"); since issue 13 it starts
-  // there too (rest is a motion like any other for a stereo rig), with the tilt of the ground
-  // truth and zero velocity.
-  const auto dyn = test::runOnDataset(dir, config(InitMode::kDynamic));
-  ASSERT_TRUE(dyn.isOk()) << dyn.message();
-  const OdometryOutput* d = firstInitialized(*dyn);
-  ASSERT_NE(d, nullptr) << dyn->stats.last_init_message;
-  const double t_dyn = nsToSec(d->t_ns - *dyn->stats.first_frame_ns);
-  const auto e = initError(dir, *d);
+  const double t_auto = nsToSec(o->t_ns - *run->stats.first_frame_ns);
+  const auto e = initError(dir, *o);
   ASSERT_TRUE(e.isOk()) << e.message();
   std::printf(
-      "V1_01_easy_2s5 --init dynamic: after %.2f s, tilt error %.3f deg, velocity error "
+      "V1_01_easy_2s5 --init auto: %s after %.2f s, tilt error %.3f deg, velocity error "
       "%.4f m/s (%s)\n",
-      t_dyn, e->tilt_deg, e->velocity_mps, dyn->stats.last_init_message.c_str());
-  EXPECT_LE(t_dyn, 1.0 + 1e-6);
+      toString(o->init).c_str(), t_auto, e->tilt_deg, e->velocity_mps,
+      run->stats.last_init_message.c_str());
+  EXPECT_LE(t_auto, 1.0 + 1e-6);
   EXPECT_LT(e->tilt_deg, 1.0);
   EXPECT_LT(e->velocity_mps, 0.02);
+  EXPECT_EQ(run->stats.resets, 0u);
+  const auto st = test::runOnDataset(dir, config(InitMode::kStatic));
+  ASSERT_TRUE(st.isOk()) << st.message();
+  const OdometryOutput* so = firstInitialized(*st);
+  ASSERT_NE(so, nullptr) << st->stats.last_init_message;
+  EXPECT_EQ(so->init, InitMode::kStatic);
+  EXPECT_LT(nsToSec(so->t_ns - *st->stats.first_frame_ns), 2.5);
 }
 
 }  // namespace
