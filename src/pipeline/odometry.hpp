@@ -9,9 +9,11 @@
 //
 // Initialization (OdometryConfig::init): `static` waits for an IMU-detected still period
 // (estimator::StaticInitializer) that the images confirm (VisualStillness: an IMU cannot tell
-// rest from constant velocity); `dynamic` starts in motion (estimator::DynamicInitializer: stereo
-// frames against IMU preintegration); `auto` takes static when a still period is detected, else
-// dynamic; `groundtruth` takes the state from the ground truth given to create() at the first frame
+// rest from constant velocity); `dynamic` starts from 1 s of stereo frames against IMU
+// preintegration at any motion, rest, a hand's jitter, a hover and turning in place included
+// (estimator::DynamicInitializer); `auto` takes static when the IMU and the images agree the rig is
+// still, else dynamic, whichever is ready first (so it starts within 1 s of data in every kind of
+// start); `groundtruth` takes the state from the ground truth given to create() at the first frame
 // inside its span. Until then frames are tracked (so features exist at the start) but give outputs
 // with initialized = false.
 //
