@@ -166,8 +166,19 @@ TEST(RunCli, RealEurocSubsets) {
   ASSERT_EQ(s.exit_code, 0) << s.err;
   const nlohmann::json k = nlohmann::json::parse(slurp(dir / "v1.json"));
   EXPECT_EQ(k.at("init").get<std::string>(), "static");
-  EXPECT_NEAR(k.at("initialized_at_s").get<double>(), 1.0, 0.2);
+  // The image-stillness veto sees 1.65 px of vibration wobble in the first second (limit 1.5 px):
+  // static alone starts at 2.05 s (it started at 1 s only while a renewal of every track's id on
+  // frame 20 hid that frame pair from the veto). `--mode dsvio` (auto) starts at 1 s (issue 13).
+  EXPECT_GT(k.at("initialized_at_s").get<double>(), 0.8);
+  EXPECT_LT(k.at("initialized_at_s").get<double>(), 2.2);
   EXPECT_EQ(k.at("resets").get<int>(), 0);
+  const CliResult a = runDsvio("run --dataset '" + v1.string() + "' --mode dsvio --json '" +
+                                   (dir / "v1_auto.json").string() + "'",
+                               "run_v1_auto");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const nlohmann::json ka = nlohmann::json::parse(slurp(dir / "v1_auto.json"));
+  EXPECT_LE(ka.at("initialized_at_s").get<double>(), 1.0 + 1e-6);
+  EXPECT_EQ(ka.at("resets").get<int>(), 0);
 }
 
 }  // namespace
