@@ -109,11 +109,10 @@ Expected<FeatureMeasurements> StereoTracker::track(const StereoImages& images,
     // change id on one frame, and a frame with no id in common with the previous one breaks what
     // relates consecutive frames (the motion initializer's relative poses at a still start). The
     // cap spreads renewals evenly over max_track_length frames; tracks over the limit wait.
-    const int renew_cap =
-        config_.max_track_length > 0
-            ? static_cast<int>((kept.size() + config_.max_track_length - 1) /
-                               static_cast<size_t>(config_.max_track_length))
-            : 0;
+    const int renew_cap = config_.max_track_length > 0
+                              ? static_cast<int>((kept.size() + config_.max_track_length - 1) /
+                                                 static_cast<size_t>(config_.max_track_length))
+                              : 0;
     for (Track& t : kept) {
       if (config_.max_track_length > 0 && t.length > config_.max_track_length &&
           stats_.renewed < renew_cap) {

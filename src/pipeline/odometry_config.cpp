@@ -115,7 +115,8 @@ void addInit(io::ConfigSchema& s, OdometryConfig* c) {
   s.add(p + "window_s", &d->window_s, "frames spanning at least this");
   s.add(p + "max_frame_gap_s", &d->max_frame_gap_s, "a longer gap restarts the window");
   s.add(p + "min_frames", &d->min_frames);
-  s.add(p + "min_travel_m", &d->min_travel_m, "less motion: refuse; 0: none (the covariance gates decide)");
+  s.add(p + "min_travel_m", &d->min_travel_m,
+        "less motion: refuse; 0: none (the covariance gates decide)");
   s.add(p + "max_gravity_error_mps2", &d->max_gravity_error_mps2, "| |g fit| - g |");
   s.add(p + "max_chi2_per_dof", &d->max_chi2_per_dof);
   s.add(p + "max_tilt_sigma_rad", &d->max_tilt_sigma_rad);

@@ -114,7 +114,9 @@ TEST_P(StartKinds, AutoStartsWithinOneSecondInsideItsCovariance) {
       run->poses.size(), run->outputs.size(), ev->report.ate_rmse_m,
       static_cast<unsigned long long>(run->stats.resets), f->message.c_str());
   EXPECT_LE(f->t_init_s, 1.0 + 1e-6);
-  if (c.expected != InitMode::kAuto) EXPECT_EQ(f->init, c.expected) << f->message;
+  if (c.expected != InitMode::kAuto) {
+    EXPECT_EQ(f->init, c.expected) << f->message;
+  }
   EXPECT_LT(f->tilt_deg, 1.0);
   // The claimed tilt σ covers the error (4σ: a single draw).
   EXPECT_LT(f->tilt_deg, 4.0 * f->tilt_sigma_deg);
