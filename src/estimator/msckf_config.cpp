@@ -41,6 +41,7 @@ Status MsckfConfig::validate() const {
                      "clones_per_removal in [1, max_clones)");
   }
   DSVIO_RETURN_IF_ERROR(gravity_update.validate());
+  DSVIO_RETURN_IF_ERROR(calib.validate());
   if (!(max_frame_extrapolation_s >= 0) || !(max_imu_gap_s > 0)) {
     return makeError(where, "time tolerances must be positive");
   }

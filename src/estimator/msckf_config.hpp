@@ -7,6 +7,7 @@
 
 #include "core/status.hpp"
 #include "core/types.hpp"
+#include "estimator/calib_state.hpp"
 #include "estimator/clone_policy.hpp"
 #include "estimator/gravity_update.hpp"
 #include "estimator/triangulation.hpp"
@@ -33,6 +34,9 @@ struct MsckfConfig {
   KeyframePolicyConfig keyframe;
   // Accelerometer-gravity measurement (stage 1, and inside stage 2 in `joint` coupling).
   GravityUpdateConfig gravity_update;
+  // Online calibration of the camera-IMU time shift and cam0 extrinsics (calib_state.hpp); T_C0toI
+  // is then the prior.
+  CalibConfig calib;
 
   // Input handling.
   double max_frame_extrapolation_s = 0.02;  // a frame this far past the last IMU sample is refused

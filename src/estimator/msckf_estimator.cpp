@@ -48,6 +48,7 @@ Status MsckfEstimator::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eige
   x.b_a = b_a;
   x.p_IinG = p_IinG;
   DSVIO_RETURN_IF_ERROR(state_.initialize(x, P0));
+  DSVIO_RETURN_IF_ERROR(initializeCalibration());
   features_.clear();
   have_last_sample_ = false;
   policy_ = makeClonePolicy(config_.clone_policy, config_.smsckf, config_.keyframe);
@@ -137,13 +138,14 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
     return makeError(kWhere, "frame at " + timeText(frame.t_ns) + " before initialize()");
   }
   const TimeNs t_state = state_.imu().t_ns;
-  if (frame.t_ns < t_state) {
+  const TimeNs t_frame = imuTimeOf(frame.t_ns);  // = frame.t_ns without a time-shift state
+  if (t_frame < t_state) {
     ++stats_.frames_rejected;
-    return makeError(kWhere, "frame at " + timeText(frame.t_ns) + " is older than the state (" +
+    return makeError(kWhere, "frame at " + timeText(t_frame) + " is older than the state (" +
                                  timeText(t_state) + "): skipped");
   }
-  if (frame.t_ns > t_state) {
-    if (!have_last_sample_ || nsToSec(frame.t_ns - t_state) > config_.max_frame_extrapolation_s) {
+  if (t_frame > t_state) {
+    if (!have_last_sample_ || nsToSec(t_frame - t_state) > config_.max_frame_extrapolation_s) {
       ++stats_.frames_rejected;
       return makeError(kWhere, "frame at " + timeText(frame.t_ns) +
                                    " has no IMU data up to it (state at " + timeText(t_state) +
@@ -151,12 +153,12 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
     }
     ImuSample u0 = last_sample_, u1 = last_sample_;  // hold the last sample up to the frame
     u0.t_ns = t_state;
-    u1.t_ns = frame.t_ns;
+    u1.t_ns = t_frame;
     DSVIO_RETURN_IF_ERROR(propagateTo(u0, u1));
   }
 
   const CloneId clone_id = next_clone_id_++;
-  DSVIO_RETURN_IF_ERROR(state_.augmentClone(clone_id, config_.T_C0toI));
+  DSVIO_RETURN_IF_ERROR(augmentCurrentClone(clone_id));
   const FrameAddResult added = features_.addFrame(clone_id, frame);
   stats_.observations_rejected += added.rejected;
   ++stats_.frames;
@@ -224,6 +226,7 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
   }
   if (accepted.empty() || !update_status.isOk()) ++stats_.frames_without_update;
 
+  checkTimeShiftBound();
   for (CloneId id : remove) {
     DSVIO_RETURN_IF_ERROR(state_.removeClone(id));
     features_.eraseClone(id);

@@ -91,6 +91,13 @@ class MsckfEstimator {
   // non-finite or non-unit quaternion, or before initialize.
   Status overrideOrientation(const QuatJpl& q_GtoI);
 
+  // Online calibration (MsckfConfig::calib). A frame stamped t (IMU clock, prior time shift
+  // applied) is processed at imuTimeOf(t) = t + the estimated correction: feed the IMU samples up
+  // to that time before the frame.
+  TimeNs imuTimeOf(TimeNs frame_t_ns) const;
+  // The current estimate with its standard deviations; the prior (config) before initialize.
+  CalibEstimate calibration() const;
+
   const MsckfConfig& config() const { return config_; }
   const Status& configStatus() const { return config_status_; }
 
@@ -100,6 +107,9 @@ class MsckfEstimator {
   void useTrack(FeatureTrack* track, const std::vector<CloneId>& use_clones,
                 std::vector<ProjectedFeature>* accepted);
   Status propagateTo(const ImuSample& u0, const ImuSample& u1);
+  Status initializeCalibration();
+  Status augmentCurrentClone(CloneId id);
+  void checkTimeShiftBound();
 
   MsckfConfig config_;
   Status config_status_;
@@ -112,6 +122,7 @@ class MsckfEstimator {
   bool have_last_sample_ = false;
   ImuSample last_sample_;
   CloneId next_clone_id_ = 1;
+  std::string calib_note_;  // why a calibration state was dropped
 };
 
 }  // namespace dsvio::estimator

@@ -1,7 +1,10 @@
 #include "estimator/msckf_state.hpp"
 
 #include <Eigen/Cholesky>
+#include <cmath>
 #include <string>
+
+#include "estimator/calib_jacobians.hpp"
 
 namespace dsvio::estimator {
 namespace {
@@ -75,6 +78,8 @@ Status MsckfState::initialize(const ImuState& imu, const Mat15& P_imu) {
   imu_.q_GtoI = jplNormalize(imu.q_GtoI);
   imu_null_ = nullOf(imu_);
   clones_.clear();
+  calib_time_ = calib_extrinsics_ = false;
+  calib_.dt_s = 0.0;
   P_ = P_sym;
   initialized_ = true;
   return Status::ok();
@@ -104,7 +109,66 @@ void MsckfState::propagate(const ImuState& new_imu, const Mat15& Phi, const Mat1
   P_.topLeftCorner<kImuErrorDim, kImuErrorDim>() = 0.5 * (P_II_new + P_II_new.transpose());
 }
 
+Status MsckfState::setCalibration(const CalibState& mean, bool estimate_time,
+                                  bool estimate_extrinsics, const Eigen::MatrixXd& P_calib) {
+  if (!initialized_) return makeError(kWhere, "setCalibration: state not initialized");
+  if (!clones_.empty() || calibDim() != 0) {
+    return makeError(kWhere, "setCalibration: only right after initialize");
+  }
+  const int d =
+      (estimate_time ? kCalibTimeDim : 0) + (estimate_extrinsics ? kCalibExtrinsicDim : 0);
+  if (P_calib.rows() != d || P_calib.cols() != d || !P_calib.allFinite() ||
+      !mean.q_ItoC0.allFinite() || !mean.p_C0inI.allFinite() || !std::isfinite(mean.dt_s)) {
+    return makeError(kWhere, "setCalibration: non-finite mean or covariance of the wrong size");
+  }
+  if (d > 0 && Eigen::LLT<Eigen::MatrixXd>(P_calib).info() != Eigen::Success) {
+    return makeError(kWhere, "setCalibration: prior covariance is not positive definite");
+  }
+  calib_ = mean;
+  calib_.q_ItoC0 = jplNormalize(mean.q_ItoC0);
+  calib_time_ = estimate_time;
+  calib_extrinsics_ = estimate_extrinsics;
+  P_.conservativeResize(kImuErrorDim + d, kImuErrorDim + d);
+  P_.rightCols(d).setZero();
+  P_.bottomRows(d).setZero();
+  P_.bottomRightCorner(d, d) = 0.5 * (P_calib + P_calib.transpose());
+  return Status::ok();
+}
+
+void MsckfState::dropTimeShift() {
+  if (!calib_time_) return;
+  const int off = kImuErrorDim;
+  const int n = dim();
+  const int tail = n - off - 1;
+  Eigen::MatrixXd P_new(n - 1, n - 1);
+  P_new.topLeftCorner(off, off) = P_.topLeftCorner(off, off);
+  P_new.topRightCorner(off, tail) = P_.topRightCorner(off, tail);
+  P_new.bottomLeftCorner(tail, off) = P_.bottomLeftCorner(tail, off);
+  P_new.bottomRightCorner(tail, tail) = P_.bottomRightCorner(tail, tail);
+  P_.swap(P_new);
+  calib_time_ = false;
+  calib_.dt_s = 0.0;
+}
+
 Status MsckfState::augmentClone(CloneId id, const Eigen::Isometry3d& T_C0toI) {
+  if (calibDim() != 0) {
+    return makeError(kWhere, "augmentClone: with calibration states use augmentClone(id, w)");
+  }
+  return augmentWith(id, T_C0toI, cloneJacobian(imu_, T_C0toI));
+}
+
+Status MsckfState::augmentClone(CloneId id, const Eigen::Vector3d& w_IinI) {
+  const CloneJacobians Jc = cloneJacobians(imu_, calib_, w_IinI);
+  Eigen::MatrixXd J(kCloneErrorDim, cloneOffset0());
+  J.leftCols<kImuErrorDim>() = Jc.imu;
+  int c = kImuErrorDim;
+  if (calib_time_) J.col(c++) = Jc.time;
+  if (calib_extrinsics_) J.middleCols<kCalibExtrinsicDim>(c) = Jc.extrinsic;
+  return augmentWith(id, calib_.T_C0toI(), J);
+}
+
+Status MsckfState::augmentWith(CloneId id, const Eigen::Isometry3d& T_C0toI,
+                               const Eigen::MatrixXd& J) {
   if (!initialized_) return makeError(kWhere, "augmentClone: state not initialized");
   if (!clones_.empty() && id <= clones_.back().id) {
     return makeError(kWhere, "augmentClone: clone id " + std::to_string(id) +
@@ -118,10 +182,10 @@ Status MsckfState::augmentClone(CloneId id, const Eigen::Isometry3d& T_C0toI) {
   c.q_GtoC0_null = c.q_GtoC0;
   c.p_C0inG_null = c.p_C0inG;
 
-  const Eigen::Matrix<double, 6, kImuErrorDim> J = cloneJacobian(imu_, T_C0toI);
+  const int k = cloneOffset0();
   const int n = dim();
-  const Eigen::MatrixXd JP = J * P_.topRows(kImuErrorDim);  // 6 × n
-  const Mat6 JPJt = JP.leftCols(kImuErrorDim) * J.transpose();
+  const Eigen::MatrixXd JP = J * P_.topRows(k);  // 6 × n
+  const Mat6 JPJt = JP.leftCols(k) * J.transpose();
   P_.conservativeResize(n + kCloneErrorDim, n + kCloneErrorDim);
   P_.block(n, 0, kCloneErrorDim, n) = JP;
   P_.block(0, n, n, kCloneErrorDim) = JP.transpose();
@@ -154,10 +218,19 @@ Status MsckfState::removeClone(CloneId id) {
 }
 
 int MsckfState::offsetOf(const StateBlock& block) const {
-  if (block.kind == StateBlock::Kind::kImu) return 0;
+  switch (block.kind) {
+    case StateBlock::Kind::kImu:
+      return 0;
+    case StateBlock::Kind::kCalibTime:
+      return calib_time_ ? kImuErrorDim : -1;
+    case StateBlock::Kind::kCalibExtrinsic:
+      return calib_extrinsics_ ? kImuErrorDim + (calib_time_ ? kCalibTimeDim : 0) : -1;
+    case StateBlock::Kind::kClone:
+      break;
+  }
   for (size_t i = 0; i < clones_.size(); ++i) {
     if (clones_[i].id == block.clone_id) {
-      return kImuErrorDim + kCloneErrorDim * static_cast<int>(i);
+      return cloneOffset0() + kCloneErrorDim * static_cast<int>(i);
     }
   }
   return -1;
@@ -263,8 +336,14 @@ void MsckfState::applyCorrection(const Eigen::VectorXd& dx) {
   imu_.v_IinG += dx.segment<3>(kOffV);
   imu_.b_a += dx.segment<3>(kOffBa);
   imu_.p_IinG += dx.segment<3>(kOffP);
+  int c = kImuErrorDim;
+  if (calib_time_) calib_.dt_s += dx(c++);
+  if (calib_extrinsics_) {
+    calib_.q_ItoC0 = jplMultiply(jplFromSmallAngle(dx.segment<3>(c)), calib_.q_ItoC0);
+    calib_.p_C0inI += dx.segment<3>(c + 3);
+  }
   for (size_t i = 0; i < clones_.size(); ++i) {
-    const int off = kImuErrorDim + kCloneErrorDim * static_cast<int>(i);
+    const int off = cloneOffset0() + kCloneErrorDim * static_cast<int>(i);
     clones_[i].q_GtoC0 = jplMultiply(jplFromSmallAngle(dx.segment<3>(off)), clones_[i].q_GtoC0);
     clones_[i].p_C0inG += dx.segment<3>(off + 3);
   }

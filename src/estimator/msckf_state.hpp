@@ -3,7 +3,8 @@
 // hand in a small Jacobian over a list of state blocks (OpenVINS' StateHelper idea); no index
 // arithmetic exists outside this class.
 //
-// Covariance layout: [IMU (15) | clone_0 (6) | clone_1 (6) | ...], clones in increasing id order.
+// Covariance layout: [IMU (15) | calibration (0, 1, 6 or 7; calib_state.hpp) | clone_0 (6) |
+// clone_1 (6) | ...], clones in increasing id order.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "core/status.hpp"
+#include "estimator/calib_state.hpp"
 #include "estimator/msckf_types.hpp"
 
 namespace dsvio::estimator {
@@ -25,8 +27,23 @@ void cameraPoseFromImu(const ImuState& imu, const Eigen::Isometry3d& T_C0toI, Qu
 
 class MsckfState {
  public:
-  // Sets the IMU mean and its 15×15 covariance, drops all clones; the null point is the mean.
+  // Sets the IMU mean and its 15×15 covariance, drops all clones and calibration states; the null
+  // point is the mean.
   Status initialize(const ImuState& imu, const Mat15& P_imu);
+  // Online calibration (right after initialize, before any clone): the calibration mean (the
+  // extrinsic used by augmentClone(id, w) even when not estimated) and, for the estimated parts,
+  // their prior covariance over [δt | δθ_ext, p̃_C0inI] (1, 6 or 7 square; uncorrelated with the
+  // IMU).
+  Status setCalibration(const CalibState& mean, bool estimate_time, bool estimate_extrinsics,
+                        const Eigen::MatrixXd& P_calib);
+  // Marginalizes the time-shift state and sets its correction back to 0 (the prior).
+  void dropTimeShift();
+  const CalibState& calib() const { return calib_; }
+  bool estimatesTime() const { return calib_time_; }
+  bool estimatesExtrinsics() const { return calib_extrinsics_; }
+  int calibDim() const {
+    return (calib_time_ ? kCalibTimeDim : 0) + (calib_extrinsics_ ? kCalibExtrinsicDim : 0);
+  }
   bool initialized() const { return initialized_; }
 
   const ImuState& imu() const { return imu_; }
@@ -40,8 +57,12 @@ class MsckfState {
   void propagate(const ImuState& new_imu, const Mat15& Phi, const Mat15& Q);
 
   // Appends the current left-camera pose as clone `id` (must exceed every existing id), with
-  // covariance [P, P Jᵀ; J P, J P Jᵀ] (J = cloneJacobian over the IMU block).
+  // covariance [P, P Jᵀ; J P, J P Jᵀ] (J = cloneJacobian over the IMU block). Without calibration
+  // states only (an error otherwise).
   Status augmentClone(CloneId id, const Eigen::Isometry3d& T_C0toI);
+  // Same through the calibration mean; J also has the time and extrinsic columns of the estimated
+  // calibration states (calib_jacobians.hpp). w_IinI: body rate at the clone (ω_m - b̂_g).
+  Status augmentClone(CloneId id, const Eigen::Vector3d& w_IinI);
   // Marginalizes a clone: drops its mean and its rows/columns of P.
   Status removeClone(CloneId id);
 
@@ -68,11 +89,16 @@ class MsckfState {
   Status blockOffsets(const std::vector<StateBlock>& blocks, std::vector<int>* offsets,
                       int* total_dim) const;
   void applyCorrection(const Eigen::VectorXd& dx);
+  int cloneOffset0() const { return kImuErrorDim + calibDim(); }
+  // J over the first cloneOffset0() columns.
+  Status augmentWith(CloneId id, const Eigen::Isometry3d& T_C0toI, const Eigen::MatrixXd& J);
 
   bool initialized_ = false;
   ImuState imu_;
   ImuNullState imu_null_;
   std::vector<CloneState> clones_;
+  CalibState calib_;
+  bool calib_time_ = false, calib_extrinsics_ = false;
   Eigen::MatrixXd P_;
 };
 

@@ -64,17 +64,35 @@ struct CloneState {
   Eigen::Vector3d p_C0inG_null = Eigen::Vector3d::Zero();
 };
 
-// One block of the error state an update touches.
+inline constexpr int kCalibTimeDim = 1;
+inline constexpr int kCalibExtrinsicDim = 6;
+
+// One block of the error state an update touches. The calibration blocks (calib_state.hpp) exist
+// only when online calibration is on.
 struct StateBlock {
-  enum class Kind { kImu, kClone };
+  enum class Kind { kImu, kClone, kCalibTime, kCalibExtrinsic };
   Kind kind = Kind::kImu;
   CloneId clone_id = 0;  // for kClone
 
   static StateBlock imu() { return {Kind::kImu, 0}; }
   static StateBlock clone(CloneId id) { return {Kind::kClone, id}; }
-  int dim() const { return kind == Kind::kImu ? kImuErrorDim : kCloneErrorDim; }
+  static StateBlock calibTime() { return {Kind::kCalibTime, 0}; }
+  static StateBlock calibExtrinsic() { return {Kind::kCalibExtrinsic, 0}; }
+  int dim() const {
+    switch (kind) {
+      case Kind::kImu:
+        return kImuErrorDim;
+      case Kind::kClone:
+        return kCloneErrorDim;
+      case Kind::kCalibTime:
+        return kCalibTimeDim;
+      case Kind::kCalibExtrinsic:
+        return kCalibExtrinsicDim;
+    }
+    return 0;
+  }
   bool operator==(const StateBlock& o) const {
-    return kind == o.kind && (kind == Kind::kImu || clone_id == o.clone_id);
+    return kind == o.kind && (kind != Kind::kClone || clone_id == o.clone_id);
   }
 };
 

@@ -16,6 +16,37 @@ double FrameError::neesPosition() const {
   return dp.dot(P.bottomRightCorner<3, 3>().ldlt().solve(dp));
 }
 
+double FrameError::neesCalib() const {
+  if (calib_error.size() == 0) return 0.0;
+  return calib_error.dot(calib_P.ldlt().solve(calib_error));
+}
+
+namespace {
+
+// The true error of the filter's calibration states (calib_state.hpp order).
+void calibError(const SimData& sim, const MsckfEstimator& est, FrameError* e) {
+  const MsckfState& s = est.state();
+  std::vector<StateBlock> blocks;
+  std::vector<double> err;
+  if (s.estimatesTime()) {
+    blocks.push_back(StateBlock::calibTime());
+    err.push_back(sim.config.timeshift_s - s.calib().dt_s);
+  }
+  if (s.estimatesExtrinsics()) {
+    blocks.push_back(StateBlock::calibExtrinsic());
+    const CalibState truth = CalibState::fromExtrinsic(sim.T_C0toI_true);
+    const Eigen::Vector3d dth = quatError(truth.q_ItoC0, s.calib().q_ItoC0);
+    const Eigen::Vector3d dp = truth.p_C0inI - s.calib().p_C0inI;
+    for (int i = 0; i < 3; ++i) err.push_back(dth(i));
+    for (int i = 0; i < 3; ++i) err.push_back(dp(i));
+  }
+  if (blocks.empty()) return;
+  e->calib_error = Eigen::Map<const Eigen::VectorXd>(err.data(), static_cast<int>(err.size()));
+  e->calib_P = s.marginalCovariance(blocks);
+}
+
+}  // namespace
+
 MsckfConfig configFor(const SimData& sim) {
   MsckfConfig c;
   c.imu_noise = sim.config.imu_noise;
@@ -49,26 +80,36 @@ RunResult runOnSim(const SimData& sim, const MsckfConfig& config, const Mat15& P
     out.failed_frames = -1;
     return out;
   }
-  const size_t per_frame = sim.imu.size() / std::max<size_t>(1, sim.frames.size() - 1);
   size_t f = 0;
   double se = 0.0;
+  const auto processFrame = [&] {
+    if (!est.processFrame(sim.frames[f]).isOk()) ++out.failed_frames;
+    // The truth at the state's time (the frame's IMU-clock time, off the IMU grid when a time
+    // shift is estimated).
+    const TimeNs t = est.timeNs();
+    const TruthState x = lissajousTruth(nsToSec(t - sim.config.t0_ns), sim.config.speed_scale);
+    FrameError e;
+    e.t_ns = sim.frames[f].t_ns;
+    e.dtheta = quatError(rotToJpl(x.R_ItoG.transpose()), est.imuState().q_GtoI);
+    e.dp = x.p_IinG - est.imuState().p_IinG;
+    e.P = est.poseCovariance();
+    calibError(sim, est, &e);
+    se += e.dp.squaredNorm();
+    out.errors.push_back(e);
+    ++f;
+  };
   for (size_t k = 0; k < sim.imu.size(); ++k) {
+    // Frames between the previous sample and this one (a time-shifted frame time).
+    while (k > 0 && f < sim.frames.size() && est.imuTimeOf(sim.frames[f].t_ns) < sim.imu[k].t_ns) {
+      processFrame();
+    }
     (void)est.propagate(sim.imu[k]);
-    while (f < sim.frames.size() && sim.frames[f].t_ns <= sim.imu[k].t_ns) {
-      if (!est.processFrame(sim.frames[f]).isOk()) ++out.failed_frames;
-      const ImuState truth = truthImuState(sim, k);
-      FrameError e;
-      e.t_ns = sim.frames[f].t_ns;
-      e.dtheta = quatError(truth.q_GtoI, est.imuState().q_GtoI);
-      e.dp = truth.p_IinG - est.imuState().p_IinG;
-      e.P = est.poseCovariance();
-      se += e.dp.squaredNorm();
-      out.errors.push_back(e);
-      ++f;
+    while (f < sim.frames.size() && est.imuTimeOf(sim.frames[f].t_ns) <= sim.imu[k].t_ns) {
+      processFrame();
     }
   }
-  (void)per_frame;
   out.stats = est.stats();
+  out.calib = est.calibration();
   if (!out.errors.empty()) {
     out.ate_rmse_m = std::sqrt(se / out.errors.size());
     out.final_position_error_m = out.errors.back().dp.norm();

@@ -14,13 +14,19 @@ struct FrameError {
   Eigen::Vector3d dtheta = Eigen::Vector3d::Zero();  // δθ with R_true = (I - [δθ]×) R̂
   Eigen::Vector3d dp = Eigen::Vector3d::Zero();      // p_true - p̂
   Mat6 P = Mat6::Identity();                         // [δθ, p̃] covariance
+  // With online calibration: the true error of the calibration states the filter holds, in the
+  // state order [δt | δθ_ext, p̃_C0inI], and their covariance.
+  Eigen::VectorXd calib_error;
+  Eigen::MatrixXd calib_P;
   double neesOrientation() const;
   double neesPosition() const;
+  double neesCalib() const;  // 0 without calibration states
 };
 
 struct RunResult {
   std::vector<FrameError> errors;
   EstimatorStats stats;
+  CalibEstimate calib;  // the estimator's calibration report at the end
   int failed_frames = 0;
   double ate_rmse_m = 0.0;  // without alignment (the filter starts at the truth)
   double final_position_error_m = 0.0;

@@ -60,6 +60,14 @@ SimData simulate(const SimConfig& cfg) {
   sim.T_C0toI = eurocT_C0toI();
   sim.T_C1toI = eurocT_C1toI();
   sim.T_C0toC1 = sim.T_C1toI.inverse() * sim.T_C0toI;
+  sim.T_C0toI_true = sim.T_C0toI;
+  if (!cfg.extrinsic_dtheta.isZero())
+    sim.T_C0toI_true.linear() =
+        (expSO3(-cfg.extrinsic_dtheta) * sim.T_C0toI.linear().transpose()).transpose();
+  sim.T_C0toI_true.translation() += cfg.extrinsic_dp;
+  const bool perturbed = !cfg.extrinsic_dtheta.isZero() || !cfg.extrinsic_dp.isZero();
+  const Eigen::Isometry3d T_C1toI_true =
+      perturbed ? sim.T_C0toI_true * sim.T_C0toC1.inverse() : sim.T_C1toI;
   std::mt19937_64 rng(cfg.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   auto randn3 = [&]() { return Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)); };
@@ -128,15 +136,19 @@ SimData simulate(const SimConfig& cfg) {
   std::uint64_t next_id = 1;
   std::uniform_int_distribution<int> life_dist(cfg.min_track_frames, cfg.max_track_frames);
   for (int k = 0; k < n_imu; k += imu_per_frame) {
-    const TruthState& x = sim.imu_truth[k];
+    const TimeNs t_cam_ns = sim.imu_truth[k].t_ns;
+    const TimeNs t_true_ns = t_cam_ns + static_cast<TimeNs>(std::llround(cfg.timeshift_s * 1e9));
+    const TruthState x = cfg.timeshift_s == 0.0
+                             ? sim.imu_truth[k]
+                             : lissajousTruth(nsToSec(t_true_ns - cfg.t0_ns), cfg.speed_scale);
     const Eigen::Matrix3d R_GtoI = x.R_ItoG.transpose();
     Eigen::Isometry3d T_GtoI = Eigen::Isometry3d::Identity();
     T_GtoI.linear() = R_GtoI;
     T_GtoI.translation() = -R_GtoI * x.p_IinG;
-    const Eigen::Isometry3d T_GtoC0 = sim.T_C0toI.inverse() * T_GtoI;
-    const Eigen::Isometry3d T_GtoC1 = sim.T_C1toI.inverse() * T_GtoI;
+    const Eigen::Isometry3d T_GtoC0 = sim.T_C0toI_true.inverse() * T_GtoI;
+    const Eigen::Isometry3d T_GtoC1 = T_C1toI_true.inverse() * T_GtoI;
     FeatureMeasurements fm;
-    fm.t_ns = x.t_ns;
+    fm.t_ns = t_cam_ns;
     std::vector<size_t> candidates;
     std::vector<Eigen::Vector4d> xy(sim.landmarks_G.size());
     std::vector<bool> visible(sim.landmarks_G.size(), false);

@@ -55,11 +55,19 @@ struct SimConfig {
   int min_track_frames = 5;
   int max_track_frames = 40;
   std::uint64_t seed = 1;
+  // Calibration truth (online calibration tests): the image stamped t_cam is taken at IMU time
+  // t_cam + timeshift_s, and the cameras sit at the nominal extrinsic perturbed by
+  // R_ItoC0,true = exp(-[extrinsic_dtheta]×) R_ItoC0, p_C0inI,true = p_C0inI + extrinsic_dp (the
+  // stereo pair moves rigidly). The filter is given the nominal values (SimData::T_C0toI).
+  double timeshift_s = 0.0;
+  Eigen::Vector3d extrinsic_dtheta = Eigen::Vector3d::Zero();
+  Eigen::Vector3d extrinsic_dp = Eigen::Vector3d::Zero();
 };
 
 struct SimData {
   SimConfig config;
-  Eigen::Isometry3d T_C0toI, T_C1toI, T_C0toC1;
+  Eigen::Isometry3d T_C0toI, T_C1toI, T_C0toC1;  // nominal (what the filter is told)
+  Eigen::Isometry3d T_C0toI_true;                // what rendered the frames
   std::vector<ImuSample> imu;
   std::vector<TruthState> imu_truth;      // same index as imu
   std::vector<Eigen::Vector3d> b_g, b_a;  // true biases at each IMU sample

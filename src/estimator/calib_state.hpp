@@ -1,0 +1,83 @@
+// Online camera-IMU calibration in the stage-2 MSCKF: the time shift between the camera and IMU
+// clocks and the extrinsics of cam0 (the stereo extrinsics T_C0toC1 stay fixed).
+//
+// Conventions (src/estimator/README.md, "Online calibration"):
+//   - time: the frames reach the estimator on the IMU clock with the calibration's prior shift
+//     already applied (t = t_cam + timeshift_prior). The state `dt_s` is the correction to it: the
+//     image was taken at IMU time t + dt_s. Kalibr's timeshift_cam_imu = prior + dt_s.
+//   - extrinsics: q_ItoC0 (JPL, R_ItoC0 = jplToRot(q_ItoC0)) and p_C0inI, with errors
+//     R_ItoC0 = (I - [δθ_ext]×) R̂_ItoC0 and p_C0inI = p̂ + p̃ (Kalibr's T_cam_imu = [R_ItoC0,
+//     p_IinC0 = -R_ItoC0 p_C0inI]).
+//   - error-state layout after the IMU block: [δt (1) if time is estimated | δθ_ext, p̃_C0inI (6)
+//     if the extrinsics are]; clones follow.
+// The states enter only where a clone is created (calib_jacobians.hpp): clones are left-camera
+// poses, so the measurement model is unchanged and the calibration is corrected through the
+// clones' cross-covariances.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+#include <string_view>
+
+#include "core/rotation.hpp"
+#include "core/status.hpp"
+
+namespace dsvio::estimator {
+
+enum class OnlineCalib { kNone, kTime, kExtrinsics, kAll };
+std::string toString(OnlineCalib mode);  // "none", "time", "extrinsics", "all"
+Expected<OnlineCalib> parseOnlineCalib(std::string_view name);
+inline bool estimatesTime(OnlineCalib m) {
+  return m == OnlineCalib::kTime || m == OnlineCalib::kAll;
+}
+inline bool estimatesExtrinsics(OnlineCalib m) {
+  return m == OnlineCalib::kExtrinsics || m == OnlineCalib::kAll;
+}
+
+struct CalibConfig {
+  OnlineCalib mode = OnlineCalib::kNone;
+  // Prior 1σ (the defaults: 5 ms, 1°, 1 cm).
+  double sigma_timeshift_s = 0.005;
+  double sigma_rotation_rad = 0.017453292519943295;
+  double sigma_translation_m = 0.01;
+  // A time-shift correction beyond this is not believed (no IMU to support it, or divergence):
+  // the time state is dropped and reported at its prior with its prior uncertainty.
+  double max_timeshift_correction_s = 0.05;
+  // Set by the pipeline: the prior shift the frames were moved by (for the report) and the IMU
+  // buffer span; a prior (or prior + correction) beyond the span is not estimated either.
+  double prior_timeshift_s = 0.0;
+  double max_abs_timeshift_s = 1.0;
+  Status validate() const;
+};
+
+struct CalibState {
+  double dt_s = 0.0;  // correction to the prior time shift
+  QuatJpl q_ItoC0 = QuatJpl(0, 0, 0, 1);
+  Eigen::Vector3d p_C0inI = Eigen::Vector3d::Zero();
+
+  static CalibState fromExtrinsic(const Eigen::Isometry3d& T_C0toI);
+  Eigen::Isometry3d T_C0toI() const;
+};
+
+// The estimate in Kalibr's conventions, for reports. Standard deviations are of the error-state
+// components: time [s]; rotation δθ_ext [rad] (in C0); translation of T_cam_imu, p_IinC0 [m].
+struct CalibEstimate {
+  bool time_estimated = false;        // a time state exists now
+  bool extrinsics_estimated = false;  // an extrinsic state exists now
+  double dt_s = 0.0;                  // correction to the prior shift
+  double timeshift_cam_imu_s = 0.0;   // Kalibr's: prior + correction (t_imu = t_cam + shift)
+  double sigma_dt_s = 0.0;
+  Eigen::Isometry3d T_C0toI = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d sigma_rotation_rad = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma_p_IinC0_m = Eigen::Vector3d::Zero();
+  std::string note;  // why a state is not estimated (empty when all is well)
+
+  Eigen::Matrix4d T_cam_imu() const { return T_C0toI.inverse().matrix(); }
+};
+
+// The covariance of Kalibr's translation p_IinC0 = -R_ItoC0 p_C0inI from the 6×6 covariance of
+// [δθ_ext, p̃_C0inI]: p̃_IinC0 = [p̂_IinC0]× δθ_ext - R̂_ItoC0 p̃_C0inI.
+Eigen::Matrix<double, 3, 6> kalibrTranslationJacobian(const CalibState& calib);
+
+}  // namespace dsvio::estimator
