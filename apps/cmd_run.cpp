@@ -16,6 +16,7 @@
 #include "core/text_file.hpp"
 #include "io/euroc_dataset.hpp"
 #include "io/trajectory_io.hpp"
+#include "run_calibration.hpp"
 #include "run_report.hpp"
 
 namespace dsvio::app {
@@ -88,7 +89,8 @@ void buildJson(const RunOptions& o, const pipeline::OdometryConfig& config,
   } else {
     j["bag"] = o.bag.bag.string();
   }
-  j["calibration"] = dataset.calibrationSource();
+  j["calibration"] =
+      calibrationJson(dataset.calibrationSource(), config, dataset.calibration(), r->calibration);
   j["config"] = o.config.empty() ? "built-in defaults (config/euroc.yaml)" : o.config.string();
   j["mode"] = modeName(config);
   j["attitude"] = pipeline::toString(config.attitude.mode);
@@ -207,6 +209,7 @@ Expected<FeedResult> feedSequence(const io::StereoSequence& dataset,
         run->estimator_ms.push_back(out.estimator_ms);
         run->total_ms.push_back(out.frontend_ms + out.estimator_ms);
         if (!out.initialized) continue;
+        if (out.calib) run->calib_track.emplace_back(out.t_ns, *out.calib);
         const StampedPose pose{out.t_ns, out.pose};
         run->trajectory.push_back(pose);
         if (run->on_pose && write_status) write_status = run->on_pose(pose);
@@ -286,6 +289,14 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
 
   r.decode_failures = fed->decode_failures;
   r.trajectory = std::move(run.trajectory);
+  r.calibration = run.odometry.calibration();
+  if (!o.calib_log.empty()) {
+    DSVIO_RETURN_IF_ERROR(writeFileAtomically(o.calib_log, calibLogCsv(run.calib_track)));
+  }
+  if (!o.write_calib.empty()) {
+    DSVIO_RETURN_IF_ERROR(
+        writeRefinedCalibration(o.write_calib, dataset->calibration(), r.calibration));
+  }
   r.wall_s = progress.seconds();
   r.odometry = run.odometry.stats();
   r.estimator = run.odometry.estimatorStats();
@@ -310,7 +321,7 @@ namespace {
 
 struct RunArgs {
   RunOptions options;
-  std::string mode, attitude, clone_policy, init;  // empty: not given
+  std::string mode, attitude, clone_policy, init, online_calib;  // empty: not given
   std::filesystem::path json;
   bool print_config = false;
 };
@@ -361,6 +372,16 @@ int runRun(const RunArgs& args) {
       r.frontend.mean_ms, r.frontend.p99_ms, r.estimator_time.mean_ms, r.estimator_time.p99_ms,
       r.decode.mean_ms, r.peak_rss_mb);
   std::cout << formatAteLines(r);
+  if (r.json.at("calibration").at("online_calib") != "none") {
+    const auto& c = r.json.at("calibration");
+    std::printf(
+        "calibration (%s): timeshift_cam_imu %.3f ms (std %.3f ms), cam0 moved %.3f deg / "
+        "%.2f mm from the prior%s%s\n",
+        c.at("online_calib").get<std::string>().c_str(), 1e3 * r.calibration.timeshift_cam_imu_s,
+        1e3 * r.calibration.sigma_dt_s, c.at("cam0").at("change_rotation_deg").get<double>(),
+        1e3 * c.at("cam0").at("change_translation_m").get<double>(),
+        r.calibration.note.empty() ? "" : "; ", r.calibration.note.c_str());
+  }
   return 0;
 }
 
@@ -427,6 +448,15 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
                   "Initialization: static, dynamic, auto or groundtruth (default: the mode's, "
                   "static without --mode)")
       ->check(validated(pipeline::parseInitMode, "static|dynamic|auto|groundtruth"));
+  cmd->add_option("--online-calib", args->online_calib,
+                  "Estimate the camera-IMU time shift and/or cam0 extrinsics in the filter: none, "
+                  "time, extrinsics or all (overrides --mode and --config; prior uncertainty: "
+                  "estimator.calib.*)")
+      ->check(validated(estimator::parseOnlineCalib, "none|time|extrinsics|all"));
+  cmd->add_option("--calib-log", args->options.calib_log,
+                  "Write the online calibration estimates over time as CSV to FILE");
+  cmd->add_option("--write-calib", args->options.write_calib,
+                  "Write the refined calibration as a Kalibr camchain-imucam.yaml to FILE");
   cmd->add_flag("--print-config", args->print_config,
                 "Print the configuration (defaults, or --config over them) as YAML and exit");
   cmd->callback([args, &action] {
@@ -437,6 +467,8 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
     if (!args->attitude.empty()) c.attitude = *pipeline::parseAttitudeMode(args->attitude);
     if (!args->clone_policy.empty()) c.clone_policy = *parseClonePolicy(args->clone_policy);
     if (!args->init.empty()) c.init = *pipeline::parseInitMode(args->init);
+    if (!args->online_calib.empty())
+      c.online_calib = *estimator::parseOnlineCalib(args->online_calib);
     action = [args] { return runRun(*args); };
   });
 }

@@ -109,12 +109,14 @@ class ProgressLine {
 };
 
 struct RunOptions {
-  std::filesystem::path dataset;  // EuRoC ASL folder, or
-  BagInputOptions bag;            // a ROS1 bag (bag.bag not empty)
-  std::filesystem::path config;   // empty: built-in defaults (= config/euroc.yaml)
-  std::filesystem::path calib;    // empty: the dataset's sensor.yaml files
-  std::filesystem::path output;   // TUM trajectory; empty: none
-  EstimatorChoice estimator;      // --mode, --attitude, --clone-policy, --init
+  std::filesystem::path dataset;      // EuRoC ASL folder, or
+  BagInputOptions bag;                // a ROS1 bag (bag.bag not empty)
+  std::filesystem::path config;       // empty: built-in defaults (= config/euroc.yaml)
+  std::filesystem::path calib;        // empty: the dataset's sensor.yaml files
+  std::filesystem::path output;       // TUM trajectory; empty: none
+  EstimatorChoice estimator;          // --mode, --attitude, --clone-policy, --init, --online-calib
+  std::filesystem::path calib_log;    // --calib-log CSV; empty: none
+  std::filesystem::path write_calib;  // --write-calib Kalibr camchain; empty: none
   std::string progress_label = "dsvio run";
   bool evaluate = true;  // ATE against the dataset's ground truth when it has one
 };
@@ -126,10 +128,11 @@ struct RunResult {
   estimator::EstimatorStats estimator;
   TimingSummary frontend, estimator_time, total, decode;
   double wall_s = 0;
-  double peak_rss_mb = 0;               // VmHWM at the end of the run
-  double peak_rss_after_open_mb = 0;    // VmHWM once the dataset is opened (before processing)
-  double rss_end_mb = 0;                // VmRSS at the end
-  std::vector<StampedPose> trajectory;  // every pose written
+  double peak_rss_mb = 0;                // VmHWM at the end of the run
+  double peak_rss_after_open_mb = 0;     // VmHWM once the dataset is opened (before processing)
+  double rss_end_mb = 0;                 // VmRSS at the end
+  std::vector<StampedPose> trajectory;   // every pose written
+  estimator::CalibEstimate calibration;  // the final online-calibration estimate (or the prior)
   std::optional<eval::EvalResult> ate_se3, ate_posyaw;
   std::string eval_problem;     // why there is no ATE
   nlohmann::ordered_json json;  // the --json document
@@ -147,9 +150,10 @@ Expected<pipeline::OdometryConfig> resolveRunConfig(const RunOptions& options);
 struct OdometryRun {
   explicit OdometryRun(pipeline::Odometry o) : odometry(std::move(o)) {}
   pipeline::Odometry odometry;
-  std::vector<double> frontend_ms, estimator_ms, total_ms;  // per output frame
-  std::vector<StampedPose> trajectory;                      // every valid pose
-  std::function<Status(const StampedPose&)> on_pose;        // e.g. the TUM writer; may be empty
+  std::vector<double> frontend_ms, estimator_ms, total_ms;               // per output frame
+  std::vector<StampedPose> trajectory;                                   // every valid pose
+  std::vector<std::pair<TimeNs, estimator::CalibEstimate>> calib_track;  // online calibration
+  std::function<Status(const StampedPose&)> on_pose;  // e.g. the TUM writer; may be empty
 };
 
 struct FeedResult {

@@ -39,6 +39,12 @@ estimator:
     max_depth_m: 100.0
     max_reprojection_px: 4.58
     max_iterations: 10
+  online_calib: none  # camera-IMU time shift / cam0 extrinsics estimated in the filter
+  calib:
+    sigma_timeshift_s: 0.005  # prior 1-sigma
+    sigma_rotation_deg: 1.0
+    sigma_translation_m: 0.01
+    max_timeshift_correction_s: 0.05  # beyond: time shift not estimated, prior kept
 health:
   max_position_std_m: 2.0  # largest 1-sigma
   max_frames_without_update: 40  # starvation; 0: off

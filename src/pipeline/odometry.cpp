@@ -128,7 +128,9 @@ std::vector<OdometryOutput> Odometry::takeOutputs() {
 
 void Odometry::drain(bool flush) {
   while (!frames_.empty()) {
-    const bool covered = newest_imu_ns_ && *newest_imu_ns_ >= frames_.front().t_imu_ns;
+    // (The estimated time-shift correction moves the frame on the IMU clock; 0 when off.)
+    const bool covered =
+        newest_imu_ns_ && *newest_imu_ns_ >= estimator_.imuTimeOf(frames_.front().t_imu_ns);
     const bool too_many = static_cast<int>(frames_.size()) > config_.buffer.max_pending_frames;
     if (!flush && !covered && !too_many) break;
     PendingFrame f = std::move(frames_.front());
@@ -174,7 +176,7 @@ void Odometry::consumeImu(const ImuSample& sample) {
 }
 
 void Odometry::processFrame(PendingFrame frame) {
-  const TimeNs t = frame.t_imu_ns;
+  const TimeNs t = estimator_.imuTimeOf(frame.t_imu_ns);
   while (!imu_.empty() && imu_.front().t_ns <= t) {
     consumeImu(imu_.front());
     imu_.pop_front();
@@ -235,6 +237,9 @@ void Odometry::processFrame(PendingFrame frame) {
     out.v_IinG = estimator_.imuState().v_IinG;
     out.pose_covariance = estimator_.poseCovariance();
     out.features_used = estimator_.stats().last_features_used;
+    if (config_.msckf.calib.mode != estimator::OnlineCalib::kNone) {
+      out.calib = estimator_.calibration();
+    }
     // checkHealth has passed, so this holds; kept as the last guard against a NaN pose.
     out.initialized = out.pose.p_IinG.allFinite() && out.pose.q_ItoG.coeffs().allFinite();
   }

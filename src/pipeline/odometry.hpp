@@ -66,6 +66,8 @@ struct OdometryOutput {
   double estimator_ms = 0.0;  // propagation since the last frame + frame update + health check
   int features_tracked = 0;   // frontend output
   int features_used = 0;      // in this frame's estimator update
+  // With online calibration (estimator.online_calib): the estimate after this frame.
+  std::optional<estimator::CalibEstimate> calib;
 };
 
 struct ResetEvent {
@@ -110,6 +112,8 @@ class Odometry {
   bool initialized() const { return estimator_.initialized(); }
   const OdometryStats& stats() const { return stats_; }
   const estimator::EstimatorStats& estimatorStats() const { return estimator_.stats(); }
+  // The online calibration's current estimate (the prior when off or not initialized).
+  estimator::CalibEstimate calibration() const { return estimator_.calibration(); }
   const OdometryConfig& config() const { return config_; }
   size_t pendingFrames() const { return frames_.size(); }
   size_t pendingImu() const { return imu_.size(); }

@@ -80,6 +80,14 @@ void addEstimator(io::ConfigSchema& s, OdometryConfig* c) {
   s.add(p + "triangulation.max_depth_m", &t->max_depth_m);
   s.add(p + "triangulation.max_reprojection_px", &c->max_reprojection_px);
   s.add(p + "triangulation.max_iterations", &t->max_iterations);
+  estimator::CalibConfig* k2 = &m->calib;
+  s.add(p + "online_calib", enumChoice(&k2->mode, {"none", "time", "extrinsics", "all"}),
+        "camera-IMU time shift / cam0 extrinsics estimated in the filter");
+  s.add(p + "calib.sigma_timeshift_s", &k2->sigma_timeshift_s, "prior 1-sigma");
+  s.add(p + "calib.sigma_rotation_deg", &c->calib_sigma_rotation_deg);
+  s.add(p + "calib.sigma_translation_m", &k2->sigma_translation_m);
+  s.add(p + "calib.max_timeshift_correction_s", &k2->max_timeshift_correction_s,
+        "beyond: time shift not estimated, prior kept");
 }
 
 void addInit(io::ConfigSchema& s, OdometryConfig* c) {
@@ -215,6 +223,9 @@ estimator::MsckfConfig msckfConfigFor(const StereoRigCalibration& rig,
   m.triangulation.max_reprojection = config.max_reprojection_px / f;
   m.keyframe.min_parallax_normalized = config.keyframe_min_parallax_px / f;
   m.gravity_update = config.attitude.gravity;
+  m.calib.sigma_rotation_rad = config.calib_sigma_rotation_deg * 0.017453292519943295;
+  m.calib.prior_timeshift_s = nsToSec(rig.timeshift_cam_imu_ns);
+  m.calib.max_abs_timeshift_s = config.buffer.max_imu_buffer_s;
   return m;
 }
 

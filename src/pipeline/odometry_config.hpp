@@ -69,6 +69,7 @@ struct OdometryConfig {
   double feature_sigma_px = 1.0;
   double max_reprojection_px = 4.58;
   double keyframe_min_parallax_px = 10.0;  // keyframe policy, at cam0's focal length
+  double calib_sigma_rotation_deg = 1.0;   // online calibration prior (msckf.calib)
   estimator::HealthConfig health;
   estimator::StaticInitConfig static_init;   // gravity_mps2 follows msckf.gravity_mps2
   VisualStillnessConfig static_init_images;  // the images must agree that the rig is still
