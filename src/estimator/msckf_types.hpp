@@ -7,8 +7,9 @@
 //
 // IMU error state (15): [δθ, b̃_g, ṽ_IinG, b̃_a, p̃_IinG] at offsets 0, 3, 6, 9, 12.
 // Clone error state (6): [δθ_C0, p̃_C0inG]. We clone the LEFT CAMERA pose (q_GtoC0, p_C0inG), as
-// S-MSCKF does: the stereo measurement is then a function of the clone alone, and the fixed
-// extrinsic T_C0toI enters once, in the augmentation Jacobian.
+// S-MSCKF does: the stereo measurement is then a function of the clone alone, and the extrinsic
+// T_C0toI (and, with online calibration, the time shift) enters once, in the augmentation
+// Jacobian (calib_jacobians.hpp).
 #pragma once
 
 #include <Eigen/Core>
