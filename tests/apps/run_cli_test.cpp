@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 
 #include "apps/run_cli.hpp"
 #include "common/test_data.hpp"
+#include "io/calibration_yaml.hpp"
 #include "io/trajectory_io.hpp"
 
 namespace dsvio::test {
@@ -38,6 +40,41 @@ fs::path simulatedSequence(const std::string& name) {
                                name + "_sim");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return seq;
+}
+
+TEST(RunCli, OnlineCalibrationJsonLogAndRefinedCamchain) {
+  const fs::path seq = simulatedSequence("run_cli_calib");
+  const fs::path dir = seq.parent_path();
+  const CliResult r = runDsvio("run --dataset '" + seq.string() +
+                                   "' --init groundtruth --online-calib all --calib-log '" +
+                                   (dir / "calib.csv").string() + "' --write-calib '" +
+                                   (dir / "camchain-imucam.yaml").string() + "' --json '" +
+                                   (dir / "run.json").string() + "'",
+                               "run_calib");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir / "run.json"));
+  const auto& c = j.at("calibration");
+  EXPECT_EQ(c.at("online_calib").get<std::string>(), "all");
+  const double shift = c.at("timeshift_cam_imu_s").get<double>();
+  const double shift_std = c.at("timeshift_cam_imu_std_s").get<double>();
+  EXPECT_TRUE(std::isfinite(shift));
+  EXPECT_GT(shift_std, 0.0);
+  EXPECT_LT(shift_std, 0.005);  // the prior's 5 ms, reduced by the run
+  const auto& T = c.at("cam0").at("T_cam_imu");
+  ASSERT_EQ(T.size(), 16u);
+  EXPECT_EQ(T[15].get<double>(), 1.0);
+  EXPECT_EQ(c.at("cam0").at("rotation_std_deg").size(), 3u);
+  EXPECT_EQ(c.at("cam0").at("translation_std_m").size(), 3u);
+  // One CSV row per pose, after the header.
+  const std::string csv = slurp(dir / "calib.csv");
+  EXPECT_EQ(lines(csv), 61u);
+  // The refined camchain holds the JSON's estimate.
+  const auto back = io::readKalibrCamchain(dir / "camchain-imucam.yaml");
+  ASSERT_TRUE(back.isOk()) << back.message();
+  const Eigen::Matrix4d T_cam_imu = back->T_C0toI.inverse().matrix();
+  for (int i = 0; i < 16; ++i) EXPECT_NEAR(T_cam_imu(i / 4, i % 4), T[i].get<double>(), 1e-12);
+  EXPECT_NEAR(nsToSec(back->timeshift_cam_imu_ns), shift, 1e-9);
+  EXPECT_NE(r.out.find("calibration (all): timeshift_cam_imu"), std::string::npos) << r.out;
 }
 
 TEST(RunCli, SimulatedSequenceGivesTumJsonProgressAndAte) {
