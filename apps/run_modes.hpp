@@ -20,10 +20,12 @@ struct ModePreset {
   pipeline::AttitudeMode attitude;
   estimator::ClonePolicyKind clone_policy;
   pipeline::InitMode init;  // the initialization when --init is not given
+  estimator::OnlineCalib online_calib = estimator::OnlineCalib::kNone;
 };
 
 inline constexpr ModePreset kSmsckfPreset{
-    pipeline::AttitudeMode::kOff, estimator::ClonePolicyKind::kSmsckf, pipeline::InitMode::kStatic};
+    pipeline::AttitudeMode::kOff, estimator::ClonePolicyKind::kSmsckf, pipeline::InitMode::kStatic,
+    estimator::OnlineCalib::kNone};
 // Chosen from the ablation (`dsvio ablation`, README "Ablation": 4 trajectories x 3 seeds x 60 s
 // rendered, ground-truth init): keyframe clone removal is what pays: mean ATE se3 0.0101 m against
 // smsckf's 0.0130 m (-22 %), worse on 1 of 12 sequences (MH_01 seed 1: 0.0079 vs 0.0065 m).
@@ -37,8 +39,11 @@ inline constexpr ModePreset kSmsckfPreset{
 // outages at 6, 16, 26 s off / cascade / joint 0.0684-0.0746 / 0.0684-0.0750 / 0.0683-0.0746 m,
 // within 0.5 % of each other (scripts/outage_bench.sh, README "Ablation"): on a flying MAV the accelerometer's tilt (~1° from motion) is far worse than the
 // gyro's over 3 s (~0.01°), so stage 1 cannot pay during an outage and the default stays off.
-inline constexpr ModePreset kDsvioPreset{
-    pipeline::AttitudeMode::kOff, estimator::ClonePolicyKind::kKeyframe, pipeline::InitMode::kAuto};
+// Online calibration (issue 16): see kDsvioOnlineCalib.
+inline constexpr estimator::OnlineCalib kDsvioOnlineCalib = estimator::OnlineCalib::kNone;
+inline constexpr ModePreset kDsvioPreset{pipeline::AttitudeMode::kOff,
+                                         estimator::ClonePolicyKind::kKeyframe,
+                                         pipeline::InitMode::kAuto, kDsvioOnlineCalib};
 
 // The paper's literal design: the cascade (stage 1 on every IMU sample, its attitude mean handed to
 // stage 2, stage 2's orientation, gyro bias and covariance written back after each frame), the
@@ -89,6 +94,7 @@ struct EstimatorChoice {
   std::optional<pipeline::AttitudeMode> attitude;
   std::optional<estimator::ClonePolicyKind> clone_policy;
   std::optional<pipeline::InitMode> init;
+  std::optional<estimator::OnlineCalib> online_calib;
 };
 
 // Applies the preset and the explicit flags over `config` (defaults or --config file) and sets
@@ -101,9 +107,11 @@ inline void applyEstimatorChoice(const EstimatorChoice& choice, pipeline::Odomet
       config->attitude.mode = preset->attitude;
       config->msckf.clone_policy = preset->clone_policy;
       config->init = preset->init;
+      config->msckf.calib.mode = preset->online_calib;
     }
     if (*choice.mode == "paper") applyPaperParameters(config);
   }
+  if (choice.online_calib) config->msckf.calib.mode = *choice.online_calib;
   if (choice.attitude) config->attitude.mode = *choice.attitude;
   if (choice.clone_policy) config->msckf.clone_policy = *choice.clone_policy;
   if (choice.init) config->init = *choice.init;
@@ -112,7 +120,8 @@ inline void applyEstimatorChoice(const EstimatorChoice& choice, pipeline::Odomet
 // The name of the resulting estimator configuration: "smsckf", "dsvio", "paper" or "custom".
 inline std::string modeName(const pipeline::OdometryConfig& config) {
   const auto is = [&](const ModePreset& p) {
-    return config.attitude.mode == p.attitude && config.msckf.clone_policy == p.clone_policy;
+    return config.attitude.mode == p.attitude && config.msckf.clone_policy == p.clone_policy &&
+           config.msckf.calib.mode == p.online_calib;
   };
   const estimator::GravityUpdateConfig& g = config.attitude.gravity;
   if (is(kPaperPreset) && g.window_s == 0.0 && !config.attitude.cascade_consistent) return "paper";

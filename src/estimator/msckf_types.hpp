@@ -7,8 +7,9 @@
 //
 // IMU error state (15): [δθ, b̃_g, ṽ_IinG, b̃_a, p̃_IinG] at offsets 0, 3, 6, 9, 12.
 // Clone error state (6): [δθ_C0, p̃_C0inG]. We clone the LEFT CAMERA pose (q_GtoC0, p_C0inG), as
-// S-MSCKF does: the stereo measurement is then a function of the clone alone, and the fixed
-// extrinsic T_C0toI enters once, in the augmentation Jacobian.
+// S-MSCKF does: the stereo measurement is then a function of the clone alone, and the extrinsic
+// T_C0toI (and, with online calibration, the time shift) enters once, in the augmentation
+// Jacobian (calib_jacobians.hpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -64,17 +65,35 @@ struct CloneState {
   Eigen::Vector3d p_C0inG_null = Eigen::Vector3d::Zero();
 };
 
-// One block of the error state an update touches.
+inline constexpr int kCalibTimeDim = 1;
+inline constexpr int kCalibExtrinsicDim = 6;
+
+// One block of the error state an update touches. The calibration blocks (calib_state.hpp) exist
+// only when online calibration is on.
 struct StateBlock {
-  enum class Kind { kImu, kClone };
+  enum class Kind { kImu, kClone, kCalibTime, kCalibExtrinsic };
   Kind kind = Kind::kImu;
   CloneId clone_id = 0;  // for kClone
 
   static StateBlock imu() { return {Kind::kImu, 0}; }
   static StateBlock clone(CloneId id) { return {Kind::kClone, id}; }
-  int dim() const { return kind == Kind::kImu ? kImuErrorDim : kCloneErrorDim; }
+  static StateBlock calibTime() { return {Kind::kCalibTime, 0}; }
+  static StateBlock calibExtrinsic() { return {Kind::kCalibExtrinsic, 0}; }
+  int dim() const {
+    switch (kind) {
+      case Kind::kImu:
+        return kImuErrorDim;
+      case Kind::kClone:
+        return kCloneErrorDim;
+      case Kind::kCalibTime:
+        return kCalibTimeDim;
+      case Kind::kCalibExtrinsic:
+        return kCalibExtrinsicDim;
+    }
+    return 0;
+  }
   bool operator==(const StateBlock& o) const {
-    return kind == o.kind && (kind == Kind::kImu || clone_id == o.clone_id);
+    return kind == o.kind && (kind != Kind::kClone || clone_id == o.clone_id);
   }
 };
 
