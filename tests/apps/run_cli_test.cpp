@@ -33,10 +33,11 @@ void expectOneLineError(const CliResult& r, const std::string& part) {
 }
 
 // A 3 s simulated sequence at half resolution (60 frames), made once per test that needs it.
-fs::path simulatedSequence(const std::string& name) {
+fs::path simulatedSequence(const std::string& name, const std::string& extra_flags = "") {
   const fs::path seq = scratchDir(name) / "seq";
   const CliResult r = runDsvio("sim --output '" + seq.string() +
-                                   "' --profile mav --duration 3 --seed 2 --resolution-scale 0.5",
+                                   "' --profile mav --duration 3 --seed 2 --resolution-scale 0.5" +
+                                   extra_flags,
                                name + "_sim");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return seq;
@@ -140,9 +141,10 @@ TEST(RunCli, SimulatedSequenceGivesTumJsonProgressAndAte) {
 }
 
 // The mav profile cruises at about 1 m/s in a slow turn: the IMU alone cannot tell that from rest
-// (constant velocity, low rate variance), the images can.
+// (constant velocity, low rate variance), the images can. Clean world: the airframe vibration of
+// the default synthetic IMU is at the stillness limit already, and this is about the image veto.
 TEST(RunCli, StaticInitOnASequenceThatNeverRestsSaysSo) {
-  const fs::path seq = simulatedSequence("run_cli_static");
+  const fs::path seq = simulatedSequence("run_cli_static", " --clean");
   const CliResult r = runDsvio("run --dataset '" + seq.string() + "'", "run_static");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("0 poses"), std::string::npos) << r.out;

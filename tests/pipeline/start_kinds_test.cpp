@@ -132,8 +132,8 @@ INSTANTIATE_TEST_SUITE_P(Profiles, StartKinds,
                                          StartCase{"hover", 1, InitMode::kAuto},
                                          StartCase{"mav", 1, InitMode::kDynamic},
                                          StartCase{"rotate", 1, InitMode::kDynamic}),
-                         [](const testing::TestParamInfo<StartCase>& info) {
-                           std::string name = info.param.profile;
+                         [](const testing::TestParamInfo<StartCase>& param_info) {
+                           std::string name = param_info.param.profile;
                            for (char& ch : name) {
                              if (ch == '-') ch = '_';
                            }
