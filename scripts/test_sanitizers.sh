@@ -8,14 +8,17 @@
 # Left out for time (the slowest tests of the Release suite, 3-40 s each there and several times
 # that under ASan; the code they run is covered by shorter tests that do run): the end-to-end
 # fault runs (RobustnessRun.*: 16 s sequences through dsvio run), the 60 s rendered end-to-end run,
-# the Monte-Carlo consistency runs, the rendered frontend accuracy runs, the real-data CLI
-# runs and the long statistical sampling tests of the motion profiles and the IMU bias walk. Set DSVIO_ASAN_EXCLUDE to change the list ("" runs everything).
+# the Monte-Carlo consistency runs and the multi-seed covariance checks of the initializers, the
+# rendered frontend accuracy runs, the real-data CLI and pipeline runs and the long statistical
+# sampling tests of the motion profiles and the IMU bias walk (each 25-150 s under ASan). Set
+# DSVIO_ASAN_EXCLUDE to change the list ("" runs everything).
 #
 # Built: every *_test target except the CLI ones (cli_test, robustness_cli_test: they run the dsvio
 # binary over the same library code, and the dsvio app with its CLI11 units is a quarter of the
 # build time) and the frontend's long rendered/real-data runs (frontend_sim_test,
 # frontend_real_data_test; frontend_test covers the same code on short inputs), the pipeline's
-# end-to-end initialization and coupling runs (dynamic_init_pipeline_test, attitude_coupling_test:
+# end-to-end initialization and coupling runs (dynamic_init_pipeline_test, attitude_coupling_test,
+# start_kinds_test:
 # 15-60 s each in Release; pipeline_test runs the same Odometry code on short inputs), plus the fuzz
 # targets. DSVIO_ASAN_SKIP_TARGETS changes that list ("" builds all).
 #
@@ -24,7 +27,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-asan}
 jobs=${DSVIO_JOBS:-$(nproc)}
-exclude=${DSVIO_ASAN_EXCLUDE-'RobustnessRun\.|Profiles\.(StayWithin|Handheld|Aggressive)|ImuSynth\.BiasRandomWalk|PipelineEndToEnd\.RenderedSequence|MonteCarlo|JointGravityUpdate\.Consistent|FrontendSim\.|RunCli\.RealEuroc|DemoCli\.'}
+exclude=${DSVIO_ASAN_EXCLUDE-'RobustnessRun\.|Profiles\.(StayWithin|Handheld|Aggressive)|ImuSynth\.BiasRandomWalk|PipelineEndToEnd\.(RenderedSequence|RealMh01)|MonteCarlo|JointGravityUpdate\.Consistent|FrontendSim\.|RunCli\.RealEuroc|DemoCli\.|DynamicInitFilter\.|DynamicInitializer\.(SuggestedCovariance|StartsAtRest|RecoversGravity)|KeyframeClonePolicy\.EstimatorRuns|PipelineCascade\.Real|AttitudeFilter\.DoesNotDivergeUnderTheAggressive'}
 compiler=()
 fuzz=OFF
 if command -v clang++ >/dev/null 2>&1; then
@@ -39,7 +42,7 @@ start=$(date +%s)
 cmake -S "$root" -B "$build" -G Ninja "${compiler[@]}" -DCMAKE_BUILD_TYPE=None \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DDSVIO_BUILD_BENCHMARKS=OFF -DDSVIO_WITH_ROS=OFF -DDSVIO_FUZZ=$fuzz >/dev/null
-skip=" ${DSVIO_ASAN_SKIP_TARGETS-cli_test robustness_cli_test frontend_sim_test frontend_real_data_test dynamic_init_pipeline_test attitude_coupling_test} "
+skip=" ${DSVIO_ASAN_SKIP_TARGETS-cli_test robustness_cli_test frontend_sim_test frontend_real_data_test dynamic_init_pipeline_test attitude_coupling_test start_kinds_test} "
 targets=()
 for t in $(ninja -C "$build" -t targets all | grep -v '^cmake_' | sed -n 's/^\([A-Za-z0-9_]*_test\|fuzz_[a-z]*\): phony$/\1/p'); do
   [[ "$skip" == *" $t "* ]] || targets+=("$t")
