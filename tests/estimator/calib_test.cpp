@@ -100,15 +100,6 @@ TEST(CalibJacobians, TimeColumnIsTheCameraVelocityOnAnAnalyticTrajectory) {
   EXPECT_MATRIX_NEAR(J.time, J_num, 1e-7);
 }
 
-Mat15 spd15(std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> n(0.0, 1.0);
-  Mat15 A;
-  for (int i = 0; i < 15; ++i)
-    for (int j = 0; j < 15; ++j) A(i, j) = 0.1 * n(rng);
-  return A * A.transpose() + 0.01 * Mat15::Identity();
-}
-
 Eigen::MatrixXd calibPrior() {
   Vec7 s;
   s << 0.005, 0.017, 0.017, 0.017, 0.01, 0.01, 0.01;
@@ -117,13 +108,13 @@ Eigen::MatrixXd calibPrior() {
 
 TEST(CalibState, AugmentationIsTheLinearMapOverImuAndCalibration) {
   MsckfState s;
-  const Mat15 P0 = spd15(3);
+  const Mat15 P0 = test::randomSpd15(3);
   ASSERT_TRUE(s.initialize(test::sampleImuState(), P0).isOk());
   const CalibState c = sampleCalib();
   ASSERT_TRUE(s.setCalibration(c, true, true, calibPrior()).isOk());
   ASSERT_EQ(s.dim(), 22);
   // The propagation keeps the calibration constant and correlates nothing new with it.
-  Mat15 Phi = Mat15::Identity() + 0.01 * spd15(4);
+  Mat15 Phi = Mat15::Identity() + 0.01 * test::randomSpd15(4);
   s.propagate(s.imu(), Phi, 1e-4 * Mat15::Identity());
   const Eigen::MatrixXd P = s.covariance();
   EXPECT_MATRIX_NEAR(P.block(15, 15, 7, 7), calibPrior(), 0.0);
@@ -157,7 +148,7 @@ TEST(CalibState, AugmentationKeepsTheUnobservableDirections) {
   // calibration must map [N_imu; 0] onto the new clone's nullspace.
   const Eigen::Vector3d g(0, 0, -9.81);
   MsckfState s;
-  ASSERT_TRUE(s.initialize(test::sampleImuState(), spd15(5)).isOk());
+  ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(5)).isOk());
   ASSERT_TRUE(s.setCalibration(sampleCalib(), true, true, calibPrior()).isOk());
   ASSERT_TRUE(s.augmentClone(1, Eigen::Vector3d(0.4, -0.3, 0.2)).isOk());
   const CloneJacobians Jc = cloneJacobians(s.imu(), s.calib(), Eigen::Vector3d(0.4, -0.3, 0.2));
@@ -202,7 +193,7 @@ TEST(CalibState, UpdateThroughTheClonesCorrectsTheCalibration) {
 
 TEST(CalibState, DropTimeShiftMarginalizesIt) {
   MsckfState s;
-  ASSERT_TRUE(s.initialize(test::sampleImuState(), spd15(6)).isOk());
+  ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(6)).isOk());
   ASSERT_TRUE(s.setCalibration(sampleCalib(), true, true, calibPrior()).isOk());
   ASSERT_TRUE(s.augmentClone(1, Eigen::Vector3d(0.4, -0.3, 0.2)).isOk());
   const Eigen::MatrixXd P = s.covariance();
@@ -221,7 +212,7 @@ TEST(CalibState, DropTimeShiftMarginalizesIt) {
 
 TEST(CalibState, SetCalibrationRejectsBadInput) {
   MsckfState s;
-  ASSERT_TRUE(s.initialize(test::sampleImuState(), spd15(7)).isOk());
+  ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(7)).isOk());
   EXPECT_FALSE(s.setCalibration(sampleCalib(), true, true, Eigen::MatrixXd::Identity(6, 6)).isOk());
   EXPECT_FALSE(
       s.setCalibration(sampleCalib(), true, false, -Eigen::MatrixXd::Identity(1, 1)).isOk());

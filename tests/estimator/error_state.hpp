@@ -3,6 +3,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <random>
 
 #include "core/rotation.hpp"
 #include "estimator/msckf_types.hpp"
@@ -16,6 +18,16 @@ inline QuatJpl perturbQuat(const QuatJpl& q, const Eigen::Vector3d& dtheta) {
 // δθ with R_a = (I - [δθ]×) R_b to first order: δθ = -log(R_a R_bᵀ).
 inline Eigen::Vector3d quatError(const QuatJpl& q_a, const QuatJpl& q_b) {
   return -logSO3(jplToRot(q_a) * jplToRot(q_b).transpose());
+}
+
+// A random symmetric positive-definite 15x15 covariance (the IMU block), fixed by the seed.
+inline Mat15 randomSpd15(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Mat15 A;
+  for (int i = 0; i < 15; ++i)
+    for (int j = 0; j < 15; ++j) A(i, j) = 0.1 * n(rng);
+  return A * A.transpose() + 0.01 * Mat15::Identity();
 }
 
 inline ImuState boxplus(const ImuState& x, const Vec15& d) {

@@ -13,15 +13,6 @@ namespace {
 
 using test::boxplus;
 
-Mat15 randomSpd15(std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> n(0.0, 1.0);
-  Mat15 A;
-  for (int i = 0; i < 15; ++i)
-    for (int j = 0; j < 15; ++j) A(i, j) = 0.1 * n(rng);
-  return A * A.transpose() + 0.01 * Mat15::Identity();
-}
-
 TEST(MsckfState, CloneJacobianMatchesFiniteDifferences) {
   const Eigen::Isometry3d T_C0toI = test::eurocT_C0toI();
   const ImuState x = test::sampleImuState();
@@ -57,7 +48,7 @@ TEST(MsckfState, CameraPoseMatchesExtrinsic) {
 TEST(MsckfState, AugmentationCovarianceIsTheLinearMap) {
   const Eigen::Isometry3d T_C0toI = test::eurocT_C0toI();
   MsckfState s;
-  const Mat15 P0 = randomSpd15(1);
+  const Mat15 P0 = test::randomSpd15(1);
   ASSERT_TRUE(s.initialize(test::sampleImuState(), P0).isOk());
   ASSERT_TRUE(s.augmentClone(3, T_C0toI).isOk());
   ASSERT_EQ(s.dim(), 21);
@@ -76,7 +67,7 @@ TEST(MsckfState, AugmentationCovarianceIsTheLinearMap) {
 TEST(MsckfState, EkfUpdateMatchesTheDenseTextbookUpdate) {
   const Eigen::Isometry3d T_C0toI = test::eurocT_C0toI();
   MsckfState s;
-  ASSERT_TRUE(s.initialize(test::sampleImuState(), randomSpd15(2)).isOk());
+  ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(2)).isOk());
   for (CloneId id : {1, 2, 3}) {
     ASSERT_TRUE(s.augmentClone(id, T_C0toI).isOk());
     Mat15 Phi = Mat15::Identity();
@@ -124,7 +115,7 @@ TEST(MsckfState, EkfUpdateMatchesTheDenseTextbookUpdate) {
 
 TEST(MsckfState, EkfUpdateRejectsBadInput) {
   MsckfState s;
-  ASSERT_TRUE(s.initialize(test::sampleImuState(), randomSpd15(3)).isOk());
+  ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(3)).isOk());
   ASSERT_TRUE(s.augmentClone(1, test::eurocT_C0toI()).isOk());
   const Eigen::MatrixXd P = s.covariance();
   const Eigen::MatrixXd H = Eigen::MatrixXd::Ones(2, 6);
@@ -140,7 +131,7 @@ TEST(MsckfState, EkfUpdateRejectsBadInput) {
 TEST(MsckfState, RemoveCloneDropsItsRowsAndColumns) {
   const Eigen::Isometry3d T_C0toI = test::eurocT_C0toI();
   MsckfState s;
-  ASSERT_TRUE(s.initialize(test::sampleImuState(), randomSpd15(4)).isOk());
+  ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(4)).isOk());
   for (CloneId id : {10, 11, 12}) {
     ASSERT_TRUE(s.augmentClone(id, T_C0toI).isOk());
     ImuState next = s.imu();
@@ -184,7 +175,7 @@ TEST(MsckfState, InitializeRejectsBadCovariance) {
 
 TEST(MsckfState, PoseCovarianceBlocks) {
   MsckfState s;
-  const Mat15 P0 = randomSpd15(5);
+  const Mat15 P0 = test::randomSpd15(5);
   ASSERT_TRUE(s.initialize(test::sampleImuState(), P0).isOk());
   const Mat6 C = s.imuPoseCovariance();
   const Eigen::Matrix3d C_tt = C.topLeftCorner<3, 3>(), C_tp = C.topRightCorner<3, 3>();
