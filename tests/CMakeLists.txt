@@ -16,10 +16,16 @@ target_include_directories(dsvio_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(dsvio_test_common INTERFACE GTest::gtest GTest::gtest_main Eigen3::Eigen
                                                   opencv_imgcodecs)
 
+# Flags for the test binaries' own sources only: scripts/test_sanitizers.sh keeps UBSan on the
+# library and leaves it off the test code, where it nearly doubles clang's compile time.
+set(DSVIO_TEST_CXX_FLAGS "" CACHE STRING "Extra compile flags for the test sources only")
+separate_arguments(DSVIO_TEST_CXX_FLAG_LIST UNIX_COMMAND "${DSVIO_TEST_CXX_FLAGS}")
+
 function(dsvio_test name)
   cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE dsvio_test_common dsvio_warnings ${T_DEPS})
+  target_compile_options(${name} PRIVATE ${DSVIO_TEST_CXX_FLAG_LIST})
   # Paths are compiled in (gtest_discover_tests cannot pass a list of environment variables); the
   # environment variables of the same names override them.
   target_compile_definitions(${name} PRIVATE
