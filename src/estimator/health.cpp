@@ -8,6 +8,10 @@
 namespace dsvio::estimator {
 namespace {
 
+// Rounding in long runs leaves eigenvalues of about -1e-14 in the correlation matrix's dependent
+// directions; a real loss of semidefiniteness is far larger.
+constexpr double kCorrelationEigenTolerance = 1e-9;
+
 bool finiteMean(const MsckfState& s) {
   const ImuState& x = s.imu();
   if (!x.q_GtoI.allFinite() || !x.b_g.allFinite() || !x.v_IinG.allFinite() || !x.b_a.allFinite() ||
@@ -55,18 +59,28 @@ HealthReport checkHealth(const MsckfState& state, const HealthConfig& config,
   const Eigen::MatrixXd& P = state.covariance();
   if (!P.allFinite()) return fail(HealthIssue::kNonFiniteCovariance, "non-finite covariance");
   const double asym = (P - P.transpose()).cwiseAbs().maxCoeff();
-  // Right after augmentation P is only semidefinite (a clone is a function of the IMU state), so
-  // test semidefiniteness: pivoted LDLᵀ with no negative pivot beyond rounding.
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(P);
   const double scale = std::max(1e-300, P.diagonal().cwiseAbs().maxCoeff());
-  // (Eigen flags exact zero pivots as a numerical issue, so judge the pivots themselves; rounding
-  // in long runs leaves pivots of about -1e-11 · scale in the dependent directions.)
-  if (asym > 1e-9 * scale || !ldlt.vectorD().allFinite() ||
-      ldlt.vectorD().minCoeff() < -1e-8 * scale || P.diagonal().minCoeff() <= 0.0) {
+  if (asym > 1e-9 * scale || P.diagonal().minCoeff() <= 0.0) {
     return fail(HealthIssue::kCovarianceNotPd,
                 fmt::format("covariance is not symmetric positive semidefinite (asym {:.2e}, "
-                            "min pivot {:.2e}, scale {:.2e})",
-                            asym, ldlt.vectorD().minCoeff(), scale));
+                            "min variance {:.2e}, scale {:.2e})",
+                            asym, P.diagonal().minCoeff(), scale));
+  }
+  // Right after augmentation P is only semidefinite (a clone is a function of the IMU state and
+  // the calibration). The pivots of an LDLᵀ of such a matrix are not a usable test: after a pivot
+  // that should be zero comes out as rounding, the later ones are divided by it, and with the
+  // calibration states' small variances (s², rad²) they came out near -1e-10 on real runs whose
+  // smallest eigenvalue was -3e-20. So test the correlation matrix C = D^-1/2 P D^-1/2 (unit
+  // diagonal, unit-free): C + ε I is positive definite, which Cholesky decides stably, exactly
+  // when no eigenvalue of C is below -ε.
+  const Eigen::VectorXd inv_sd = P.diagonal().cwiseSqrt().cwiseInverse();
+  Eigen::MatrixXd C = inv_sd.asDiagonal() * P * inv_sd.asDiagonal();
+  C.diagonal().array() += kCorrelationEigenTolerance;
+  if (Eigen::LLT<Eigen::MatrixXd>(C).info() != Eigen::Success) {
+    return fail(HealthIssue::kCovarianceNotPd,
+                fmt::format("covariance is not positive semidefinite (its correlation matrix has "
+                            "an eigenvalue below -{:.0e}; scale {:.2e})",
+                            kCorrelationEigenTolerance, scale));
   }
   const Eigen::Matrix3d P_pos = state.imuPoseCovariance().bottomRightCorner<3, 3>();
   const double pos_std = std::sqrt(std::max(

@@ -17,6 +17,20 @@ MsckfState healthyState() {
   return s;
 }
 
+MsckfState healthyState2() {
+  MsckfState s;
+  EXPECT_TRUE(s.initialize(test::sampleImuState(), 1e-4 * Mat15::Identity()).isOk());
+  Eigen::VectorXd sd(7);
+  sd << 1e-4, 7e-4, 7e-4, 7e-4, 2e-3, 2e-3, 2e-3;
+  const Eigen::MatrixXd P_calib = sd.cwiseProduct(sd).asDiagonal();
+  EXPECT_TRUE(s.setCalibration(CalibState::fromExtrinsic(test::eurocT_C0toI()), true, true, P_calib)
+                  .isOk());
+  for (CloneId id = 1; id <= 20; ++id) {
+    EXPECT_TRUE(s.augmentClone(id, Eigen::Vector3d(0.3, -0.2, 0.5)).isOk());
+  }
+  return s;
+}
+
 TEST(Health, HealthyState) {
   const HealthReport r = checkHealth(healthyState(), {});
   EXPECT_TRUE(r.healthy()) << r.message;
@@ -46,6 +60,23 @@ TEST(Health, DetectsLossOfPositiveDefiniteness) {
   const HealthReport r = checkHealth(s, {});
   EXPECT_EQ(r.issue, HealthIssue::kCovarianceNotPd);
   EXPECT_FALSE(r.message.empty());
+}
+
+TEST(Health, DetectsIndefiniteCovarianceWithPositiveVariances) {
+  // Every variance stays positive, but velocity x and y get a correlation of 1.5: indefinite.
+  MsckfState s = healthyState();
+  Mat15 Q = Mat15::Zero();
+  Q(6, 7) = Q(7, 6) = 1.5e-4;
+  s.propagate(s.imu(), Mat15::Identity(), Q);
+  ASSERT_GT(s.covariance().diagonal().minCoeff(), 0.0);
+  EXPECT_EQ(checkHealth(s, {}).issue, HealthIssue::kCovarianceNotPd);
+}
+
+TEST(Health, SemidefiniteWithCalibrationStatesOfSmallVariance) {
+  // Clones that are exact functions of the IMU state and of well-converged calibration states
+  // (0.1 ms, 0.04 deg, 2 mm): semidefinite, healthy.
+  MsckfState s = healthyState2();
+  EXPECT_TRUE(checkHealth(s, {}).healthy()) << checkHealth(s, {}).message;
 }
 
 TEST(Health, DetectsLargePositionUncertaintyAndStarvation) {

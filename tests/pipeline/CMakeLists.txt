@@ -2,7 +2,7 @@ dsvio_test(pipeline_test
   SOURCES odometry_test.cpp config_test.cpp groundtruth_init_test.cpp visual_stillness_test.cpp
           refined_calibration_test.cpp
           dataset_runner.cpp
-          end_to_end_test.cpp cascade_real_test.cpp
+          end_to_end_test.cpp cascade_real_test.cpp online_calib_real_test.cpp
   DEPS dsvio_pipeline dsvio_sim dsvio_eval dsvio_io)
 # config_test reads the shipped config/euroc.yaml.
 target_compile_definitions(pipeline_test PRIVATE DSVIO_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
