@@ -37,9 +37,18 @@ inline constexpr ModePreset kSmsckfPreset{
 // conditioned, write-back time): the real MH_01 clip off / cascade / joint 0.0044 / 0.0044 /
 // 0.0044 m; a real-IMU replay of V2_01 (36 s) 0.0504 / 0.0490 / 0.0504 m; with 3 s black-frame
 // outages at 6, 16, 26 s off / cascade / joint 0.0684-0.0746 / 0.0684-0.0750 / 0.0683-0.0746 m,
-// within 0.5 % of each other (scripts/outage_bench.sh, README "Ablation"): on a flying MAV the accelerometer's tilt (~1° from motion) is far worse than the
-// gyro's over 3 s (~0.01°), so stage 1 cannot pay during an outage and the default stays off.
-// Online calibration (issue 16): see kDsvioOnlineCalib.
+// within 0.5 % of each other (scripts/outage_bench.sh, README "Ablation"): on a flying MAV the
+// accelerometer's tilt (~1° from motion) is far worse than the gyro's over 3 s (~0.01°), so stage 1
+// cannot pay during an outage and the default stays off.
+// Whole real-IMU replays (scripts/real_imu_bench.sh, README "Ablation"): off / cascade / joint
+// V2_01 0.0460 / 0.0460 / 0.0460 m, V1_03 0.1183 m for all three, real clip 0.0043 m for all three;
+// keyframe / smsckf policy V2_01 0.046 / 0.085 m, V1_03 0.118 / 0.122 m, real clip 0.0043 /
+// 0.0039 m: the keyframe policy stays (it pays on slow motion and costs 10 % on the 10 s clip).
+// Online calibration (issue 16): off, because on the well-calibrated data it costs accuracy
+// somewhere whatever is turned on (`--online-calib time`: V2_01 +43 %, V1_03 +11 % ATE;
+// `extrinsics`: real clip +5 %, V2_01 +3 %; `all`: V2_01 +29 %, real clip +5 %; the issue's bar is
+// 3 %). On faulted rigs (+8 ms, 0.5°, 5 mm) `all` recovers the ATE (V2_01 1.31x -> 1.17x of the
+// un-faulted run, V1_03 5.1x -> 0.65x): turn it on for rigs that are not calibrated like EuRoC.
 inline constexpr estimator::OnlineCalib kDsvioOnlineCalib = estimator::OnlineCalib::kNone;
 inline constexpr ModePreset kDsvioPreset{pipeline::AttitudeMode::kOff,
                                          estimator::ClonePolicyKind::kKeyframe,
