@@ -1,34 +1,23 @@
-// `dsvio ablation`: what DS-VIO's additions are worth, measured. Renders 60 s sequences along each
-// trajectory of a folder (../shared/data/trajectories) with several seeds (cached in the work
-// folder, reused when present), adds the real MH_01_easy_0to10s clip twice (ground-truth and
-// in-motion initialization), and runs every configuration on every sequence: smsckf, then dsvio
-// with each attitude coupling {off, cascade, joint} × each clone policy {smsckf, keyframe}.
-// Each frame is decoded once and fed to all configurations' pipeline::Odometry instances in one
-// pass (feedSequence); each instance keeps its own timing. Simulated sequences start from the
-// ground truth (the suite measures estimator accuracy, not initialization); the in-motion column
-// uses each configuration's own initializer (smsckf: static, which cannot start on a moving clip;
-// dsvio: dynamic). Markdown table on stdout, JSON with every figure in --output-json.
+// `dsvio ablation`: what DS-VIO's additions are worth, measured, and how dsvio compares with
+// other systems. The suite (sequences, rendering cache, configurations, running, tables) is the
+// library's (src/suite); this file turns flags into a suite, prints its tables and writes its JSON.
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <atomic>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <limits>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.hpp"
-#include "core/log.hpp"
 #include "core/text_file.hpp"
 #include "frontend/stereo_tracker.hpp"
-#include "io/euroc_dataset.hpp"
+#include "run_modes.hpp"
 #include "run_report.hpp"
-#include "sim/simulate.hpp"
+#include "suite/suite_report.hpp"
+#include "suite/suite_run.hpp"
+#include "suite/suite_sequences.hpp"
 
 namespace dsvio::app {
 namespace {
@@ -36,58 +25,20 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 struct AblationArgs {
   fs::path output_json;
   double duration_s = 60.0;
   int seeds = 3;
-  fs::path trajectories;  // empty: ../shared/data/trajectories
+  fs::path trajectories;  // empty: ../shared/data/trajectories (none with --replay-dir)
   std::string real;       // empty: build/test_data/euroc/MH_01_easy_0to10s; "none": skip
+  fs::path replay_dir;
+  std::uint64_t replay_seed = 1;
+  std::string replay_init = "own";
+  std::vector<std::string> estimates;  // NAME=DIR
+  std::string configs = "all";
+  bool details = false;
   fs::path work = "out/ablation";
   int jobs = 1;
-};
-
-struct Configuration {
-  std::string name;
-  pipeline::AttitudeMode attitude;
-  estimator::ClonePolicyKind clone_policy;
-  bool baseline;  // smsckf: static init where the others start in motion
-};
-
-std::vector<Configuration> configurations() {
-  std::vector<Configuration> c{
-      {"smsckf", kSmsckfPreset.attitude, kSmsckfPreset.clone_policy, true}};
-  for (auto a : {pipeline::AttitudeMode::kOff, pipeline::AttitudeMode::kCascade,
-                 pipeline::AttitudeMode::kJoint}) {
-    for (auto p : {estimator::ClonePolicyKind::kSmsckf, estimator::ClonePolicyKind::kKeyframe}) {
-      c.push_back({"dsvio " + pipeline::toString(a) + "/" + toString(p), a, p, false});
-    }
-  }
-  return c;
-}
-
-struct Sequence {
-  std::string name;
-  bool simulated = true;
-  bool in_motion_init = false;  // the real clip's second column
-  fs::path trajectory;          // simulated: the trajectory file
-  std::uint64_t seed = 0;
-  fs::path dir;  // the ASL folder
-};
-
-struct Cell {
-  double ate_se3 = kNaN, ate_posyaw = kNaN, ms_per_frame = kNaN;
-  size_t poses = 0;
-  std::uint64_t resets = 0;
-  double initialized_at_s = kNaN;
-  std::string note;  // why there is no ATE
-};
-
-struct Column {
-  std::string error;  // the sequence could not be made or opened
-  size_t frames = 0;
-  std::vector<Cell> cells;  // one per configuration
 };
 
 int fail(const std::string& message) {
@@ -118,171 +69,102 @@ fs::path findUnderRoots(const fs::path& relative) {
   return {};
 }
 
-std::string jsonNumberText(double v, const char* format) {
-  if (!std::isfinite(v)) return "n/a";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
-json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-Status makeSequence(const Sequence& s, double duration_s) {
-  std::error_code ec;
-  if (fs::exists(s.dir / "mav0", ec)) return Status::ok();  // cached (simulate writes DIR last)
-  sim::SimConfig config;
-  config.trajectory_file = s.trajectory;
-  config.duration_s = duration_s;
-  config.seed = s.seed;
-  config.overwrite = true;
-  logger()->info("ablation: rendering {}", s.dir.string());
-  const auto summary = sim::simulate(config, s.dir);
-  return summary ? Status::ok() : summary.error();
-}
-
-Column runColumn(const Sequence& s, const std::vector<Configuration>& configs,
-                 const std::string& label) {
-  Column col;
-  auto dataset = io::EurocDataset::open(s.dir);
-  if (!dataset) {
-    col.error = dataset.message();
-    return col;
-  }
-  col.frames = dataset->size();
-  std::vector<std::unique_ptr<OdometryRun>> runs;
-  for (const Configuration& c : configs) {
-    pipeline::OdometryConfig config;
-    config.attitude.mode = c.attitude;
-    config.msckf.clone_policy = c.clone_policy;
-    config.init = pipeline::InitMode::kGroundTruth;
-    if (s.in_motion_init) {
-      config.init = c.baseline ? kSmsckfPreset.init : pipeline::InitMode::kDynamic;
-    }
-    std::vector<GroundTruthState> gt;
-    if (config.init == pipeline::InitMode::kGroundTruth) gt = dataset->groundTruth();
-    auto odometry = pipeline::Odometry::create(dataset->calibration(), config, std::move(gt));
-    if (!odometry) {
-      col.error = odometry.message();
-      return col;
-    }
-    runs.push_back(std::make_unique<OdometryRun>(std::move(*odometry)));
-  }
-  std::vector<OdometryRun*> ptrs;
-  for (auto& r : runs) ptrs.push_back(r.get());
-  ProgressLine progress(label);
-  const auto fed = feedSequence(*dataset, ptrs, &progress);
-  if (!fed) {
-    col.error = fed.message();
-    return col;
-  }
-  for (const auto& run : runs) {
-    Cell cell;
-    const TimingSummary t = summarizeTimes(run->total_ms);
-    cell.ms_per_frame = t.count > 0 ? t.mean_ms : kNaN;
-    cell.poses = run->trajectory.size();
-    const pipeline::OdometryStats& st = run->odometry.stats();
-    cell.resets = st.resets;
-    if (st.initialized_at_ns && st.first_frame_ns) {
-      cell.initialized_at_s = nsToSec(*st.initialized_at_ns - *st.first_frame_ns);
-    }
-    const AteResult a = evaluateTrajectory(*dataset, run->trajectory);
-    if (a.se3) {
-      cell.ate_se3 = a.se3->report.ate_rmse_m;
-      cell.ate_posyaw = a.posyaw->report.ate_rmse_m;
-    } else {
-      cell.note = a.problem.empty() ? st.last_init_message : a.problem;
-    }
-    col.cells.push_back(cell);
-  }
-  return col;
-}
-
-struct Summary {
-  double mean_sim_se3 = kNaN;  // over the simulated columns with a value
-  int sim_columns = 0;
-  int worse_than_smsckf = 0;  // simulated columns with a larger se3 ATE than smsckf
-  double worst_ratio = kNaN;  // max over simulated columns of ATE / smsckf's
-  double mean_ms = kNaN;
-};
-
-std::vector<Summary> summarize(const std::vector<Sequence>& seqs, const std::vector<Column>& cols,
-                               size_t n_configs) {
-  std::vector<Summary> out(n_configs);
-  for (size_t c = 0; c < n_configs; ++c) {
-    double sum = 0, ms = 0;
-    int n = 0, n_ms = 0;
-    bool complete = true;
-    for (size_t k = 0; k < seqs.size(); ++k) {
-      if (!seqs[k].simulated) continue;
-      if (!cols[k].error.empty() || cols[k].cells.size() != n_configs) continue;
-      const Cell& cell = cols[k].cells[c];
-      const Cell& base = cols[k].cells[0];
-      if (std::isfinite(cell.ms_per_frame)) {
-        ms += cell.ms_per_frame;
-        ++n_ms;
-      }
-      if (!std::isfinite(cell.ate_se3)) {
-        complete = false;
-        continue;
-      }
-      sum += cell.ate_se3;
-      ++n;
-      if (std::isfinite(base.ate_se3) && base.ate_se3 > 0) {
-        const double ratio = cell.ate_se3 / base.ate_se3;
-        out[c].worst_ratio =
-            std::isfinite(out[c].worst_ratio) ? std::max(out[c].worst_ratio, ratio) : ratio;
-        if (cell.ate_se3 > base.ate_se3) ++out[c].worse_than_smsckf;
-      }
-    }
-    out[c].sim_columns = n;
-    if (n > 0 && complete) out[c].mean_sim_se3 = sum / n;
-    if (n_ms > 0) out[c].mean_ms = ms / n_ms;
+std::vector<std::string> splitComma(const std::string& text) {
+  std::vector<std::string> out;
+  size_t pos = 0;
+  while (pos <= text.size()) {
+    const size_t comma = text.find(',', pos);
+    const size_t end = comma == std::string::npos ? text.size() : comma;
+    if (end > pos) out.push_back(text.substr(pos, end - pos));
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
   }
   return out;
 }
 
-std::string markdown(const std::vector<Sequence>& seqs, const std::vector<Column>& cols,
-                     const std::vector<Configuration>& configs,
-                     const std::vector<Summary>& summary) {
-  std::string md = "| configuration |";
-  std::string rule = "|---|";
-  for (const Sequence& s : seqs) {
-    md += " " + s.name + " |";
-    rule += "---|";
-  }
-  md += " mean sim ATE se3 | sim worse than smsckf | worst ratio | mean ms |\n";
-  rule += "---|---|---|---|\n";
-  md += rule;
-  for (size_t c = 0; c < configs.size(); ++c) {
-    md += "| " + configs[c].name + " |";
-    for (size_t k = 0; k < seqs.size(); ++k) {
-      if (!cols[k].error.empty() || c >= cols[k].cells.size()) {
-        md += " error |";
-        continue;
-      }
-      const Cell& cell = cols[k].cells[c];
-      md += " " + jsonNumberText(cell.ate_se3, "%.4f") + " / " +
-            jsonNumberText(cell.ate_posyaw, "%.4f") + " / " +
-            jsonNumberText(cell.ms_per_frame, "%.2f") + " |";
-    }
-    const Summary& s = summary[c];
-    md += " " + jsonNumberText(s.mean_sim_se3, "%.4f") + " | " +
-          std::to_string(s.worse_than_smsckf) + "/" + std::to_string(s.sim_columns) + " | " +
-          jsonNumberText(s.worst_ratio, "%.3f") + " | " + jsonNumberText(s.mean_ms, "%.2f") +
-          " |\n";
-  }
-  return md;
+pipeline::OdometryConfig presetConfig(const std::string& mode) {
+  pipeline::OdometryConfig config;
+  EstimatorChoice choice;
+  choice.mode = mode;
+  applyEstimatorChoice(choice, &config);
+  return config;
 }
 
-json cellJson(const Cell& c) {
-  json j = {{"ate_se3_m", number(c.ate_se3)},
-            {"ate_posyaw_m", number(c.ate_posyaw)},
-            {"ms_per_frame", number(c.ms_per_frame)},
-            {"poses", c.poses},
-            {"resets", c.resets},
-            {"initialized_at_s", number(c.initialized_at_s)}};
-  if (!c.note.empty()) j["note"] = c.note;
-  return j;
+// --configs: "all", "none", or names; "dsvio" is the --mode dsvio preset's row.
+Expected<std::vector<suite::SuiteConfiguration>> chooseConfigurations(const std::string& list) {
+  const auto all = suite::ablationConfigurations(presetConfig("smsckf"), presetConfig("dsvio"));
+  if (list == "all") return all;
+  if (list == "none") return std::vector<suite::SuiteConfiguration>{};
+  std::vector<std::string> names = splitComma(list);
+  for (std::string& n : names) {
+    if (n == "dsvio") n = suite::gridName(kDsvioPreset.attitude, kDsvioPreset.clone_policy);
+  }
+  return suite::selectConfigurations(all, names);
+}
+
+Expected<std::vector<suite::EstimateSource>> parseEstimates(const std::vector<std::string>& args) {
+  std::vector<suite::EstimateSource> out;
+  for (const std::string& a : args) {
+    const size_t eq = a.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == a.size()) {
+      return makeError("--estimates", "'" + a + "' is not NAME=DIR");
+    }
+    suite::EstimateSource s{a.substr(0, eq), a.substr(eq + 1)};
+    for (const auto& o : out) {
+      if (o.name == s.name) return makeError("--estimates", "name '" + s.name + "' given twice");
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+Expected<std::vector<suite::SuiteSequence>> chooseSequences(const AblationArgs& args) {
+  const bool replays = !args.replay_dir.empty();
+  std::vector<suite::SuiteSequence> seqs;
+  std::error_code ec;
+  fs::path traj_dir = args.trajectories;
+  if (traj_dir.empty() && !replays) traj_dir = findUnderRoots("../shared/data/trajectories");
+  std::vector<fs::path> trajectories;
+  if (!traj_dir.empty() && fs::is_directory(traj_dir, ec)) {
+    for (const auto& e : fs::directory_iterator(traj_dir, ec)) {
+      if (e.is_regular_file()) trajectories.push_back(e.path());
+    }
+  } else if (!args.trajectories.empty()) {
+    return makeError(args.trajectories.string(), "not a folder");
+  }
+  std::sort(trajectories.begin(), trajectories.end());
+  seqs = suite::simulatedSequences(trajectories, args.seeds, args.duration_s, args.work);
+
+  if (replays) {
+    auto init = args.replay_init == "own" ? suite::SuiteInit::kOwn : suite::SuiteInit::kGroundTruth;
+    auto r = suite::replaySequences(args.replay_dir, args.replay_seed, init, args.work);
+    if (!r) return r.error();
+    seqs.insert(seqs.end(), r->begin(), r->end());
+  }
+
+  fs::path real = args.real;
+  if (args.real.empty() && !replays) {
+    real = findUnderRoots("test_data/euroc/MH_01_easy_0to10s");
+    if (real.empty()) real = findUnderRoots("build/test_data/euroc/MH_01_easy_0to10s");
+  }
+  if (args.real == "none") real.clear();
+  if (!real.empty()) {
+    if (!fs::exists(real, ec)) return makeError(real.string(), "no such folder");
+    const std::string name = real.filename().string();
+    suite::SuiteSequence gt;
+    gt.name = name + " (gt init)";
+    gt.key = name;
+    gt.kind = suite::SequenceKind::kRecorded;
+    gt.init = suite::SuiteInit::kGroundTruth;
+    gt.source = gt.dir = real;
+    suite::SuiteSequence own = gt;
+    own.name = name + " (in-motion init)";
+    own.init = suite::SuiteInit::kOwn;
+    seqs.push_back(gt);
+    seqs.push_back(own);
+  }
+  if (seqs.empty()) return makeError("ablation", "no trajectories, replays or real sequence");
+  return seqs;
 }
 
 int runAblation(const AblationArgs& args) {
@@ -290,87 +172,45 @@ int runAblation(const AblationArgs& args) {
     return fail("--duration must be between 1 and 3600 s");
   }
   if (args.seeds < 1 || args.jobs < 1) return fail("--seeds and --jobs must be at least 1");
-  fs::path traj_dir = args.trajectories;
-  if (traj_dir.empty()) traj_dir = findUnderRoots("../shared/data/trajectories");
-  std::vector<fs::path> trajectories;
-  std::error_code ec;
-  if (!traj_dir.empty() && fs::is_directory(traj_dir, ec)) {
-    for (const auto& e : fs::directory_iterator(traj_dir, ec)) {
-      if (e.is_regular_file()) trajectories.push_back(e.path());
-    }
-  } else if (!args.trajectories.empty()) {
-    return fail(args.trajectories.string() + ": not a folder");
-  }
-  std::sort(trajectories.begin(), trajectories.end());
-  fs::path real = args.real;
-  if (args.real.empty()) real = findUnderRoots("test_data/euroc/MH_01_easy_0to10s");
-  if (args.real.empty() && real.empty()) {
-    real = findUnderRoots("build/test_data/euroc/MH_01_easy_0to10s");
-  }
-  if (args.real == "none") real.clear();
-  if (!real.empty() && !fs::exists(real, ec)) return fail(real.string() + ": no such folder");
-  if (trajectories.empty() && real.empty()) return fail("no trajectories and no real sequence");
-  fs::create_directories(args.work, ec);
-  if (ec) return fail(args.work.string() + ": cannot create folder: " + ec.message());
+  auto configs = chooseConfigurations(args.configs);
+  if (!configs) return fail(configs.message());
+  auto estimates = parseEstimates(args.estimates);
+  if (!estimates) return fail(estimates.message());
+  if (configs->empty() && estimates->empty()) return fail("--configs none and no --estimates");
+  auto seqs = chooseSequences(args);
+  if (!seqs) return fail(seqs.message());
 
-  std::vector<Sequence> seqs;
-  char dur[32];
-  std::snprintf(dur, sizeof dur, "%gs", args.duration_s);
-  for (const fs::path& t : trajectories) {
-    for (int seed = 0; seed < args.seeds; ++seed) {
-      Sequence s;
-      s.name = t.stem().string() + "_s" + std::to_string(seed);
-      s.trajectory = t;
-      s.seed = static_cast<std::uint64_t>(seed);
-      s.dir = args.work / (t.stem().string() + "_" + dur + "_seed" + std::to_string(seed));
-      seqs.push_back(s);
-    }
-  }
-  if (!real.empty()) {
-    Sequence gt{real.filename().string() + " (gt init)", false, false, {}, 0, real};
-    Sequence dyn{real.filename().string() + " (in-motion init)", false, true, {}, 0, real};
-    seqs.push_back(gt);
-    seqs.push_back(dyn);
-  }
-  const std::vector<Configuration> configs = configurations();
   frontend::setOpenCvThreads(1);
-
-  std::vector<Column> cols(seqs.size());
-  std::atomic<size_t> next{0};
-  std::mutex log_mutex;
-  const auto worker = [&] {
-    for (size_t k = next++; k < seqs.size(); k = next++) {
-      const Sequence& s = seqs[k];
-      const std::string label = "dsvio ablation [" + std::to_string(k + 1) + "/" +
-                                std::to_string(seqs.size()) + "] " + s.name;
-      if (s.simulated) {
-        const Status st = makeSequence(s, args.duration_s);
-        if (!st) {
-          cols[k].error = st.message();
-          std::lock_guard<std::mutex> lock(log_mutex);
-          logger()->warn("ablation: {}: {}", s.name, st.message());
-          continue;
-        }
-      }
-      cols[k] = runColumn(s, configs, label);
-      if (!cols[k].error.empty()) {
-        std::lock_guard<std::mutex> lock(log_mutex);
-        logger()->warn("ablation: {}: {}", s.name, cols[k].error);
-      }
-    }
+  suite::SuiteOptions options;
+  options.sequences = std::move(*seqs);
+  options.configurations = std::move(*configs);
+  options.estimates = std::move(*estimates);
+  options.jobs = args.jobs;
+  const size_t n = options.sequences.size();
+  options.progress = [n](size_t k, const suite::SuiteSequence& s) -> pipeline::FeedProgress {
+    auto line = std::make_shared<ProgressLine>("dsvio ablation [" + std::to_string(k + 1) + "/" +
+                                               std::to_string(n) + "] " + s.name);
+    return [line](size_t done, size_t total) { line->update(done, total); };
   };
-  const int n_threads = std::min<int>(args.jobs, static_cast<int>(seqs.size()));
-  std::vector<std::thread> threads;
-  for (int i = 1; i < n_threads; ++i) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
+  auto result = suite::runSuite(options);
+  if (!result) return fail(result.message());
 
-  const std::vector<Summary> summary = summarize(seqs, cols, configs.size());
-  std::string md =
-      "Cells: ATE RMSE se3 [m] / ATE RMSE posyaw [m] / mean frontend+estimator ms per frame.\n"
-      "Simulated columns start from the ground truth; the in-motion column uses static init for "
-      "smsckf and dynamic init for dsvio.\n\n";
-  md += markdown(seqs, cols, configs, summary);
+  const std::vector<suite::ConfigurationSummary> summary = suite::summarize(*result);
+  std::string md;
+  if (!result->configurations.empty()) {
+    md +=
+        "Cells: ATE RMSE se3 [m] / ATE RMSE posyaw [m] / mean frontend+estimator ms per frame.\n"
+        "Simulated columns start from the ground truth; the in-motion column and replays (unless "
+        "--replay-init groundtruth) start each configuration by itself (smsckf: static init; "
+        "dsvio: its preset's).\n\n";
+    md += suite::ablationTable(*result, summary);
+    md += "\n";
+  }
+  md += "ATE RMSE se3 [m] per sequence and system:\n\n" +
+        suite::paperTable(*result, suite::AteMetric::kSe3) +
+        "\nATE RMSE posyaw [m] per sequence and system:\n\n" +
+        suite::paperTable(*result, suite::AteMetric::kPosYaw);
+  if (args.details) md += "\nPer run:\n\n" + suite::detailsTable(*result);
   std::cout << md << std::flush;
 
   if (!args.output_json.empty()) {
@@ -380,45 +220,15 @@ int runAblation(const AblationArgs& args) {
     j["jobs"] = args.jobs;
     j["init_note"] =
         "simulated sequences and the real '(gt init)' column start from the ground truth; the "
-        "'(in-motion init)' column uses static init for smsckf and dynamic init for the dsvio rows";
+        "'(in-motion init)' column and replays (unless --replay-init groundtruth) start each "
+        "configuration with its own initializer";
     j["timing_note"] =
-        "mean wall time per frame of frontend + estimator, image decode excluded (decoded once "
-        "for all configurations); with --jobs > 1 runs share the cores";
+        "wall time per frame of frontend + estimator, image decode excluded (decoded once for all "
+        "configurations); with --jobs > 1 runs share the cores";
     j["dsvio_preset"] = {{"attitude", pipeline::toString(kDsvioPreset.attitude)},
                          {"clone_policy", toString(kDsvioPreset.clone_policy)},
                          {"init", pipeline::toString(kDsvioPreset.init)}};
-    json cj = json::array();
-    for (size_t c = 0; c < configs.size(); ++c) {
-      const Summary& s = summary[c];
-      cj.push_back({{"name", configs[c].name},
-                    {"attitude", pipeline::toString(configs[c].attitude)},
-                    {"clone_policy", toString(configs[c].clone_policy)},
-                    {"mean_sim_ate_se3_m", number(s.mean_sim_se3)},
-                    {"sim_sequences", s.sim_columns},
-                    {"sim_worse_than_smsckf", s.worse_than_smsckf},
-                    {"worst_ratio_to_smsckf", number(s.worst_ratio)},
-                    {"mean_ms_per_frame", number(s.mean_ms)}});
-    }
-    j["configurations"] = cj;
-    json sj = json::array();
-    for (size_t k = 0; k < seqs.size(); ++k) {
-      json col = {{"name", seqs[k].name},
-                  {"kind", seqs[k].simulated ? "simulated" : "real"},
-                  {"path", seqs[k].dir.string()},
-                  {"frames", cols[k].frames}};
-      if (seqs[k].simulated) {
-        col["trajectory"] = seqs[k].trajectory.string();
-        col["seed"] = seqs[k].seed;
-      }
-      if (!cols[k].error.empty()) col["error"] = cols[k].error;
-      json cells = json::object();
-      for (size_t c = 0; c < cols[k].cells.size(); ++c) {
-        cells[configs[c].name] = cellJson(cols[k].cells[c]);
-      }
-      col["results"] = cells;
-      sj.push_back(col);
-    }
-    j["sequences"] = sj;
+    j.update(suite::suiteJson(*result, summary));
     j["markdown"] = md;
     const Status st = writeFileAtomically(args.output_json, j.dump(2) + "\n");
     if (!st) return fail(st.message());
@@ -431,23 +241,51 @@ int runAblation(const AblationArgs& args) {
 void addAblationCommand(CLI::App& app, CommandAction& action) {
   auto args = std::make_shared<AblationArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "ablation", "Measure DS-VIO's additions: every coupling x clone policy on a suite.");
+      "ablation",
+      "Measure DS-VIO's additions on a suite (every coupling x clone policy), beside other "
+      "systems' trajectories.");
   cmd->footer(
-      "Renders DURATION s along each trajectory in --trajectories (default\n"
-      "../shared/data/trajectories) with SEEDS seeds into --work (reused when present), adds the\n"
-      "real --real clip (default build/test_data/euroc/MH_01_easy_0to10s; 'none' skips it) with\n"
-      "ground-truth and with in-motion initialization, and runs smsckf and dsvio with each\n"
-      "attitude coupling {off, cascade, joint} x clone policy {smsckf, keyframe} on each, all\n"
-      "configurations fed from one decode of each frame. Simulated runs start from the ground\n"
-      "truth (estimator accuracy). Markdown table on stdout (ATE se3 / posyaw [m] / ms per frame,\n"
-      "plus the mean over the simulated suite and how many sequences are worse than smsckf);\n"
-      "--output-json gets every figure. Progress on stderr.");
+      "Suite: DURATION s rendered along each trajectory in --trajectories (default\n"
+      "../shared/data/trajectories) with SEEDS seeds, and the real --real clip (default\n"
+      "build/test_data/euroc/MH_01_easy_0to10s; 'none' skips it) with ground-truth and with\n"
+      "in-motion initialization. --replay-dir DIR adds one sequence per sub-folder of DIR that\n"
+      "holds a EuRoC sensor set (mav0/): replayed whole like `dsvio sim --replay` (real IMU and\n"
+      "stamps, seed --replay-seed) or, when it holds images already, used as it is; with it the\n"
+      "default trajectories and real clip are left out (give them explicitly to keep them).\n"
+      "Renders are cached in --work and reused. Configurations (--configs): smsckf and dsvio with\n"
+      "each attitude coupling {off, cascade, joint} x clone policy {smsckf, keyframe}, all fed\n"
+      "from one decode of each frame. --estimates NAME=DIR (repeatable) adds another system:\n"
+      "DIR/<sequence>.txt (TUM or EuRoC CSV, named after the sequence: the replay sub-folder,\n"
+      "e.g. V2_01_easy.txt), scored by the same evaluation as `dsvio eval`.\n"
+      "Output (stdout): the ablation table (ATE se3 / posyaw [m] / ms per frame per\n"
+      "configuration and sequence, mean over the simulated suite, sequences worse than smsckf),\n"
+      "then ATE se3 and posyaw per sequence and system (the papers' table); --details adds a row\n"
+      "per run (RPE over 10 m, rotation RMSE, ms mean/p99, init time, poses, resets,\n"
+      "divergence). --output-json gets every figure. Progress on stderr.\n"
+      "Example: dsvio ablation --replay-dir ../shared/data/euroc_sensors --configs dsvio\n"
+      "  --estimates openvins=ov_out --details --output-json suite.json");
   cmd->add_option("--output-json", args->output_json, "Write all figures as JSON to FILE");
   cmd->add_option("--duration", args->duration_s, "Seconds per simulated sequence")
       ->capture_default_str();
   cmd->add_option("--seeds", args->seeds, "Seeds per trajectory")->capture_default_str();
   cmd->add_option("--trajectories", args->trajectories, "Folder of TUM/EuRoC trajectory files");
   cmd->add_option("--real", args->real, "Real EuRoC clip folder, or 'none'");
+  cmd->add_option("--replay-dir", args->replay_dir,
+                  "Folder of EuRoC sensor sets (one per sub-folder) to replay as the suite");
+  cmd->add_option("--replay-seed", args->replay_seed, "Seed of the replays' renders")
+      ->capture_default_str();
+  cmd->add_option("--replay-init", args->replay_init,
+                  "own (each configuration's initializer) or groundtruth")
+      ->check(CLI::IsMember({"own", "groundtruth"}))
+      ->capture_default_str();
+  cmd->add_option("--estimates", args->estimates,
+                  "NAME=DIR: another system's TUM trajectories named after the sequences "
+                  "(repeatable)");
+  cmd->add_option("--configs", args->configs,
+                  "all, none, or a comma list of configuration names ('dsvio': the --mode dsvio "
+                  "preset's)")
+      ->capture_default_str();
+  cmd->add_flag("--details", args->details, "Also print a table row per run");
   cmd->add_option("--work", args->work, "Folder for the rendered sequences (cache)")
       ->capture_default_str();
   cmd->add_option("--jobs,-j", args->jobs, "Sequences processed in parallel")

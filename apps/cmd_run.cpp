@@ -68,13 +68,6 @@ nlohmann::ordered_json skippedJson(const pipeline::OdometryStats& s, size_t deco
           {"frames_failed", s.frames_failed}};
 }
 
-std::vector<StampedPose> groundTruthPoses(const io::StereoSequence& dataset) {
-  std::vector<StampedPose> gt;
-  gt.reserve(dataset.groundTruth().size());
-  for (const auto& g : dataset.groundTruth()) gt.push_back({g.t_ns, g.pose});
-  return gt;
-}
-
 void buildJson(const RunOptions& o, const pipeline::OdometryConfig& config,
                const io::StereoSequence& dataset, RunResult* r) {
   nlohmann::ordered_json& j = r->json;
@@ -164,32 +157,6 @@ Expected<std::unique_ptr<io::StereoSequence>> openInput(const RunOptions& o) {
       std::make_unique<io::EurocDataset>(std::move(*dataset)));
 }
 
-AteResult evaluateTrajectory(const io::StereoSequence& sequence,
-                             const std::vector<StampedPose>& trajectory) {
-  AteResult a;
-  if (sequence.groundTruth().empty()) {
-    a.problem = "the dataset has no ground truth";
-    return a;
-  }
-  if (trajectory.size() < eval::kMinPosesForAlignment) {
-    a.problem = "too few poses to align";
-    return a;
-  }
-  const auto gt = groundTruthPoses(sequence);
-  eval::EvalOptions options;
-  options.alignment.mode = eval::AlignMode::kSe3;
-  auto se3 = eval::evaluate(trajectory, gt, options);
-  options.alignment.mode = eval::AlignMode::kPosYaw;
-  auto posyaw = eval::evaluate(trajectory, gt, options);
-  if (!se3 || !posyaw) {
-    a.problem = se3 ? posyaw.message() : se3.message();
-    return a;
-  }
-  a.se3 = std::move(*se3);
-  a.posyaw = std::move(*posyaw);
-  return a;
-}
-
 Expected<pipeline::OdometryConfig> resolveRunConfig(const RunOptions& o) {
   pipeline::OdometryConfig config;
   if (!o.config.empty()) {
@@ -199,61 +166,6 @@ Expected<pipeline::OdometryConfig> resolveRunConfig(const RunOptions& o) {
   }
   applyEstimatorChoice(o.estimator, &config);
   return config;
-}
-
-Expected<FeedResult> feedSequence(const io::StereoSequence& dataset,
-                                  const std::vector<OdometryRun*>& runs, ProgressLine* progress,
-                                  size_t prefetch_depth) {
-  FeedResult f;
-  Status write_status;
-  const auto collect = [&] {
-    for (OdometryRun* run : runs) {
-      for (const pipeline::OdometryOutput& out : run->odometry.takeOutputs()) {
-        run->frontend_ms.push_back(out.frontend_ms);
-        run->estimator_ms.push_back(out.estimator_ms);
-        run->total_ms.push_back(out.frontend_ms + out.estimator_ms);
-        run->frontend_cpu_ms.push_back(out.frontend_cpu_ms);
-        run->estimator_cpu_ms.push_back(out.estimator_cpu_ms);
-        run->total_cpu_ms.push_back(out.frontend_cpu_ms + out.estimator_cpu_ms);
-        if (!out.initialized) continue;
-        if (out.calib) run->calib_track.emplace_back(out.t_ns, *out.calib);
-        const StampedPose pose{out.t_ns, out.pose};
-        run->trajectory.push_back(pose);
-        if (run->on_pose && write_status) write_status = run->on_pose(pose);
-      }
-    }
-  };
-  const auto& imu = dataset.imu();
-  const TimeNs shift = dataset.calibration().timeshift_cam_imu_ns;
-  size_t next_imu = 0;
-  io::StereoPrefetcher prefetcher(dataset, prefetch_depth);
-  for (size_t k = 0; k < dataset.size(); ++k) {
-    const TimeNs t_imu = dataset.frameTime(k) + shift;
-    for (; next_imu < imu.size() && imu[next_imu].t_ns <= t_imu; ++next_imu) {
-      for (OdometryRun* run : runs) (void)run->odometry.pushImu(imu[next_imu]);  // counted
-    }
-    io::PrefetchedFrame frame = prefetcher.take();
-    f.decode_ms.push_back(frame.decode_ms);
-    f.wait_ms.push_back(frame.wait_ms);
-    auto& images = frame.images;
-    if (!images) {
-      ++f.decode_failures;
-      logger()->warn("{}: skipped", images.message());
-    } else {
-      for (size_t i = 0; i + 1 < runs.size(); ++i) (void)runs[i]->odometry.pushFrame(*images);
-      if (!runs.empty()) (void)runs.back()->odometry.pushFrame(std::move(*images));
-    }
-    collect();
-    if (!write_status) return write_status.error();
-    if (progress != nullptr) progress->update(k + 1, dataset.size());
-  }
-  for (; next_imu < imu.size(); ++next_imu) {
-    for (OdometryRun* run : runs) (void)run->odometry.pushImu(imu[next_imu]);
-  }
-  for (OdometryRun* run : runs) run->odometry.finish();
-  collect();
-  if (!write_status) return write_status.error();
-  return f;
 }
 
 Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
@@ -292,7 +204,9 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
   RunResult r;
   r.dataset_frames = dataset->size();
   ProgressLine progress(o.progress_label);
-  auto fed = feedSequence(*dataset, {&run}, &progress, o.prefetch);
+  auto fed = pipeline::feedSequence(
+      *dataset, {&run}, [&](size_t done, size_t total) { progress.update(done, total); },
+      o.prefetch);
   if (!fed) return fed.error();
   if (writer.isOpen()) DSVIO_RETURN_IF_ERROR(writer.close());
 
@@ -323,7 +237,7 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
   r.peak_rss_after_open_mb = rss_after_open_mb;
   r.rss_end_mb = procStatusMb("VmRSS:");
   if (o.evaluate) {
-    AteResult a = evaluateTrajectory(*dataset, r.trajectory);
+    TrajectoryScore a = evaluateTrajectory(*dataset, r.trajectory);
     r.ate_se3 = std::move(a.se3);
     r.ate_posyaw = std::move(a.posyaw);
     r.eval_problem = std::move(a.problem);

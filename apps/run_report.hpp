@@ -23,36 +23,15 @@
 
 #include "bag_input.hpp"
 #include "core/status.hpp"
+#include "core/timing_summary.hpp"
 #include "eval/evaluate.hpp"
 #include "io/stereo_sequence.hpp"
 #include "pipeline/odometry.hpp"
+#include "pipeline/sequence_feed.hpp"
 #include "run_modes.hpp"
+#include "suite/sequence_eval.hpp"
 
 namespace dsvio::app {
-
-struct TimingSummary {
-  size_t count = 0;
-  double mean_ms = 0, p50_ms = 0, p99_ms = 0, max_ms = 0;
-};
-
-// Percentiles by the nearest-rank rule on the sorted values.
-inline TimingSummary summarizeTimes(std::vector<double> ms) {
-  TimingSummary s;
-  s.count = ms.size();
-  if (ms.empty()) return s;
-  std::sort(ms.begin(), ms.end());
-  double sum = 0;
-  for (double v : ms) sum += v;
-  s.mean_ms = sum / static_cast<double>(ms.size());
-  const auto rank = [&](double q) {
-    const size_t k = static_cast<size_t>(std::ceil(q * static_cast<double>(ms.size())));
-    return ms[std::min(ms.size() - 1, k == 0 ? 0 : k - 1)];
-  };
-  s.p50_ms = rank(0.50);
-  s.p99_ms = rank(0.99);
-  s.max_ms = ms.back();
-  return s;
-}
 
 inline nlohmann::ordered_json toJson(const TimingSummary& s) {
   return {{"count", s.count},
@@ -154,12 +133,12 @@ struct RunResult {
   TimingSummary frontend, estimator_time, total, decode, decode_wait;  // wall time
   TimingSummary frontend_cpu, estimator_cpu, total_cpu;  // the frame thread's CPU time
   double wall_s = 0;
-  double process_cpu_s = 0;             // user + system, all threads
-  size_t shared_libraries = 0;          // mapped at the end of the run
-  double peak_rss_mb = 0;               // VmHWM at the end of the run
-  double peak_rss_after_open_mb = 0;    // VmHWM once the dataset is opened (before processing)
-  double rss_end_mb = 0;                // VmRSS at the end
-  std::vector<StampedPose> trajectory;  // every pose written
+  double process_cpu_s = 0;              // user + system, all threads
+  size_t shared_libraries = 0;           // mapped at the end of the run
+  double peak_rss_mb = 0;                // VmHWM at the end of the run
+  double peak_rss_after_open_mb = 0;     // VmHWM once the dataset is opened (before processing)
+  double rss_end_mb = 0;                 // VmRSS at the end
+  std::vector<StampedPose> trajectory;   // every pose written
   estimator::CalibEstimate calibration;  // the final online-calibration estimate (or the prior)
   std::optional<eval::EvalResult> ate_se3, ate_posyaw;
   std::string eval_problem;     // why there is no ATE
@@ -174,39 +153,12 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& options);
 // preset and explicit flags (run_modes.hpp).
 Expected<pipeline::OdometryConfig> resolveRunConfig(const RunOptions& options);
 
-// One pipeline instance fed by feedSequence, with what it produced.
-struct OdometryRun {
-  explicit OdometryRun(pipeline::Odometry o) : odometry(std::move(o)) {}
-  pipeline::Odometry odometry;
-  std::vector<double> frontend_ms, estimator_ms, total_ms;  // per output frame
-  std::vector<double> frontend_cpu_ms, estimator_cpu_ms, total_cpu_ms;
-  std::vector<StampedPose> trajectory;                // every valid pose
-  std::vector<std::pair<TimeNs, estimator::CalibEstimate>> calib_track;  // online calibration
-  std::function<Status(const StampedPose&)> on_pose;  // e.g. the TUM writer; may be empty
-};
-
-struct FeedResult {
-  std::vector<double> decode_ms;  // per frame, decoded once for all runs
-  std::vector<double> wait_ms;    // per frame, the feeding thread waiting for its decode
-  size_t decode_failures = 0;
-};
-
-// Merges the sequence's IMU and frames in time order into every run; each frame is decoded once
-// and handed to all runs (each keeps its own timing), `prefetch_depth` pairs decoded ahead on a
-// second thread (io/stereo_prefetch.hpp; 0: none). `progress` (may be null) is updated per frame.
-// Errors: an on_pose failure.
-Expected<FeedResult> feedSequence(const io::StereoSequence& sequence,
-                                  const std::vector<OdometryRun*>& runs, ProgressLine* progress,
-                                  size_t prefetch_depth = 2);
-
-// ATE of a trajectory against the sequence's ground truth (se3 and posyaw alignment); on failure
-// `problem` says why.
-struct AteResult {
-  std::optional<eval::EvalResult> se3, posyaw;
-  std::string problem;
-};
-AteResult evaluateTrajectory(const io::StereoSequence& sequence,
-                             const std::vector<StampedPose>& trajectory);
+// Feeding a sequence (pipeline/sequence_feed.hpp) and scoring a trajectory against its ground
+// truth (suite/sequence_eval.hpp) are the library's; run, demo and ablation share them.
+using pipeline::FeedResult;
+using pipeline::OdometryRun;
+using suite::evaluateTrajectory;
+using TrajectoryScore = suite::TrajectoryScore;
 
 // The ATE lines printed by run and demo ("ATE RMSE (se3): 0.034 m over 1180 poses ...").
 std::string formatAteLines(const RunResult& result);

@@ -2,5 +2,5 @@
 # frontend, then the estimator. It parses no files (the config schema is read by io).
 dsvio_layer(pipeline
   SOURCES attitude_coupling.cpp odometry_config.cpp groundtruth_init.cpp odometry.cpp visual_stillness.cpp
-    refined_calibration.cpp
+    refined_calibration.cpp sequence_feed.cpp
   DEPS dsvio_frontend dsvio_estimator dsvio_io dsvio_camera dsvio_core)

@@ -1,0 +1,82 @@
+// `dsvio ablation --replay-dir / --estimates / --configs`: a folder of sensor sets becomes the
+// suite (the default trajectories and real clip left out), another system's trajectories become a
+// column of the paper-form table with the ATE of their known error, and bad suite input is a
+// one-line error.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "apps/run_cli.hpp"
+#include "common/sensor_sets.hpp"
+#include "common/test_data.hpp"
+#include "io/trajectory_io.hpp"
+
+namespace dsvio::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+TEST(AblationSuiteCli, ReplayDirAndEstimatesGiveThePaperTable) {
+  const fs::path dir = scratchDir("ablation_suite_cli");
+  const fs::path set = makeStraightLineSensorSet(dir / "sets", "line", 1.0, 0.25);
+  // The replay keeps the sensor set's ground-truth rows (replay_test.cpp), so the other system's
+  // trajectory can be made from the set itself.
+  auto gt = io::readTrajectory(set / "mav0" / "state_groundtruth_estimate0" / "data.csv");
+  ASSERT_TRUE(gt.isOk()) << gt.message();
+  fs::create_directories(dir / "ov");
+  ASSERT_TRUE(io::writeTum(dir / "ov" / "line.txt", offsetEstimate(*gt, 0.02)).isOk());
+  const std::string args = "ablation --replay-dir '" + (dir / "sets").string() +
+                           "' --configs none --estimates 'ov=" + (dir / "ov").string() +
+                           "' --work '" + (dir / "work").string() + "' --output-json '" +
+                           (dir / "a.json").string() + "'";
+  const CliResult r = runDsvio(args, "ablation_suite");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "ATE RMSE se3 [m] per sequence and system:\n\n| sequence | ov |\n"))
+      << r.out;
+  EXPECT_TRUE(has(r.out, "| line | 0.0200 |")) << r.out;
+  EXPECT_FALSE(has(r.out, "| configuration |")) << r.out;  // no configuration ran
+  EXPECT_TRUE(has(r.err, "rendering")) << r.err;
+
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir / "a.json"));
+  ASSERT_EQ(j.at("sequences").size(), 1u);  // no default trajectories or real clip
+  const auto& seq = j.at("sequences").at(0);
+  EXPECT_EQ(seq.at("name").get<std::string>(), "line");
+  EXPECT_EQ(seq.at("kind").get<std::string>(), "replay");
+  EXPECT_NEAR(seq.at("estimates").at("ov").at("ate_se3_m").get<double>(), 0.02, 1e-6);
+  EXPECT_NEAR(seq.at("estimates").at("ov").at("ate_posyaw_m").get<double>(), 0.02, 1e-6);
+  EXPECT_EQ(j.at("estimates").at(0).at("name").get<std::string>(), "ov");
+}
+
+TEST(AblationSuiteCli, BadSuiteInputIsAOneLineError) {
+  const fs::path dir = scratchDir("ablation_suite_bad");
+  fs::create_directories(dir / "sets" / "a" / "mav0");
+  const std::string base = "ablation --work '" + (dir / "work").string() + "' --replay-dir '" +
+                           (dir / "sets").string() + "' ";
+  const auto error = [&](const std::string& flags) {
+    const CliResult r = runDsvio(base + flags, "ablation_suite_bad");
+    EXPECT_EQ(r.exit_code, 1) << flags << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    return r.err;
+  };
+  EXPECT_TRUE(has(error("--estimates ov"), "--estimates: 'ov' is not NAME=DIR"));
+  EXPECT_TRUE(has(error("--configs vins"), "unknown configuration 'vins' (known: smsckf, "));
+  EXPECT_TRUE(has(error("--configs none"), "--configs none and no --estimates"));
+  EXPECT_TRUE(has(error("--estimates 'ov=" + (dir / "nope").string() + "'"),
+                  (dir / "nope").string() + ": --estimates ov: not a folder"));
+  const CliResult missing =
+      runDsvio("ablation --replay-dir '" + (dir / "none").string() + "'", "ablation_suite_bad");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_TRUE(has(missing.err, (dir / "none").string() + ": not a folder")) << missing.err;
+  EXPECT_FALSE(fs::exists(dir / "work"));  // nothing written before the input is known good
+  EXPECT_EQ(runDsvio(base + "--replay-init moving", "ablation_suite_bad").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace dsvio::test
