@@ -133,12 +133,12 @@ struct RunResult {
   TimingSummary frontend, estimator_time, total, decode, decode_wait;  // wall time
   TimingSummary frontend_cpu, estimator_cpu, total_cpu;  // the frame thread's CPU time
   double wall_s = 0;
-  double process_cpu_s = 0;              // user + system, all threads
-  size_t shared_libraries = 0;           // mapped at the end of the run
-  double peak_rss_mb = 0;                // VmHWM at the end of the run
-  double peak_rss_after_open_mb = 0;     // VmHWM once the dataset is opened (before processing)
-  double rss_end_mb = 0;                 // VmRSS at the end
-  std::vector<StampedPose> trajectory;   // every pose written
+  double process_cpu_s = 0;             // user + system, all threads
+  size_t shared_libraries = 0;          // mapped at the end of the run
+  double peak_rss_mb = 0;               // VmHWM at the end of the run
+  double peak_rss_after_open_mb = 0;    // VmHWM once the dataset is opened (before processing)
+  double rss_end_mb = 0;                // VmRSS at the end
+  std::vector<StampedPose> trajectory;  // every pose written
   estimator::CalibEstimate calibration;  // the final online-calibration estimate (or the prior)
   std::optional<eval::EvalResult> ate_se3, ate_posyaw;
   std::string eval_problem;     // why there is no ATE
