@@ -44,6 +44,8 @@ json cellJson(const Cell& c, bool ours) {
     j["poses_fraction"] = number(c.poses_fraction);
     j["ms_per_frame"] = number(c.ms.count > 0 ? c.ms.mean_ms : kNaN);
     j["ms_per_frame_p99"] = number(c.ms.count > 0 ? c.ms.p99_ms : kNaN);
+    j["cpu_ms_per_frame"] = number(c.cpu_ms.count > 0 ? c.cpu_ms.mean_ms : kNaN);
+    j["cpu_ms_per_frame_p99"] = number(c.cpu_ms.count > 0 ? c.cpu_ms.p99_ms : kNaN);
     j["resets"] = c.resets;
     j["initialized_at_s"] = number(c.initialized_at_s);
     if (!c.init_method.empty()) j["init_method"] = c.init_method;
@@ -156,7 +158,7 @@ std::string paperTable(const SuiteResult& r, AteMetric metric) {
 std::string detailsTable(const SuiteResult& r) {
   std::string md =
       "| sequence | system | ATE se3 [m] | ATE posyaw [m] | RPE 10 m [m] | rot RMSE [deg] | ms "
-      "mean | ms p99 | init [s] | init by | poses | resets | diverged | note |\n"
+      "mean / p99 | CPU ms mean / p99 | init [s] | init by | poses | resets | diverged | note |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   const auto row = [&](const std::string& seq, const std::string& system, const Cell& c,
                        bool ours) {
@@ -164,10 +166,12 @@ std::string detailsTable(const SuiteResult& r) {
           text(c.ate_posyaw, "%.4f") + " | " + text(c.rpe_m, "%.4f") + " | " +
           text(c.rot_rmse_deg, "%.2f") + " | ";
     if (ours) {
-      md += text(c.ms.count > 0 ? c.ms.mean_ms : kNaN, "%.2f") + " | " +
-            text(c.ms.count > 0 ? c.ms.p99_ms : kNaN, "%.2f") + " | " +
-            text(c.initialized_at_s, "%.2f") + " | " + c.init_method + " | " +
-            text(100.0 * c.poses_fraction, "%.1f%%") + " | " + std::to_string(c.resets) + " | ";
+      const auto pair = [&](const TimingSummary& t) {
+        return t.count > 0 ? text(t.mean_ms, "%.2f") + " / " + text(t.p99_ms, "%.2f") : "n/a";
+      };
+      md += pair(c.ms) + " | " + pair(c.cpu_ms) + " | " + text(c.initialized_at_s, "%.2f") + " | " +
+            c.init_method + " | " + text(100.0 * c.poses_fraction, "%.1f%%") + " | " +
+            std::to_string(c.resets) + " | ";
     } else {
       md += "- | - | - | - | " + std::to_string(c.poses) + " | - | ";
     }

@@ -75,6 +75,7 @@ Column runColumn(const SuiteSequence& s, const std::vector<SuiteConfiguration>& 
   for (const auto& run : runs) {
     Cell cell;
     cell.ms = summarizeTimes(run->total_ms);
+    cell.cpu_ms = summarizeTimes(run->total_cpu_ms);
     cell.poses = run->trajectory.size();
     if (col.frames > 0) {
       cell.poses_fraction = static_cast<double>(cell.poses) / static_cast<double>(col.frames);

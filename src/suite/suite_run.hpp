@@ -59,7 +59,8 @@ struct Cell {
   size_t poses = 0;
   double poses_fraction = kNaN;  // poses / stereo frames of the sequence
   // Ours only:
-  TimingSummary ms;  // frontend + estimator wall time per frame
+  TimingSummary ms;      // frontend + estimator wall time per frame
+  TimingSummary cpu_ms;  // the same as the frame thread's CPU time (what a loaded machine hides)
   std::uint64_t resets = 0;
   double initialized_at_s = kNaN;  // first initialization after the first frame
   std::string init_method;         // how the first start was made
