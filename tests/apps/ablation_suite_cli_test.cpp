@@ -54,6 +54,33 @@ TEST(AblationSuiteCli, ReplayDirAndEstimatesGiveThePaperTable) {
   EXPECT_EQ(j.at("estimates").at(0).at("name").get<std::string>(), "ov");
 }
 
+// The suite runs a replay as `dsvio run` does: the same trajectory, so the same ATE to the bit.
+TEST(AblationSuiteCli, ReplayColumnIsWhatDsvioRunGives) {
+  const fs::path dir = scratchDir("ablation_suite_run");
+  makeStraightLineSensorSet(dir / "sets", "line", 2.0);
+  const CliResult suite =
+      runDsvio("ablation --replay-dir '" + (dir / "sets").string() +
+                   "' --configs dsvio --replay-init groundtruth --work '" +
+                   (dir / "work").string() + "' --output-json '" + (dir / "a.json").string() + "'",
+               "ablation_suite_run");
+  ASSERT_EQ(suite.exit_code, 0) << suite.err;
+  const fs::path replay = dir / "work" / "line_replay_seed1";
+  const CliResult run =
+      runDsvio("run --dataset '" + replay.string() + "' --mode dsvio --init groundtruth --json '" +
+                   (dir / "run.json").string() + "'",
+               "ablation_suite_run");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json a = nlohmann::json::parse(slurp(dir / "a.json"));
+  const nlohmann::json r = nlohmann::json::parse(slurp(dir / "run.json"));
+  const auto& cell = a.at("sequences").at(0).at("results").at("dsvio off/keyframe");
+  ASSERT_TRUE(cell.at("ate_se3_m").is_number()) << cell.dump();
+  EXPECT_EQ(cell.at("ate_se3_m").get<double>(),
+            r.at("ate").at("se3").at("ate_rmse_m").get<double>());
+  EXPECT_EQ(cell.at("ate_posyaw_m").get<double>(),
+            r.at("ate").at("posyaw").at("ate_rmse_m").get<double>());
+  EXPECT_EQ(cell.at("poses").get<int>(), r.at("poses_written").get<int>());
+}
+
 TEST(AblationSuiteCli, BadSuiteInputIsAOneLineError) {
   const fs::path dir = scratchDir("ablation_suite_bad");
   fs::create_directories(dir / "sets" / "a" / "mav0");
