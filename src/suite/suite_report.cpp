@@ -103,9 +103,15 @@ std::string ablationTable(const SuiteResult& r, const std::vector<ConfigurationS
     md += " " + s.name + " |";
     rule += "---|";
   }
-  md += " mean sim ATE se3 | sim worse than " + base_name + " | worst ratio | mean ms |\n";
-  rule += "---|---|---|---|\n";
-  md += rule;
+  // The summary is over simulated sequences: left out of a suite without any.
+  const bool simulated = std::any_of(r.sequences.begin(), r.sequences.end(), [](const auto& s) {
+    return s.kind == SequenceKind::kSimulated;
+  });
+  if (simulated) {
+    md += " mean sim ATE se3 | sim worse than " + base_name + " | worst ratio | mean ms |";
+    rule += "---|---|---|---|";
+  }
+  md += "\n" + rule + "\n";
   for (size_t c = 0; c < r.configurations.size(); ++c) {
     md += "| " + r.configurations[c].name + " |";
     for (const Column& col : r.columns) {
@@ -116,6 +122,10 @@ std::string ablationTable(const SuiteResult& r, const std::vector<ConfigurationS
       const Cell& cell = col.cells[c];
       md += " " + text(cell.ate_se3, "%.4f") + " / " + text(cell.ate_posyaw, "%.4f") + " / " +
             text(cell.ms.count > 0 ? cell.ms.mean_ms : kNaN, "%.2f") + " |";
+    }
+    if (!simulated) {
+      md += "\n";
+      continue;
     }
     const ConfigurationSummary& s = summary[c];
     md += " " + text(s.mean_sim_se3, "%.4f") + " | " + std::to_string(s.worse_than_baseline) + "/" +

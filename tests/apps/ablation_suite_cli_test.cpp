@@ -64,6 +64,9 @@ TEST(AblationSuiteCli, ReplayColumnIsWhatDsvioRunGives) {
                    (dir / "work").string() + "' --output-json '" + (dir / "a.json").string() + "'",
                "ablation_suite_run");
   ASSERT_EQ(suite.exit_code, 0) << suite.err;
+  // No simulated sequence: no summary over them.
+  EXPECT_TRUE(has(suite.out, "| configuration | line |\n|---|---|\n| dsvio off/keyframe | "))
+      << suite.out;
   const fs::path replay = dir / "work" / "line_replay_seed1";
   const CliResult run =
       runDsvio("run --dataset '" + replay.string() + "' --mode dsvio --init groundtruth --json '" +
