@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.hpp"
@@ -35,7 +36,8 @@ nlohmann::ordered_json estimatorJson(const estimator::EstimatorStats& s) {
           {"features_too_short", s.features_too_short},
           {"updates", s.updates},
           {"updates_failed", s.updates_failed},
-          {"clones_removed", s.clones_removed}};
+          {"clones_removed", s.clones_removed},
+          {"features_deferred", s.features_deferred}};
 }
 
 nlohmann::ordered_json odometryJson(const pipeline::OdometryStats& s) {
@@ -66,13 +68,6 @@ nlohmann::ordered_json skippedJson(const pipeline::OdometryStats& s, size_t deco
           {"frames_without_imu", s.frames_without_imu},
           {"frames_late", s.frames_late},
           {"frames_failed", s.frames_failed}};
-}
-
-std::vector<StampedPose> groundTruthPoses(const io::StereoSequence& dataset) {
-  std::vector<StampedPose> gt;
-  gt.reserve(dataset.groundTruth().size());
-  for (const auto& g : dataset.groundTruth()) gt.push_back({g.t_ns, g.pose});
-  return gt;
 }
 
 void buildJson(const RunOptions& o, const pipeline::OdometryConfig& config,
@@ -152,11 +147,12 @@ std::string formatAteLines(const RunResult& r) {
   return buf;
 }
 
-Expected<std::unique_ptr<io::StereoSequence>> openInput(const RunOptions& o) {
+Expected<std::unique_ptr<io::StereoSequence>> openInput(const RunOptions& o, bool stream) {
   if (!o.bag.bag.empty()) return openBagSequence(o.bag);
   io::EurocOpenOptions open_options;
   if (!o.calib.empty()) open_options.calibration.camchain = o.calib;
   open_options.lenient = true;  // a damaged log is run as far as it goes, with counts
+  open_options.stream = stream;
   auto dataset = io::EurocDataset::open(o.dataset, open_options);
   if (!dataset) return dataset.error();
   for (const std::string& w : dataset->warnings()) logger()->warn("{}", w);
@@ -167,7 +163,7 @@ Expected<std::unique_ptr<io::StereoSequence>> openInput(const RunOptions& o) {
 AteResult evaluateTrajectory(const io::StereoSequence& sequence,
                              const std::vector<StampedPose>& trajectory) {
   AteResult a;
-  if (sequence.groundTruth().empty()) {
+  if (!sequence.hasGroundTruth()) {
     a.problem = "the dataset has no ground truth";
     return a;
   }
@@ -175,7 +171,16 @@ AteResult evaluateTrajectory(const io::StereoSequence& sequence,
     a.problem = "too few poses to align";
     return a;
   }
-  const auto gt = groundTruthPoses(sequence);
+  // Only the poses the association uses: a long sequence's ground truth is not held whole.
+  std::vector<TimeNs> stamps;
+  stamps.reserve(trajectory.size());
+  for (const StampedPose& p : trajectory) stamps.push_back(p.t_ns);
+  auto gt_poses = sequence.groundTruthPoses(stamps);
+  if (!gt_poses) {
+    a.problem = gt_poses.message();
+    return a;
+  }
+  const std::vector<StampedPose>& gt = *gt_poses;
   eval::EvalOptions options;
   options.alignment.mode = eval::AlignMode::kSe3;
   auto se3 = eval::evaluate(trajectory, gt, options);
@@ -185,6 +190,7 @@ AteResult evaluateTrajectory(const io::StereoSequence& sequence,
     a.problem = se3 ? posyaw.message() : se3.message();
     return a;
   }
+  se3->report.groundtruth_poses = posyaw->report.groundtruth_poses = sequence.groundTruthRows();
   a.se3 = std::move(*se3);
   a.posyaw = std::move(*posyaw);
   return a;
@@ -223,15 +229,22 @@ Expected<FeedResult> feedSequence(const io::StereoSequence& dataset,
       }
     }
   };
-  const auto& imu = dataset.imu();
+  auto imu = dataset.openImu();  // streamed: a long sequence's IMU is not held
+  if (!imu) return imu.error();
+  ImuSample sample;
+  bool imu_done = false;
+  DSVIO_RETURN_IF_ERROR((*imu)->next(&sample, &imu_done));
+  const auto push_imu_until = [&](std::optional<TimeNs> t_ns) -> Status {
+    for (; !imu_done && (!t_ns || sample.t_ns <= *t_ns);) {
+      for (OdometryRun* run : runs) (void)run->odometry.pushImu(sample);  // counted
+      DSVIO_RETURN_IF_ERROR((*imu)->next(&sample, &imu_done));
+    }
+    return Status::ok();
+  };
   const TimeNs shift = dataset.calibration().timeshift_cam_imu_ns;
-  size_t next_imu = 0;
   io::StereoPrefetcher prefetcher(dataset, prefetch_depth);
   for (size_t k = 0; k < dataset.size(); ++k) {
-    const TimeNs t_imu = dataset.frameTime(k) + shift;
-    for (; next_imu < imu.size() && imu[next_imu].t_ns <= t_imu; ++next_imu) {
-      for (OdometryRun* run : runs) (void)run->odometry.pushImu(imu[next_imu]);  // counted
-    }
+    DSVIO_RETURN_IF_ERROR(push_imu_until(dataset.frameTime(k) + shift));
     io::PrefetchedFrame frame = prefetcher.take();
     f.decode_ms.push_back(frame.decode_ms);
     f.wait_ms.push_back(frame.wait_ms);
@@ -247,9 +260,7 @@ Expected<FeedResult> feedSequence(const io::StereoSequence& dataset,
     if (!write_status) return write_status.error();
     if (progress != nullptr) progress->update(k + 1, dataset.size());
   }
-  for (; next_imu < imu.size(); ++next_imu) {
-    for (OdometryRun* run : runs) (void)run->odometry.pushImu(imu[next_imu]);
-  }
+  DSVIO_RETURN_IF_ERROR(push_imu_until(std::nullopt));
   for (OdometryRun* run : runs) run->odometry.finish();
   collect();
   if (!write_status) return write_status.error();
@@ -260,7 +271,8 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
   auto resolved = resolveRunConfig(o);  // first: a bad config fails before any data is read
   if (!resolved) return resolved.error();
   const pipeline::OdometryConfig config = std::move(*resolved);
-  auto input = openInput(o);
+  // Streamed IMU and ground truth, except for --init groundtruth (the odometry holds it all).
+  auto input = openInput(o, config.init != pipeline::InitMode::kGroundTruth);
   if (!input) return input.error();
   const io::StereoSequence* dataset = input->get();
   const double rss_after_open_mb = peakRssMb();  // io's CSV parsing peaks here on long files

@@ -1,5 +1,8 @@
 // dsvio: stereo visual-inertial odometry (DS-VIO) command-line tool, git-style subcommands.
 #include <unistd.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
@@ -39,6 +42,14 @@ void execBagHelperIfNeeded(char** argv) {
 #endif
 
 int main(int argc, char** argv) {
+#ifdef __GLIBC__
+  // Per-frame buffers (image pyramids, the update's matrices) come back from the heap instead of
+  // fresh mmap'd pages: until glibc's adaptive threshold has risen, the first frames pay a page
+  // fault per page of each, 2-4x a frame's CPU time (the latency tail, issue 14). Peak RSS is the
+  // same (what is freed is reused).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+#endif
 #ifdef DSVIO_BAG_HELPER
   execBagHelperIfNeeded(argv);
 #endif

@@ -17,6 +17,7 @@ estimator:
   feature_sigma_px: 1.0  # image noise per coordinate
   min_track_length: 3
   max_track_length: 20  # live tracks this long are used; 0: off
+  max_update_rows: 500  # row budget of a frame's update; due tracks beyond it wait; 0: none
   observability_constraint: true  # OC-EKF
   chi2_gating: true
   chi2_probability: 0.95

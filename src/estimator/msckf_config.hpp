@@ -25,6 +25,9 @@ struct MsckfConfig {
   int min_track_length = 3;  // ended tracks with fewer observations are dropped unused
   int max_track_length =
       20;  // live tracks this long are used (and their observations consumed); 0 off
+  // Row budget of one frame's update: live tracks at max_track_length beyond it wait for the next
+  // frame (update_budget.hpp); 0: no budget. A mean frame stacks ~300 rows, the spikes ~1000.
+  int max_update_rows = 500;
   bool observability_constraint = true;  // OC-EKF on Φ and the measurement Jacobians
   bool chi2_gating = true;
   double chi2_probability = 0.95;

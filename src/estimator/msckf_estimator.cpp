@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/log.hpp"
+#include "estimator/update_budget.hpp"
 
 namespace dsvio::estimator {
 namespace {
@@ -167,41 +168,50 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
 
   std::vector<ProjectedFeature> accepted;
   const std::uint64_t gated_before = stats_.features_rejected_gating;
-  // (a) Tracks that ended.
-  for (FeatureId id : features_.tracksNotSeenIn(clone_id)) {
-    FeatureTrack* t = features_.find(id);
-    if (static_cast<int>(t->observations.size()) >= config_.min_track_length) {
-      std::vector<CloneId> all;
-      for (const auto& [cid, o] : t->observations) all.push_back(cid);
-      useTrack(t, all, &accepted);
-    } else if (!t->observations.empty()) {
-      ++stats_.features_too_short;
-    }
+  // (a) Tracks that ended, (b) live tracks spanning max_track_length frames (their observations
+  // are consumed): within the frame's row budget, oldest first; the rest wait (update_budget.hpp).
+  const DueTracks due =
+      dueTracks(features_, clone_id, config_.min_track_length, config_.max_track_length);
+  for (FeatureId id : due.too_short) {
+    if (!features_.find(id)->observations.empty()) ++stats_.features_too_short;
     features_.erase(id);
   }
-  // (b) Live tracks spanning max_track_length frames: use and consume their observations.
-  if (config_.max_track_length > 0) {
-    for (const auto& [id, track] : features_.tracks()) {
-      if (static_cast<int>(track.observations.size()) < config_.max_track_length) continue;
+  const BudgetSplit ended = splitByBudget(due.ended, 0, config_.max_update_rows);
+  const BudgetSplit live = splitByBudget(due.live, ended.rows, config_.max_update_rows);
+  for (const BudgetSplit* split : {&ended, &live}) {
+    for (FeatureId id : split->use) {
       FeatureTrack* t = features_.find(id);
       std::vector<CloneId> all;
       for (const auto& [cid, o] : t->observations) all.push_back(cid);
       useTrack(t, all, &accepted);
-      t->observations.clear();
+      if (split == &ended) {
+        features_.erase(id);
+      } else {
+        t->observations.clear();
+      }
     }
   }
+  stats_.features_deferred += ended.wait.size() + live.wait.size();
   // (c) The clones leaving the window: use their observations (two or more per track).
   std::vector<CloneId> remove;
   if (static_cast<int>(state_.clones().size()) > config_.max_clones) {
     remove = policy_->selectClonesToRemove(view);
     const std::set<CloneId> rm(remove.begin(), remove.end());
+    std::vector<FeatureId> waited_out;  // ended tracks that waited: used whole, never in part
     for (const auto& [id, track] : features_.tracks()) {
-      std::vector<CloneId> involved;
+      std::vector<CloneId> involved, all;
       for (const auto& [cid, o] : track.observations) {
         if (rm.count(cid) != 0) involved.push_back(cid);
+        all.push_back(cid);
       }
-      if (involved.size() >= 2) useTrack(features_.find(id), involved, &accepted);
+      if (!involved.empty() && track.observations.count(clone_id) == 0) {
+        useTrack(features_.find(id), all, &accepted);
+        waited_out.push_back(id);
+      } else if (involved.size() >= 2) {
+        useTrack(features_.find(id), involved, &accepted);
+      }
     }
+    for (FeatureId id : waited_out) features_.erase(id);
   }
 
   stats_.last_features_used = static_cast<int>(accepted.size());

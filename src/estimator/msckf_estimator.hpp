@@ -4,7 +4,8 @@
 // Per frame (msckf_vio's order): propagate to the frame time, clone the left-camera pose, add the
 // observations to the tracks, then one EKF update with (a) tracks that ended, (b) tracks that
 // reached max_track_length, (c) the observations of the clones the policy removes; finally
-// marginalize those clones.
+// marginalize those clones. (a) and (b) share a row budget (max_update_rows, update_budget.hpp):
+// the tracks beyond it wait for a later frame.
 //
 // Bad input is refused with an error and leaves the state untouched:
 // - propagate: non-finite samples; times not after the previous sample (out of order, duplicate).
@@ -45,6 +46,7 @@ struct EstimatorStats {
   std::uint64_t updates = 0;
   std::uint64_t updates_failed = 0;
   std::uint64_t clones_removed = 0;
+  std::uint64_t features_deferred = 0;  // due live tracks over a frame's row budget (waited)
   // The last frame.
   int last_features_used = 0;
   int last_rejected_gating = 0;

@@ -4,5 +4,5 @@ find_package(ZLIB REQUIRED)
 dsvio_layer(io
   SOURCES csv.cpp trajectory_io.cpp yaml_util.cpp calibration_euroc.cpp
           calibration_kalibr.cpp euroc_dataset.cpp image_file.cpp
-          dataset_summary.cpp estimator_config.cpp stereo_prefetch.cpp png_codec.cpp
+          dataset_summary.cpp estimator_config.cpp stereo_prefetch.cpp png_codec.cpp euroc_rows.cpp euroc_dataset_stream.cpp
   DEPS dsvio_camera dsvio_core yaml-cpp opencv_core PNG::PNG ZLIB::ZLIB Threads::Threads)

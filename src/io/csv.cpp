@@ -209,4 +209,44 @@ Expected<TimeNs> parseSecondsField(const CsvTable& table, const CsvRow& row, std
   return *t_ns;
 }
 
+// Parses `n` consecutive finite doubles starting at column `first`.
+Status parseDoubleFields(const CsvTable& table, const CsvRow& row, std::size_t first, std::size_t n,
+                         const char* const* names, double* out) {
+  for (std::size_t i = 0; i < n; ++i) {
+    auto v = parseDoubleField(table, row, first + i, names[first + i]);
+    if (!v) return v.error();
+    out[i] = *v;
+  }
+  return Status::ok();
+}
+
+Status checkIncreasingTime(const CsvTable& table, const CsvRow& row, bool has_previous,
+                           TimeNs previous_ns, TimeNs t_ns) {
+  if (!has_previous || t_ns > previous_ns) return Status::ok();
+  return makeError(table.where,
+                   std::string("timestamp ") + std::to_string(t_ns) +
+                       (t_ns == previous_ns ? " is duplicated (same as the previous row)"
+                                            : " goes backwards (previous row is " +
+                                                  std::to_string(previous_ns) + ")"),
+                   row.line);
+}
+
+// Quaternions in files carry rounding; accept near-unit ones and normalize, reject the rest.
+Expected<Eigen::Quaterniond> parseUnitQuaternion(const CsvTable& table, const CsvRow& row, double w,
+                                                 double x, double y, double z) {
+  Eigen::Quaterniond q(w, x, y, z);
+  const double n = q.norm();
+  if (std::fabs(n - 1.0) > 0.05) {
+    return makeError(table.where, "quaternion is not unit (norm " + std::to_string(n) + ")",
+                     row.line);
+  }
+  q.normalize();
+  return q;
+}
+
+Status checkHasRows(const CsvTable& table, std::size_t n, const char* what) {
+  if (n > 0) return Status::ok();
+  return makeError(table.where, std::string("file holds no ") + what);
+}
+
 }  // namespace dsvio::io

@@ -6,6 +6,7 @@
 // "FILE:LINE: column 3 (w_RS_S_y [rad s^-1]): 'abc' is not a number".
 #pragma once
 
+#include <Eigen/Geometry>
 #include <cstddef>
 #include <filesystem>
 #include <fstream>
@@ -90,5 +91,18 @@ Expected<TimeNs> parseSecondsField(const CsvTable& table, const CsvRow& row, std
 // Locale-independent whole-string number parsing (leading '+' allowed); nullopt on any junk.
 bool parseInt64(const std::string& text, long long* value);
 bool parseDouble(const std::string& text, double* value);
+
+// Row checks shared by the EuRoC and TUM readers.
+// `n` consecutive finite doubles from column `first`, named by names[first + i].
+Status parseDoubleFields(const CsvTable& table, const CsvRow& row, std::size_t first, std::size_t n,
+                         const char* const* names, double* out);
+// Error (duplicated / goes backwards) unless t_ns is after previous_ns (when has_previous).
+Status checkIncreasingTime(const CsvTable& table, const CsvRow& row, bool has_previous,
+                           TimeNs previous_ns, TimeNs t_ns);
+// Near-unit quaternions (rounding in files) are normalized; others are an error.
+Expected<Eigen::Quaterniond> parseUnitQuaternion(const CsvTable& table, const CsvRow& row, double w,
+                                                 double x, double y, double z);
+// "file holds no <what>" when n is 0.
+Status checkHasRows(const CsvTable& table, std::size_t n, const char* what);
 
 }  // namespace dsvio::io

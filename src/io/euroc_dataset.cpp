@@ -4,17 +4,21 @@
 
 #include "core/log.hpp"
 #include "io/csv.hpp"
-#include "io/yaml_util.hpp"
 
 namespace dsvio::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct ImageEntry {
-  TimeNs t_ns = 0;
-  fs::path file;
-  long line = 0;
+// One camera's image list, compact: a 30-min sequence lists 36k images per camera, and a
+// filesystem::path each (with its parsed components) would cost ~40 MB.
+struct ImageList {
+  fs::path data_dir;  // camK/data
+  std::vector<TimeNs> t_ns;
+  std::vector<long> line;
+  FileNames names;
+  std::size_t size() const { return t_ns.size(); }
+  fs::path file(std::size_t i) const { return data_dir / names[i]; }
 };
 
 bool isDir(const fs::path& p) {
@@ -36,16 +40,19 @@ Expected<fs::path> findMav0(const fs::path& dir) {
   return makeError(dir.string(), "not a EuRoC ASL folder (no mav0/ or cam0/ inside)");
 }
 
-Expected<std::vector<ImageEntry>> readImageList(const fs::path& cam_dir, bool lenient,
-                                                std::vector<std::string>* warnings) {
+Expected<ImageList> readImageList(const fs::path& cam_dir, bool lenient,
+                                  std::vector<std::string>* warnings) {
   const fs::path csv = cam_dir / "data.csv";
   if (!isFile(csv))
     return makeError(csv.string(), "missing (image list of " + cam_dir.string() + ")");
   auto reader = CsvReader::open(csv);
   if (!reader) return reader.error();
   const CsvTable* table = &reader->table();  // where and header; rows are streamed
-  std::vector<ImageEntry> entries;
-  entries.reserve(CsvReader::countLines(csv));
+  ImageList entries;
+  entries.data_dir = cam_dir / "data";
+  const std::size_t lines = CsvReader::countLines(csv);
+  entries.t_ns.reserve(lines);
+  entries.line.reserve(lines);
   std::size_t missing = 0;
   CsvRow row;
   bool is_last = false;
@@ -63,7 +70,7 @@ Expected<std::vector<ImageEntry>> readImageList(const fs::path& cam_dir, bool le
     if (row.fields[1].empty()) {
       return makeError(table->where, "column 2 (filename) is empty", row.line);
     }
-    if (!entries.empty() && *t_ns <= entries.back().t_ns) {
+    if (!entries.t_ns.empty() && *t_ns <= entries.t_ns.back()) {
       return makeError(table->where,
                        "timestamp " + std::to_string(*t_ns) + " is not after the previous one",
                        row.line);
@@ -75,41 +82,25 @@ Expected<std::vector<ImageEntry>> readImageList(const fs::path& cam_dir, bool le
       }
       ++missing;
     }
-    entries.push_back(ImageEntry{*t_ns, file, row.line});
+    entries.t_ns.push_back(*t_ns);
+    entries.line.push_back(row.line);
+    entries.names.add(row.fields[1]);
   }
   DSVIO_RETURN_IF_ERROR(reader->status());
   if (missing > 0) {
     warnings->push_back(table->where + ": " + std::to_string(missing) +
                         " listed image file(s) missing (those frames will be skipped)");
   }
-  if (entries.empty()) return makeError(table->where, "lists no images");
+  if (entries.t_ns.empty()) return makeError(table->where, "lists no images");
   return entries;
 }
 
-std::string unpairedWarning(const fs::path& csv, const std::vector<const ImageEntry*>& unpaired,
-                            const char* other) {
+std::string unpairedWarning(const fs::path& csv, const ImageList& list,
+                            const std::vector<std::size_t>& unpaired, const char* other) {
   return csv.string() + ": " + std::to_string(unpaired.size()) + " frame(s) have no " + other +
          " frame with the same timestamp and are left out (first at line " +
-         std::to_string(unpaired.front()->line) + ", t=" + std::to_string(unpaired.front()->t_ns) +
-         " ns)";
-}
-
-// Optional T_BS of a ground-truth source; identity when there is no sensor.yaml.
-Expected<Eigen::Isometry3d> groundTruthTbs(const fs::path& sensor_yaml) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  if (!isFile(sensor_yaml)) return T;
-  auto doc = yaml::loadFile(sensor_yaml);
-  if (!doc) return doc.error();
-  if (!yaml::has(doc->root, "T_BS")) return T;
-  try {
-    auto M = yaml::getMatrix4(*doc, doc->root, "T_BS", "T_BS");
-    if (!M) return M.error();
-    T.linear() = M->topLeftCorner<3, 3>();
-    T.translation() = M->topRightCorner<3, 1>();
-  } catch (const YAML::Exception& e) {
-    return makeError(doc->where, "unexpected YAML structure: " + e.msg, e.mark.line + 1);
-  }
-  return T;
+         std::to_string(list.line[unpaired.front()]) +
+         ", t=" + std::to_string(list.t_ns[unpaired.front()]) + " ns)";
 }
 
 }  // namespace
@@ -136,85 +127,67 @@ Expected<EurocDataset> EurocDataset::open(const fs::path& dir, const EurocOpenOp
   ds.cam0_count_ = left->size();
   ds.cam1_count_ = right->size();
   // Both lists are strictly increasing: pair by a merge on identical timestamps.
-  std::vector<const ImageEntry*> left_only, right_only;
+  const ImageList& L = *left;
+  const ImageList& R = *right;
+  std::vector<std::size_t> left_only, right_only;
   size_t i = 0, j = 0;
-  while (i < left->size() || j < right->size()) {
-    if (j == right->size() || (i < left->size() && (*left)[i].t_ns < (*right)[j].t_ns)) {
-      left_only.push_back(&(*left)[i++]);
-    } else if (i == left->size() || (*right)[j].t_ns < (*left)[i].t_ns) {
-      right_only.push_back(&(*right)[j++]);
+  while (i < L.size() || j < R.size()) {
+    if (j == R.size() || (i < L.size() && L.t_ns[i] < R.t_ns[j])) {
+      left_only.push_back(i++);
+    } else if (i == L.size() || R.t_ns[j] < L.t_ns[i]) {
+      right_only.push_back(j++);
+    } else if (options.stream) {
+      ds.frame_t_ns_.push_back(L.t_ns[i]);
+      ds.frame_names_[0].add(L.names[i]);
+      ds.frame_names_[1].add(R.names[j]);
+      ++i, ++j;
     } else {
-      ds.frames_.push_back(StereoFrame{(*left)[i].t_ns, (*left)[i].file, (*right)[j].file});
+      ds.frames_.push_back(StereoFrame{L.t_ns[i], L.file(i), R.file(j)});
+      ds.frame_t_ns_.push_back(L.t_ns[i]);
       ++i, ++j;
     }
   }
   ds.cam0_only_ = left_only.size();
   ds.cam1_only_ = right_only.size();
   if (!left_only.empty()) {
-    ds.warnings_.push_back(unpairedWarning(ds.mav0_ / "cam0" / "data.csv", left_only, "cam1"));
+    ds.warnings_.push_back(unpairedWarning(ds.mav0_ / "cam0" / "data.csv", L, left_only, "cam1"));
   }
   if (!right_only.empty()) {
-    ds.warnings_.push_back(unpairedWarning(ds.mav0_ / "cam1" / "data.csv", right_only, "cam0"));
+    ds.warnings_.push_back(unpairedWarning(ds.mav0_ / "cam1" / "data.csv", R, right_only, "cam0"));
   }
-  if (ds.frames_.empty()) {
+  if (ds.frame_t_ns_.empty()) {
     return makeError(ds.mav0_.string(), "cam0 and cam1 share no timestamp: no stereo frames");
   }
 
-  const fs::path imu_csv = ds.mav0_ / "imu0" / "data.csv";
-  if (!isFile(imu_csv)) return makeError(imu_csv.string(), "missing (IMU data)");
-  auto imu = readEurocImu(imu_csv, options.lenient, &ds.warnings_);
-  if (!imu) return imu.error();
-  ds.imu_ = std::move(*imu);
-
+  ds.stream_ = options.stream;
+  ds.lenient_ = options.lenient;
+  DSVIO_RETURN_IF_ERROR(ds.openImuFile(ds.mav0_ / "imu0" / "data.csv"));
   for (const char* source : {"state_groundtruth_estimate0", "mocap0", "vicon0"}) {
     const fs::path csv = ds.mav0_ / source / "data.csv";
     if (!isFile(csv)) continue;
-    auto gt = readEurocGroundTruth(csv);
-    if (!gt) return gt.error();
-    ds.ground_truth_ = std::move(*gt);
-    ds.ground_truth_file_ = csv;
-    ds.ground_truth_form_ =
-        ds.ground_truth_.front().v_IinG ? GroundTruthForm::kFull : GroundTruthForm::kPoseOnly;
-    // Motion-capture poses are of the marker frame S; the body (= IMU) pose is T_GS * T_BS^-1.
-    auto T_BS = groundTruthTbs(ds.mav0_ / source / "sensor.yaml");
-    if (!T_BS) return T_BS.error();
-    if (!T_BS->isApprox(Eigen::Isometry3d::Identity(), 1e-12)) {
-      if (ds.ground_truth_form_ == GroundTruthForm::kPoseOnly) {
-        const Eigen::Isometry3d T_StoB = *T_BS;
-        for (GroundTruthState& s : ds.ground_truth_) {
-          Eigen::Isometry3d T_StoG = Eigen::Isometry3d::Identity();
-          T_StoG.linear() = s.pose.q_ItoG.toRotationMatrix();
-          T_StoG.translation() = s.pose.p_IinG;
-          const Eigen::Isometry3d T_BtoG = T_StoG * T_StoB.inverse();
-          s.pose.q_ItoG = Eigen::Quaterniond(T_BtoG.linear()).normalized();
-          s.pose.p_IinG = T_BtoG.translation();
-        }
-        ds.warnings_.push_back(csv.string() + ": poses moved from the " + source +
-                               " marker to the body frame with its sensor.yaml T_BS");
-      } else {
-        ds.warnings_.push_back(csv.string() +
-                               ": sensor.yaml T_BS is not identity and was not "
-                               "applied to the 17-column states");
-      }
-    }
+    DSVIO_RETURN_IF_ERROR(ds.openGroundTruthFile(csv, source));
     break;
   }
-  if (ds.ground_truth_.empty()) {
+  if (ds.ground_truth_rows_ == 0) {
     ds.warnings_.push_back(ds.mav0_.string() +
                            ": no ground truth (no state_groundtruth_estimate0, mocap0 or vicon0 "
                            "data.csv)");
   }
   logger()->debug("opened {}: {} stereo frames, {} IMU samples, {} ground-truth rows",
-                  ds.mav0_.string(), ds.frames_.size(), ds.imu_.size(), ds.ground_truth_.size());
+                  ds.mav0_.string(), ds.frame_t_ns_.size(), ds.imu_.size(), ds.ground_truth_rows_);
   return ds;
 }
 
 Expected<StereoImages> EurocDataset::loadStereo(std::size_t index) const {
-  if (index >= frames_.size()) {
+  if (index >= size()) {
     return makeError(mav0_.string(), "stereo frame " + std::to_string(index) + " out of range (" +
-                                         std::to_string(frames_.size()) + " frames)");
+                                         std::to_string(size()) + " frames)");
   }
-  const StereoFrame& f = frames_[index];
+  const StereoFrame f =
+      frames_.empty()
+          ? StereoFrame{frame_t_ns_[index], mav0_ / "cam0" / "data" / frame_names_[0][index],
+                        mav0_ / "cam1" / "data" / frame_names_[1][index]}
+          : frames_[index];
   StereoImages out;
   out.t_ns = f.t_ns;
   const std::pair<const fs::path*, const CameraIntrinsics*> cams[2] = {

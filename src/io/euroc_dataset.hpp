@@ -9,6 +9,8 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,12 +30,34 @@ struct StereoFrame {
   std::filesystem::path right;  // cam1 image file
 };
 
+// File names in one string (a long sequence lists tens of thousands).
+class FileNames {
+ public:
+  void add(const std::string& name) {
+    chars_ += name;
+    end_.push_back(chars_.size());
+  }
+  std::string operator[](std::size_t i) const {
+    const std::size_t begin = i == 0 ? 0 : end_[i - 1];
+    return chars_.substr(begin, end_[i] - begin);
+  }
+
+ private:
+  std::string chars_;
+  std::vector<std::size_t> end_;
+};
+
 struct EurocOpenOptions {
   CalibrationFiles calibration;  // a Kalibr camchain here overrides the sensor.yaml files
   // For running on damaged logs (`dsvio run`): IMU rows that are not finite or not increasing are
   // kept for the odometry to skip and count, an incomplete last CSV row is left out, and a listed
   // image file that is missing stays in frames() (loadStereo then fails on it). Each is a warning.
   bool lenient = false;
+  // For long runs: the IMU and ground-truth CSVs are checked whole at open() (the same errors and
+  // warnings) but not held; imu() and groundTruth() stay empty, openImu() reads the IMU file again
+  // as it is pulled and groundTruthPoses() picks the poses it needs from the file. Memory is then
+  // flat in the sequence's length. The image list is then held compactly (frames() stays empty).
+  bool stream = false;
 };
 
 class EurocDataset : public StereoSequence {
@@ -44,10 +68,11 @@ class EurocDataset : public StereoSequence {
                                      const EurocOpenOptions& options);
 
   const std::filesystem::path& mav0Dir() const { return mav0_; }
-  // Stereo pairs in time order (frames present in both cameras).
+  // Stereo pairs in time order (frames present in both cameras); empty when opened for streaming
+  // (then size(), frameTime() and loadStereo() use a compact index).
   const std::vector<StereoFrame>& frames() const { return frames_; }
-  std::size_t size() const override { return frames_.size(); }
-  TimeNs frameTime(std::size_t index) const override { return frames_[index].t_ns; }
+  std::size_t size() const override { return frame_t_ns_.size(); }
+  TimeNs frameTime(std::size_t index) const override { return frame_t_ns_[index]; }
   std::string sourceName() const override { return mav0_.parent_path().string(); }
   std::size_t cam0Count() const { return cam0_count_; }  // rows of cam0/data.csv
   std::size_t cam1Count() const { return cam1_count_; }
@@ -57,6 +82,11 @@ class EurocDataset : public StereoSequence {
   const std::vector<ImuSample>& imu() const override { return imu_; }
   // Empty when the dataset has none (then warnings() says so).
   const std::vector<GroundTruthState>& groundTruth() const override { return ground_truth_; }
+  Expected<std::unique_ptr<ImuStream>> openImu() const override;
+  bool hasGroundTruth() const override { return ground_truth_rows_ > 0; }
+  std::size_t groundTruthRows() const override { return ground_truth_rows_; }
+  Expected<std::vector<StampedPose>> groundTruthPoses(
+      const std::vector<TimeNs>& stamps) const override;
   GroundTruthForm groundTruthForm() const { return ground_truth_form_; }
   const std::filesystem::path& groundTruthFile() const { return ground_truth_file_; }
 
@@ -70,12 +100,19 @@ class EurocDataset : public StereoSequence {
 
  private:
   EurocDataset() = default;
+  Status openImuFile(const std::filesystem::path& csv);
+  Status openGroundTruthFile(const std::filesystem::path& csv, const char* source);
 
   std::filesystem::path mav0_;
   std::vector<StereoFrame> frames_;
+  std::vector<TimeNs> frame_t_ns_;
+  FileNames frame_names_[2];  // cam0, cam1 file names when streaming (frames_ is empty)
   std::size_t cam0_count_ = 0, cam1_count_ = 0, cam0_only_ = 0, cam1_only_ = 0;
   std::vector<ImuSample> imu_;
   std::vector<GroundTruthState> ground_truth_;
+  bool stream_ = false, lenient_ = false;
+  std::size_t ground_truth_rows_ = 0;
+  std::optional<Eigen::Isometry3d> T_StoB_;  // applied to pose-only ground truth (motion capture)
   GroundTruthForm ground_truth_form_ = GroundTruthForm::kNone;
   std::filesystem::path ground_truth_file_;
   StereoRigCalibration calibration_;

@@ -4,12 +4,14 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "camera/rig_calibration.hpp"
 #include "core/status.hpp"
 #include "core/types.hpp"
+#include "io/imu_stream.hpp"
 
 namespace dsvio::io {
 
@@ -30,6 +32,27 @@ class StereoSequence {
   virtual const std::vector<ImuSample>& imu() const = 0;
   // Empty when the sequence has none.
   virtual const std::vector<GroundTruthState>& groundTruth() const = 0;
+
+  // What a run reads, without holding a long sequence (a sequence opened for streaming keeps
+  // imu() and groundTruth() empty and overrides these; the defaults use the two above).
+  // Every IMU sample in order, read as it is pulled.
+  virtual Expected<std::unique_ptr<ImuStream>> openImu() const {
+    return std::unique_ptr<ImuStream>(std::make_unique<VectorImuStream>(imu()));
+  }
+  virtual bool hasGroundTruth() const { return !groundTruth().empty(); }
+  virtual std::size_t groundTruthRows() const { return groundTruth().size(); }
+  // The ground-truth poses that the association of increasing `stamps` with ground truth uses
+  // (eval/associate.hpp: for each stamp the first pose at or after it and the one before, and the
+  // first and last poses); associating with them gives what associating with all of them does.
+  // The default returns all of them.
+  virtual Expected<std::vector<StampedPose>> groundTruthPoses(
+      const std::vector<TimeNs>& stamps) const {
+    (void)stamps;
+    std::vector<StampedPose> poses;
+    poses.reserve(groundTruth().size());
+    for (const GroundTruthState& g : groundTruth()) poses.push_back({g.t_ns, g.pose});
+    return poses;
+  }
 };
 
 }  // namespace dsvio::io
