@@ -10,7 +10,7 @@ dsvio_test(estimator_test
     sim_runner.cpp estimator_test.cpp consistency_test.cpp clone_policy_test.cpp
     static_initializer_test.cpp health_test.cpp feature_map_test.cpp
     attitude_filter_test.cpp gravity_update_test.cpp keyframe_policy_test.cpp calib_test.cpp
-    calib_consistency_test.cpp
+    calib_consistency_test.cpp update_budget_test.cpp
   DEPS dsvio_estimator dsvio_test_sim_world)
 
 # The motion initializer (issue 6) in its own target: quick to build and run alone.
