@@ -308,6 +308,17 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
   if (!fed) return fed.error();
   if (writer.isOpen()) DSVIO_RETURN_IF_ERROR(writer.close());
 
+  if (!o.frame_times.empty()) {
+    std::string csv =
+        "# frame,frontend_cpu_ms,estimator_cpu_ms,frontend_wall_ms,estimator_wall_ms\n";
+    for (size_t i = 0; i < run.frontend_cpu_ms.size(); ++i) {
+      char line[160];
+      std::snprintf(line, sizeof line, "%zu,%.4f,%.4f,%.4f,%.4f\n", i, run.frontend_cpu_ms[i],
+                    run.estimator_cpu_ms[i], run.frontend_ms[i], run.estimator_ms[i]);
+      csv += line;
+    }
+    DSVIO_RETURN_IF_ERROR(writeFileAtomically(o.frame_times, csv));
+  }
   r.decode_failures = fed->decode_failures;
   r.trajectory = std::move(run.trajectory);
   r.calibration = run.odometry.calibration();
@@ -485,6 +496,10 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
                   "time, extrinsics or all (overrides --mode and --config; prior uncertainty: "
                   "estimator.calib.*)")
       ->check(validated(estimator::parseOnlineCalib, "none|time|extrinsics|all"));
+  cmd->add_option(
+      "--frame-times", args->options.frame_times,
+      "Write each frame's frontend and estimator time (CPU and wall, ms) as CSV to FILE "
+      "(where a latency tail comes from)");
   cmd->add_option("--calib-log", args->options.calib_log,
                   "Write the online calibration estimates over time as CSV to FILE");
   cmd->add_option("--write-calib", args->options.write_calib,

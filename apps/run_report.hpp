@@ -142,8 +142,9 @@ struct RunOptions {
   std::filesystem::path calib_log;    // --calib-log CSV; empty: none
   std::filesystem::path write_calib;  // --write-calib Kalibr camchain; empty: none
   std::string progress_label = "dsvio run";
-  bool evaluate = true;  // ATE against the dataset's ground truth when it has one
-  size_t prefetch = 2;   // stereo pairs decoded ahead on a second thread; 0: none
+  bool evaluate = true;               // ATE against the dataset's ground truth when it has one
+  size_t prefetch = 2;                // stereo pairs decoded ahead on a second thread; 0: none
+  std::filesystem::path frame_times;  // --frame-times CSV (per-frame stage times); empty: none
 };
 
 struct RunResult {
@@ -154,12 +155,12 @@ struct RunResult {
   TimingSummary frontend, estimator_time, total, decode, decode_wait;  // wall time
   TimingSummary frontend_cpu, estimator_cpu, total_cpu;  // the frame thread's CPU time
   double wall_s = 0;
-  double process_cpu_s = 0;             // user + system, all threads
-  size_t shared_libraries = 0;          // mapped at the end of the run
-  double peak_rss_mb = 0;               // VmHWM at the end of the run
-  double peak_rss_after_open_mb = 0;    // VmHWM once the dataset is opened (before processing)
-  double rss_end_mb = 0;                // VmRSS at the end
-  std::vector<StampedPose> trajectory;  // every pose written
+  double process_cpu_s = 0;              // user + system, all threads
+  size_t shared_libraries = 0;           // mapped at the end of the run
+  double peak_rss_mb = 0;                // VmHWM at the end of the run
+  double peak_rss_after_open_mb = 0;     // VmHWM once the dataset is opened (before processing)
+  double rss_end_mb = 0;                 // VmRSS at the end
+  std::vector<StampedPose> trajectory;   // every pose written
   estimator::CalibEstimate calibration;  // the final online-calibration estimate (or the prior)
   std::optional<eval::EvalResult> ate_se3, ate_posyaw;
   std::string eval_problem;     // why there is no ATE
@@ -180,7 +181,7 @@ struct OdometryRun {
   pipeline::Odometry odometry;
   std::vector<double> frontend_ms, estimator_ms, total_ms;  // per output frame
   std::vector<double> frontend_cpu_ms, estimator_cpu_ms, total_cpu_ms;
-  std::vector<StampedPose> trajectory;                // every valid pose
+  std::vector<StampedPose> trajectory;                                   // every valid pose
   std::vector<std::pair<TimeNs, estimator::CalibEstimate>> calib_track;  // online calibration
   std::function<Status(const StampedPose&)> on_pose;  // e.g. the TUM writer; may be empty
 };

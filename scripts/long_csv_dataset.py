@@ -3,12 +3,17 @@
 repeated with shifted stamps and positions) around the real clip's images, to measure what the CSVs
 cost in memory without rendering a long sequence (issue 14).
 
-usage: scripts/long_csv_dataset.py SOURCE_CLIP OUTPUT_DIR [MINUTES]   (default 30)
+usage: scripts/long_csv_dataset.py SOURCE_CLIP OUTPUT_DIR [MINUTES] [--list-frames]   (default 30)
+  --list-frames: the cam0/cam1 lists span MINUTES too (20 Hz rows after the clip's, naming images
+  that do not exist: `dsvio run` skips them, counted), to measure what the image index of a
+  full-length sequence costs.
 """
 import os, shutil, sys
 
-src, out = sys.argv[1], sys.argv[2]
-minutes = float(sys.argv[3]) if len(sys.argv) > 3 else 30.0
+args = [a for a in sys.argv[1:] if a != "--list-frames"]
+list_frames = len(args) < len(sys.argv) - 1
+src, out = args[0], args[1]
+minutes = float(args[2]) if len(args) > 2 else 30.0
 m_src, m_out = os.path.join(src, "mav0"), os.path.join(out, "mav0")
 if os.path.exists(out):
     shutil.rmtree(out)
@@ -48,4 +53,13 @@ def extend(sub):
 
 extend("imu0")
 extend("state_groundtruth_estimate0")
+if list_frames:
+    for cam in ("cam0", "cam1"):
+        csv = os.path.join(m_out, cam, "data.csv")
+        rows = [l for l in open(csv).read().splitlines() if l and not l.startswith("#")]
+        t0, t = int(rows[0].split(",")[0]), int(rows[-1].split(",")[0])
+        with open(csv, "a") as w:
+            while t + 50_000_000 <= t0 + int(minutes * 60e9):
+                t += 50_000_000
+                w.write(f"{t},{t}.png\n")
 print(f"long_csv_dataset: {out}: {minutes} min of IMU and ground truth around the clip's images")
