@@ -49,12 +49,16 @@ for i in range(repeats):
     traj = os.path.join(out, f"traj{i}.txt")
     cmd = [dsvio, "run", "--dataset", dataset, "--mode", mode, "--output", traj, "--json", js] + extra
     c0, t0 = child_usage(), time.monotonic()
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    wall, cpu = time.monotonic() - t0, child_usage() - c0
-    if p.returncode != 0:
-        sys.exit(f"cost_bench: {' '.join(cmd)} failed:\n{p.stderr}")
+    with open(os.path.join(out, f"run{i}.stderr"), "w+") as err:
+        p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err)
+        _, status, ru = os.wait4(p.pid, 0)
+        wall, cpu = time.monotonic() - t0, child_usage() - c0
+        if os.waitstatus_to_exitcode(status) != 0:
+            err.seek(0)
+            sys.exit(f"cost_bench: {' '.join(cmd)} failed:\n{err.read()}")
     j = json.load(open(js))
     j["_wall"], j["_cpu"] = wall, cpu
+    j["_maxrss_mb"] = ru.ru_maxrss / 1024.0  # the whole process, the ATE evaluation included
     j["_md5"] = hashlib.md5(open(traj, "rb").read()).hexdigest()
     runs.append(j)
 
@@ -79,6 +83,7 @@ res = {
     "decode_wait_mean_ms": med(lambda r: r["timing_ms"].get("image_wait", r["timing_ms"]["image_decode"])["mean"]),
     "run_wall_s": med(lambda r: r["_wall"]), "run_cpu_s": med(lambda r: r["_cpu"]),
     "peak_rss_mb": med(lambda r: r["peak_rss_mb"]),
+    "process_peak_rss_mb": med(lambda r: r["_maxrss_mb"]),
     "peak_rss_after_open_mb": med(lambda r: r["peak_rss_after_open_mb"]),
     "run_shared_libraries": runs[0].get("shared_libraries_mapped", "n/a"),
     "help_shared_libraries": libs, "help_peak_rss_mb": help_rss,
@@ -103,6 +108,7 @@ print(f"| image decode per stereo pair: decode / frame thread waiting for it | |
       f"{r['decode_wall_mean_ms']:.2f} / {r['decode_wait_mean_ms']:.2f} ms |")
 print(f"| whole `dsvio run` | {r['run_cpu_s']:.2f} s (all threads) | {r['run_wall_s']:.2f} s |")
 print(f"| peak RSS (after opening the dataset) | {r['peak_rss_mb']:.1f} MB ({r['peak_rss_after_open_mb']:.1f} MB) | |")
+print(f"| peak RSS of the process, ATE evaluation included | {r['process_peak_rss_mb']:.1f} MB | |")
 print(f"| `dsvio --help`: shared libraries, peak RSS | {r['help_shared_libraries']} libs, "
       f"{r['help_peak_rss_mb']:.1f} MB | |")
 print(f"| shared libraries mapped at the end of the run | {r['run_shared_libraries']} | |")
