@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.hpp"
@@ -35,7 +36,8 @@ nlohmann::ordered_json estimatorJson(const estimator::EstimatorStats& s) {
           {"features_too_short", s.features_too_short},
           {"updates", s.updates},
           {"updates_failed", s.updates_failed},
-          {"clones_removed", s.clones_removed}};
+          {"clones_removed", s.clones_removed},
+          {"features_deferred", s.features_deferred}};
 }
 
 nlohmann::ordered_json odometryJson(const pipeline::OdometryStats& s) {
@@ -145,11 +147,12 @@ std::string formatAteLines(const RunResult& r) {
   return buf;
 }
 
-Expected<std::unique_ptr<io::StereoSequence>> openInput(const RunOptions& o) {
+Expected<std::unique_ptr<io::StereoSequence>> openInput(const RunOptions& o, bool stream) {
   if (!o.bag.bag.empty()) return openBagSequence(o.bag);
   io::EurocOpenOptions open_options;
   if (!o.calib.empty()) open_options.calibration.camchain = o.calib;
   open_options.lenient = true;  // a damaged log is run as far as it goes, with counts
+  open_options.stream = stream;
   auto dataset = io::EurocDataset::open(o.dataset, open_options);
   if (!dataset) return dataset.error();
   for (const std::string& w : dataset->warnings()) logger()->warn("{}", w);
@@ -172,7 +175,8 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
   auto resolved = resolveRunConfig(o);  // first: a bad config fails before any data is read
   if (!resolved) return resolved.error();
   const pipeline::OdometryConfig config = std::move(*resolved);
-  auto input = openInput(o);
+  // Streamed IMU and ground truth, except for --init groundtruth (the odometry holds it all).
+  auto input = openInput(o, config.init != pipeline::InitMode::kGroundTruth);
   if (!input) return input.error();
   const io::StereoSequence* dataset = input->get();
   const double rss_after_open_mb = peakRssMb();  // io's CSV parsing peaks here on long files
@@ -210,6 +214,17 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
   if (!fed) return fed.error();
   if (writer.isOpen()) DSVIO_RETURN_IF_ERROR(writer.close());
 
+  if (!o.frame_times.empty()) {
+    std::string csv =
+        "# frame,frontend_cpu_ms,estimator_cpu_ms,frontend_wall_ms,estimator_wall_ms\n";
+    for (size_t i = 0; i < run.frontend_cpu_ms.size(); ++i) {
+      char line[160];
+      std::snprintf(line, sizeof line, "%zu,%.4f,%.4f,%.4f,%.4f\n", i, run.frontend_cpu_ms[i],
+                    run.estimator_cpu_ms[i], run.frontend_ms[i], run.estimator_ms[i]);
+      csv += line;
+    }
+    DSVIO_RETURN_IF_ERROR(writeFileAtomically(o.frame_times, csv));
+  }
   r.decode_failures = fed->decode_failures;
   r.trajectory = std::move(run.trajectory);
   r.calibration = run.odometry.calibration();
@@ -387,6 +402,10 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
                   "time, extrinsics or all (overrides --mode and --config; prior uncertainty: "
                   "estimator.calib.*)")
       ->check(validated(estimator::parseOnlineCalib, "none|time|extrinsics|all"));
+  cmd->add_option(
+      "--frame-times", args->options.frame_times,
+      "Write each frame's frontend and estimator time (CPU and wall, ms) as CSV to FILE "
+      "(where a latency tail comes from)");
   cmd->add_option("--calib-log", args->options.calib_log,
                   "Write the online calibration estimates over time as CSV to FILE");
   cmd->add_option("--write-calib", args->options.write_calib,

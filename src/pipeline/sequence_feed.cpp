@@ -1,5 +1,7 @@
 #include "pipeline/sequence_feed.hpp"
 
+#include <optional>
+
 #include "core/log.hpp"
 #include "io/stereo_prefetch.hpp"
 
@@ -27,15 +29,22 @@ Expected<FeedResult> feedSequence(const io::StereoSequence& dataset,
       }
     }
   };
-  const auto& imu = dataset.imu();
+  auto imu = dataset.openImu();  // streamed: a long sequence's IMU is not held
+  if (!imu) return imu.error();
+  ImuSample sample;
+  bool imu_done = false;
+  DSVIO_RETURN_IF_ERROR((*imu)->next(&sample, &imu_done));
+  const auto push_imu_until = [&](std::optional<TimeNs> t_ns) -> Status {
+    for (; !imu_done && (!t_ns || sample.t_ns <= *t_ns);) {
+      for (OdometryRun* run : runs) (void)run->odometry.pushImu(sample);  // counted
+      DSVIO_RETURN_IF_ERROR((*imu)->next(&sample, &imu_done));
+    }
+    return Status::ok();
+  };
   const TimeNs shift = dataset.calibration().timeshift_cam_imu_ns;
-  size_t next_imu = 0;
   io::StereoPrefetcher prefetcher(dataset, prefetch_depth);
   for (size_t k = 0; k < dataset.size(); ++k) {
-    const TimeNs t_imu = dataset.frameTime(k) + shift;
-    for (; next_imu < imu.size() && imu[next_imu].t_ns <= t_imu; ++next_imu) {
-      for (OdometryRun* run : runs) (void)run->odometry.pushImu(imu[next_imu]);  // counted
-    }
+    DSVIO_RETURN_IF_ERROR(push_imu_until(dataset.frameTime(k) + shift));
     io::PrefetchedFrame frame = prefetcher.take();
     f.decode_ms.push_back(frame.decode_ms);
     f.wait_ms.push_back(frame.wait_ms);
@@ -51,9 +60,7 @@ Expected<FeedResult> feedSequence(const io::StereoSequence& dataset,
     if (!write_status) return write_status.error();
     if (progress) progress(k + 1, dataset.size());
   }
-  for (; next_imu < imu.size(); ++next_imu) {
-    for (OdometryRun* run : runs) (void)run->odometry.pushImu(imu[next_imu]);
-  }
+  DSVIO_RETURN_IF_ERROR(push_imu_until(std::nullopt));
   for (OdometryRun* run : runs) run->odometry.finish();
   collect();
   if (!write_status) return write_status.error();

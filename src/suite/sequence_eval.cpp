@@ -39,12 +39,30 @@ TrajectoryScore evaluateTrajectory(const std::vector<StampedPose>& trajectory,
 TrajectoryScore evaluateTrajectory(const io::StereoSequence& sequence,
                                    const std::vector<StampedPose>& trajectory,
                                    const std::vector<double>& rpe_segments_m) {
-  if (sequence.groundTruth().empty()) {
-    TrajectoryScore a;
+  TrajectoryScore a;
+  if (!sequence.hasGroundTruth()) {
     a.problem = "the dataset has no ground truth";
     return a;
   }
-  return evaluateTrajectory(trajectory, groundTruthPoses(sequence), rpe_segments_m);
+  if (trajectory.size() < eval::kMinPosesForAlignment) {
+    a.problem = "too few poses to align";
+    return a;
+  }
+  // Only the poses the association uses: a long sequence's ground truth is not held whole.
+  std::vector<TimeNs> stamps;
+  stamps.reserve(trajectory.size());
+  for (const StampedPose& p : trajectory) stamps.push_back(p.t_ns);
+  auto gt = sequence.groundTruthPoses(stamps);
+  if (!gt) {
+    a.problem = gt.message();
+    return a;
+  }
+  a = evaluateTrajectory(trajectory, *gt, rpe_segments_m);
+  if (a.se3) {
+    a.se3->report.groundtruth_poses = a.posyaw->report.groundtruth_poses =
+        sequence.groundTruthRows();
+  }
+  return a;
 }
 
 }  // namespace dsvio::suite
