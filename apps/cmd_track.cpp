@@ -60,6 +60,10 @@ nlohmann::ordered_json toJson(const frontend::TrackStatistics& s,
   j["tracks"] = s.tracks;
   j["track_length"] = {{"median", s.track_length_median}, {"mean", s.track_length_mean}};
   j["stereo_match_rate"] = s.stereo_match_rate;
+  j["track_ends_per_frame"] = {
+      {"klt", s.lost_klt},       {"outside", s.lost_outside}, {"forward_backward", s.lost_fb},
+      {"stereo", s.lost_stereo}, {"ransac", s.lost_ransac},   {"pruned", s.lost_pruned},
+      {"renewed", s.renewed}};
   j["time_ms"] = {{"mean", s.time_mean_ms},
                   {"p50", s.time_p50_ms},
                   {"p99", s.time_p99_ms},
@@ -98,6 +102,10 @@ std::string summaryText(const frontend::TrackStatistics& s,
   os << "tracks           " << s.tracks << ", length median " << fmt("%.1f", s.track_length_median)
      << ", mean " << fmt("%.2f", s.track_length_mean) << " frames\n";
   os << "stereo matches   " << fmt("%.1f", 100.0 * s.stereo_match_rate) << " % of attempts\n";
+  os << "track ends/frame klt " << fmt("%.2f", s.lost_klt) << " (leaving the image "
+     << fmt("%.2f", s.lost_outside) << "), forward-backward " << fmt("%.2f", s.lost_fb)
+     << ", stereo " << fmt("%.2f", s.lost_stereo) << ", ransac " << fmt("%.2f", s.lost_ransac)
+     << ", pruned " << fmt("%.2f", s.lost_pruned) << ", renewed " << fmt("%.2f", s.renewed) << "\n";
   os << "time/frame       mean " << fmt("%.3f", s.time_mean_ms) << " ms, p50 "
      << fmt("%.3f", s.time_p50_ms) << " ms, p99 " << fmt("%.3f", s.time_p99_ms) << " ms, max "
      << fmt("%.3f", s.time_max_ms) << " ms (image decode excluded)\n";

@@ -37,7 +37,11 @@ struct FrameStats {
   TimeNs t_ns = 0;
   int previous = 0;          // features output by the previous frame
   int temporal_tracked = 0;  // of those, tracked into this left image (KLT + backward check)
-  int stereo_lost = 0;       // tracked features whose right match failed
+  // Why the others were lost (diagnostics; they sum to previous - temporal_tracked):
+  int klt_lost = 0;      // KLT did not converge or ended within the image border
+  int outside_lost = 0;  // ... of which: the point left the image (ended outside the border)
+  int fb_rejected = 0;   // converged, but tracking back did not return to the start
+  int stereo_lost = 0;   // tracked features whose right match failed
   int ransac_rejected = 0;
   bool rotation_refined = false;  // the frame's rotation was measured from the tracks
   int pruned = 0;                 // dropped by the per-cell cap or as duplicates

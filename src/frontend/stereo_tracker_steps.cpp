@@ -53,6 +53,16 @@ std::vector<StereoTracker::Track> StereoTracker::trackTemporal(
       to[idx[k]] = retry_to[k];
     }
   }
+  for (size_t i = 0; i < n; ++i) {
+    if (ok[i]) continue;
+    ++stats_.klt_lost;
+    const float b = static_cast<float>(config_.border_px);
+    const cv::Point2f& p = to[i];
+    if (!(p.x >= b && p.y >= b && p.x <= static_cast<float>(size.width - 1) - b &&
+          p.y <= static_cast<float>(size.height - 1) - b)) {
+      ++stats_.outside_lost;
+    }
+  }
   if (config_.forward_backward_check) {
     // Track the results back, from where they started: a consistent track returns within a
     // fraction of a pixel at full resolution; one that slid along an edge or jumped does not.
@@ -70,7 +80,10 @@ std::vector<StereoTracker::Track> StereoTracker::trackTemporal(
         config_.forward_backward_threshold_px * config_.forward_backward_threshold_px;
     for (size_t k = 0; k < idx.size(); ++k) {
       const cv::Point2f d = back[k] - from[idx[k]];
-      if (!ok_back[k] || d.dot(d) > thr2) ok[idx[k]] = 0;
+      if (!ok_back[k] || d.dot(d) > thr2) {
+        ok[idx[k]] = 0;
+        ++stats_.fb_rejected;
+      }
     }
   }
   std::vector<Track> out;

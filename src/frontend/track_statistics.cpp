@@ -32,6 +32,13 @@ void TrackStatisticsAccumulator::add(const FeatureMeasurements& m, const FrameSt
   for (const auto& f : m.features) ++track_length_[f.id];
   stereo_attempted_ += stats.stereo_attempted;
   stereo_matched_ += stats.stereo_matched;
+  klt_ += stats.klt_lost;
+  outside_ += stats.outside_lost;
+  fb_ += stats.fb_rejected;
+  stereo_lost_ += stats.stereo_lost;
+  ransac_ += stats.ransac_rejected;
+  pruned_ += stats.pruned;
+  renewed_ += stats.renewed;
 }
 
 TrackStatistics TrackStatisticsAccumulator::summary() const {
@@ -58,6 +65,14 @@ TrackStatistics TrackStatisticsAccumulator::summary() const {
   s.cpu_p50_ms = quantile(cpu_ms_, 0.5);
   s.cpu_p99_ms = quantile(cpu_ms_, 0.99);
   s.cpu_max_ms = *std::max_element(cpu_ms_.begin(), cpu_ms_.end());
+  const double frames = static_cast<double>(s.frames);
+  s.lost_klt = static_cast<double>(klt_) / frames;
+  s.lost_outside = static_cast<double>(outside_) / frames;
+  s.lost_fb = static_cast<double>(fb_) / frames;
+  s.lost_stereo = static_cast<double>(stereo_lost_) / frames;
+  s.lost_ransac = static_cast<double>(ransac_) / frames;
+  s.lost_pruned = static_cast<double>(pruned_) / frames;
+  s.renewed = static_cast<double>(renewed_) / frames;
   return s;
 }
 

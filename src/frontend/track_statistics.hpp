@@ -31,6 +31,11 @@ struct TrackStatistics {
   double cpu_p50_ms = 0.0;
   double cpu_p99_ms = 0.0;
   double cpu_max_ms = 0.0;
+  // Why tracks end, per frame (mean over frames): temporal KLT failure (of which leaving the
+  // image), forward-backward check, right-image match, RANSAC, grid culling, renewal at the
+  // length cap (the id changes, the corner stays).
+  double lost_klt = 0.0, lost_outside = 0.0, lost_fb = 0.0, lost_stereo = 0.0, lost_ransac = 0.0,
+         lost_pruned = 0.0, renewed = 0.0;
 };
 
 class TrackStatisticsAccumulator {
@@ -48,6 +53,8 @@ class TrackStatisticsAccumulator {
   std::vector<double> cpu_ms_;
   std::map<std::uint64_t, int> track_length_;
   long long stereo_attempted_ = 0, stereo_matched_ = 0;
+  long long klt_ = 0, outside_ = 0, fb_ = 0, stereo_lost_ = 0, ransac_ = 0, pruned_ = 0,
+            renewed_ = 0;
 };
 
 }  // namespace dsvio::frontend

@@ -19,6 +19,9 @@ double temporalSurvival(const test::PlaneSequence& s, const TrackerConfig& confi
     const FrameStats& st = tracker->lastStats();
     if (k == 0) continue;
     EXPECT_GT(st.previous, 100);
+    // Every lost track has one cause (the loss breakdown of `dsvio track`).
+    EXPECT_EQ(st.klt_lost + st.fb_rejected, st.previous - st.temporal_tracked);
+    EXPECT_LE(st.outside_lost, st.klt_lost);
     sum += static_cast<double>(st.temporal_tracked) / std::max(1, st.previous);
     ++n;
   }

@@ -129,6 +129,9 @@ TEST(TrackStatistics, CountsFeaturesLengthsRatesAndTimes) {
   FrameStats st;
   st.stereo_attempted = 10;
   st.stereo_matched = 8;
+  st.fb_rejected = 2;
+  st.ransac_rejected = 1;
+  st.renewed = 3;
   // Frame 0: ids 0,1,2; frame 1: ids 0,1; frame 2: id 0 and 3.
   const std::vector<std::vector<std::uint64_t>> ids = {{0, 1, 2}, {0, 1}, {0, 3}};
   const double times[] = {1.0, 2.0, 4.0};
@@ -148,6 +151,10 @@ TEST(TrackStatistics, CountsFeaturesLengthsRatesAndTimes) {
   EXPECT_DOUBLE_EQ(s.stereo_match_rate, 0.8);
   EXPECT_DOUBLE_EQ(s.time_mean_ms, 7.0 / 3.0);
   EXPECT_DOUBLE_EQ(s.time_max_ms, 4.0);
+  EXPECT_DOUBLE_EQ(s.lost_fb, 2.0);  // per frame
+  EXPECT_DOUBLE_EQ(s.lost_ransac, 1.0);
+  EXPECT_DOUBLE_EQ(s.renewed, 3.0);
+  EXPECT_DOUBLE_EQ(s.lost_klt, 0.0);
 }
 
 }  // namespace
