@@ -21,6 +21,7 @@
 #include "sim/photometric.hpp"
 #include "sim/profiles.hpp"
 #include "sim/simulate.hpp"
+#include "sim/truth_error.hpp"
 #ifdef DSVIO_HAVE_ROSBAG
 #include "rosbag/bag_writer.hpp"
 #endif
@@ -43,6 +44,7 @@ struct SimArgs {
   double replay_knots_s = 0.0;
   double timeshift_ms = 0.0;
   std::string extrinsic_error;
+  std::string truth_error;
   bool clean = false;
   bool overwrite = false;
   bool json = false;
@@ -149,6 +151,11 @@ int runSim(const SimArgs& args) {
                                                    &cfg.extrinsic_error_mm);
     if (!parsed) return fail(parsed.message());
     cfg.extrinsic_error_set = true;
+  }
+  if (!args.truth_error.empty()) {
+    const Status parsed =
+        sim::parseTruthError(args.truth_error, &cfg.truth_error_deg, &cfg.truth_error_mm);
+    if (!parsed) return fail(parsed.message());
   }
   if (args.trajectory.empty() && args.replay.empty()) {
     const auto names = sim::profileNames();
@@ -264,6 +271,9 @@ void addSimCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--extrinsic-error", args->extrinsic_error,
                   "DEG,MM: written camera-IMU extrinsics off by DEG degrees and MM mm (axis from "
                   "the seed; stereo extrinsics unchanged)");
+  cmd->add_option("--truth-error", args->truth_error,
+                  "DEG,MM: a replay's rig flies its ground truth + a smooth error of this RMS per "
+                  "axis, as real ground truth has (default 0.05,1; 0,0: exactly the ground truth)");
   cmd->add_flag("--clean", args->clean,
                 "The clean world: exact calibration, no IMU vibration, and the old clean images "
                 "(busy texture everywhere, fixed exposure, no blur, additive noise)");

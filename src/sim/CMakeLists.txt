@@ -18,6 +18,7 @@ dsvio_layer(sim
     asl_writer.cpp
     simulate.cpp
     replay.cpp
+    truth_error.cpp
     calibration_error.cpp
     imu_vibration.cpp
     faults_spec.cpp

@@ -20,6 +20,7 @@
 #include "sim/sequence_plan.hpp"
 #include "sim/texture.hpp"
 #include "sim/trajectory.hpp"
+#include "sim/truth_error.hpp"
 
 namespace dsvio::sim {
 namespace {
@@ -58,20 +59,43 @@ std::string formatNotes(const SimConfig& c, const SimSummary& s, const SequenceP
   char noise[64];
   std::snprintf(noise, sizeof noise, "%.9g", c.imu_noise_scale);
   char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "start_s: %.9g\nduration_s: %.9g\nseed: %llu\nimu_noise_scale: %s\n"
-                "camera_rate_hz: %.9g\nimu_rate_hz: %.9g\nresolution: %dx%d\n"
-                "photometric: gain0=%.9g gain1=%.9g brightness=%s:%.9g step_at_s=%.9g "
-                "blur_exposure_s=%.9g blur_subframes=%d noise_sigma=%.9g\n"
-                "frames: %zu\nimu_samples: %zu\nobstacles: %zu\nlook: %s\n",
-                c.start_s, s.duration_s, static_cast<unsigned long long>(c.seed),
-                c.replay_dir.empty() ? noise : "real IMU (replayed)", plan.camera_rate_hz,
-                rig.imu_rate_hz, rig.cam0.width, rig.cam0.height, p.gain[0], p.gain[1],
-                kinds[static_cast<int>(p.brightness)], p.brightness_factor, p.step_at_s,
-                p.blur_exposure_s, blurSubframes(p), p.noise_sigma, s.frames, s.imu_samples,
-                s.obstacles,
-                c.clean ? "clean" : "realistic (auto exposure, motion blur, vignetting, defocus, noise)");
+  std::snprintf(
+      buf, sizeof buf,
+      "start_s: %.9g\nduration_s: %.9g\nseed: %llu\nimu_noise_scale: %s\n"
+      "camera_rate_hz: %.9g\nimu_rate_hz: %.9g\nresolution: %dx%d\n"
+      "photometric: gain0=%.9g gain1=%.9g brightness=%s:%.9g step_at_s=%.9g "
+      "blur_exposure_s=%.9g blur_subframes=%d noise_sigma=%.9g\n"
+      "frames: %zu\nimu_samples: %zu\nobstacles: %zu\nlook: %s\n",
+      c.start_s, s.duration_s, static_cast<unsigned long long>(c.seed),
+      c.replay_dir.empty() ? noise : "real IMU (replayed)", plan.camera_rate_hz, rig.imu_rate_hz,
+      rig.cam0.width, rig.cam0.height, p.gain[0], p.gain[1], kinds[static_cast<int>(p.brightness)],
+      p.brightness_factor, p.step_at_s, p.blur_exposure_s, blurSubframes(p), p.noise_sigma,
+      s.frames, s.imu_samples, s.obstacles,
+      c.clean ? "clean" : "realistic (auto exposure, motion blur, vignetting, defocus, noise)");
   return "generator: dsvio sim\n" + plan.notes + buf + calibration_notes;
+}
+
+// A replay's ground truth is a measurement, not the true pose (truth_error.hpp): the rig flies it
+// ⊕ a smooth error. Synthetic sequences' ground truth is the truth.
+TruthErrorConfig replayTruthError(const SimConfig& c, const SequencePlan& plan) {
+  TruthErrorConfig t;
+  if (c.clean || c.replay_dir.empty()) return t;
+  t.position_rms_m = 1e-3 * c.truth_error_mm;
+  t.rotation_rms_rad = c.truth_error_deg * 3.14159265358979323846 / 180.0;
+  t.t0_ns = plan.t0_ns;
+  t.seed = hashMix(c.seed ^ 0x6A09E667F3BCC908ull);
+  return t;
+}
+
+std::string truthErrorNotes(const TruthErrorConfig& t) {
+  if (t.position_rms_m <= 0.0 && t.rotation_rms_rad <= 0.0) return "";
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "ground_truth_error: position_rms_mm=%.9g rotation_rms_deg=%.9g band_hz=%.9g-%.9g "
+                "(rendered rig = ground truth + error; ground truth written unchanged)\n",
+                1e3 * t.position_rms_m, t.rotation_rms_rad * 180.0 / 3.14159265358979323846,
+                t.min_frequency_hz, t.max_frequency_hz);
+  return buf;
 }
 
 // The airframe vibration of a built-in profile's platform, scaled like the other IMU noise.
@@ -102,7 +126,8 @@ Expected<std::vector<StampedPose>> loadPoses(const SimConfig& c) {
 Status renderRealistic(const SimConfig& c, const StereoRigCalibration& true_rig,
                        const SequencePlan& plan, TimeNs shift_ns, const Trajectory& traj,
                        const RenderScene& scene, const CameraRenderer* const (&cams)[2],
-                       double duration_s, AslWriter* writer, const SimProgress& progress) {
+                       const TruthError& truth_error, double duration_s, AslWriter* writer,
+                       const SimProgress& progress) {
   const PhotometricConfig& photo = c.photometric;
   RealisticCamera look_cams[2] = {RealisticCamera(*cams[0], true_rig.cam0.fx, 0, c.look.sensor),
                                   RealisticCamera(*cams[1], true_rig.cam1.fx, 1, c.look.sensor)};
@@ -110,15 +135,16 @@ Status renderRealistic(const SimConfig& c, const StereoRigCalibration& true_rig,
   options.noise_scale = photo.noise_sigma / PhotometricConfig{}.noise_sigma;
   options.fixed_exposure_s = photo.blur_exposure_s;
   options.fixed_subframes = photo.blur_samples;
+  if (truth_error.active()) options.truth_error = &truth_error;
   for (std::size_t j = 0; j < plan.frames.size(); ++j) {
     const TimeNs t = plan.frames[j].t_ns;
     options.scene_brightness = brightnessFactor(photo, nsToSec(t - plan.t0_ns), duration_s);
     for (int cam = 0; cam < 2; ++cam) {
       if (!plan.frames[j].camera[cam]) continue;
       options.camera_gain = photo.gain[cam];
-      const ImageU8 image = look_cams[cam].capture(scene, traj, t + shift_ns, options,
-                                                   hashCell(c.seed, static_cast<std::int64_t>(j),
-                                                            cam, 0x5E45));
+      const ImageU8 image =
+          look_cams[cam].capture(scene, traj, t + shift_ns, options,
+                                 hashCell(c.seed, static_cast<std::int64_t>(j), cam, 0x5E45));
       DSVIO_RETURN_IF_ERROR(writer->writeImage(cam, t, image));
     }
     if (progress) progress(j + 1, plan.frames.size());
@@ -346,9 +372,11 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
   const int subframes = blurSubframes(photo);
   const double exposure_ns = photo.blur_exposure_s * 1e9;
   std::vector<float> radiance;
+  const TruthErrorConfig truth_error_cfg = replayTruthError(c, plan);
   if (!c.clean) {
     DSVIO_RETURN_IF_ERROR(renderRealistic(c, true_rig, plan, shift_ns, traj, render_scene, cams,
-                                          summary.duration_s, &*writer, progress));
+                                          TruthError(truth_error_cfg), summary.duration_s, &*writer,
+                                          progress));
   }
   for (std::size_t j = 0; c.clean && j < plan.frames.size(); ++j) {
     const TimeNs t = plan.frames[j].t_ns;
@@ -374,8 +402,9 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
   // The rig the images were really taken with, as a Kalibr camchain (true time shift included).
   DSVIO_RETURN_IF_ERROR(io::writeKalibrCamchain(
       writer->partialDir() / "simulation_true_camchain-imucam.yaml", rigs->truth));
-  DSVIO_RETURN_IF_ERROR(writer->finish(rigs->written, plan.camera_rate_hz, plan.imu, plan.truth,
-                                       formatNotes(c, summary, plan, rigs->notes)));
+  DSVIO_RETURN_IF_ERROR(writer->finish(
+      rigs->written, plan.camera_rate_hz, plan.imu, plan.truth,
+      formatNotes(c, summary, plan, rigs->notes + truthErrorNotes(truth_error_cfg))));
   return summary;
 }
 

@@ -65,7 +65,11 @@ struct SimConfig {
   // options and camera_rate_hz are unused, and `rig` is replaced by the recording's.
   std::filesystem::path replay_dir;
   double replay_knot_spacing_s = 0.0;  // knots of the replay's ground-truth fit; 0: the default
-  double resolution_scale = 1.0;  // render at this fraction of the rig's resolution (scaledRig)
+  // A replay renders the rig at the ground truth ⊕ a smooth error of this RMS per axis
+  // (truth_error.hpp: real ground truth is not the true pose); none when `clean`.
+  double truth_error_mm = 1.0;
+  double truth_error_deg = 0.05;
+  double resolution_scale = 1.0;     // render at this fraction of the rig's resolution (scaledRig)
   double timeshift_ms = 0.0;         // true timeshift_cam_imu (the written calibration says 0)
   bool extrinsic_error_set = false;  // camera-IMU extrinsics written off by exactly:
   double extrinsic_error_deg = 0.0;

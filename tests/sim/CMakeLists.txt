@@ -15,6 +15,7 @@ dsvio_test(sim_test
     replay_test.cpp
     calibration_error_test.cpp
     imu_vibration_test.cpp
+    truth_error_test.cpp
   DEPS
     dsvio_sim
     dsvio_io

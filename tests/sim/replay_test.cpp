@@ -165,6 +165,29 @@ TEST(Replay, SameSeedSameBytesOtherSeedOtherImages) {
   EXPECT_EQ(a.at("mav0/imu0/data.csv"), other.at("mav0/imu0/data.csv"));  // the real IMU
 }
 
+TEST(Replay, GroundTruthErrorMovesTheImagesNotTheRows) {
+  const fs::path root = test::scratchDir("replay_truth_error");
+  const fs::path rec = makeRecording(root);
+  SimConfig c = replayConfig(rec, 5);
+  c.duration_s = 0.5;
+  ASSERT_TRUE(simulate(c, root / "with").isOk());
+  c.truth_error_deg = 0.0;
+  c.truth_error_mm = 0.0;
+  ASSERT_TRUE(simulate(c, root / "without").isOk());
+  const auto with = readTree(root / "with"), without = readTree(root / "without");
+  EXPECT_EQ(with.at("mav0/imu0/data.csv"), without.at("mav0/imu0/data.csv"));
+  EXPECT_EQ(with.at("mav0/state_groundtruth_estimate0/data.csv"),
+            without.at("mav0/state_groundtruth_estimate0/data.csv"));
+  int differ = 0;
+  for (const auto& [name, bytes] : with) {
+    if (name.find("/data/") != std::string::npos) differ += bytes != without.at(name);
+  }
+  EXPECT_GT(differ, 0);
+  EXPECT_NE(with.at("simulation.txt").find("ground_truth_error: position_rms_mm=1 "),
+            std::string::npos);
+  EXPECT_EQ(without.at("simulation.txt").find("ground_truth_error:"), std::string::npos);
+}
+
 TEST(Replay, FitFollowsTheGroundTruth) {
   const fs::path root = test::scratchDir("replay_fit");
   const fs::path rec = makeRecording(root);

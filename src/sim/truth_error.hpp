@@ -1,0 +1,61 @@
+// The error of a real recording's ground truth. EuRoC's ground truth is not the true pose: the
+// machine-hall sequences have a Leica laser tracker's position (about a millimetre) fused with the
+// IMU for orientation, with the prism-to-body calibration and the time alignment estimated
+// offline; the Vicon rooms have the same kind of residuals. So a real clip's reprojection error
+// against its ground truth holds the ground truth's own error on top of the tracker's, while a
+// replay rendered exactly along the ground truth does not.
+//
+// A replay therefore renders the rig at ground truth ⊕ a smooth perturbation (this module): per
+// axis a sum of sinusoids with frequencies log-uniform in a band and random phases, drawn from the
+// seed and scaled to a given RMS. The written ground truth stays the real rows; the perturbation's
+// size is recorded in simulation.txt.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "core/status.hpp"
+#include "core/time.hpp"
+#include "core/types.hpp"
+
+namespace dsvio::sim {
+
+struct TruthErrorConfig {
+  double position_rms_m = 0.0;    // per axis, in G
+  double rotation_rms_rad = 0.0;  // per axis, in the body frame I
+  double min_frequency_hz = 0.1;  // band of the error: slower than the motion's detail,
+  double max_frequency_hz = 2.0;  // faster than a constant offset the calibration absorbs
+  TimeNs t0_ns = 0;               // phases refer to this instant (the sequence start)
+  std::uint64_t seed = 0;
+};
+
+class TruthError {
+ public:
+  static constexpr int kTerms = 8;  // sinusoids per axis
+
+  // No error (the identity) unless a size is set.
+  TruthError() = default;
+  explicit TruthError(const TruthErrorConfig& config);
+
+  bool active() const { return active_; }
+  // Position error [m] in G and rotation error [rad] (rotation vector in I) at t_ns.
+  Eigen::Vector3d positionError(TimeNs t_ns) const;
+  Eigen::Vector3d rotationError(TimeNs t_ns) const;
+  // The pose the rig really had when the ground truth says `truth`: p + δp, q · exp(δθ).
+  Pose apply(TimeNs t_ns, const Pose& truth) const;
+
+ private:
+  struct Axis {
+    std::array<double, kTerms> amplitude{}, omega_radps{}, phase{};
+  };
+  static double eval(const Axis& axis, double t_s);
+  bool active_ = false;
+  TimeNs t0_ns_ = 0;
+  std::array<Axis, 3> position_{}, rotation_{};
+};
+
+// "DEG,MM" of --truth-error (two numbers >= 0); a one-line error otherwise.
+Status parseTruthError(const std::string& text, double* deg, double* mm);
+
+}  // namespace dsvio::sim

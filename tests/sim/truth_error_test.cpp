@@ -1,0 +1,94 @@
+// The smooth ground-truth error of replays (truth_error.hpp) against its closed forms: RMS, band
+// (bounded rate), composition with the pose, determinism; and a replay rendered along it.
+#include "sim/truth_error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/rotation.hpp"
+
+namespace dsvio::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+TruthErrorConfig config(std::uint64_t seed) {
+  TruthErrorConfig c;
+  c.position_rms_m = 1e-3;
+  c.rotation_rms_rad = 0.05 * kPi / 180.0;
+  c.t0_ns = 1'403'636'582'763'560'000;
+  c.seed = seed;
+  return c;
+}
+
+TEST(TruthError, HasTheAskedRmsPerAxis) {
+  const TruthErrorConfig c = config(3);
+  const TruthError e(c);
+  ASSERT_TRUE(e.active());
+  // The time mean of a sum of sinusoids of distinct frequencies is Σ a²/2 (the RMS asked); over
+  // 2000 s the cross terms average out to well under a percent of it.
+  Eigen::Array3d p2 = Eigen::Array3d::Zero(), r2 = Eigen::Array3d::Zero();
+  const int n = 200000;
+  for (int k = 0; k < n; ++k) {
+    const TimeNs t = c.t0_ns + static_cast<TimeNs>(k) * 10'000'000;
+    p2 += e.positionError(t).array().square();
+    r2 += e.rotationError(t).array().square();
+  }
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(std::sqrt(p2[a] / n), c.position_rms_m, 0.03 * c.position_rms_m) << a;
+    EXPECT_NEAR(std::sqrt(r2[a] / n), c.rotation_rms_rad, 0.03 * c.rotation_rms_rad) << a;
+  }
+}
+
+TEST(TruthError, IsSmoothWithinItsBand) {
+  const TruthErrorConfig c = config(4);
+  const TruthError e(c);
+  // |d/dt Σ a sin(ωt + φ)| <= Σ a ω <= ω_max Σ a, and Σ a <= sqrt(2 n) RMS (Cauchy-Schwarz on
+  // Σ a²/2 = RMS²): the error cannot jump from frame to frame.
+  const double bound =
+      2.0 * kPi * c.max_frequency_hz * std::sqrt(2.0 * TruthError::kTerms) * c.position_rms_m;
+  const TimeNs dt = 1'000'000;  // 1 ms
+  double fastest = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    const TimeNs t = c.t0_ns + static_cast<TimeNs>(k) * dt;
+    const double rate = (e.positionError(t + dt) - e.positionError(t)).cwiseAbs().maxCoeff() / 1e-3;
+    fastest = std::max(fastest, rate);
+  }
+  EXPECT_LE(fastest, bound);
+  EXPECT_GT(fastest, 0.1 * bound);  // and it does move
+}
+
+TEST(TruthError, AppliesPositionInGAndRotationInTheBody) {
+  const TruthError e(config(5));
+  Pose truth;
+  truth.q_ItoG = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
+  truth.p_IinG = Eigen::Vector3d(4.0, -1.0, 0.9);
+  const TimeNs t = config(5).t0_ns + 1'234'567'890;
+  const Pose p = e.apply(t, truth);
+  EXPECT_LT((p.p_IinG - truth.p_IinG - e.positionError(t)).norm(), 1e-15);
+  const Eigen::Matrix3d R_err =
+      truth.q_ItoG.toRotationMatrix().transpose() * p.q_ItoG.toRotationMatrix();
+  EXPECT_LT((logSO3(R_err) - e.rotationError(t)).norm(), 1e-12);
+  // Deterministic per seed, different across seeds; none without a size.
+  EXPECT_EQ(TruthError(config(5)).positionError(t), e.positionError(t));
+  EXPECT_NE(TruthError(config(6)).positionError(t), e.positionError(t));
+  const TruthError none{TruthErrorConfig{}};
+  EXPECT_FALSE(none.active());
+  EXPECT_EQ(none.apply(t, truth).p_IinG, truth.p_IinG);
+}
+
+TEST(TruthError, ParsesDegMm) {
+  double deg = -1, mm = -1;
+  EXPECT_TRUE(parseTruthError("0.05,1.5", &deg, &mm).isOk());
+  EXPECT_DOUBLE_EQ(deg, 0.05);
+  EXPECT_DOUBLE_EQ(mm, 1.5);
+  for (const char* bad : {"", "1", "1,", ",1", "-1,1", "a,b", "1,2,3", "nan,1"}) {
+    const Status s = parseTruthError(bad, &deg, &mm);
+    EXPECT_FALSE(s.isOk()) << bad;
+    EXPECT_NE(s.message().find("--truth-error"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace dsvio::sim
