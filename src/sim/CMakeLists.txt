@@ -19,6 +19,7 @@ dsvio_layer(sim
     simulate.cpp
     replay.cpp
     truth_error.cpp
+    relief.cpp
     calibration_error.cpp
     imu_vibration.cpp
     faults_spec.cpp

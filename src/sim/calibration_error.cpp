@@ -20,10 +20,10 @@ constexpr double kDeg = M_PI / 180.0;
 struct Range {
   double lo, hi;
 };
-constexpr Range kPixelErrorPx = {0.075, 0.2};  // fx, fy, cx, cy at full resolution
+constexpr Range kPixelErrorPx = {0.04, 0.1};  // fx, fy, cx, cy at full resolution
 constexpr Range kRadialError = {5e-5, 2e-4};
 constexpr Range kTangentialError = {5e-6, 2e-5};
-constexpr Range kStereoDeg = {0.015, 0.035}, kStereoMm = {0.1, 0.3};
+constexpr Range kStereoDeg = {0.008, 0.018}, kStereoMm = {0.05, 0.15};
 constexpr Range kCamImuDeg = {0.05, 0.1}, kCamImuMm = {0.5, 1.0};
 
 // Uniform doubles and directions from raw 64-bit draws (no library distribution, whose algorithm

@@ -6,7 +6,9 @@
 // What the realistic look adds, each with its own module:
 // - scene (scene_look.hpp): a machine-hall sized room (far walls), many quiet low-texture areas
 //   with a few busy ones, repeated patterns on some surfaces, light that varies from surface to
-//   surface, and bright lamps that saturate;
+//   surface, bright lamps that saturate, a floor just below the take-off spot, and relief
+//   (relief.hpp: slats and perforated plates over a shadowed recess, whose parallax makes
+//   occlusion corners that slide with the viewpoint: the main reason real tracks end early);
 // - exposure (exposure.hpp): automatic exposure and gain per camera that follow the brightness of
 //   what the camera sees, and motion blur integrated over the real exposure time along the
 //   trajectory;
@@ -30,6 +32,13 @@ struct SceneLook {
   double sheen_max = 3.0;      // its strongest peak, × albedo
   int lamps = 10;              // bright lamps under the ceiling and on the walls
   double lamp_radiance = 6.0;  // far above white: they saturate at any usable exposure
+  // Relief (relief.hpp): slats or holes over a shadowed recess, in square regions of the surfaces.
+  double relief_face_prob = 1.0;    // faces that have relief regions at all
+  double relief_region_m = 1.5;     // side of a region
+  double relief_region_prob = 0.5;  // regions of such a face with relief
+  double relief_depth_min_m = 0.02, relief_depth_max_m = 0.12;
+  double relief_period_min_m = 0.03, relief_period_max_m = 0.12;
+  double relief_holes_prob = 0.3;
 };
 
 // One camera's sensor response (the two cameras of the rig differ a little).
@@ -51,7 +60,9 @@ struct SensorLook {
   // Noise: variance [grey²] = read² + shot_grey_per_electron · gain · grey (photon statistics).
   double read_noise = 1.0;                // [grey levels]
   double shot_grey_per_electron = 0.012;  // 255 grey levels ≈ 21000 e⁻ at gain 1
-  double max_blur_step_px = 1.5;  // sub-frame spacing of the exposure integral, in image motion
+  // Sub-frame spacing of the exposure integral, in image motion: blur under it is left to the
+  // defocus (two sub-frames cost twice a frame; the near floor of the hall often blurs 1.5-2.5 px).
+  double max_blur_step_px = 2.5;
   int max_subframes = 2;
   CameraResponse camera[2] = {
       CameraResponse{},

@@ -168,6 +168,11 @@ void shadePacket(const RenderScene& s, const Frame& fr, const PacketHits& h, flo
       if ((done >> i) & 1u || h.face[i] < 0) continue;
       const std::int32_t f = h.face[i];
       textureAlbedoPacket(s.textures[static_cast<size_t>(f)], h.u, h.v, footprint, tex, allow_avx2);
+      if (!s.relief.empty() && s.relief[static_cast<size_t>(f)].depth_m > 0.0f) {
+        const float* const d[3] = {h.d[0], h.d[1], h.d[2]};
+        applyRelief(s.relief[static_cast<size_t>(f)], (f % 6) / 2, h.u, h.v, d, footprint, tex,
+                    allow_avx2);
+      }
       for (int j = i; j < kPacket; ++j) {
         if (h.face[j] == f) {
           albedo[j] = tex[j];

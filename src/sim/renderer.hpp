@@ -18,6 +18,7 @@
 #include "camera/camera_model.hpp"
 #include "core/status.hpp"
 #include "core/types.hpp"
+#include "sim/relief.hpp"
 #include "sim/scene.hpp"
 #include "sim/texture.hpp"
 
@@ -41,6 +42,8 @@ struct RenderScene {
   // specular[face] · albedo · (n·h)^64 of a key light at key_light (empty: none, the clean look).
   std::vector<float> specular;
   float key_light[3] = {0.0f, 0.0f, 0.0f};
+  // Realistic look: slats or holes over a recessed layer on some faces (relief.hpp; empty: none).
+  std::vector<Relief> relief;
   bool textured = true;
   float flat_albedo = 0.2f;
 };

@@ -9,7 +9,9 @@
 namespace dsvio::sim {
 namespace {
 
-constexpr double kFloorMargin_m = 1.2;
+// A flight starts standing on the floor or a platform: the lowest point of the path is a take-off
+// spot, a leg's length above a surface (the real MH_01 clip looks down at a pallet from there).
+constexpr double kFloorMargin_m = 0.3;
 constexpr double kCeilingMargin_m = 6.0;
 constexpr int kAttemptsPerLamp = 40;  // per wanted railing, pipe or lamp
 
@@ -173,6 +175,28 @@ RenderScene compileHallScene(const Scene& scene, const HallExtras& extras, const
     // Each surface its own light level (shadowed, lit), on top of the directional term.
     const float u = hashUnit(hashCell(seed, 1, 0, 23), 0);
     rs.light[f] *= static_cast<float>(look.light_min + (look.light_max - look.light_min) * u);
+  }
+  // Relief: pallets, gratings and floor plates over shadowed recesses on some of the surfaces.
+  rs.relief.assign(rs.textures.size(), Relief{});
+  for (size_t f = 0; f < lamp_faces_from; ++f) {
+    const std::uint64_t h = hashCell(scene.texture_seed, static_cast<int>(f), 0, 31);
+    if (hashUnit(h, 0) >= look.relief_face_prob) continue;
+    Relief& r = rs.relief[f];
+    auto in = [&](int bit, double lo, double hi) {
+      return static_cast<float>(lo + (hi - lo) * hashUnit(h, bit));
+    };
+    r.depth_m = in(8, look.relief_depth_min_m, look.relief_depth_max_m);
+    // Log-uniform period: fine gratings as often as pallet slats.
+    r.period_m = static_cast<float>(
+        look.relief_period_min_m *
+        std::pow(look.relief_period_max_m / look.relief_period_min_m, hashUnit(h, 16)));
+    r.fill = in(24, 0.55, 0.85);
+    r.holes = hashUnit(h, 32) < look.relief_holes_prob;
+    r.deep_light = in(40, 0.3, 0.7);
+    r.deep = makeHallTexture(hashCell(h, 1, 0, 33), look);
+    r.region_m = static_cast<float>(look.relief_region_m);
+    r.region_prob = static_cast<float>(look.relief_region_prob);
+    r.region_key = static_cast<std::uint32_t>(hashCell(h, 2, 0, 35) >> 32);
   }
   // Metal sheen: some surfaces reflect the key light, so their look changes with the viewpoint.
   rs.specular.assign(rs.textures.size(), 0.0f);

@@ -16,6 +16,7 @@ dsvio_test(sim_test
     calibration_error_test.cpp
     imu_vibration_test.cpp
     truth_error_test.cpp
+    relief_test.cpp
   DEPS
     dsvio_sim
     dsvio_io
