@@ -48,17 +48,17 @@ TEST(CalibrationError, DefaultErrorsHaveKalibrSizes) {
     const StereoRigCalibration &w = r->written, &t = r->truth;
     for (const auto& [Kw, Kt] : {std::pair{w.cam0, t.cam0}, std::pair{w.cam1, t.cam1}}) {
       for (double d : {Kw.fx - Kt.fx, Kw.fy - Kt.fy, Kw.cx - Kt.cx, Kw.cy - Kt.cy}) {
-        EXPECT_GE(std::abs(d), 0.075 - 1e-9);
-        EXPECT_LE(std::abs(d), 0.2 + 1e-9);
+        EXPECT_GE(std::abs(d), 0.04 - 1e-9);
+        EXPECT_LE(std::abs(d), 0.1 + 1e-9);
       }
       EXPECT_LE(std::abs(Kw.coeffs[0] - Kt.coeffs[0]), 2e-4 + 1e-12);
       EXPECT_LE(std::abs(Kw.coeffs[2] - Kt.coeffs[2]), 2e-5 + 1e-12);
     }
     const Eigen::Isometry3d stereo = w.T_C0toC1() * t.T_C0toC1().inverse();
-    EXPECT_GE(angleDeg(stereo), 0.015 - 1e-9);
-    EXPECT_LE(angleDeg(stereo), 0.035 + 1e-9);
-    EXPECT_GE(mm(stereo), 0.1 - 1e-9);
-    EXPECT_LE(mm(stereo), 0.3 + 1e-9);
+    EXPECT_GE(angleDeg(stereo), 0.008 - 1e-9);
+    EXPECT_LE(angleDeg(stereo), 0.018 + 1e-9);
+    EXPECT_GE(mm(stereo), 0.05 - 1e-9);
+    EXPECT_LE(mm(stereo), 0.15 + 1e-9);
     const Eigen::Isometry3d cam_imu = t.T_C0toI.inverse() * w.T_C0toI;
     EXPECT_GE(angleDeg(cam_imu), 0.05 - 1e-9);
     EXPECT_LE(angleDeg(cam_imu), 0.1 + 1e-9);
