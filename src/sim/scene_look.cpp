@@ -9,9 +9,11 @@
 namespace dsvio::sim {
 namespace {
 
-// A flight starts standing on the floor or a platform: the lowest point of the path is a take-off
-// spot, a leg's length above a surface (the real MH_01 clip looks down at a pallet from there).
-constexpr double kFloorMargin_m = 0.3;
+// A recorded flight starts standing on the floor or a platform: the lowest point of a replayed
+// path is a take-off spot, a leg's length above a surface (the real MH_01 clip looks down at a
+// pallet from there). Synthetic profiles may dip anywhere mid-flight: the floor stays lower.
+constexpr double kReplayFloorMargin_m = 0.3;
+constexpr double kFloorMargin_m = 1.2;
 constexpr double kCeilingMargin_m = 6.0;
 constexpr int kAttemptsPerLamp = 40;  // per wanted railing, pipe or lamp
 
@@ -113,10 +115,10 @@ bool clearOfPath(const std::vector<AlignedBox>& parts, const std::vector<Eigen::
 
 }  // namespace
 
-SceneConfig hallSceneConfig(const SceneConfig& base, const SceneLook& look) {
+SceneConfig hallSceneConfig(const SceneConfig& base, const SceneLook& look, bool replay) {
   SceneConfig c = base;
   c.margin_m = look.room_margin_m;
-  c.floor_margin_m = kFloorMargin_m;
+  c.floor_margin_m = replay ? kReplayFloorMargin_m : kFloorMargin_m;
   c.ceiling_margin_m = kCeilingMargin_m;
   c.obstacles_per_m2 = look.obstacles_per_m2;
   c.max_obstacles = look.max_obstacles;

@@ -18,8 +18,9 @@
 
 namespace dsvio::sim {
 
-// The scene configuration of the realistic look (room size, obstacle density), seed kept.
-SceneConfig hallSceneConfig(const SceneConfig& base, const SceneLook& look);
+// The scene configuration of the realistic look (room size, obstacle density), seed kept; a
+// replay's floor is just below its path's lowest point (its take-off spot).
+SceneConfig hallSceneConfig(const SceneConfig& base, const SceneLook& look, bool replay = false);
 
 // Texture of one surface in the realistic look.
 SurfaceTexture makeHallTexture(std::uint64_t seed, const SceneLook& look);

@@ -336,7 +336,8 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
     path.push_back(
         traj.evaluate(std::clamp(t + shift_ns, traj.startNs(), traj.endNs())).pose.p_IinG);
   }
-  SceneConfig scene_cfg = c.clean ? c.scene : hallSceneConfig(c.scene, c.look.scene);
+  SceneConfig scene_cfg =
+      c.clean ? c.scene : hallSceneConfig(c.scene, c.look.scene, !c.replay_dir.empty());
   scene_cfg.seed = hashMix(c.seed ^ 0xE6546B64ull);
   auto scene = buildScene(path, scene_cfg);
   if (!scene) return makeError(where, scene.message());
