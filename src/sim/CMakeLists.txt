@@ -18,6 +18,8 @@ dsvio_layer(sim
     asl_writer.cpp
     simulate.cpp
     replay.cpp
+    truth_error.cpp
+    relief.cpp
     calibration_error.cpp
     imu_vibration.cpp
     faults_spec.cpp
