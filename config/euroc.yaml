@@ -12,6 +12,8 @@ imu:
   gyroscope_random_walk: null
   accelerometer_noise_density: null
   accelerometer_random_walk: null
+  noise_from_data: false  # propagation noise measured from the IMU stream, the densities above its floor
+  noise_window_s: 2.0
 estimator:
   window: 20  # camera clones N
   feature_sigma_px: 1.0  # image noise per coordinate

@@ -21,6 +21,10 @@ Status MsckfConfig::validate() const {
     return makeError(where, "IMU noise densities must be positive");
   }
   if (!(gravity_mps2 > 0)) return makeError(where, "gravity must be positive");
+  if (!(noise_from_data.window_s > 0) || !(noise_from_data.min_span_s >= 0) ||
+      noise_from_data.min_span_s > noise_from_data.window_s) {
+    return makeError(where, "noise_from_data: window_s must be positive and >= min_span_s >= 0");
+  }
   if (!isRigid(T_C0toI) || !isRigid(T_C0toC1)) {
     return makeError(where, "T_C0toI and T_C0toC1 must be finite rigid transforms");
   }

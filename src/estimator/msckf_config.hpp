@@ -10,12 +10,16 @@
 #include "estimator/calib_state.hpp"
 #include "estimator/clone_policy.hpp"
 #include "estimator/gravity_update.hpp"
+#include "estimator/imu_noise_meter.hpp"
 #include "estimator/triangulation.hpp"
 
 namespace dsvio::estimator {
 
 struct MsckfConfig {
   ImuNoise imu_noise;
+  // The propagation's white-noise densities measured from the IMU stream (imu_noise_meter.hpp),
+  // imu_noise's being the floor.
+  ImuNoiseMeterConfig noise_from_data;
   double gravity_mps2 = kDefaultGravity_mps2;  // g_G = (0, 0, -gravity)
   Eigen::Isometry3d T_C0toI = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_C0toC1 = Eigen::Isometry3d::Identity();

@@ -33,6 +33,7 @@ MsckfEstimator::MsckfEstimator(const MsckfConfig& config)
     : config_(config),
       config_status_(config.validate()),
       propagator_(config.imu_noise, config.gravity_mps2),
+      noise_meter_(config.noise_from_data),
       policy_(makeClonePolicy(config.clone_policy, config.smsckf, config.keyframe)),
       chi2_(config.chi2_probability) {}
 
@@ -98,6 +99,12 @@ Status MsckfEstimator::propagateTo(const ImuSample& u0, const ImuSample& u1) {
   }
   state_.propagate(res.state, res.Phi, res.Q);
   return Status::ok();
+}
+
+void MsckfEstimator::observeImu(const ImuSample& sample) {
+  if (!config_.noise_from_data.enabled) return;
+  noise_meter_.add(sample);
+  propagator_.setNoise(noise_meter_.effective(config_.imu_noise));
 }
 
 Status MsckfEstimator::propagate(const ImuSample& sample) {

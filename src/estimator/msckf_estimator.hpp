@@ -69,6 +69,11 @@ class MsckfEstimator {
   void reset();
 
   Status propagate(const ImuSample& sample);
+  // Every IMU sample of the stream, initialized or not (and across resets), for the noise meter
+  // (MsckfConfig::noise_from_data); the next propagations use its densities.
+  void observeImu(const ImuSample& sample);
+  // The densities the propagation uses now.
+  const ImuNoise& propagationNoise() const { return propagator_.noise(); }
   Status processFrame(const FeatureMeasurements& frame);
 
   // An update from another measurement source (e.g. a gravity measurement) over state blocks.
@@ -114,6 +119,7 @@ class MsckfEstimator {
   MsckfConfig config_;
   Status config_status_;
   ImuPropagator propagator_;
+  ImuNoiseMeter noise_meter_;
   MsckfState state_;
   FeatureMap features_;
   std::unique_ptr<ClonePolicy> policy_;

@@ -38,6 +38,9 @@ class ImuPropagator {
   ImuPropagator(const ImuNoise& noise, double gravity_mps2);
 
   const Eigen::Vector3d& gravity() const { return g_G_; }
+  const ImuNoise& noise() const { return noise_; }
+  // New densities for the following propagations (imu_noise_meter.hpp).
+  void setNoise(const ImuNoise& noise) { noise_ = noise; }
 
   // Continuous-time F and G at one point (exposed for tests and the observability analysis).
   static Mat15 continuousF(const Eigen::Matrix3d& R_GtoI, const Eigen::Vector3d& w_hat,

@@ -143,6 +143,7 @@ void Odometry::drain(bool flush) {
 
 void Odometry::consumeImu(const ImuSample& sample) {
   const StageTimer timer;
+  estimator_.observeImu(sample);
   if (estimator_.initialized()) {
     const Status st = estimator_.propagate(sample);
     if (st) {

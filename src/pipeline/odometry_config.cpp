@@ -176,6 +176,9 @@ io::ConfigSchema configSchema(OdometryConfig* c) {
   s.add("imu.gyroscope_random_walk", &c->imu_noise.gyro_random_walk);
   s.add("imu.accelerometer_noise_density", &c->imu_noise.accel_noise_density);
   s.add("imu.accelerometer_random_walk", &c->imu_noise.accel_random_walk);
+  s.add("imu.noise_from_data", &c->msckf.noise_from_data.enabled,
+        "propagation noise measured from the IMU stream, the densities above its floor");
+  s.add("imu.noise_window_s", &c->msckf.noise_from_data.window_s);
   addEstimator(s, c);
   s.add("health.max_position_std_m", &c->health.max_position_std_m, "largest 1-sigma");
   s.add("health.max_frames_without_update", &c->health.max_frames_without_update,

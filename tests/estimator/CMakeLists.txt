@@ -27,3 +27,8 @@ dsvio_test(attitude_aggressive_test
 dsvio_test(attitude_real_imu_test
   SOURCES attitude_real_imu_test.cpp
   DEPS dsvio_estimator dsvio_io)
+
+# The IMU noise meter (issue 13): closed forms on synthetic white noise under motion.
+dsvio_test(imu_noise_meter_test
+  SOURCES imu_noise_meter_test.cpp
+  DEPS dsvio_estimator)
