@@ -14,6 +14,7 @@ imu:
   accelerometer_random_walk: null
   noise_from_data: false  # propagation noise measured from the IMU stream, the densities above its floor
   noise_window_s: 2.0
+  noise_per_axis: true  # measured densities per IMU axis, else their RMS
 estimator:
   window: 20  # camera clones N
   feature_sigma_px: 1.0  # image noise per coordinate

@@ -23,7 +23,7 @@ void ImuNoiseMeter::add(const ImuSample& sample) {
       const double h = 0.5 * (h0 + h1);
       const Eigen::Vector3d dw = sample.w_radps - 2.0 * prev1_.w_radps + prev2_.w_radps;
       const Eigen::Vector3d da = sample.a_mps2 - 2.0 * prev1_.a_mps2 + prev2_.a_mps2;
-      const Term term{prev1_.t_ns, h * dw.squaredNorm() / 6.0, h * da.squaredNorm() / 6.0};
+      const Term term{prev1_.t_ns, h / 6.0 * dw.cwiseAbs2(), h / 6.0 * da.cwiseAbs2()};
       terms_.push_back(term);
       sum_gyro_ += term.gyro;
       sum_accel_ += term.accel;
@@ -45,8 +45,8 @@ void ImuNoiseMeter::add(const ImuSample& sample) {
 }
 
 void ImuNoiseMeter::recomputeSums() {
-  sum_gyro_ = 0.0;
-  sum_accel_ = 0.0;
+  sum_gyro_.setZero();
+  sum_accel_.setZero();
   for (const Term& t : terms_) {
     sum_gyro_ += t.gyro;
     sum_accel_ += t.accel;
@@ -58,11 +58,20 @@ double ImuNoiseMeter::spanS() const {
   return terms_.size() < 2 ? 0.0 : nsToSec(terms_.back().t_ns - terms_.front().t_ns);
 }
 
-bool ImuNoiseMeter::measured(double* gyro_density, double* accel_density) const {
+bool ImuNoiseMeter::measuredPerAxis(Eigen::Vector3d* gyro_density,
+                                    Eigen::Vector3d* accel_density) const {
   if (terms_.empty() || spanS() < config_.min_span_s) return false;
-  const double n = 3.0 * static_cast<double>(terms_.size());  // three axes per term
-  *gyro_density = std::sqrt(std::max(0.0, sum_gyro_) / n);
-  *accel_density = std::sqrt(std::max(0.0, sum_accel_) / n);
+  const double n = static_cast<double>(terms_.size());
+  *gyro_density = (sum_gyro_.cwiseMax(0.0) / n).cwiseSqrt();
+  *accel_density = (sum_accel_.cwiseMax(0.0) / n).cwiseSqrt();
+  return true;
+}
+
+bool ImuNoiseMeter::measured(double* gyro_density, double* accel_density) const {
+  Eigen::Vector3d g, a;
+  if (!measuredPerAxis(&g, &a)) return false;
+  *gyro_density = std::sqrt(g.squaredNorm() / 3.0);
+  *accel_density = std::sqrt(a.squaredNorm() / 3.0);
   return true;
 }
 
@@ -73,6 +82,16 @@ ImuNoise ImuNoiseMeter::effective(const ImuNoise& datasheet) const {
   out.gyro_noise_density = std::max(datasheet.gyro_noise_density, gyro);
   out.accel_noise_density = std::max(datasheet.accel_noise_density, accel);
   return out;
+}
+
+void ImuNoiseMeter::effectivePerAxis(const ImuNoise& datasheet, Eigen::Vector3d* gyro_density,
+                                     Eigen::Vector3d* accel_density) const {
+  Eigen::Vector3d g, a;
+  const bool have = config_.enabled && measuredPerAxis(&g, &a);
+  const Eigen::Vector3d g_floor = Eigen::Vector3d::Constant(datasheet.gyro_noise_density);
+  const Eigen::Vector3d a_floor = Eigen::Vector3d::Constant(datasheet.accel_noise_density);
+  *gyro_density = have ? g.cwiseMax(g_floor) : g_floor;
+  *accel_density = have ? a.cwiseMax(a_floor) : a_floor;
 }
 
 }  // namespace dsvio::estimator

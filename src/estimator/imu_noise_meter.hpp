@@ -29,6 +29,7 @@ struct ImuNoiseMeterConfig {
   bool enabled = false;     // off: the propagation uses the configured densities
   double window_s = 2.0;    // sliding window of the measurement
   double min_span_s = 0.5;  // less data than this: the configured densities
+  bool per_axis = true;     // densities per IMU axis (the vibration is not isotropic), else RMS
 };
 
 class ImuNoiseMeter {
@@ -37,18 +38,23 @@ class ImuNoiseMeter {
 
   // Samples in time order (older or equal stamps and non-finite samples are ignored).
   void add(const ImuSample& sample);
-  // The measured continuous-time densities (RMS over the three axes), or false before min_span_s
-  // of usable data.
+  // The measured continuous-time densities per IMU axis, or false before min_span_s of usable data.
+  bool measuredPerAxis(Eigen::Vector3d* gyro_density, Eigen::Vector3d* accel_density) const;
+  // The same as the RMS over the three axes.
   bool measured(double* gyro_density, double* accel_density) const;
-  // `datasheet` with its white-noise densities raised to the measured ones (random walks kept).
+  // `datasheet` with its white-noise densities raised to the measured RMS ones (random walks kept).
   ImuNoise effective(const ImuNoise& datasheet) const;
+  // Per axis: max(datasheet density, measured density on that axis); the datasheet's before
+  // min_span_s or when disabled.
+  void effectivePerAxis(const ImuNoise& datasheet, Eigen::Vector3d* gyro_density,
+                        Eigen::Vector3d* accel_density) const;
   double spanS() const;
 
  private:
   struct Term {
     TimeNs t_ns;
-    double gyro;   // h |d_ω|² / 6, summed over the axes: estimates 3 σ_c,g²
-    double accel;  // the same for the accelerometer
+    Eigen::Vector3d gyro;   // h d_ω² / 6 per axis: estimates σ_c,g² on that axis
+    Eigen::Vector3d accel;  // the same for the accelerometer
   };
   void recomputeSums();
 
@@ -56,7 +62,7 @@ class ImuNoiseMeter {
   ImuSample prev2_, prev1_;
   int have_ = 0;  // samples in prev2_/prev1_
   std::deque<Term> terms_;
-  double sum_gyro_ = 0.0, sum_accel_ = 0.0;
+  Eigen::Vector3d sum_gyro_ = Eigen::Vector3d::Zero(), sum_accel_ = Eigen::Vector3d::Zero();
   int since_recompute_ = 0;
 };
 

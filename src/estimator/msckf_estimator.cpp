@@ -104,7 +104,13 @@ Status MsckfEstimator::propagateTo(const ImuSample& u0, const ImuSample& u1) {
 void MsckfEstimator::observeImu(const ImuSample& sample) {
   if (!config_.noise_from_data.enabled) return;
   noise_meter_.add(sample);
-  propagator_.setNoise(noise_meter_.effective(config_.imu_noise));
+  if (config_.noise_from_data.per_axis) {
+    Eigen::Vector3d gyro, accel;
+    noise_meter_.effectivePerAxis(config_.imu_noise, &gyro, &accel);
+    propagator_.setAxisDensities(gyro, accel);
+  } else {
+    propagator_.setNoise(noise_meter_.effective(config_.imu_noise));
+  }
 }
 
 Status MsckfEstimator::propagate(const ImuSample& sample) {

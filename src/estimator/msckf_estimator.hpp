@@ -72,8 +72,10 @@ class MsckfEstimator {
   // Every IMU sample of the stream, initialized or not (and across resets), for the noise meter
   // (MsckfConfig::noise_from_data); the next propagations use its densities.
   void observeImu(const ImuSample& sample);
-  // The densities the propagation uses now.
-  const ImuNoise& propagationNoise() const { return propagator_.noise(); }
+  // G Q_c Gᵀ the propagation uses now, at an orientation.
+  Mat15 propagationNoise(const Eigen::Matrix3d& R_GtoI) const {
+    return propagator_.continuousNoise(R_GtoI);
+  }
   Status processFrame(const FeatureMeasurements& frame);
 
   // An update from another measurement source (e.g. a gravity measurement) over state blocks.

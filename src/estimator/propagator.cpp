@@ -49,7 +49,23 @@ Mat15 applyF(const Eigen::Matrix3d& R_GtoI, const Eigen::Vector3d& w_hat,
 }  // namespace
 
 ImuPropagator::ImuPropagator(const ImuNoise& noise, double gravity_mps2)
-    : noise_(noise), g_G_(0.0, 0.0, -gravity_mps2) {}
+    : g_G_(0.0, 0.0, -gravity_mps2) {
+  setNoise(noise);
+}
+
+void ImuPropagator::setNoise(const ImuNoise& noise) {
+  noise_ = noise;
+  gyro_var_.setConstant(noise.gyro_noise_density * noise.gyro_noise_density);
+  accel_var_.setConstant(noise.accel_noise_density * noise.accel_noise_density);
+  accel_isotropic_ = true;
+}
+
+void ImuPropagator::setAxisDensities(const Eigen::Vector3d& gyro_density,
+                                     const Eigen::Vector3d& accel_density) {
+  gyro_var_ = gyro_density.cwiseAbs2();
+  accel_var_ = accel_density.cwiseAbs2();
+  accel_isotropic_ = accel_var_.minCoeff() == accel_var_.maxCoeff();
+}
 
 Mat15 ImuPropagator::continuousF(const Eigen::Matrix3d& R_GtoI, const Eigen::Vector3d& w_hat,
                                  const Eigen::Vector3d& a_hat) {
@@ -67,11 +83,20 @@ Eigen::Matrix<double, kImuErrorDim, 12> ImuPropagator::continuousG(const Eigen::
 
 Mat15 ImuPropagator::continuousNoise() const {
   Vec15 d = Vec15::Zero();
-  d.segment<3>(kOffTheta).setConstant(noise_.gyro_noise_density * noise_.gyro_noise_density);
+  d.segment<3>(kOffTheta) = gyro_var_;
   d.segment<3>(kOffBg).setConstant(noise_.gyro_random_walk * noise_.gyro_random_walk);
-  d.segment<3>(kOffV).setConstant(noise_.accel_noise_density * noise_.accel_noise_density);
+  // Per-axis accelerometer densities: their mean here (the orientation-free part).
+  d.segment<3>(kOffV).setConstant(accel_isotropic_ ? accel_var_[0] : accel_var_.mean());
   d.segment<3>(kOffBa).setConstant(noise_.accel_random_walk * noise_.accel_random_walk);
   return d.asDiagonal();
+}
+
+Mat15 ImuPropagator::continuousNoise(const Eigen::Matrix3d& R_GtoI) const {
+  Mat15 D = continuousNoise();
+  if (!accel_isotropic_) {
+    D.block<3, 3>(kOffV, kOffV) = R_GtoI.transpose() * accel_var_.asDiagonal() * R_GtoI;
+  }
+  return D;
 }
 
 PropagationResult ImuPropagator::propagate(const ImuState& x, const ImuSample& u0,
@@ -108,13 +133,12 @@ PropagationResult ImuPropagator::propagate(const ImuState& x, const ImuSample& u
   out.Phi = I + h / 6.0 * (K1 + 2.0 * K2 + 2.0 * K3 + K4);
 
   // Q_d: RK4 on Ṗ = F P + P Fᵀ + D, P(t0) = 0.
-  const Mat15 D = continuousNoise();
   auto rhs = [&](const Eigen::Matrix3d& R, const Eigen::Vector3d& w, const Eigen::Vector3d& a,
                  const Mat15& P) -> Mat15 {
     const Mat15 FP = applyF(R, w, a, P);
-    return FP + FP.transpose() + D;
+    return FP + FP.transpose() + continuousNoise(R);
   };
-  const Mat15 L1 = D;  // P(t0) = 0
+  const Mat15 L1 = continuousNoise(R1);  // P(t0) = 0
   const Mat15 L2 = rhs(R2, wm, am, 0.5 * h * L1);
   const Mat15 L3 = rhs(R3, wm, am, 0.5 * h * L2);
   const Mat15 L4 = rhs(R4, w1, a1, h * L3);

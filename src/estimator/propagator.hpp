@@ -40,14 +40,19 @@ class ImuPropagator {
   const Eigen::Vector3d& gravity() const { return g_G_; }
   const ImuNoise& noise() const { return noise_; }
   // New densities for the following propagations (imu_noise_meter.hpp).
-  void setNoise(const ImuNoise& noise) { noise_ = noise; }
+  void setNoise(const ImuNoise& noise);
+  // White-noise densities per IMU axis (the random walks stay noise()'s): the gyro's enter δθ
+  // as they are, the accelerometer's as R̂ᵀ diag(σ_a²) R̂ in ṽ, at each RK4 stage's orientation.
+  void setAxisDensities(const Eigen::Vector3d& gyro_density, const Eigen::Vector3d& accel_density);
 
   // Continuous-time F and G at one point (exposed for tests and the observability analysis).
   static Mat15 continuousF(const Eigen::Matrix3d& R_GtoI, const Eigen::Vector3d& w_hat,
                            const Eigen::Vector3d& a_hat);
   static Eigen::Matrix<double, kImuErrorDim, 12> continuousG(const Eigen::Matrix3d& R_GtoI);
-  // G Q_c Gᵀ (constant: the noises are isotropic).
+  // G Q_c Gᵀ for isotropic noises (constant); with per-axis accelerometer densities its ṽ block
+  // depends on the orientation: continuousNoise(R_GtoI).
   Mat15 continuousNoise() const;
+  Mat15 continuousNoise(const Eigen::Matrix3d& R_GtoI) const;
 
   // Propagates x (at u0.t_ns) to u1.t_ns; requires u1.t_ns > u0.t_ns. Φ is the unconstrained
   // transition; apply applyObservabilityConstraint for OC-EKF.
@@ -55,6 +60,8 @@ class ImuPropagator {
 
  private:
   ImuNoise noise_;
+  Eigen::Vector3d gyro_var_, accel_var_;  // white-noise σ_c² per IMU axis
+  bool accel_isotropic_ = true;           // ṽ block σ_a² I, independent of the orientation
   Eigen::Vector3d g_G_;
 };
 

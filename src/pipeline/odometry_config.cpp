@@ -179,6 +179,8 @@ io::ConfigSchema configSchema(OdometryConfig* c) {
   s.add("imu.noise_from_data", &c->msckf.noise_from_data.enabled,
         "propagation noise measured from the IMU stream, the densities above its floor");
   s.add("imu.noise_window_s", &c->msckf.noise_from_data.window_s);
+  s.add("imu.noise_per_axis", &c->msckf.noise_from_data.per_axis,
+        "measured densities per IMU axis, else their RMS");
   addEstimator(s, c);
   s.add("health.max_position_std_m", &c->health.max_position_std_m, "largest 1-sigma");
   s.add("health.max_frames_without_update", &c->health.max_frames_without_update,

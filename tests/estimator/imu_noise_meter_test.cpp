@@ -8,6 +8,7 @@
 #include <random>
 
 #include "estimator/msckf_estimator.hpp"
+#include "estimator/propagator.hpp"
 
 namespace dsvio::estimator {
 namespace {
@@ -117,6 +118,60 @@ TEST(ImuNoiseMeter, FollowsALevelChangeWithinAWindow) {
   EXPECT_NEAR(a / 0.06, 1.0, 0.1);
 }
 
+TEST(ImuNoiseMeter, PerAxisDensities) {
+  ImuNoiseMeter meter(enabledConfig(10.0));
+  Stream stream(3e-3, 0.05, 13);
+  const Eigen::Vector3d scale(0.5, 2.0, 1.0);  // the vibration is not isotropic
+  for (int k = 0; k <= 10 * 200; ++k) {
+    ImuSample s = stream.at(k);
+    ImuSample quiet =
+        s;  // the same motion, noise scaled per axis: rebuild from the noise-free part
+    for (int i = 0; i < 3; ++i) {
+      const double t = k / kRateHz, f = 0.7 + 0.6 * i;
+      const double w_true = 3.0 * std::sin(2.0 * M_PI * f * t + i);
+      const double a_true = 10.0 * std::cos(2.0 * M_PI * f * t) + (i == 2 ? 9.81 : 0.0);
+      quiet.w_radps[i] = w_true + scale[i] * (s.w_radps[i] - w_true);
+      quiet.a_mps2[i] = a_true + scale[i] * (s.a_mps2[i] - a_true);
+    }
+    meter.add(quiet);
+  }
+  Eigen::Vector3d g, a;
+  ASSERT_TRUE(meter.measuredPerAxis(&g, &a));
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(g[i] / (scale[i] * 3e-3), 1.0, 0.06) << i;  // 2000 terms: ±2.2 % (1σ)
+    EXPECT_NEAR(a[i] / (scale[i] * 0.05), 1.0, 0.06) << i;
+  }
+}
+
+// Per-axis densities in the propagation: δθ takes them as they are, ṽ as R̂ᵀ diag(σ_a²) R̂; over a
+// short interval at rest Q_d ≈ G Q_c Gᵀ h.
+TEST(ImuNoiseMeter, PropagatorUsesPerAxisDensities) {
+  ImuNoise noise;
+  ImuPropagator prop(noise, 9.81);
+  const Eigen::Vector3d sg(1e-3, 4e-3, 2e-3), sa(0.02, 0.08, 0.04);
+  prop.setAxisDensities(sg, sa);
+  ImuState x;
+  x.q_GtoI = QuatJpl(0.0, 0.0, std::sin(0.3), std::cos(0.3));  // 0.6 rad about z
+  const Eigen::Matrix3d R_GtoI = jplToRot(x.q_GtoI);
+  ImuSample u0, u1;
+  u0.t_ns = 0;
+  u1.t_ns = secToNs(1e-4);
+  u0.a_mps2 = u1.a_mps2 = R_GtoI * Eigen::Vector3d(0.0, 0.0, 9.81);
+  const PropagationResult r = prop.propagate(x, u0, u1);
+  const double h = 1e-4;
+  const Eigen::Matrix3d Qv = r.Q.block<3, 3>(kOffV, kOffV) / h;
+  const Eigen::Matrix3d want_v = R_GtoI.transpose() * sa.cwiseAbs2().asDiagonal() * R_GtoI;
+  EXPECT_LT((Qv - want_v).norm(), 1e-3 * want_v.norm());
+  EXPECT_GT(std::abs(want_v(0, 1)), 0.1 * want_v(0, 0));  // the rotation mixes the axes
+  const Eigen::Vector3d Qth = r.Q.block<3, 3>(kOffTheta, kOffTheta).diagonal() / h;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(Qth[i] / (sg[i] * sg[i]), 1.0, 1e-3) << i;
+  // Equal densities are the isotropic propagation, bit for bit.
+  ImuPropagator iso(noise, 9.81), axes(noise, 9.81);
+  axes.setAxisDensities(Eigen::Vector3d::Constant(noise.gyro_noise_density),
+                        Eigen::Vector3d::Constant(noise.accel_noise_density));
+  EXPECT_TRUE(iso.propagate(x, u0, u1).Q == axes.propagate(x, u0, u1).Q);
+}
+
 TEST(ImuNoiseMeter, TheEstimatorPropagatesWithTheMeasuredDensities) {
   MsckfConfig config;
   config.noise_from_data = enabledConfig(2.0);
@@ -128,10 +183,14 @@ TEST(ImuNoiseMeter, TheEstimatorPropagatesWithTheMeasuredDensities) {
     estimator.observeImu(s);
     reference.add(s);
   }
-  const ImuNoise expected = reference.effective(config.imu_noise);
-  EXPECT_GT(expected.gyro_noise_density, 5.0 * config.imu_noise.gyro_noise_density);
-  EXPECT_EQ(estimator.propagationNoise().gyro_noise_density, expected.gyro_noise_density);
-  EXPECT_EQ(estimator.propagationNoise().accel_noise_density, expected.accel_noise_density);
+  Eigen::Vector3d g, a;
+  reference.effectivePerAxis(config.imu_noise, &g, &a);
+  EXPECT_GT(g.minCoeff(), 5.0 * config.imu_noise.gyro_noise_density);
+  const Mat15 D = estimator.propagationNoise(Eigen::Matrix3d::Identity());
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(D(kOffTheta + i, kOffTheta + i), g[i] * g[i]);
+    EXPECT_DOUBLE_EQ(D(kOffV + i, kOffV + i), a[i] * a[i]);
+  }
 }
 
 }  // namespace
