@@ -336,7 +336,7 @@ namespace {
 
 struct RunArgs {
   RunOptions options;
-  std::string mode, attitude, clone_policy, init, online_calib;  // empty: not given
+  std::string mode, attitude, clone_policy, init, online_calib, imu_noise;  // empty: not given
   std::filesystem::path json;
   bool print_config = false;
 };
@@ -473,6 +473,11 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
                   "time, extrinsics or all (overrides --mode and --config; prior uncertainty: "
                   "estimator.calib.*)")
       ->check(validated(estimator::parseOnlineCalib, "none|time|extrinsics|all"));
+  cmd->add_option("--imu-noise", args->imu_noise,
+                  "Propagation noise: measured (from the IMU stream, per axis over "
+                  "imu.noise_window_s, never below the calibration's densities; --mode dsvio's) "
+                  "or datasheet (the calibration's) (overrides --mode and --config)")
+      ->check(CLI::IsMember({"measured", "datasheet"}));
   cmd->add_option("--calib-log", args->options.calib_log,
                   "Write the online calibration estimates over time as CSV to FILE");
   cmd->add_option("--write-calib", args->options.write_calib,
@@ -489,6 +494,7 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
     if (!args->init.empty()) c.init = *pipeline::parseInitMode(args->init);
     if (!args->online_calib.empty())
       c.online_calib = *estimator::parseOnlineCalib(args->online_calib);
+    if (!args->imu_noise.empty()) c.imu_noise_from_data = args->imu_noise == "measured";
     action = [args] { return runRun(*args); };
   });
 }

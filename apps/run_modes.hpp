@@ -21,6 +21,7 @@ struct ModePreset {
   estimator::ClonePolicyKind clone_policy;
   pipeline::InitMode init;  // the initialization when --init is not given
   estimator::OnlineCalib online_calib = estimator::OnlineCalib::kNone;
+  bool imu_noise_from_data = false;  // propagation noise measured from the IMU stream
 };
 
 inline constexpr ModePreset kSmsckfPreset{
@@ -50,9 +51,14 @@ inline constexpr ModePreset kSmsckfPreset{
 // 3 %). On faulted rigs (+8 ms, 0.5°, 5 mm) `all` recovers the ATE (V2_01 1.31x -> 1.17x of the
 // un-faulted run, V1_03 5.1x -> 0.65x): turn it on for rigs that are not calibrated like EuRoC.
 inline constexpr estimator::OnlineCalib kDsvioOnlineCalib = estimator::OnlineCalib::kNone;
-inline constexpr ModePreset kDsvioPreset{pipeline::AttitudeMode::kOff,
-                                         estimator::ClonePolicyKind::kKeyframe,
-                                         pipeline::InitMode::kAuto, kDsvioOnlineCalib};
+// IMU noise measured from the data (issue 13, estimator/imu_noise_meter.hpp): the real EuRoC IMU
+// vibrates at 10-60x its datasheet densities in flight; measured per axis over a 2 s window it
+// takes the whole real-IMU replays from 0.0460 to 0.0248 m (V2_01) and 0.1183 to 0.0681 m (V1_03)
+// ATE se3, and leaves the real MH_01 clip at 0.0043 m (the IMU there reads its datasheet level).
+inline constexpr bool kDsvioImuNoiseFromData = true;
+inline constexpr ModePreset kDsvioPreset{
+    pipeline::AttitudeMode::kOff, estimator::ClonePolicyKind::kKeyframe, pipeline::InitMode::kAuto,
+    kDsvioOnlineCalib, kDsvioImuNoiseFromData};
 
 // The paper's literal design: the cascade (stage 1 on every IMU sample, its attitude mean handed to
 // stage 2, stage 2's orientation, gyro bias and covariance written back after each frame), the
@@ -104,6 +110,7 @@ struct EstimatorChoice {
   std::optional<estimator::ClonePolicyKind> clone_policy;
   std::optional<pipeline::InitMode> init;
   std::optional<estimator::OnlineCalib> online_calib;
+  std::optional<bool> imu_noise_from_data;  // --imu-noise measured | datasheet
 };
 
 // Applies the preset and the explicit flags over `config` (defaults or --config file) and sets
@@ -117,10 +124,13 @@ inline void applyEstimatorChoice(const EstimatorChoice& choice, pipeline::Odomet
       config->msckf.clone_policy = preset->clone_policy;
       config->init = preset->init;
       config->msckf.calib.mode = preset->online_calib;
+      if (preset->imu_noise_from_data) config->msckf.noise_from_data.enabled = true;
     }
     if (*choice.mode == "paper") applyPaperParameters(config);
   }
   if (choice.online_calib) config->msckf.calib.mode = *choice.online_calib;
+  if (choice.imu_noise_from_data)
+    config->msckf.noise_from_data.enabled = *choice.imu_noise_from_data;
   if (choice.attitude) config->attitude.mode = *choice.attitude;
   if (choice.clone_policy) config->msckf.clone_policy = *choice.clone_policy;
   if (choice.init) config->init = *choice.init;
@@ -130,7 +140,8 @@ inline void applyEstimatorChoice(const EstimatorChoice& choice, pipeline::Odomet
 inline std::string modeName(const pipeline::OdometryConfig& config) {
   const auto is = [&](const ModePreset& p) {
     return config.attitude.mode == p.attitude && config.msckf.clone_policy == p.clone_policy &&
-           config.msckf.calib.mode == p.online_calib;
+           config.msckf.calib.mode == p.online_calib &&
+           config.msckf.noise_from_data.enabled == p.imu_noise_from_data;
   };
   const estimator::GravityUpdateConfig& g = config.attitude.gravity;
   if (is(kPaperPreset) && g.window_s == 0.0 && !config.attitude.cascade_consistent) return "paper";

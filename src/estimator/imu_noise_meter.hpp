@@ -13,9 +13,15 @@
 // datasheet density, i.e. under 1 % of the variance; higher orders buy nothing at 200 Hz.
 // Triples with unequal spacing (a dropped sample) are skipped, so a gap is not read as noise.
 //
-// The window: a mean of N terms d_k² has a relative spread of √(35/(9 N)) per axis (neighbouring
-// d_k share samples), so 2 s at 200 Hz gives σ_c within ±3 % over three axes, while the vibration
-// level changes with the motors' state (take-off) within about a second; 2 s serves both.
+// The window: a mean of N terms d_k² has a relative spread of √(35/(9 N)) (neighbouring d_k share
+// samples): over 2 s at 200 Hz σ_c is within ±5 % per axis, while the vibration level changes with
+// the motors' state (take-off) within about a second. On the V1_03 real-IMU replay 0.75, 2 and 8 s
+// give the same ATE within 1.5 %, so 2 s. Per axis, because the vibration is not isotropic (V1_03:
+// gyro x/y/z 6/50/20x the datasheet, accelerometer 94/22/50x; the real MH_01 clip 0.9-1.2x): an
+// RMS would inflate the quiet axes. What the white model cannot say: part of this
+// spread sits near the Nyquist rate and cancels over a frame's integration (the gyro against the
+// ground truth's rate reads 2/17/7x at 10-1000 ms), so the measured density bounds the effective
+// one from above; on the replays it still cuts the ATE by 40-46 % (README "IMU noise from data").
 // Deterministic: plain sums over a ring of the window's terms, recomputed when the ring turns over.
 #pragma once
 

@@ -47,6 +47,10 @@ TEST(EstimatorFlagsCli, ModePresetsAndExplicitFlagsInThePrintedConfig) {
   // coupling.
   EXPECT_TRUE(has(dsvio, "clone_policy: keyframe")) << dsvio;
   EXPECT_TRUE(has(dsvio, "attitude:\n  mode: off")) << dsvio;
+  EXPECT_TRUE(has(dsvio, "noise_from_data: true")) << dsvio;  // issue 13
+  EXPECT_TRUE(has(defaults, "noise_from_data: false")) << defaults;
+  EXPECT_TRUE(has(config("--mode dsvio --imu-noise datasheet"), "noise_from_data: false"));
+  EXPECT_TRUE(has(config("--imu-noise measured"), "noise_from_data: true"));
   EXPECT_TRUE(has(config("--mode dsvio --attitude joint"), "attitude:\n  mode: joint"));
   const std::string mixed = config("--mode dsvio --attitude cascade --clone-policy smsckf");
   EXPECT_TRUE(has(mixed, "clone_policy: smsckf")) << mixed;
