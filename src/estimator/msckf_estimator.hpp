@@ -71,6 +71,13 @@ class MsckfEstimator {
   void reset();
 
   Status propagate(const ImuSample& sample);
+  // Every IMU sample of the stream, initialized or not (and across resets), for the noise meter
+  // (MsckfConfig::noise_from_data); the next propagations use its densities.
+  void observeImu(const ImuSample& sample);
+  // G Q_c Gᵀ the propagation uses now, at an orientation.
+  Mat15 propagationNoise(const Eigen::Matrix3d& R_GtoI) const {
+    return propagator_.continuousNoise(R_GtoI);
+  }
   Status processFrame(const FeatureMeasurements& frame);
 
   // An update from another measurement source (e.g. a gravity measurement) over state blocks.
@@ -116,6 +123,7 @@ class MsckfEstimator {
   MsckfConfig config_;
   Status config_status_;
   ImuPropagator propagator_;
+  ImuNoiseMeter noise_meter_;
   MsckfState state_;
   FeatureMap features_;
   std::unique_ptr<ClonePolicy> policy_;
