@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -114,7 +115,7 @@ TEST(AblationCli, TinySuiteGivesTableAndJson) {
   const auto& seq = j.at("sequences").at(0);
   EXPECT_EQ(seq.at("kind").get<std::string>(), "simulated");
   EXPECT_EQ(seq.at("frames").get<int>(), 100);
-  double smsckf_ate = 0, same_settings_ate = -1;
+  std::map<std::string, double> ate_by_config;
   for (const auto& c : j.at("configurations")) {
     const std::string name = c.at("name").get<std::string>();
     const auto& cell = seq.at("results").at(name);
@@ -126,11 +127,11 @@ TEST(AblationCli, TinySuiteGivesTableAndJson) {
     EXPECT_LT(cell.at("ate_se3_m").get<double>(), 0.5) << name;
     EXPECT_EQ(cell.at("poses").get<int>(), 100) << name;
     EXPECT_TRUE(std::isfinite(c.at("mean_sim_ate_se3_m").get<double>())) << name;
-    if (name == "smsckf") smsckf_ate = cell.at("ate_se3_m").get<double>();
-    if (name == "dsvio off/smsckf") same_settings_ate = cell.at("ate_se3_m").get<double>();
+    ate_by_config[name] = cell.at("ate_se3_m").get<double>();
   }
-  // With ground-truth init, smsckf and dsvio off/smsckf are the same settings: same trajectory.
-  EXPECT_EQ(smsckf_ate, same_settings_ate);
+  // The grid is the --mode dsvio preset (IMU noise measured from the data) with attitude and clone
+  // policy varied, so dsvio off/smsckf differs from smsckf by the noise meter alone.
+  EXPECT_NE(ate_by_config.at("smsckf"), ate_by_config.at("dsvio off/smsckf"));
 
   // The rendered sequence is reused.
   const CliResult again = runDsvio(args, "ablation2");
@@ -138,6 +139,14 @@ TEST(AblationCli, TinySuiteGivesTableAndJson) {
   EXPECT_FALSE(has(again.err, "rendering")) << again.err;
   EXPECT_EQ(again.out.substr(0, again.out.find("| smsckf |")),
             r.out.substr(0, r.out.find("| smsckf |")));
+  // Deterministic: the same suite gives the same ATE for every configuration.
+  const nlohmann::json j2 = nlohmann::json::parse(slurp(dir / "a.json"));
+  for (const auto& c : j2.at("configurations")) {
+    const std::string name = c.at("name").get<std::string>();
+    EXPECT_EQ(j2.at("sequences").at(0).at("results").at(name).at("ate_se3_m").get<double>(),
+              ate_by_config.at(name))
+        << name;
+  }
 }
 
 }  // namespace
