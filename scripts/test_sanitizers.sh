@@ -31,7 +31,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-asan}
 jobs=${DSVIO_JOBS:-$(nproc)}
-exclude=${DSVIO_ASAN_EXCLUDE-'RobustnessRun\.|Profiles\.(StayWithin|Handheld|Aggressive)|ImuSynth\.BiasRandomWalk|PipelineEndToEnd\.(RenderedSequence|RealMh01)|MonteCarlo|JointGravityUpdate\.Consistent|FrontendSim\.|RunCli\.RealEuroc|DemoCli\.|DynamicInitFilter\.|DynamicInitializer\.(SuggestedCovariance|StartsAtRest|RecoversGravity)|KeyframeClonePolicy\.EstimatorRuns|PipelineCascade\.Real|PipelineOnlineCalib\.Real|AttitudeFilter\.DoesNotDivergeUnderTheAggressive'}
+exclude=${DSVIO_ASAN_EXCLUDE-'RobustnessRun\.|Profiles\.(StayWithin|Handheld|Aggressive)|ImuSynth\.BiasRandomWalk|PipelineEndToEnd\.(RenderedSequence|RealMh01)|MonteCarlo|JointGravityUpdate\.Consistent|FrontendSim\.|RunCli\.RealEuroc|DemoCli\.|DynamicInitFilter\.|DynamicInitializer\.(SuggestedCovariance|StartsAtRest|RecoversGravity)|KeyframeClonePolicy\.EstimatorRuns|PipelineCascade\.Real|PipelineOnlineCalib\.Real|AttitudeFilter\.DoesNotDivergeUnderTheAggressive|StartKinds\.'}
 compiler=()
 fuzz=OFF
 if command -v clang++ >/dev/null 2>&1; then
