@@ -48,6 +48,10 @@ class StereoSequence {
   virtual Expected<std::vector<StampedPose>> groundTruthPoses(
       const std::vector<TimeNs>& stamps) const {
     (void)stamps;
+    return allGroundTruthPoses();
+  }
+  // Every held ground-truth row as a pose of I in G.
+  std::vector<StampedPose> allGroundTruthPoses() const {
     std::vector<StampedPose> poses;
     poses.reserve(groundTruth().size());
     for (const GroundTruthState& g : groundTruth()) poses.push_back({g.t_ns, g.pose});

@@ -102,7 +102,8 @@ std::string poseLine(const char* name, const Eigen::Isometry3d& T) {
 
 }  // namespace
 
-Status parseExtrinsicError(const std::string& text, double* deg, double* mm) {
+Status parseDegMm(const std::string& text, const std::string& flag, const std::string& example,
+                  double* deg, double* mm) {
   const std::size_t comma = text.find(',');
   const auto number = [](const std::string& s, double* v) {
     char* end = nullptr;
@@ -111,10 +112,13 @@ Status parseExtrinsicError(const std::string& text, double* deg, double* mm) {
   };
   if (comma == std::string::npos || !number(text.substr(0, comma), deg) ||
       !number(text.substr(comma + 1), mm)) {
-    return makeError("--extrinsic-error",
-                     "'" + text + "' is not DEG,MM (two numbers >= 0, e.g. 0.5,2)");
+    return makeError(flag, "'" + text + "' is not DEG,MM (two numbers >= 0, e.g. " + example + ")");
   }
   return Status::ok();
+}
+
+Status parseExtrinsicError(const std::string& text, double* deg, double* mm) {
+  return parseDegMm(text, "--extrinsic-error", "0.5,2", deg, mm);
 }
 
 Expected<RigTruth> drawRigTruth(const StereoRigCalibration& nominal,

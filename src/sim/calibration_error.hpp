@@ -55,7 +55,10 @@ struct RigTruth {
 Expected<RigTruth> drawRigTruth(const StereoRigCalibration& nominal,
                                 const CalibrationErrorConfig& config);
 
-// "DEG,MM" (two finite numbers >= 0) for --extrinsic-error.
+// "DEG,MM" (two finite numbers >= 0); errors name `flag` and show `example`.
+Status parseDegMm(const std::string& text, const std::string& flag, const std::string& example,
+                  double* deg, double* mm);
+// parseDegMm for --extrinsic-error.
 Status parseExtrinsicError(const std::string& text, double* deg, double* mm);
 
 }  // namespace dsvio::sim

@@ -1,9 +1,9 @@
 #include "sim/truth_error.hpp"
 
 #include <cmath>
-#include <cstdlib>
 
 #include "core/rotation.hpp"
+#include "sim/calibration_error.hpp"
 #include "sim/texture.hpp"
 
 namespace dsvio::sim {
@@ -65,18 +65,7 @@ Pose TruthError::apply(TimeNs t_ns, const Pose& truth) const {
 }
 
 Status parseTruthError(const std::string& text, double* deg, double* mm) {
-  const std::size_t comma = text.find(',');
-  const auto number = [](const std::string& s, double* v) {
-    char* end = nullptr;
-    *v = std::strtod(s.c_str(), &end);
-    return !s.empty() && end == s.c_str() + s.size() && std::isfinite(*v) && *v >= 0.0;
-  };
-  if (comma == std::string::npos || !number(text.substr(0, comma), deg) ||
-      !number(text.substr(comma + 1), mm)) {
-    return makeError("--truth-error",
-                     "'" + text + "' is not DEG,MM (two numbers >= 0, e.g. 0.05,1)");
-  }
-  return Status::ok();
+  return parseDegMm(text, "--truth-error", "0.05,1", deg, mm);
 }
 
 }  // namespace dsvio::sim

@@ -2,13 +2,6 @@
 
 namespace dsvio::suite {
 
-std::vector<StampedPose> groundTruthPoses(const io::StereoSequence& sequence) {
-  std::vector<StampedPose> gt;
-  gt.reserve(sequence.groundTruth().size());
-  for (const auto& g : sequence.groundTruth()) gt.push_back({g.t_ns, g.pose});
-  return gt;
-}
-
 TrajectoryScore evaluateTrajectory(const std::vector<StampedPose>& trajectory,
                                    const std::vector<StampedPose>& groundtruth,
                                    const std::vector<double>& rpe_segments_m) {

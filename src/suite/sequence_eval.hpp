@@ -13,9 +13,6 @@
 
 namespace dsvio::suite {
 
-// Ground-truth poses of a sequence (pose of I in G per ground-truth row).
-std::vector<StampedPose> groundTruthPoses(const io::StereoSequence& sequence);
-
 struct TrajectoryScore {
   std::optional<eval::EvalResult> se3, posyaw;
   std::string problem;  // why there is no ATE (no ground truth, too few poses, no overlap)

@@ -94,7 +94,7 @@ Column runColumn(const SuiteSequence& s, const std::vector<SuiteConfiguration>& 
     cell.diverged = std::isfinite(cell.ate_max_m) && cell.ate_max_m > kDivergedErrorM;
     col.cells.push_back(cell);
   }
-  const std::vector<StampedPose> gt = groundTruthPoses(*dataset);
+  const std::vector<StampedPose> gt = dataset->allGroundTruthPoses();
   for (const std::vector<StampedPose>* est : estimates) {
     Cell cell;
     if (est == nullptr) {
