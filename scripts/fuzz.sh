@@ -19,14 +19,22 @@ cmake --build "$build" --parallel "$jobs" --target "${targets[@]}"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 mkdir -p "$build/fuzz_artifacts"
-status=0
+# The targets run side by side (each is one process; -max_total_time is wall time), so the stage
+# takes SECONDS rather than three times that on CI's 2 cores.
+pids=()
 for t in "${targets[@]}"; do
   corpus="$build/fuzz_corpus/${t#fuzz_}"
   mkdir -p "$corpus"
   # The first folder collects new inputs; the checked-in seeds are read only.
-  if "$build/fuzz/$t" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
-      -artifact_prefix="$build/fuzz_artifacts/$t-" -print_final_stats=1 \
-      "$corpus" "$root/fuzz/corpus/${t#fuzz_}" >"$build/fuzz_artifacts/$t.log" 2>&1; then
+  "$build/fuzz/$t" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
+    -artifact_prefix="$build/fuzz_artifacts/$t-" -print_final_stats=1 \
+    "$corpus" "$root/fuzz/corpus/${t#fuzz_}" >"$build/fuzz_artifacts/$t.log" 2>&1 &
+  pids+=($!)
+done
+status=0
+for i in "${!targets[@]}"; do
+  t=${targets[$i]}
+  if wait "${pids[$i]}"; then
     echo "fuzz: $t: $(grep -E 'stat::number_of_executed_units' "$build/fuzz_artifacts/$t.log" | awk '{print $2}') runs in ${seconds} s, no crash"
   else
     echo "fuzz: $t FAILED (see $build/fuzz_artifacts/$t.log):"
