@@ -282,11 +282,6 @@ Mat6 MsckfState::imuPoseCovariance() const {
 Eigen::Matrix3d MsckfState::velocityCovariance() const { return P_.block<3, 3>(kOffV, kOffV); }
 
 Status MsckfState::ekfUpdate(const std::vector<StateBlock>& blocks, const Eigen::MatrixXd& H,
-                             const Eigen::VectorXd& r, double sigma2) {
-  return ekfUpdate(blocks, H, r, sigma2 * Eigen::MatrixXd::Identity(r.size(), r.size()));
-}
-
-Status MsckfState::ekfUpdate(const std::vector<StateBlock>& blocks, const Eigen::MatrixXd& H,
                              const Eigen::VectorXd& r, const Eigen::MatrixXd& R) {
   if (!initialized_) return makeError(kWhere, "ekfUpdate: state not initialized");
   std::vector<int> offsets;

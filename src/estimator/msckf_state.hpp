@@ -79,7 +79,8 @@ class MsckfState {
   // Errors (state unchanged) on size mismatch, unknown blocks, S not PD or non-finite correction.
   Status ekfUpdate(const std::vector<StateBlock>& blocks, const Eigen::MatrixXd& H,
                    const Eigen::VectorXd& r, const Eigen::MatrixXd& R);
-  // Same with R = sigma2 · I.
+  // Same with R = sigma2 · I, as P - K S Kᵀ (equal to the Joseph form for the optimal gain; a
+  // third of its products; ekf_update_isotropic.cpp).
   Status ekfUpdate(const std::vector<StateBlock>& blocks, const Eigen::MatrixXd& H,
                    const Eigen::VectorXd& r, double sigma2);
 

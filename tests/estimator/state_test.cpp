@@ -113,6 +113,49 @@ TEST(MsckfState, EkfUpdateMatchesTheDenseTextbookUpdate) {
   EXPECT_EQ(s.clones()[1].p_C0inG_null, c2_before.p_C0inG_null);
 }
 
+// The isotropic update (P - Wᵀ W, ekf_update_isotropic.cpp) is the dense textbook update with
+// R = σ² I, over any block order, including the IMU block.
+TEST(MsckfState, IsotropicEkfUpdateMatchesTheDenseTextbookUpdate) {
+  const Eigen::Isometry3d T_C0toI = test::eurocT_C0toI();
+  MsckfState s;
+  ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(5)).isOk());
+  for (CloneId id : {1, 2, 3, 4}) {
+    ASSERT_TRUE(s.augmentClone(id, T_C0toI).isOk());
+    ImuState next = s.imu();
+    next.p_IinG += 0.1 * next.v_IinG;
+    s.propagate(next, Mat15::Identity(), 1e-3 * Mat15::Identity());
+  }
+  const Eigen::MatrixXd P = s.covariance();
+  const int n = s.dim();
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  const int d = 9;
+  Eigen::MatrixXd H(d, 27);  // over clone 4, clone 2 and the IMU
+  for (int i = 0; i < H.size(); ++i) H.data()[i] = nd(rng);
+  Eigen::VectorXd r(d);
+  for (int i = 0; i < d; ++i) r(i) = 0.01 * nd(rng);
+  const double sigma2 = 0.03;
+  Eigen::MatrixXd H_full = Eigen::MatrixXd::Zero(d, n);
+  H_full.middleCols(15 + 18, 6) = H.leftCols(6);
+  H_full.middleCols(15 + 6, 6) = H.middleCols(6, 6);
+  H_full.leftCols(15) = H.rightCols(15);
+  const Eigen::MatrixXd S =
+      H_full * P * H_full.transpose() + sigma2 * Eigen::MatrixXd::Identity(d, d);
+  const Eigen::MatrixXd K = P * H_full.transpose() * S.inverse();
+  const Eigen::VectorXd dx = K * r;
+  const ImuState before = s.imu();
+  const CloneState c4_before = s.clones()[3];
+  ASSERT_TRUE(
+      s.ekfUpdate({StateBlock::clone(4), StateBlock::clone(2), StateBlock::imu()}, H, r, sigma2)
+          .isOk());
+  EXPECT_MATRIX_NEAR(s.covariance(), P - K * S * K.transpose(), 1e-12);
+  EXPECT_MATRIX_NEAR(s.covariance(), s.covariance().transpose(), 0.0);
+  EXPECT_MATRIX_NEAR(s.imu().v_IinG - before.v_IinG, dx.segment<3>(6), 1e-14);
+  EXPECT_MATRIX_NEAR(s.clones()[3].p_C0inG - c4_before.p_C0inG, dx.segment<3>(15 + 18 + 3), 1e-14);
+  EXPECT_MATRIX_NEAR(test::quatError(s.clones()[3].q_GtoC0, c4_before.q_GtoC0),
+                     dx.segment<3>(15 + 18), 1e-9);
+}
+
 TEST(MsckfState, EkfUpdateRejectsBadInput) {
   MsckfState s;
   ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(3)).isOk());
