@@ -16,6 +16,7 @@ dsvio_layer(frontend
     track_scoring.cpp
     track_statistics.cpp
     track_drawing.cpp
+    warm_up.cpp
   DEPS
     dsvio_io
     dsvio_camera

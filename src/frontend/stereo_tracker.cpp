@@ -9,6 +9,7 @@
 #include "frontend/image_view.hpp"
 #include "frontend/motion_refinement.hpp"
 #include "frontend/photometric.hpp"
+#include "frontend/warm_up.hpp"
 
 namespace dsvio::frontend {
 
@@ -30,7 +31,9 @@ Expected<StereoTracker> StereoTracker::create(const StereoRigCalibration& rig,
 }
 
 StereoTracker::StereoTracker(const StereoRigCalibration& rig, const TrackerConfig& config)
-    : rig_(rig), config_(config), cam0_(rig.cam0), cam1_(rig.cam1), stereo_(rig) {}
+    : rig_(rig), config_(config), cam0_(rig.cam0), cam1_(rig.cam1), stereo_(rig) {
+  warmUpImagePipeline(rig.cam0.width, rig.cam0.height, config_);
+}
 
 void StereoTracker::reset() {
   tracks_.clear();
