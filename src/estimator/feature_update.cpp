@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <algorithm>
+#include <limits>
 #include <map>
 
 #include "estimator/stereo_measurement.hpp"
@@ -49,9 +50,22 @@ double mahalanobisDistance(const MsckfState& state, const ProjectedFeature& f, d
   std::vector<StateBlock> blocks;
   for (CloneId id : f.clones) blocks.push_back(StateBlock::clone(id));
   const Eigen::MatrixXd P = state.marginalCovariance(blocks);
-  Eigen::MatrixXd S = f.H_x * P * f.H_x.transpose();
+  // With P = L Lᵀ, S = (H L)(H L)ᵀ + σ² I: a triangular product and a symmetric rank update cost
+  // two thirds of the dense H P Hᵀ (issue 14: this gating was a fifth of the estimator).
+  const Eigen::LLT<Eigen::MatrixXd> llt_P(P);
+  const Eigen::Index k = f.H_x.rows();
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(k, k);
+  if (llt_P.info() == Eigen::Success) {
+    Eigen::MatrixXd G(k, P.cols());
+    G.noalias() = f.H_x * llt_P.matrixL();
+    S.selfadjointView<Eigen::Lower>().rankUpdate(G);
+  } else {  // a singular marginal (never seen in practice): the dense product
+    S.noalias() = f.H_x * P * f.H_x.transpose();
+  }
   S.diagonal().array() += sigma2;
-  return f.r.dot(S.ldlt().solve(f.r));
+  const Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt_S(S);
+  if (llt_S.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+  return f.r.dot(llt_S.solve(f.r));
 }
 
 StackedMeasurement stackAndCompress(const std::vector<ProjectedFeature>& features) {
