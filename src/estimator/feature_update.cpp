@@ -3,7 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <algorithm>
-#include <limits>
+#include <cmath>
 #include <map>
 
 #include "estimator/stereo_measurement.hpp"
@@ -50,23 +50,43 @@ double mahalanobisDistance(const MsckfState& state, const ProjectedFeature& f, d
   std::vector<StateBlock> blocks;
   for (CloneId id : f.clones) blocks.push_back(StateBlock::clone(id));
   const Eigen::MatrixXd P = state.marginalCovariance(blocks);
-  // With P = L Lᵀ, S = (H L)(H L)ᵀ + σ² I: a triangular product and a symmetric rank update cost
-  // two thirds of the dense H P Hᵀ (issue 14: this gating was a fifth of the estimator).
-  const Eigen::LLT<Eigen::MatrixXd> llt_P(P);
-  const Eigen::Index k = f.H_x.rows();
-  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(k, k);
-  if (llt_P.info() == Eigen::Success) {
-    Eigen::MatrixXd G(k, P.cols());
-    G.noalias() = f.H_x * llt_P.matrixL();
-    S.selfadjointView<Eigen::Lower>().rankUpdate(G);
-  } else {  // a singular marginal (never seen in practice): the dense product
-    S.noalias() = f.H_x * P * f.H_x.transpose();
-  }
+  Eigen::MatrixXd S = f.H_x * P * f.H_x.transpose();
   S.diagonal().array() += sigma2;
-  const Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt_S(S);
-  if (llt_S.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
-  return f.r.dot(llt_S.solve(f.r));
+  return f.r.dot(S.ldlt().solve(f.r));
 }
+
+namespace {
+
+// Folds one feature's rows (its columns scattered into `Hf`, which spans the global columns
+// first_col.. onwards) into the upper-triangular R and its right-hand side z by Householder
+// reflections, one per column from first_col on: [R; Hf] = Q [R'; 0], z' the matching part of
+// Qᵀ [z; rf]. Only the feature's rows and R's rows from first_col on are touched, so a feature
+// costs rows × (columns it spans)², not the whole stack's rows × all columns² of a dense QR.
+void foldRows(Eigen::MatrixXd& Hf, Eigen::VectorXd& rf, int first_col,
+              Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& R,
+              Eigen::VectorXd& z) {
+  const int cols = static_cast<int>(R.cols());
+  for (int j = first_col; j < cols; ++j) {
+    const int c = j - first_col;  // column of Hf
+    const double x0 = R(j, j);
+    const double tail2 = Hf.col(c).squaredNorm();
+    if (tail2 == 0.0) continue;
+    const double beta = x0 >= 0.0 ? -std::sqrt(x0 * x0 + tail2) : std::sqrt(x0 * x0 + tail2);
+    const double tau = (beta - x0) / beta;
+    Hf.col(c) /= (x0 - beta);  // the reflector's essential part v (its first entry is 1)
+    R(j, j) = beta;
+    for (int l = j + 1; l < cols; ++l) {
+      const double w = tau * (R(j, l) + Hf.col(c).dot(Hf.col(l - first_col)));
+      R(j, l) -= w;
+      Hf.col(l - first_col) -= w * Hf.col(c);
+    }
+    const double w = tau * (z(j) + Hf.col(c).dot(rf));
+    z(j) -= w;
+    rf -= w * Hf.col(c);
+  }
+}
+
+}  // namespace
 
 StackedMeasurement stackAndCompress(const std::vector<ProjectedFeature>& features) {
   StackedMeasurement out;
@@ -82,28 +102,42 @@ StackedMeasurement stackAndCompress(const std::vector<ProjectedFeature>& feature
     cols += kCloneErrorDim;
     out.blocks.push_back(StateBlock::clone(id));
   }
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(rows, cols);
-  Eigen::VectorXd r(rows);
-  int row = 0;
-  for (const ProjectedFeature& f : features) {
-    const int fr = static_cast<int>(f.r.size());
-    for (size_t i = 0; i < f.clones.size(); ++i) {
-      H.block(row, col_of[f.clones[i]], fr, kCloneErrorDim) =
-          f.H_x.middleCols(kCloneErrorDim * static_cast<int>(i), kCloneErrorDim);
+  if (rows <= cols) {  // nothing to compress: the rows as they are
+    out.H = Eigen::MatrixXd::Zero(rows, cols);
+    out.r.resize(rows);
+    int row = 0;
+    for (const ProjectedFeature& f : features) {
+      const int fr = static_cast<int>(f.r.size());
+      for (size_t i = 0; i < f.clones.size(); ++i) {
+        out.H.block(row, col_of[f.clones[i]], fr, kCloneErrorDim) =
+            f.H_x.middleCols(kCloneErrorDim * static_cast<int>(i), kCloneErrorDim);
+      }
+      out.r.segment(row, fr) = f.r;
+      row += fr;
     }
-    r.segment(row, fr) = f.r;
-    row += fr;
-  }
-  if (rows <= cols) {
-    out.H = std::move(H);
-    out.r = std::move(r);
     return out;
   }
-  // H = Q [T; 0]: the update with (T, Q1ᵀ r) carries the same information.
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(H);
-  r.applyOnTheLeft(qr.householderQ().adjoint());
-  out.H = qr.matrixQR().topRows(cols).triangularView<Eigen::Upper>();
-  out.r = r.head(cols);
+  // H = Q [R; 0]: the update with (R, Q1ᵀ r) carries the same information. Built feature by
+  // feature (each spans a few clones; issue 14: the dense QR of ~900 × 126 was the heavy frames').
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> R =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>::Zero(cols, cols);
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(cols);
+  Eigen::MatrixXd Hf;
+  Eigen::VectorXd rf;
+  for (const ProjectedFeature& f : features) {
+    int first = cols;
+    for (CloneId id : f.clones) first = std::min(first, col_of[id]);
+    const int fr = static_cast<int>(f.r.size());
+    Hf.setZero(fr, cols - first);
+    for (size_t i = 0; i < f.clones.size(); ++i) {
+      Hf.middleCols(col_of[f.clones[i]] - first, kCloneErrorDim) =
+          f.H_x.middleCols(kCloneErrorDim * static_cast<int>(i), kCloneErrorDim);
+    }
+    rf = f.r;
+    foldRows(Hf, rf, first, R, z);
+  }
+  out.H = R;
+  out.r = z;
   return out;
 }
 

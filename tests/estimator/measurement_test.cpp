@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include "common/numeric_jacobian.hpp"
 #include "error_state.hpp"
 #include "estimator/feature_update.hpp"
@@ -217,6 +219,50 @@ TEST(FeatureUpdate, MahalanobisDistanceIsTheDenseQuadraticForm) {
       f.H_x * P_ff * f.H_x.transpose() + sigma2 * Eigen::MatrixXd::Identity(5, 5);
   const double expected = f.r.dot(S.inverse() * f.r);
   EXPECT_NEAR(mahalanobisDistance(s, f, sigma2), expected, 1e-9 * expected);
+}
+
+// Compression keeps the information: the compressed (H, r) has the stacked system's Hᵀ H and
+// Hᵀ r, over features spanning different clones (more rows than columns).
+TEST(FeatureUpdate, StackAndCompressKeepsTheNormalEquations) {
+  std::vector<ProjectedFeature> features;
+  const std::vector<std::vector<CloneId>> spans = {{3, 4, 5, 6},       {1, 2}, {2, 3, 5}, {5, 6},
+                                                   {1, 2, 3, 4, 5, 6}, {4, 6}, {1, 6}};
+  std::srand(3);
+  for (int rep = 0; rep < 3; ++rep) {
+    for (const auto& span : spans) {
+      ProjectedFeature f;
+      f.clones = span;
+      const int m = static_cast<int>(span.size());
+      f.H_x = Eigen::MatrixXd::Random(4 * m - 3, 6 * m);
+      f.r = Eigen::VectorXd::Random(4 * m - 3);
+      features.push_back(f);
+    }
+  }
+  // The dense stack, columns by clone id.
+  int rows = 0;
+  for (const auto& f : features) rows += static_cast<int>(f.r.size());
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(rows, 36);
+  Eigen::VectorXd r(rows);
+  int row = 0;
+  for (const auto& f : features) {
+    for (size_t i = 0; i < f.clones.size(); ++i) {
+      H.block(row, 6 * static_cast<int>(f.clones[i] - 1), f.r.size(), 6) =
+          f.H_x.middleCols(6 * static_cast<int>(i), 6);
+    }
+    r.segment(row, f.r.size()) = f.r;
+    row += static_cast<int>(f.r.size());
+  }
+  ASSERT_GT(rows, 36);
+  const StackedMeasurement m = stackAndCompress(features);
+  ASSERT_EQ(m.blocks.size(), 6u);
+  for (size_t i = 0; i < 6; ++i) EXPECT_EQ(m.blocks[i].clone_id, i + 1);
+  ASSERT_EQ(m.H.cols(), 36);
+  EXPECT_LE(m.H.rows(), 36);
+  EXPECT_MATRIX_NEAR(m.H.transpose() * m.H, H.transpose() * H, 1e-10);
+  EXPECT_MATRIX_NEAR(m.H.transpose() * m.r, H.transpose() * r, 1e-10);
+  // Upper triangular (a square-root factor of the information).
+  EXPECT_MATRIX_NEAR(m.H.triangularView<Eigen::StrictlyLower>().toDenseMatrix(),
+                     Eigen::MatrixXd::Zero(36, 36), 0.0);
 }
 
 }  // namespace
