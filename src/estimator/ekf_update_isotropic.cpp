@@ -37,15 +37,25 @@ Status MsckfState::ekfUpdate(const std::vector<StateBlock>& blocks, const Eigen:
     P_Bx.middleRows(static_cast<Eigen::Index>(row), blocks[i].dim()) =
         P_.middleRows(offsets[i], blocks[i].dim());
   }
+  // A compressed H (stackAndCompress) is square upper triangular: half the products.
+  const bool triangular = d == m && H.isUpperTriangular(0.0);
   Eigen::MatrixXd HP(d, n);  // H P_Bx
-  HP.noalias() = H * P_Bx;
+  if (triangular) {
+    HP.noalias() = H.triangularView<Eigen::Upper>() * P_Bx;
+  } else {
+    HP.noalias() = H * P_Bx;
+  }
   Eigen::MatrixXd HP_B(d, m);  // H P_BB
   for (size_t i = 0, col = 0; i < blocks.size(); col += static_cast<size_t>(blocks[i].dim()), ++i) {
     HP_B.middleCols(static_cast<Eigen::Index>(col), blocks[i].dim()) =
         HP.middleCols(offsets[i], blocks[i].dim());
   }
   Eigen::MatrixXd S(d, d);
-  S.noalias() = HP_B * H.transpose();
+  if (triangular) {
+    S.noalias() = HP_B * H.transpose().triangularView<Eigen::Lower>();
+  } else {
+    S.noalias() = HP_B * H.transpose();
+  }
   S = 0.5 * (S + S.transpose());
   S.diagonal().array() += sigma2;
   const Eigen::LLT<Eigen::MatrixXd> llt(S);

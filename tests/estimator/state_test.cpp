@@ -156,6 +156,28 @@ TEST(MsckfState, IsotropicEkfUpdateMatchesTheDenseTextbookUpdate) {
                      dx.segment<3>(15 + 18), 1e-9);
 }
 
+// A square upper-triangular H (what stackAndCompress gives) takes the triangular products.
+TEST(MsckfState, IsotropicEkfUpdateWithATriangularH) {
+  const Eigen::Isometry3d T_C0toI = test::eurocT_C0toI();
+  MsckfState s;
+  ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(8)).isOk());
+  for (CloneId id : {1, 2, 3}) ASSERT_TRUE(s.augmentClone(id, T_C0toI).isOk());
+  const Eigen::MatrixXd P = s.covariance();
+  const Eigen::MatrixXd H = Eigen::MatrixXd::Random(12, 12).triangularView<Eigen::Upper>();
+  const Eigen::VectorXd r = 0.01 * Eigen::VectorXd::Random(12);
+  const double sigma2 = 0.02;
+  Eigen::MatrixXd H_full = Eigen::MatrixXd::Zero(12, s.dim());
+  H_full.middleCols(15 + 12, 6) = H.leftCols(6);  // clone 3
+  H_full.middleCols(15, 6) = H.rightCols(6);      // clone 1
+  const Eigen::MatrixXd S =
+      H_full * P * H_full.transpose() + sigma2 * Eigen::MatrixXd::Identity(12, 12);
+  const Eigen::MatrixXd K = P * H_full.transpose() * S.inverse();
+  const Eigen::Vector3d p_before = s.imu().p_IinG;
+  ASSERT_TRUE(s.ekfUpdate({StateBlock::clone(3), StateBlock::clone(1)}, H, r, sigma2).isOk());
+  EXPECT_MATRIX_NEAR(s.covariance(), P - K * S * K.transpose(), 1e-12);
+  EXPECT_MATRIX_NEAR(s.imu().p_IinG - p_before, (K * r).segment<3>(12), 1e-14);
+}
+
 TEST(MsckfState, EkfUpdateRejectsBadInput) {
   MsckfState s;
   ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(3)).isOk());
