@@ -51,12 +51,10 @@ def solve(A, y):
     return [M[i][n] / M[i][i] for i in range(n)]
 
 
-def main():
-    p = argparse.ArgumentParser()
-    p.add_argument("dir")
-    a = p.parse_args()
-    gt = rows(os.path.join(a.dir, "mav0", "state_groundtruth_estimate0", "data.csv"))
-    imu = {int(r[0]): r for r in rows(os.path.join(a.dir, "mav0", "imu0", "data.csv"))}
+def fit(folder):
+    """(phi [rad] x3, tau [s], gyro bias x3, samples used) for a EuRoC folder."""
+    gt = rows(os.path.join(folder, "mav0", "state_groundtruth_estimate0", "data.csv"))
+    imu = {int(r[0]): r for r in rows(os.path.join(folder, "mav0", "imu0", "data.csv"))}
     rates = []
     for k in range(1, len(gt) - 1):
         q0 = (gt[k - 1][4], -gt[k - 1][5], -gt[k - 1][6], -gt[k - 1][7])  # inverse
@@ -86,7 +84,15 @@ def main():
                     N[u][v] += row[u] * row[v]
         used += 1
     x = solve(N, y)
-    phi = x[0:3]
+    return x[0:3], x[3], x[4:7], used
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("dir")
+    a = p.parse_args()
+    phi, tau, bias, used = fit(a.dir)
+    x = list(phi) + [tau] + list(bias)
     print(f"{a.dir}: {used} samples; IMU axes vs ground-truth body frame: phi = "
           f"[{', '.join(f'{math.degrees(v):.3f}' for v in phi)}] deg (|phi| "
           f"{math.degrees(math.sqrt(sum(v * v for v in phi))):.3f} deg); IMU clock vs ground "
