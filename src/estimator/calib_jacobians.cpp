@@ -20,4 +20,16 @@ CloneJacobians cloneJacobians(const ImuState& imu, const CalibState& calib,
   return J;
 }
 
+void rebaseCloneNulls(const CalibState& before, const CalibState& after,
+                      std::vector<CloneState>* clones) {
+  const Eigen::Matrix3d R_ItoC0_before = jplToRot(before.q_ItoC0);
+  const Eigen::Matrix3d R_ItoC0_after = jplToRot(after.q_ItoC0);
+  const Eigen::Vector3d dp_C0inI = after.p_C0inI - before.p_C0inI;
+  for (CloneState& c : *clones) {
+    const Eigen::Matrix3d R_GtoI_null = R_ItoC0_before.transpose() * jplToRot(c.q_GtoC0_null);
+    c.q_GtoC0_null = rotToJpl(R_ItoC0_after * R_GtoI_null);
+    c.p_C0inG_null += R_GtoI_null.transpose() * dp_C0inI;
+  }
+}
+
 }  // namespace dsvio::estimator

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "estimator/calib_state.hpp"
 #include "estimator/msckf_types.hpp"
@@ -25,5 +26,23 @@ struct CloneJacobians {
 
 CloneJacobians cloneJacobians(const ImuState& imu, const CalibState& calib,
                               const Eigen::Vector3d& w_IinI);
+
+// The OC-EKF null point of a left-camera clone with cam0's extrinsics in the state.
+//
+// The OC-modified measurement Jacobian (stereo_measurement.hpp) pins the yaw direction at each
+// clone's first estimate, assuming the clone's estimate stays near it. With the extrinsics in the
+// state it does not: every clone moves with the extrinsic estimate (δθ_C0 = δθ_ext + ...), a
+// degree or so while the extrinsic converges, and a null point left at the augmentation-time
+// camera pose turns that motion into spurious information (Monte-Carlo ANEES of the extrinsic
+// rotation 10 for 3 dof, of the time shift 7.8 for 1). The nullspace of the whole system is the
+// IMU's first estimate mapped through the CURRENT extrinsics (the extrinsics do not move under a
+// global yaw or translation; OpenVINS' FEJ also evaluates clone poses at their first estimate and
+// extrinsics at the current one), so when the extrinsic estimate changes from `before` to
+// `after` each clone's null point is carried along:
+//   R_GtoC0,null <- R_ItoC0,after R_ItoC0,beforeᵀ R_GtoC0,null,
+//   p_C0inG,null <- p_C0inG,null + R_GtoI,nullᵀ (p_C0inI,after - p_C0inI,before),
+// with R_GtoI,null = R_ItoC0,beforeᵀ R_GtoC0,null (the IMU's first estimate).
+void rebaseCloneNulls(const CalibState& before, const CalibState& after,
+                      std::vector<CloneState>* clones);
 
 }  // namespace dsvio::estimator

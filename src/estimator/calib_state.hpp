@@ -44,6 +44,10 @@ struct CalibConfig {
   // A time-shift correction beyond this is not believed (no IMU to support it, or divergence):
   // the time state is dropped and reported at its prior with its prior uncertainty.
   double max_timeshift_correction_s = 0.05;
+  // With extrinsics estimated, each clone's first estimate (the OC-EKF null point) follows the
+  // extrinsic estimate: the IMU's first estimate composed with the current extrinsics
+  // (calib_jacobians.hpp, rebaseCloneNulls). Off: the camera pose at augmentation, kept.
+  bool rebase_clone_nulls = true;
   // Set by the pipeline: the prior shift the frames were moved by (for the report) and the IMU
   // buffer span; a prior (or prior + correction) beyond the span is not estimated either.
   double prior_timeshift_s = 0.0;

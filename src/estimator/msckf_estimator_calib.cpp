@@ -32,6 +32,7 @@ Status MsckfEstimator::initializeCalibration() {
     sigma.segment<3>(i + 3).setConstant(c.sigma_translation_m);
   }
   const Eigen::MatrixXd P = sigma.cwiseProduct(sigma).asDiagonal();
+  state_.setRebaseCloneNulls(c.rebase_clone_nulls);
   return state_.setCalibration(CalibState::fromExtrinsic(config_.T_C0toI), time, extrinsics, P);
 }
 

@@ -339,8 +339,10 @@ void MsckfState::applyCorrection(const Eigen::VectorXd& dx) {
   int c = kImuErrorDim;
   if (calib_time_) calib_.dt_s += dx(c++);
   if (calib_extrinsics_) {
+    const CalibState before = calib_;
     calib_.q_ItoC0 = jplMultiply(jplFromSmallAngle(dx.segment<3>(c)), calib_.q_ItoC0);
     calib_.p_C0inI += dx.segment<3>(c + 3);
+    if (rebase_clone_nulls_) rebaseCloneNulls(before, calib_, &clones_);
   }
   for (size_t i = 0; i < clones_.size(); ++i) {
     const int off = cloneOffset0() + kCloneErrorDim * static_cast<int>(i);

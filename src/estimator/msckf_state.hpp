@@ -36,6 +36,8 @@ class MsckfState {
   // IMU).
   Status setCalibration(const CalibState& mean, bool estimate_time, bool estimate_extrinsics,
                         const Eigen::MatrixXd& P_calib);
+  // Whether clone null points follow the extrinsic estimate (rebaseCloneNulls; default on).
+  void setRebaseCloneNulls(bool on) { rebase_clone_nulls_ = on; }
   // Marginalizes the time-shift state and sets its correction back to 0 (the prior).
   void dropTimeShift();
   const CalibState& calib() const { return calib_; }
@@ -99,6 +101,7 @@ class MsckfState {
   std::vector<CloneState> clones_;
   CalibState calib_;
   bool calib_time_ = false, calib_extrinsics_ = false;
+  bool rebase_clone_nulls_ = true;  // calib_jacobians.hpp
   Eigen::MatrixXd P_;
 };
 

@@ -90,6 +90,8 @@ void addEstimator(io::ConfigSchema& s, OdometryConfig* c) {
   s.add(p + "calib.sigma_translation_m", &k2->sigma_translation_m);
   s.add(p + "calib.max_timeshift_correction_s", &k2->max_timeshift_correction_s,
         "beyond: time shift not estimated, prior kept");
+  s.add(p + "calib.rebase_clone_nulls", &k2->rebase_clone_nulls,
+        "with extrinsics: clone first estimates follow the extrinsic estimate");
 }
 
 void addInit(io::ConfigSchema& s, OdometryConfig* c) {

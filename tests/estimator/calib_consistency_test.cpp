@@ -40,6 +40,9 @@ TEST(CalibConsistency, MonteCarloNeesInsideTheBandWithCalibrationStates) {
   const double lo7 = chi2Quantile(0.025, 7 * runs) / runs,
                hi7 = chi2Quantile(0.975, 7 * runs) / runs;
   std::vector<double> o_per_frame, p_per_frame, c_per_frame;
+  // Per block of the calibration state: time (1 dof), rotation (3), translation (3).
+  double nees_time = 0, nees_rot = 0, nees_trans = 0;
+  int block_frames = 0;
   double final_dt_err = 0, final_rot_err = 0, final_pos_err = 0, mean_ate = 0;
   for (int i = 0; i < runs; ++i) {
     std::mt19937_64 rng(500 + i);
@@ -64,6 +67,12 @@ TEST(CalibConsistency, MonteCarloNeesInsideTheBandWithCalibrationStates) {
       o_per_frame[f] += r.errors[f].neesOrientation() / runs;
       p_per_frame[f] += r.errors[f].neesPosition() / runs;
       c_per_frame[f] += r.errors[f].neesCalib() / runs;
+      const Eigen::VectorXd& e = r.errors[f].calib_error;
+      const Eigen::MatrixXd& P = r.errors[f].calib_P;
+      nees_time += e(0) * e(0) / P(0, 0);
+      nees_rot += e.segment<3>(1).dot(P.block<3, 3>(1, 1).ldlt().solve(e.segment<3>(1)));
+      nees_trans += e.segment<3>(4).dot(P.block<3, 3>(4, 4).ldlt().solve(e.segment<3>(4)));
+      ++block_frames;
     }
     const Eigen::VectorXd& e = r.errors.back().calib_error;
     final_dt_err = std::max(final_dt_err, std::abs(e(0)));
@@ -84,15 +93,24 @@ TEST(CalibConsistency, MonteCarloNeesInsideTheBandWithCalibrationStates) {
             << final_dt_err * 1e3 << " ms, rotation " << final_rot_err * 57.2958
             << " deg, translation " << final_pos_err * 1e3 << " mm; ATE mean " << mean_ate
             << " m\n";
+  nees_time /= block_frames;
+  nees_rot /= block_frames;
+  nees_trans /= block_frames;
+  std::cout << "calibration ANEES per block: time " << nees_time << " (1 dof), rotation "
+            << nees_rot << " translation " << nees_trans << " (3 dof)\n";
   EXPECT_GT(anees_o, lo3);
   EXPECT_LT(anees_o, hi3);
   EXPECT_GT(anees_p, lo3);
   EXPECT_LT(anees_p, hi3);
-  // KNOWN MISS (measured, README "Online calibration"): the calibration states are overconfident,
-  // ANEES about 16 against the band upper end 9.8 (8 runs x 20 s), mostly the time shift; the bound
-  // here is twice the band so that a regression shows.
+  // Measured 9.26 (8 runs x 20 s). With the clones' OC null points left at their augmentation-time
+  // camera poses (calib.rebase_clone_nulls off) it was 16.6: rotation 10.1, time 7.8.
   EXPECT_GT(anees_c, lo7);
-  EXPECT_LT(anees_c, 2.0 * hi7);
+  EXPECT_LT(anees_c, hi7);
+  EXPECT_LT(nees_rot, hi3);
+  EXPECT_LT(nees_trans, hi3);
+  // KNOWN MISS: the time shift alone stays overconfident (3.6 for 1 dof; the band for 8 runs is
+  // 0.27 .. 2.2); the bound is twice the band so that a regression shows.
+  EXPECT_LT(nees_time, 2.0 * chi2Quantile(0.975, runs) / runs);
   // Inside the prior (5 ms, 1 deg, 1 cm) by the end; measured worst: 3.8 ms, 0.21 deg, 18 mm.
   EXPECT_LT(final_dt_err, 5e-3);
   EXPECT_LT(final_rot_err, 0.3 / 57.2958);
@@ -120,10 +138,11 @@ TEST(CalibConsistency, NoMotionLeavesTheCalibrationAtItsPrior) {
   const Eigen::VectorXd sigma = last.calib_P.diagonal().cwiseSqrt();
   const CalibConfig& c = cfg.calib;
   // Uncertainty (almost) untouched and the estimate near where it started (the truth is the prior
-  // here). KNOWN MISS: one axis of the extrinsic rotation still gains spurious information at rest
-  // (σ 0.63 of the prior after 10 s, estimate 0.8° off); time and translation keep their prior.
+  // here). One axis of the extrinsic rotation (the camera's gravity axis) still gains a little
+  // information at rest: σ 0.84 of the prior after 10 s (0.55 with the null points left at their
+  // augmentation-time poses, calib.rebase_clone_nulls off); time and translation keep their prior.
   EXPECT_GT(sigma(0), 0.9 * c.sigma_timeshift_s);
-  for (int k = 1; k < 4; ++k) EXPECT_GT(sigma(k), 0.5 * c.sigma_rotation_rad);
+  for (int k = 1; k < 4; ++k) EXPECT_GT(sigma(k), 0.75 * c.sigma_rotation_rad);
   for (int k = 4; k < 7; ++k) EXPECT_GT(sigma(k), 0.9 * c.sigma_translation_m);
   // The time shift wanders inside its kept prior through its correlation with that rotation axis;
   // how far depends on how updates are batched (0.41 σ with the 500-row update budget).

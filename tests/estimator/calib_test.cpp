@@ -191,6 +191,35 @@ TEST(CalibState, UpdateThroughTheClonesCorrectsTheCalibration) {
   EXPECT_MATRIX_NEAR(s.calib().p_C0inI - before.p_C0inI, dx.segment<3>(19), 1e-12);
 }
 
+TEST(CalibState, CloneNullPointsFollowTheExtrinsicEstimate) {
+  // The OC-EKF null point of a clone is the IMU's first estimate through the current extrinsics
+  // (calib_jacobians.hpp, rebaseCloneNulls): after an update that moves the extrinsics it is the
+  // camera pose of the augmentation-time IMU state under the new extrinsics; with rebasing off it
+  // stays the augmentation-time camera pose.
+  for (const bool rebase : {true, false}) {
+    MsckfState s;
+    ASSERT_TRUE(s.initialize(test::sampleImuState(), 1e-4 * Mat15::Identity()).isOk());
+    s.setRebaseCloneNulls(rebase);
+    ASSERT_TRUE(s.setCalibration(sampleCalib(), true, true, calibPrior()).isOk());
+    const ImuState imu_at_clone = s.imu();
+    ASSERT_TRUE(s.augmentClone(1, Eigen::Vector3d(0.4, -0.3, 0.2)).isOk());
+    const CloneState first = s.clones()[0];
+    Eigen::VectorXd r(6);
+    r << 0.004, -0.003, 0.002, 0.003, -0.002, 0.002;
+    ASSERT_TRUE(
+        s.ekfUpdate({StateBlock::clone(1)}, Eigen::MatrixXd::Identity(6, 6), r, 1e-6).isOk());
+    const CalibState& after = s.calib();
+    ASSERT_GT(test::quatError(after.q_ItoC0, sampleCalib().q_ItoC0).norm(), 1e-4);
+    ASSERT_GT((after.p_C0inI - sampleCalib().p_C0inI).norm(), 1e-5);
+    QuatJpl q_expected = first.q_GtoC0_null;
+    Eigen::Vector3d p_expected = first.p_C0inG_null;
+    if (rebase) cameraPoseFromImu(imu_at_clone, after.T_C0toI(), &q_expected, &p_expected);
+    const CloneState& c = s.clones()[0];
+    EXPECT_MATRIX_NEAR(test::quatError(c.q_GtoC0_null, q_expected), Eigen::Vector3d::Zero(), 1e-12);
+    EXPECT_MATRIX_NEAR(c.p_C0inG_null, p_expected, 1e-12);
+  }
+}
+
 TEST(CalibState, DropTimeShiftMarginalizesIt) {
   MsckfState s;
   ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(6)).isOk());
