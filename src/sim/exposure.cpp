@@ -26,6 +26,7 @@ void AutoExposure::settle(double mean_radiance) {
 
 void AutoExposure::update(double measured_grey) {
   const double ratio = look_.target_grey / std::max(measured_grey, 0.5);
+  if (std::abs(std::log(ratio)) <= std::log1p(look_.ae_tolerance)) return;  // within the band
   const double step =
       std::clamp(std::pow(ratio, look_.ae_rate), 1.0 / kMaxStepFactor, kMaxStepFactor);
   product_ = clampProduct(product_ * step);

@@ -4,9 +4,11 @@
 // Brightness model: a pixel of radiance L (about [0, 1] for lit surfaces) reads
 // 255 · L · (exposure / reference_exposure) · gain grey levels before vignetting and noise, so the
 // automatic exposure works on one number, the exposure-gain product P = exposure / reference ·
-// gain. It is a proportional controller in log P on the previous frame's mean grey level, as a real
-// sensor's AEC/AGC: it lags a frame, it is fooled by saturated lamps, and it spends exposure
-// before gain (long exposures blur, high gains are noisy).
+// gain. It is a controller in log P on the previous frame's mean grey level, as a real sensor's
+// AEC/AGC: it lags a frame, it is fooled by saturated lamps, it spends exposure before gain (long
+// exposures blur, high gains are noisy), and it has a dead band: within ae_tolerance of the target
+// nothing changes, outside it one frame corrects ae_rate of the error, so brightness steps from
+// one frame to the next as on real cameras (brightness constancy, which KLT assumes, breaks).
 #pragma once
 
 #include <vector>

@@ -56,7 +56,12 @@ struct SensorLook {
   double min_exposure_s = 0.0002, max_exposure_s = 0.012;
   double max_gain = 4.0;
   double target_grey = 105.0;  // automatic exposure drives the mean grey level towards this
-  double ae_rate = 0.5;        // fraction of the log error corrected per frame
+  // The sensor's AEC/AGC (the MT9V034 of EuRoC's VI-sensor) leaves exposure and gain alone while
+  // the mean grey level is within ae_tolerance of the target, and corrects at once when it leaves
+  // that band: image brightness drifts with the scene and then steps, in each camera on its own
+  // (the real MH_01 clip: steps of 2-15 % from one frame to the next, ~1 in 7 frames above 2 %).
+  double ae_tolerance = 0.05;  // relative band around target_grey without correction
+  double ae_rate = 1.0;        // fraction of the log error corrected by a correcting frame
   // Noise: variance [grey²] = read² + shot_grey_per_electron · gain · grey (photon statistics).
   double read_noise = 1.0;                // [grey levels]
   double shot_grey_per_electron = 0.012;  // 255 grey levels ≈ 21000 e⁻ at gain 1

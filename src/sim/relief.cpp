@@ -35,6 +35,13 @@ float slatCoverage(float x_m, float footprint_m, float period_m, float fill) {
   return coverage(x_m, footprint_m, period_m, 1.0f / period_m, fill * period_m);
 }
 
+float recessLight(const Relief& r) {
+  if (!(r.depth_m > 0.0f)) return 1.0f;
+  const float half_gap = 0.5f * (1.0f - r.fill) * r.period_m;
+  const float slot = half_gap / std::sqrt(half_gap * half_gap + r.depth_m * r.depth_m);
+  return r.holes ? slot * slot : slot;
+}
+
 void applyRelief(const Relief& r, int axis, const float* u, const float* v, const float* const d[3],
                  const float* footprint_m, float* albedo, bool allow_avx2) {
   // The face's surface axes are the other two world axes in cyclic order (renderer.cpp).

@@ -19,7 +19,7 @@ struct Relief {
   float period_m = 0.1f;    // of the slats / holes
   float fill = 0.7f;        // top-layer fraction of a period, per patterned axis
   bool holes = false;       // gaps along both surface axes (a perforated plate); else slats
-  float deep_light = 0.3f;  // light on the recessed layer relative to the top (it is shadowed)
+  float deep_light = 0.3f;  // light on the recessed layer relative to the top (recessLight)
   SurfaceTexture deep;      // texture of the recessed layer
   // The relief covers square regions of this side, each with probability region_prob (pallets and
   // plates lying about, not a whole floor); 0: the whole face.
@@ -27,6 +27,12 @@ struct Relief {
   float region_prob = 1.0f;
   std::uint32_t region_key = 0;
 };
+
+// Light reaching the recessed layer relative to the top layer: the fraction of the upper
+// hemisphere seen from the middle of a gap's floor through its opening (the view factor of a
+// slot, sin of the half-angle (g/2) / sqrt((g/2)^2 + depth^2) for gap width g; for holes, the
+// product over both axes). Narrow, deep gaps are nearly black, as under a pallet's boards.
+float recessLight(const Relief& relief);
 
 // Fraction of the footprint [x - w/2, x + w/2] covered by the top layer of one axis: the box
 // filter of the periodic indicator (slat on [0, fill · period) of every period), in closed form.

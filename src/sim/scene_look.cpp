@@ -194,7 +194,7 @@ RenderScene compileHallScene(const Scene& scene, const HallExtras& extras, const
         std::pow(look.relief_period_max_m / look.relief_period_min_m, hashUnit(h, 16)));
     r.fill = in(24, 0.55, 0.85);
     r.holes = hashUnit(h, 32) < look.relief_holes_prob;
-    r.deep_light = in(40, 0.3, 0.7);
+    r.deep_light = recessLight(r);
     r.deep = makeHallTexture(hashCell(h, 1, 0, 33), look);
     r.region_m = static_cast<float>(look.relief_region_m);
     r.region_prob = static_cast<float>(look.relief_region_prob);

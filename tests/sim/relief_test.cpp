@@ -24,6 +24,32 @@ TEST(Relief, SlatCoverageIsTheBoxFilteredPattern) {
   EXPECT_NEAR(slatCoverage(0.07f, 0.02f, period, fill), 0.5f, 1e-5f);
 }
 
+// The view factor of a gap's opening from the middle of its floor, against its 2D geometry: the
+// opening of width g at height h spans the angles atan2(g/2, h) either side of the normal, and the
+// cosine-weighted fraction of the half circle within them is the sine of that angle.
+TEST(Relief, RecessLightIsTheViewFactorOfTheOpening) {
+  Relief r;
+  r.period_m = 0.1f;
+  r.fill = 0.8f;  // gap 2 cm
+  r.depth_m = 0.05f;
+  const double half_angle = std::atan2(0.01, 0.05);
+  EXPECT_NEAR(recessLight(r), std::sin(half_angle), 1e-6);
+  r.holes = true;  // both axes open the same way
+  EXPECT_NEAR(recessLight(r), std::sin(half_angle) * std::sin(half_angle), 1e-6);
+  r.holes = false;
+  // Deeper is darker, a wider gap lighter; a shallow wide gap is almost fully lit.
+  Relief deeper = r, wider = r, open = r;
+  deeper.depth_m = 0.1f;
+  wider.fill = 0.5f;
+  open.fill = 0.05f;
+  open.depth_m = 0.001f;
+  EXPECT_LT(recessLight(deeper), recessLight(r));
+  EXPECT_GT(recessLight(wider), recessLight(r));
+  EXPECT_GT(recessLight(open), 0.99f);
+  r.depth_m = 0.0f;  // a flat surface is not shadowed
+  EXPECT_EQ(recessLight(r), 1.0f);
+}
+
 // A packet of identical samples in a gap of a floor (normal z) at (u, v) = (x, y) = (0.085, 0.3).
 struct GapSample {
   float u[kTexturePacket], v[kTexturePacket], w[kTexturePacket], d[3][kTexturePacket];

@@ -116,7 +116,7 @@ TEST(AutoExposure, ReachesTheTargetAndLagsAFrame) {
     ae.update(grey);
     grey = 255.0 * dark * ae.product();
   }
-  EXPECT_NEAR(grey, look.target_grey, 0.01 * look.target_grey);
+  EXPECT_NEAR(grey, look.target_grey, look.ae_tolerance * look.target_grey);
   // Exposure first, then gain.
   const ExposureSetting s = ae.setting();
   EXPECT_NEAR(s.product(), ae.product(), 1e-12);
@@ -127,6 +127,23 @@ TEST(AutoExposure, ReachesTheTargetAndLagsAFrame) {
   bright.settle(50.0);
   EXPECT_DOUBLE_EQ(bright.setting().exposure_s, look.min_exposure_s);
   EXPECT_DOUBLE_EQ(bright.setting().gain, 1.0);
+}
+
+TEST(AutoExposure, HoldsWithinItsBandAndStepsOutsideIt) {
+  SensorLook look;
+  AutoExposure ae(look);
+  ae.settle(0.25);
+  const double p0 = ae.product();
+  // The scene drifts darker, by less than the band: nothing changes.
+  const double inside = look.target_grey / (1.0 + 0.8 * look.ae_tolerance);
+  ae.update(inside);
+  EXPECT_EQ(ae.product(), p0);
+  // Outside the band: one frame takes ae_rate of the log error at once (a brightness step).
+  const double outside = look.target_grey / (1.0 + 2.0 * look.ae_tolerance);
+  ae.update(outside);
+  EXPECT_NEAR(std::log(ae.product() / p0), look.ae_rate * std::log(look.target_grey / outside),
+              1e-12);
+  EXPECT_GT(ae.product(), p0 * (1.0 + look.ae_tolerance));
 }
 
 TEST(Exposure, SubframesFollowTheImageMotion) {
