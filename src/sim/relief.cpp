@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim/render_simd.hpp"
+
 namespace dsvio::sim {
 namespace {
 
@@ -29,6 +31,90 @@ inline float coverage(float x, float w, float period, float inv_period, float sl
   return std::min(std::max(c, 0.0f), 1.0f);
 }
 
+// floor() of a vector, lane by lane as fastFloor.
+template <typename VF>
+inline VF floorLanes(const VF& x) {
+  typedef typename simd::Lanes<VF>::VI VI;
+  const VF i = __builtin_convertvector(__builtin_convertvector(x, VI), VF);
+  return x < i ? i - 1.0f : i;
+}
+
+// std::min / std::max lane by lane, with their operand rules.
+template <typename VF>
+inline VF minLanes(const VF& a, const VF& b) {
+  return b < a ? b : a;
+}
+template <typename VF>
+inline VF maxLanes(const VF& a, const VF& b) {
+  return a < b ? b : a;
+}
+
+template <typename VF>
+inline VF coveredLanes(const VF& x, float period, float inv_period, float slat) {
+  const VF n = floorLanes(x * inv_period);
+  return n * slat + minLanes(x - n * period, simd::splat<VF>(slat));
+}
+
+template <typename VF>
+inline VF coverageLanes(VF x, VF w, float period, float inv_period, float slat) {
+  w = maxLanes(w, simd::splat<VF>(1e-6f));
+  x -= floorLanes(x * inv_period) * period;
+  const VF c = (coveredLanes(x + 0.5f * w, period, inv_period, slat) -
+                coveredLanes(x - 0.5f * w, period, inv_period, slat)) /
+               w;
+  return minLanes(maxLanes(c, simd::splat<VF>(0.0f)), simd::splat<VF>(1.0f));
+}
+
+// The per-sample part of applyRelief for lanes [lane0, lane0 + kCount): coverage() and the
+// parallax shift, lane by lane with the scalar code's operations (identical bits).
+template <typename VF>
+__attribute__((always_inline)) inline void reliefKernel(
+    const Relief& r, int axis, const float* u_in, const float* v_in, const float* const d[3],
+    const float* footprint_m, const std::int32_t* inside_in, int lane0, float* du_out,
+    float* dv_out, float* cover_out) {
+  typedef typename simd::Lanes<VF>::VI VI;
+  const int au = (axis + 1) % 3, av = (axis + 2) % 3;
+  const float inv_period = 1.0f / r.period_m, slat = r.fill * r.period_m;
+  const VF u = simd::load<VF>(u_in + lane0), v = simd::load<VF>(v_in + lane0);
+  const VF w = simd::load<VF>(footprint_m + lane0);
+  const VI inside = simd::load<VI>(inside_in + lane0) != 0;
+  const VF dn = maxLanes(simd::abs(simd::load<VF>(d[axis] + lane0)), simd::splat<VF>(kMinCos));
+  const VF du = u + r.depth_m * simd::load<VF>(d[au] + lane0) / dn;
+  const VF dv = v + r.depth_m * simd::load<VF>(d[av] + lane0) / dn;
+  const VF cu = coverageLanes(u, w, r.period_m, inv_period, slat);
+  VF cover = cu;
+  if (r.holes) {
+    cover = 1.0f - (1.0f - cu) * (1.0f - coverageLanes(v, w, r.period_m, inv_period, slat));
+  }
+  simd::store(du_out + lane0, inside ? du : u);
+  simd::store(dv_out + lane0, inside ? dv : v);
+  simd::store(cover_out + lane0, inside ? cover : simd::splat<VF>(1.0f));
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define DSVIO_SIM_AVX2_DISPATCH 1
+__attribute__((target("avx2"))) void reliefPacketAvx2(const Relief& r, int axis, const float* u,
+                                                      const float* v, const float* const d[3],
+                                                      const float* footprint_m,
+                                                      const std::int32_t* inside, float* du,
+                                                      float* dv, float* cover) {
+  reliefKernel<simd::F8>(r, axis, u, v, d, footprint_m, inside, 0, du, dv, cover);
+}
+#endif
+
+void reliefPacket(const Relief& r, int axis, const float* u, const float* v,
+                  const float* const d[3], const float* footprint_m, const std::int32_t* inside,
+                  float* du, float* dv, float* cover, bool allow_avx2) {
+#ifdef DSVIO_SIM_AVX2_DISPATCH
+  if (allow_avx2 && __builtin_cpu_supports("avx2")) {
+    reliefPacketAvx2(r, axis, u, v, d, footprint_m, inside, du, dv, cover);
+    return;
+  }
+#endif
+  reliefKernel<simd::F4>(r, axis, u, v, d, footprint_m, inside, 0, du, dv, cover);
+  reliefKernel<simd::F4>(r, axis, u, v, d, footprint_m, inside, 4, du, dv, cover);
+}
+
 }  // namespace
 
 float slatCoverage(float x_m, float footprint_m, float period_m, float fill) {
@@ -44,18 +130,15 @@ float recessLight(const Relief& r) {
 
 void applyRelief(const Relief& r, int axis, const float* u, const float* v, const float* const d[3],
                  const float* footprint_m, float* albedo, bool allow_avx2) {
-  // The face's surface axes are the other two world axes in cyclic order (renderer.cpp).
-  const int au = (axis + 1) % 3, av = (axis + 2) % 3;
   float du[kTexturePacket], dv[kTexturePacket], deep[kTexturePacket], cover[kTexturePacket];
   // Region of each sample; adjacent samples mostly share one, so its hash is computed once.
-  bool inside[kTexturePacket];
+  std::int32_t inside[kTexturePacket];
   std::int64_t last_ix = 0, last_iy = 0;
   bool last_inside = true, have_last = false;
   const float inv_region = r.region_m > 0.0f ? 1.0f / r.region_m : 0.0f;
-  const float inv_period = 1.0f / r.period_m, slat = r.fill * r.period_m;
   bool any = false;
   for (int i = 0; i < kTexturePacket; ++i) {
-    inside[i] = true;
+    inside[i] = 1;
     if (r.region_m > 0.0f) {
       const auto ix = static_cast<std::int64_t>(fastFloor(u[i] * inv_region));
       const auto iy = static_cast<std::int64_t>(fastFloor(v[i] * inv_region));
@@ -65,26 +148,13 @@ void applyRelief(const Relief& r, int axis, const float* u, const float* v, cons
         last_iy = iy;
         have_last = true;
       }
-      inside[i] = last_inside;
+      inside[i] = last_inside ? 1 : 0;
     }
-    any = any || inside[i];
+    any = any || inside[i] != 0;
   }
   if (!any) return;  // flat here: the top layer only
-  for (int i = 0; i < kTexturePacket; ++i) {
-    if (!inside[i]) {
-      cover[i] = 1.0f;
-      du[i] = u[i];
-      dv[i] = v[i];
-      continue;
-    }
-    const float dn = std::max(std::abs(d[axis][i]), kMinCos);
-    du[i] = u[i] + r.depth_m * d[au][i] / dn;
-    dv[i] = v[i] + r.depth_m * d[av][i] / dn;
-    const float cu = coverage(u[i], footprint_m[i], r.period_m, inv_period, slat);
-    cover[i] = r.holes ? 1.0f - (1.0f - cu) * (1.0f - coverage(v[i], footprint_m[i], r.period_m,
-                                                               inv_period, slat))
-                       : cu;
-  }
+  // The face's surface axes are the other two world axes in cyclic order (renderer.cpp).
+  reliefPacket(r, axis, u, v, d, footprint_m, inside, du, dv, cover, allow_avx2);
   bool all_top = true;
   for (int i = 0; i < kTexturePacket; ++i) all_top = all_top && cover[i] >= 1.0f;
   if (all_top) return;  // on a slat: the recess is hidden

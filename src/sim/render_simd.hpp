@@ -87,6 +87,15 @@ inline bool any(const VI& mask) {
   return acc != 0;
 }
 
+// Square root lane by lane (correctly rounded, as std::sqrt; the compiler may vectorize it).
+template <typename VF>
+inline VF sqrtLanes(const VF& x) {
+  VF r;
+  for (int i = 0; i < static_cast<int>(sizeof(VF) / sizeof(float)); ++i)
+    r[i] = __builtin_sqrtf(x[i]);
+  return r;
+}
+
 // floor() as integers, for |x| < 2^31: truncate, then step down where that rounded up.
 template <typename VF, typename VI = typename Lanes<VF>::VI>
 inline VI floorToInt(const VF& x) {

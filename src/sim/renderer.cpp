@@ -132,24 +132,69 @@ void tracePacket(const RenderScene& s, const Frame& f, const float* bx, const fl
   traceKernel<simd::F4>(s, f, bx + 4, by + 4, bz + 4, cand, n_cand, out, 4);
 }
 
-// The sheen lobe (n·h)^64 at a hit of face f (the realistic look's view-dependent part).
-float sheen(const RenderScene& s, const Frame& fr, const PacketHits& h, int i, std::int32_t f) {
-  const int axis = (f % 6) / 2;
-  const bool max_side = (f % 2) == 1, room = f < 6;
-  const float sign = (max_side != room) ? 1.0f : -1.0f;  // outward box / inward room normal
-  float l[3], hv[3], l2 = 0.0f, h2 = 0.0f;
+// The sheen lobe (n·h)^64 of Lanes<VF>::kCount hits from lane `lane0` (the realistic look's
+// view-dependent part); sign[i] · e_axis[i] is the lane's surface normal. Lane by lane the same
+// IEEE operations in the same order as a scalar loop would run.
+template <typename VF>
+__attribute__((always_inline)) inline void sheenKernel(const RenderScene& s, const Frame& fr,
+                                                       const PacketHits& h, const float* sign,
+                                                       const std::int32_t* axis, int lane0,
+                                                       float* out) {
+  typedef typename simd::Lanes<VF>::VI VI;
+  constexpr int kN = simd::Lanes<VF>::kCount;
+  const VF t = simd::load<VF>(h.t + lane0);
+  VF d[3], l[3];
+  VF l2 = simd::splat<VF>(0.0f);
   for (int a = 0; a < 3; ++a) {
-    l[a] = s.key_light[a] - (fr.o[a] + h.t[i] * h.d[a][i]);
+    d[a] = simd::load<VF>(h.d[a] + lane0);
+    l[a] = s.key_light[a] - (fr.o[a] + t * d[a]);
     l2 += l[a] * l[a];
   }
-  const float inv_l = 1.0f / std::sqrt(std::max(l2, 1e-12f));
+  const VF inv_l = 1.0f / simd::sqrtLanes(simd::max(l2, simd::splat<VF>(1e-12f)));
+  VF hv[3];
+  VF h2 = simd::splat<VF>(0.0f);
   for (int a = 0; a < 3; ++a) {
-    hv[a] = l[a] * inv_l - h.d[a][i];
+    hv[a] = l[a] * inv_l - d[a];
     h2 += hv[a] * hv[a];
   }
-  float c = std::max(0.0f, sign * hv[axis] / std::sqrt(std::max(h2, 1e-12f)));
+  const VI ax = simd::load<VI>(axis + lane0);
+  const VF hn = ax == 0 ? hv[0] : (ax == 1 ? hv[1] : hv[2]);
+  const VF x =
+      simd::load<VF>(sign + lane0) * hn / simd::sqrtLanes(simd::max(h2, simd::splat<VF>(1e-12f)));
+  const VF zero = simd::splat<VF>(0.0f);
+  VF c = zero < x ? x : zero;  // std::max(0, x), NaN to 0 as it does
   for (int k = 0; k < 6; ++k) c *= c;
-  return c;
+  static_assert(kN <= kPacket, "lanes fit the packet");
+  simd::store(out + lane0, c);
+}
+
+#ifdef DSVIO_SIM_AVX2_DISPATCH
+__attribute__((target("avx2"))) void sheenPacketAvx2(const RenderScene& s, const Frame& fr,
+                                                     const PacketHits& h, const float* sign,
+                                                     const std::int32_t* axis, float* out) {
+  sheenKernel<simd::F8>(s, fr, h, sign, axis, 0, out);
+}
+#endif
+
+// The sheen lobe of every hit of the packet (lanes of discs: any value, unused).
+void sheenPacket(const RenderScene& s, const Frame& fr, const PacketHits& h, bool allow_avx2,
+                 float* out) {
+  float sign[kPacket];
+  std::int32_t axis[kPacket];
+  for (int i = 0; i < kPacket; ++i) {
+    const std::int32_t f = std::max(h.face[i], 0);
+    axis[i] = (f % 6) / 2;
+    const bool max_side = (f % 2) == 1, room = f < 6;
+    sign[i] = (max_side != room) ? 1.0f : -1.0f;  // outward box / inward room normal
+  }
+#ifdef DSVIO_SIM_AVX2_DISPATCH
+  if (allow_avx2 && __builtin_cpu_supports("avx2")) {
+    sheenPacketAvx2(s, fr, h, sign, axis, out);
+    return;
+  }
+#endif
+  sheenKernel<simd::F4>(s, fr, h, sign, axis, 0, out);
+  sheenKernel<simd::F4>(s, fr, h, sign, axis, 4, out);
 }
 
 // Radiance of a packet of hits; pixel_angle is the angular size of one sample [rad].
@@ -187,10 +232,17 @@ void shadePacket(const RenderScene& s, const Frame& fr, const PacketHits& h, flo
                         : s.light[static_cast<size_t>(f)] * albedo[i];
   }
   if (s.specular.empty()) return;
+  float spec[kPacket], lobe[kPacket];
+  bool any = false;
   for (int i = 0; i < kPacket; ++i) {
     const std::int32_t f = h.face[i];
-    if (f < 0 || s.specular[static_cast<size_t>(f)] <= 0.0f) continue;
-    radiance[i] += s.specular[static_cast<size_t>(f)] * albedo[i] * sheen(s, fr, h, i, f);
+    spec[i] = f < 0 ? 0.0f : s.specular[static_cast<size_t>(f)];
+    any = any || spec[i] > 0.0f;
+  }
+  if (!any) return;
+  sheenPacket(s, fr, h, allow_avx2, lobe);
+  for (int i = 0; i < kPacket; ++i) {
+    if (spec[i] > 0.0f) radiance[i] += spec[i] * albedo[i] * lobe[i];
   }
 }
 

@@ -59,6 +59,16 @@ __attribute__((always_inline)) inline void albedoKernel(const SurfaceTexture& te
   for (int k = 0; k < kTextureGrids; ++k) {
     // Fade: 0 when a cell is under 3 footprints wide, 1 from 6 footprints on.
     fade[k] = simd::min(simd::max((kCell_m[k] * inv_w_m - 3.0f) * (1.0f / 3.0f), zero), one);
+    if (k > 0 && !simd::any(fade[k] > zero)) {
+      // Too fine for every footprint: painting it gives mean + 0 · (sharp - mean) = mean exactly
+      // (sharp is finite), so its hashes are not needed, nor those of the finer grids.
+      for (int j = k; j < kTextureGrids; ++j) {
+        fade[j] = zero;
+        cover[j] = zero;
+        grey[j] = zero;
+      }
+      break;
+    }
     const VF gx = tex.gx_u[k] * u + tex.gx_v[k] * v + tex.gx_0[k];
     const VF gy = tex.gy_u[k] * u + tex.gy_v[k] * v + tex.gy_0[k];
     const VI ix = simd::floorToInt(gx), iy = simd::floorToInt(gy);
