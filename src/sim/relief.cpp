@@ -133,24 +133,32 @@ void applyRelief(const Relief& r, int axis, const float* u, const float* v, cons
   float du[kTexturePacket], dv[kTexturePacket], deep[kTexturePacket], cover[kTexturePacket];
   // Region of each sample; adjacent samples mostly share one, so its hash is computed once.
   std::int32_t inside[kTexturePacket];
-  std::int64_t last_ix = 0, last_iy = 0;
-  bool last_inside = true, have_last = false;
-  const float inv_region = r.region_m > 0.0f ? 1.0f / r.region_m : 0.0f;
   bool any = false;
-  for (int i = 0; i < kTexturePacket; ++i) {
-    inside[i] = 1;
-    if (r.region_m > 0.0f) {
-      const auto ix = static_cast<std::int64_t>(fastFloor(u[i] * inv_region));
-      const auto iy = static_cast<std::int64_t>(fastFloor(v[i] * inv_region));
-      if (!have_last || ix != last_ix || iy != last_iy) {
-        last_inside = hashUnit(hashCell(r.region_key, ix, iy, 0x5E1F), 0) < r.region_prob;
-        last_ix = ix;
-        last_iy = iy;
+  if (r.region_m > 0.0f) {
+    const float inv_region = 1.0f / r.region_m;
+    std::int32_t ix[kTexturePacket], iy[kTexturePacket];
+    for (int k = 0; k < kTexturePacket; k += 4) {  // floor as fastFloor, 4 lanes at a time
+      typedef simd::Lanes<simd::F4>::VI VI;
+      const simd::F4 fu = floorLanes(simd::load<simd::F4>(u + k) * inv_region);
+      const simd::F4 fv = floorLanes(simd::load<simd::F4>(v + k) * inv_region);
+      simd::store(ix + k, __builtin_convertvector(fu, VI));
+      simd::store(iy + k, __builtin_convertvector(fv, VI));
+    }
+    std::int32_t last_ix = 0, last_iy = 0;
+    bool last_inside = true, have_last = false;
+    for (int i = 0; i < kTexturePacket; ++i) {
+      if (!have_last || ix[i] != last_ix || iy[i] != last_iy) {
+        last_inside = hashUnit(hashCell(r.region_key, ix[i], iy[i], 0x5E1F), 0) < r.region_prob;
+        last_ix = ix[i];
+        last_iy = iy[i];
         have_last = true;
       }
       inside[i] = last_inside ? 1 : 0;
+      any = any || last_inside;
     }
-    any = any || inside[i] != 0;
+  } else {
+    for (int i = 0; i < kTexturePacket; ++i) inside[i] = 1;
+    any = true;
   }
   if (!any) return;  // flat here: the top layer only
   // The face's surface axes are the other two world axes in cyclic order (renderer.cpp).
