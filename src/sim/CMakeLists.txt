@@ -33,5 +33,7 @@ dsvio_layer(sim
 # The renderer's 8-lane vectors are internal (-Wpsabi notes do not apply); no FMA contraction, so
 # the AVX2 and portable code paths give identical bits.
 target_compile_options(dsvio_sim PRIVATE -Wno-psabi -ffp-contract=off)
-# sqrt without errno in the renderer, so its lane-wise square roots vectorize (same IEEE results).
-set_source_files_properties(renderer.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# sqrt without errno in the renderer and the sensor model, so square roots inline and vectorize
+# (same IEEE results).
+set_source_files_properties(renderer.cpp sensor_model.cpp PROPERTIES COMPILE_OPTIONS
+                            -fno-math-errno)

@@ -58,14 +58,24 @@ void SensorModel::defocus(std::vector<float>* image) const {
   for (int y = 0; y < h; ++y) {
     const float* row = in + static_cast<size_t>(y) * w;
     float* out = tmp.data() + static_cast<size_t>(y) * w;
-    for (int x = 0; x < w; ++x) {
+    auto clamped = [&](int x) {
       float acc = kernel_[0] * row[x];
       for (int k = 1; k <= r; ++k) {
         acc += kernel_[static_cast<size_t>(k)] *
                (row[std::max(x - k, 0)] + row[std::min(x + k, w - 1)]);
       }
       out[x] = acc;
+    };
+    // The interior needs no clamping (same operations, in a loop the compiler can vectorize).
+    const int x0 = std::min(r, w), x1 = std::max(x0, w - r);
+    for (int x = 0; x < x0; ++x) clamped(x);
+    for (int x = x0; x < x1; ++x) {
+      float acc = kernel_[0] * row[x];
+      for (int k = 1; k <= r; ++k)
+        acc += kernel_[static_cast<size_t>(k)] * (row[x - k] + row[x + k]);
+      out[x] = acc;
     }
+    for (int x = x1; x < w; ++x) clamped(x);
   }
   float* dst = image->data();
   for (int y = 0; y < h; ++y) {
