@@ -21,11 +21,18 @@ target_link_libraries(dsvio_test_common INTERFACE GTest::gtest GTest::gtest_main
 set(DSVIO_TEST_CXX_FLAGS "" CACHE STRING "Extra compile flags for the test sources only")
 separate_arguments(DSVIO_TEST_CXX_FLAG_LIST UNIX_COMMAND "${DSVIO_TEST_CXX_FLAGS}")
 
+# The test binaries' sources compile in batches, each batch as one unit (CMake's unity build): they
+# share heavy headers (GoogleTest, Eigen, OpenCV) that are then parsed once per batch instead of once
+# per file, which takes minutes off CI's two builds. File-local names must therefore not clash
+# between the test files of one binary. OFF compiles file by file.
+option(DSVIO_TEST_UNITY_BUILD "Compile each test binary's sources in unity batches" ON)
+
 function(dsvio_test name)
   cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE dsvio_test_common dsvio_warnings ${T_DEPS})
   target_compile_options(${name} PRIVATE ${DSVIO_TEST_CXX_FLAG_LIST})
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ${DSVIO_TEST_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 6)
   # Paths are compiled in (gtest_discover_tests cannot pass a list of environment variables); the
   # environment variables of the same names override them.
   target_compile_definitions(${name} PRIVATE

@@ -17,10 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool has(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
 TEST(EstimatorFlagsCli, BadValuesAreUsageErrors) {
   for (const char* args : {"run --dataset x --attitude dual", "run --dataset x --clone-policy lru",
                            "run --dataset x --mode ekf", "run --dataset x --init moving",
@@ -29,7 +25,7 @@ TEST(EstimatorFlagsCli, BadValuesAreUsageErrors) {
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
   }
   const CliResult r = runDsvio("run --dataset x --attitude dual", "flags_bad_msg");
-  EXPECT_TRUE(has(r.err, "unknown attitude coupling 'dual' (off, cascade, joint)")) << r.err;
+  EXPECT_TRUE(contains(r.err, "unknown attitude coupling 'dual' (off, cascade, joint)")) << r.err;
 }
 
 // --print-config shows what a run would use: presets, then explicit flags over them.
@@ -40,23 +36,23 @@ TEST(EstimatorFlagsCli, ModePresetsAndExplicitFlagsInThePrintedConfig) {
     return r.out;
   };
   const std::string defaults = config("");
-  EXPECT_TRUE(has(defaults, "clone_policy: smsckf")) << defaults;
-  EXPECT_TRUE(has(defaults, "attitude:\n  mode: off")) << defaults;
+  EXPECT_TRUE(contains(defaults, "clone_policy: smsckf")) << defaults;
+  EXPECT_TRUE(contains(defaults, "attitude:\n  mode: off")) << defaults;
   EXPECT_EQ(config("--mode smsckf"), defaults);
   const std::string dsvio = config("--mode dsvio");
   // The preset the ablation chose (README "Ablation"): keyframe clone removal, no attitude
   // coupling.
-  EXPECT_TRUE(has(dsvio, "clone_policy: keyframe")) << dsvio;
-  EXPECT_TRUE(has(dsvio, "attitude:\n  mode: off")) << dsvio;
-  EXPECT_TRUE(has(dsvio, "noise_from_data: true")) << dsvio;  // issue 13
-  EXPECT_TRUE(has(defaults, "noise_from_data: false")) << defaults;
-  EXPECT_TRUE(has(config("--mode dsvio --imu-noise datasheet"), "noise_from_data: false"));
-  EXPECT_TRUE(has(config("--imu-noise measured"), "noise_from_data: true"));
-  EXPECT_TRUE(has(config("--mode dsvio --attitude joint"), "attitude:\n  mode: joint"));
+  EXPECT_TRUE(contains(dsvio, "clone_policy: keyframe")) << dsvio;
+  EXPECT_TRUE(contains(dsvio, "attitude:\n  mode: off")) << dsvio;
+  EXPECT_TRUE(contains(dsvio, "noise_from_data: true")) << dsvio;  // issue 13
+  EXPECT_TRUE(contains(defaults, "noise_from_data: false")) << defaults;
+  EXPECT_TRUE(contains(config("--mode dsvio --imu-noise datasheet"), "noise_from_data: false"));
+  EXPECT_TRUE(contains(config("--imu-noise measured"), "noise_from_data: true"));
+  EXPECT_TRUE(contains(config("--mode dsvio --attitude joint"), "attitude:\n  mode: joint"));
   const std::string mixed = config("--mode dsvio --attitude cascade --clone-policy smsckf");
-  EXPECT_TRUE(has(mixed, "clone_policy: smsckf")) << mixed;
-  EXPECT_TRUE(has(mixed, "attitude:\n  mode: cascade")) << mixed;
-  EXPECT_TRUE(has(config("--clone-policy keyframe"), "clone_policy: keyframe"));
+  EXPECT_TRUE(contains(mixed, "clone_policy: smsckf")) << mixed;
+  EXPECT_TRUE(contains(mixed, "attitude:\n  mode: cascade")) << mixed;
+  EXPECT_TRUE(contains(config("--clone-policy keyframe"), "clone_policy: keyframe"));
 }
 
 // --mode paper: the paper's literal design (apps/run_modes.hpp kPaperPreset), explicit flags over
@@ -74,18 +70,18 @@ TEST(EstimatorFlagsCli, PaperModeIsThePapersDesign) {
         "  motion_sigma_mps2: 0.0\n", "  every_n_samples: 1\n", "  cascade_consistent: false",
         "  min_track_length: 3\n", "    min_parallax_px: 10.0", "    compensate_rotation: false",
         "    min_tracked_features: 20\n"}) {
-    EXPECT_TRUE(has(paper, part)) << part << "\n" << paper;
+    EXPECT_TRUE(contains(paper, part)) << part << "\n" << paper;
   }
   // What we changed is what the defaults hold (README "Estimator modes").
-  EXPECT_TRUE(has(defaults, "  window_s: 0.05  # accelerometer")) << defaults;
-  EXPECT_TRUE(has(defaults, "  cascade_consistent: true")) << defaults;
+  EXPECT_TRUE(contains(defaults, "  window_s: 0.05  # accelerometer")) << defaults;
+  EXPECT_TRUE(contains(defaults, "  cascade_consistent: true")) << defaults;
   const std::string mixed = config("--mode paper --attitude joint --clone-policy smsckf");
-  EXPECT_TRUE(has(mixed, "attitude:\n  mode: joint")) << mixed;
-  EXPECT_TRUE(has(mixed, "clone_policy: smsckf")) << mixed;
-  EXPECT_TRUE(has(mixed, "  window_s: 0.0  # accelerometer")) << mixed;
+  EXPECT_TRUE(contains(mixed, "attitude:\n  mode: joint")) << mixed;
+  EXPECT_TRUE(contains(mixed, "clone_policy: smsckf")) << mixed;
+  EXPECT_TRUE(contains(mixed, "  window_s: 0.0  # accelerometer")) << mixed;
   const CliResult bad = runDsvio("run --dataset x --mode papers", "flags_paper_bad");
   EXPECT_EQ(bad.exit_code, 2) << bad.err;
-  EXPECT_TRUE(has(bad.err, "(smsckf, dsvio, paper)")) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "(smsckf, dsvio, paper)")) << bad.err;
 }
 
 TEST(AblationCli, TinySuiteGivesTableAndJson) {
@@ -103,11 +99,11 @@ TEST(AblationCli, TinySuiteGivesTableAndJson) {
   for (const char* row :
        {"| smsckf |", "| dsvio off/smsckf |", "| dsvio off/keyframe |", "| dsvio cascade/smsckf |",
         "| dsvio cascade/keyframe |", "| dsvio joint/smsckf |", "| dsvio joint/keyframe |"}) {
-    EXPECT_TRUE(has(r.out, row)) << row << "\n" << r.out;
+    EXPECT_TRUE(contains(r.out, row)) << row << "\n" << r.out;
   }
-  EXPECT_TRUE(has(r.out, "| configuration | v1_s0 |")) << r.out;
-  EXPECT_TRUE(has(r.err, "dsvio ablation [1/1] v1_s0: 100/100 frames (100%)")) << r.err;
-  EXPECT_TRUE(has(r.err, "rendering")) << r.err;
+  EXPECT_TRUE(contains(r.out, "| configuration | v1_s0 |")) << r.out;
+  EXPECT_TRUE(contains(r.err, "dsvio ablation [1/1] v1_s0: 100/100 frames (100%)")) << r.err;
+  EXPECT_TRUE(contains(r.err, "rendering")) << r.err;
 
   const nlohmann::json j = nlohmann::json::parse(slurp(dir / "a.json"));
   ASSERT_EQ(j.at("configurations").size(), 7u);
@@ -136,7 +132,7 @@ TEST(AblationCli, TinySuiteGivesTableAndJson) {
   // The rendered sequence is reused.
   const CliResult again = runDsvio(args, "ablation2");
   ASSERT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_FALSE(has(again.err, "rendering")) << again.err;
+  EXPECT_FALSE(contains(again.err, "rendering")) << again.err;
   EXPECT_EQ(again.out.substr(0, again.out.find("| smsckf |")),
             r.out.substr(0, r.out.find("| smsckf |")));
   // Deterministic: the same suite gives the same ATE for every configuration.

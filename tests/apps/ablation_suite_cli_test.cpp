@@ -19,10 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool has(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
 TEST(AblationSuiteCli, ReplayDirAndEstimatesGiveThePaperTable) {
   const fs::path dir = scratchDir("ablation_suite_cli");
   const fs::path set = makeStraightLineSensorSet(dir / "sets", "line", 1.0, 0.25);
@@ -38,11 +34,11 @@ TEST(AblationSuiteCli, ReplayDirAndEstimatesGiveThePaperTable) {
                            (dir / "a.json").string() + "'";
   const CliResult r = runDsvio(args, "ablation_suite");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(has(r.out, "ATE RMSE se3 [m] per sequence and system:\n\n| sequence | ov |\n"))
+  EXPECT_TRUE(contains(r.out, "ATE RMSE se3 [m] per sequence and system:\n\n| sequence | ov |\n"))
       << r.out;
-  EXPECT_TRUE(has(r.out, "| line | 0.0200 |")) << r.out;
-  EXPECT_FALSE(has(r.out, "| configuration |")) << r.out;  // no configuration ran
-  EXPECT_TRUE(has(r.err, "rendering")) << r.err;
+  EXPECT_TRUE(contains(r.out, "| line | 0.0200 |")) << r.out;
+  EXPECT_FALSE(contains(r.out, "| configuration |")) << r.out;  // no configuration ran
+  EXPECT_TRUE(contains(r.err, "rendering")) << r.err;
 
   const nlohmann::json j = nlohmann::json::parse(slurp(dir / "a.json"));
   ASSERT_EQ(j.at("sequences").size(), 1u);  // no default trajectories or real clip
@@ -65,7 +61,7 @@ TEST(AblationSuiteCli, ReplayColumnIsWhatDsvioRunGives) {
                "ablation_suite_run");
   ASSERT_EQ(suite.exit_code, 0) << suite.err;
   // No simulated sequence: no summary over them.
-  EXPECT_TRUE(has(suite.out, "| configuration | line |\n|---|---|\n| dsvio off/keyframe | "))
+  EXPECT_TRUE(contains(suite.out, "| configuration | line |\n|---|---|\n| dsvio off/keyframe | "))
       << suite.out;
   const fs::path replay = dir / "work" / "line_replay_seed1";
   const CliResult run =
@@ -95,15 +91,15 @@ TEST(AblationSuiteCli, BadSuiteInputIsAOneLineError) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     return r.err;
   };
-  EXPECT_TRUE(has(error("--estimates ov"), "--estimates: 'ov' is not NAME=DIR"));
-  EXPECT_TRUE(has(error("--configs vins"), "unknown configuration 'vins' (known: smsckf, "));
-  EXPECT_TRUE(has(error("--configs none"), "--configs none and no --estimates"));
-  EXPECT_TRUE(has(error("--estimates 'ov=" + (dir / "nope").string() + "'"),
-                  (dir / "nope").string() + ": --estimates ov: not a folder"));
+  EXPECT_TRUE(contains(error("--estimates ov"), "--estimates: 'ov' is not NAME=DIR"));
+  EXPECT_TRUE(contains(error("--configs vins"), "unknown configuration 'vins' (known: smsckf, "));
+  EXPECT_TRUE(contains(error("--configs none"), "--configs none and no --estimates"));
+  EXPECT_TRUE(contains(error("--estimates 'ov=" + (dir / "nope").string() + "'"),
+                       (dir / "nope").string() + ": --estimates ov: not a folder"));
   const CliResult missing =
       runDsvio("ablation --replay-dir '" + (dir / "none").string() + "'", "ablation_suite_bad");
   EXPECT_EQ(missing.exit_code, 1);
-  EXPECT_TRUE(has(missing.err, (dir / "none").string() + ": not a folder")) << missing.err;
+  EXPECT_TRUE(contains(missing.err, (dir / "none").string() + ": not a folder")) << missing.err;
   EXPECT_FALSE(fs::exists(dir / "work"));  // nothing written before the input is known good
   EXPECT_EQ(runDsvio(base + "--replay-init moving", "ablation_suite_bad").exit_code, 2);
 }

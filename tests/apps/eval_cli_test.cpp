@@ -71,15 +71,6 @@ nlohmann::json readJson(const fs::path& path) { return nlohmann::json::parse(slu
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
-// One line on stderr: "dsvio: error: ..." naming `what`.
-void expectOneLineError(const CliResult& r, const std::string& what) {
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_EQ(r.err.rfind("dsvio: error: ", 0), 0u) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
-}
-
 TEST(EvalCli, TrajectoryAgainstItselfIsZero) {
   const fs::path dir = scratchDir("eval_cli_self");
   writeTum(dir / "traj.txt", linearMotion, 400, 50'000'000, 0);

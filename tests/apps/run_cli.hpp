@@ -1,8 +1,10 @@
 // Runs the dsvio binary with arguments and captures exit code, stdout and stderr (for CLI tests).
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -39,6 +41,20 @@ inline CliResult runDsvio(const std::string& args, const std::string& scratch_na
   r.out = slurp(out);
   r.err = slurp(err);
   return r;
+}
+
+inline bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// A usage or input error as every subcommand reports it: exit 1, one line on stderr
+// ("dsvio: error: ..." naming `part`), nothing on stdout.
+inline void expectOneLineError(const CliResult& r, const std::string& part) {
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("dsvio: error: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
 }  // namespace dsvio::test

@@ -24,21 +24,13 @@ size_t lines(const std::string& s) {
   return static_cast<size_t>(std::count(s.begin(), s.end(), '\n'));
 }
 
-void expectOneLineError(const CliResult& r, const std::string& part) {
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_EQ(lines(r.err), 1u) << r.err;
-  EXPECT_EQ(r.err.rfind("dsvio: error: ", 0), 0u) << r.err;
-  EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
-}
-
 // A 3 s simulated sequence at half resolution (60 frames), made once per test that needs it.
 fs::path simulatedSequence(const std::string& name, const std::string& extra_flags = "") {
   const fs::path seq = scratchDir(name) / "seq";
-  const CliResult r = runDsvio("sim --output '" + seq.string() +
-                                   "' --profile mav --duration 3 --seed 2 --resolution-scale 0.5" +
-                                   extra_flags,
-                               name + "_sim");
+  const CliResult r =
+      runDsvio("sim --output '" + seq.string() +
+                   "' --profile mav --duration 3 --seed 2 --resolution-scale 0.5" + extra_flags,
+               name + "_sim");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return seq;
 }

@@ -16,18 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-size_t lineCount(const std::string& s) {
-  return static_cast<size_t>(std::count(s.begin(), s.end(), '\n'));
-}
-
-void expectOneLineError(const CliResult& r, const std::string& part) {
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_EQ(lineCount(r.err), 1u) << r.err;
-  EXPECT_EQ(r.err.rfind("dsvio: error: ", 0), 0u) << r.err;
-  EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
-}
-
 void expectNoOutput(const fs::path& out) {
   EXPECT_FALSE(fs::exists(out)) << out;
   EXPECT_FALSE(fs::exists(out.string() + ".partial")) << out;

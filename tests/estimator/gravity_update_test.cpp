@@ -19,7 +19,7 @@
 namespace dsvio::estimator {
 namespace {
 
-constexpr double kG = 9.81;
+constexpr double kG_mps2 = 9.81;
 
 ImuState someState() {
   ImuState x;
@@ -33,31 +33,32 @@ ImuState someState() {
 
 TEST(JointGravityUpdate, JacobianMatchesFiniteDifferences) {
   const ImuState x = someState();
-  const Eigen::Vector3d a_m = jplToRot(x.q_GtoI).col(2) * kG + Eigen::Vector3d(0.1, 0.05, -0.02);
-  const auto m = jointGravityMeasurement(x, a_m, kG, 1e-4, GravityUpdateConfig{});
+  const Eigen::Vector3d a_m =
+      jplToRot(x.q_GtoI).col(2) * kG_mps2 + Eigen::Vector3d(0.1, 0.05, -0.02);
+  const auto m = jointGravityMeasurement(x, a_m, kG_mps2, 1e-4, GravityUpdateConfig{});
   ASSERT_TRUE(m.has_value());
   ASSERT_EQ(m->blocks.size(), 1u);
   EXPECT_TRUE(m->blocks[0] == StateBlock::imu());
   // r(x̂ ⊞ δx) ≈ r(x̂) - H δx, i.e. H = ∂ẑ/∂δx.
   const std::function<Eigen::Vector3d(const Vec15&)> zhat = [&](const Vec15& d) {
     const ImuState y = test::boxplus(x, d);
-    return Eigen::Vector3d(a_m - jointGravityMeasurement(y, a_m, kG, 1e-4, {})->r);
+    return Eigen::Vector3d(a_m - jointGravityMeasurement(y, a_m, kG_mps2, 1e-4, {})->r);
   };
   const Eigen::Matrix<double, 3, 15> Hn = dsvio::test::numericJacobian<3, 15>(zhat, Vec15::Zero());
   EXPECT_MATRIX_NEAR(m->H, Hn, 1e-7);
-  EXPECT_MATRIX_NEAR(m->r, a_m - jplToRot(x.q_GtoI).col(2) * kG - x.b_a, 1e-12);
+  EXPECT_MATRIX_NEAR(m->r, a_m - jplToRot(x.q_GtoI).col(2) * kG_mps2 - x.b_a, 1e-12);
 }
 
 TEST(JointGravityUpdate, KeepsYawAndTranslationUnobservable) {
   const ImuState x = someState();
-  const Eigen::Vector3d g_G(0, 0, -kG);
+  const Eigen::Vector3d g_G(0, 0, -kG_mps2);
   // The IMU nullspace (README): translation [0; 0; 0; 0; I], yaw [R g; 0; -[v]× g; 0; -[p]× g].
   Eigen::Matrix<double, 15, 4> N = Eigen::Matrix<double, 15, 4>::Zero();
   N.block<3, 3>(kOffP, 0).setIdentity();
   N.block<3, 1>(kOffTheta, 3) = jplToRot(x.q_GtoI) * g_G;
   N.block<3, 1>(kOffV, 3) = -skew(x.v_IinG) * g_G;
   N.block<3, 1>(kOffP, 3) = -skew(x.p_IinG) * g_G;
-  const auto m = jointGravityMeasurement(x, jplToRot(x.q_GtoI).col(2) * kG, kG, 1e-4, {});
+  const auto m = jointGravityMeasurement(x, jplToRot(x.q_GtoI).col(2) * kG_mps2, kG_mps2, 1e-4, {});
   ASSERT_TRUE(m.has_value());
   EXPECT_MATRIX_NEAR(m->H * N, Eigen::MatrixXd::Zero(3, 4), 1e-12);
 }
@@ -65,14 +66,14 @@ TEST(JointGravityUpdate, KeepsYawAndTranslationUnobservable) {
 TEST(JointGravityUpdate, GateAndNoiseInflation) {
   const GravityUpdateConfig cfg;  // gate 0.5, motion σ 0.1, inflation 1
   const double s2 = 1e-3;
-  EXPECT_FALSE(gravityMeasurementVariance(Eigen::Vector3d(0, 0, kG + 0.6), kG, s2, cfg));
-  EXPECT_FALSE(gravityMeasurementVariance(Eigen::Vector3d(0, 0, kG - 0.6), kG, s2, cfg));
-  EXPECT_FALSE(gravityMeasurementVariance(Eigen::Vector3d(0, 0, NAN), kG, s2, cfg));
-  EXPECT_NEAR(*gravityMeasurementVariance(Eigen::Vector3d(0, 0, kG), kG, s2, cfg), s2 + 0.01,
-              1e-12);
+  EXPECT_FALSE(gravityMeasurementVariance(Eigen::Vector3d(0, 0, kG_mps2 + 0.6), kG_mps2, s2, cfg));
+  EXPECT_FALSE(gravityMeasurementVariance(Eigen::Vector3d(0, 0, kG_mps2 - 0.6), kG_mps2, s2, cfg));
+  EXPECT_FALSE(gravityMeasurementVariance(Eigen::Vector3d(0, 0, NAN), kG_mps2, s2, cfg));
+  EXPECT_NEAR(*gravityMeasurementVariance(Eigen::Vector3d(0, 0, kG_mps2), kG_mps2, s2, cfg),
+              s2 + 0.01, 1e-12);
   // A horizontal acceleration a_h: ‖a_m‖² - g² = a_h², the added variance.
   const double a_h = 2.0;
-  EXPECT_NEAR(*gravityMeasurementVariance(Eigen::Vector3d(a_h, 0, kG), kG, s2, cfg),
+  EXPECT_NEAR(*gravityMeasurementVariance(Eigen::Vector3d(a_h, 0, kG_mps2), kG_mps2, s2, cfg),
               s2 + 0.01 + a_h * a_h, 1e-9);
   GravityUpdateConfig bad;
   bad.every_n_samples = 0;
@@ -83,7 +84,7 @@ TEST(JointGravityUpdate, RefusesAStateAtAnotherTime) {
   MsckfEstimator est(MsckfConfig{});
   ImuSample s;
   s.t_ns = 10;
-  s.a_mps2 = Eigen::Vector3d(0, 0, kG);
+  s.a_mps2 = Eigen::Vector3d(0, 0, kG_mps2);
   EXPECT_FALSE(applyJointGravityUpdate(est, s, 1e-4, {}).isOk());  // not initialized
   ASSERT_TRUE(est.initialize(0, jplIdentity(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
                              Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),

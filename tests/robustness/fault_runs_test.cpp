@@ -240,13 +240,6 @@ TEST(RobustnessRun, TruncatedImageCsv) {
   EXPECT_EQ(frames(fr.run), 240);
 }
 
-void expectOneLineError(const CliResult& r, const std::string& part) {
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_EQ(r.err.rfind("dsvio: error: ", 0), 0u) << r.err;
-  EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
-}
-
 // A hard-linked copy of the small sequence whose file `rel` is replaced by `text`.
 fs::path copyWithFile(const std::string& name, const std::string& rel, const std::string& text) {
   std::string failure;

@@ -11,16 +11,12 @@
 #include "common/numeric_jacobian.hpp"
 #include "common/test_data.hpp"
 #include "io/trajectory_io.hpp"
+#include "sim/fit_or_die.hpp"
 #include "sim/profiles.hpp"
 
 namespace dsvio::sim {
 namespace {
-
-Trajectory fitOrDie(const std::vector<StampedPose>& poses, double knot_s = 0.1) {
-  Expected<Trajectory> traj = Trajectory::fit(poses, knot_s);
-  EXPECT_TRUE(traj.isOk()) << (traj.isOk() ? "" : traj.message());
-  return std::move(traj).value();
-}
+using dsvio::test::fitOrDie;
 
 Trajectory profileTrajectory(const std::string& name, double duration_s, std::uint64_t seed = 1) {
   const Expected<std::vector<StampedPose>> poses = makeProfile(name, duration_s, seed);

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "common/file_tree.hpp"
 #include "common/test_data.hpp"
 #include "io/trajectory_io.hpp"
 #include "sim/replay.hpp"
@@ -23,6 +24,7 @@
 namespace dsvio::sim {
 namespace {
 namespace fs = std::filesystem;
+using dsvio::test::readTree;
 
 std::string readFile(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -62,14 +64,6 @@ std::string expectedRows(const std::string& text, long long lo, long long hi) {
     }
   }
   return out;
-}
-
-std::map<std::string, std::string> readTree(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(root)) {
-    if (e.is_regular_file()) files[fs::relative(e.path(), root).string()] = readFile(e.path());
-  }
-  return files;
 }
 
 // A small "real" recording: simulated, images removed, tables roughened.

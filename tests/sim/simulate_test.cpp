@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "common/file_tree.hpp"
 #include "common/test_data.hpp"
 #include "io/euroc_dataset.hpp"
 #include "sim/simulate.hpp"
@@ -18,6 +19,7 @@
 namespace dsvio::sim {
 namespace {
 namespace fs = std::filesystem;
+using dsvio::test::readTree;
 
 SimConfig shortConfig(std::uint64_t seed) {
   SimConfig c;
@@ -26,18 +28,6 @@ SimConfig shortConfig(std::uint64_t seed) {
   c.seed = seed;
   c.rig = scaledRig(eurocDefaultRig(), 0.5);  // 376×240 keeps the test fast
   return c;
-}
-
-std::map<std::string, std::string> readTree(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(root)) {
-    if (!e.is_regular_file()) continue;
-    std::ifstream f(e.path(), std::ios::binary);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    files[fs::relative(e.path(), root).string()] = ss.str();
-  }
-  return files;
 }
 
 void expectNoOutput(const fs::path& out) {

@@ -14,10 +14,12 @@
 #include "common/test_data.hpp"
 #include "core/rotation.hpp"
 #include "io/trajectory_io.hpp"
+#include "sim/fit_or_die.hpp"
 #include "sim/trajectory_fit.hpp"
 
 namespace dsvio::sim {
 namespace {
+using dsvio::test::fitOrDie;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr TimeNs kT0 = 1'403'636'580'838'555'392;  // an epoch-ns start, as in EuRoC
@@ -54,12 +56,6 @@ Eigen::Matrix3d rotOf(const KinematicState& s) { return s.pose.q_ItoG.toRotation
 
 double angleDeg(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
   return logSO3(A.transpose() * B).norm() * 180.0 / kPi;
-}
-
-Trajectory fitOrDie(const std::vector<StampedPose>& poses, double knot_s = 0.1) {
-  Expected<Trajectory> traj = Trajectory::fit(poses, knot_s);
-  EXPECT_TRUE(traj.isOk()) << (traj.isOk() ? "" : traj.message());
-  return std::move(traj).value();
 }
 
 TEST(Trajectory, FitsSmoothMotionClosely) {
