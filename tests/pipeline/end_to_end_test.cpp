@@ -34,6 +34,8 @@ TEST(PipelineEndToEnd, RenderedSequenceWithGroundTruthInitIsAccurateAndDetermini
   sim::SimConfig sim;
   sim.duration_s = 20.0;
   sim.seed = 3;
+  // Half resolution: a quarter of the rendering (the CLI tests run full-resolution sequences).
+  sim.resolution_scale = 0.5;
   if (const auto shared = dsvio::test::sharedDataDir()) {
     sim.trajectory_file = *shared / "trajectories" / "euroc_MH_01_easy.txt";
   } else {
