@@ -21,6 +21,7 @@ estimator:
   min_track_length: 3
   max_track_length: 20  # live tracks this long are used; 0: off
   max_update_rows: 500  # row budget of a frame's update; due tracks beyond it wait; 0: none
+  slam_features: 0  # long-lived tracks kept as landmarks in the state, at most; 0: none (pure MSCKF)
   observability_constraint: true  # OC-EKF
   chi2_gating: true
   chi2_probability: 0.95

@@ -34,6 +34,7 @@ Status MsckfConfig::validate() const {
   if (max_track_length != 0 && max_track_length < min_track_length) {
     return makeError(where, "max_track_length must be 0 (off) or >= min_track_length");
   }
+  if (slam_features < 0) return makeError(where, "slam_features must be >= 0 (0: none)");
   if (max_update_rows < 0) return makeError(where, "max_update_rows must be >= 0 (0: no budget)");
   if (!(chi2_probability > 0 && chi2_probability < 1)) {
     return makeError(where, "chi2_probability must be in (0, 1)");

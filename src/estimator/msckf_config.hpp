@@ -32,6 +32,9 @@ struct MsckfConfig {
   // Row budget of one frame's update: live tracks at max_track_length beyond it wait for the next
   // frame (update_budget.hpp); 0: no budget. A mean frame stacks ~300 rows, the spikes ~1000.
   int max_update_rows = 500;
+  // SLAM landmarks in the state beside the MSCKF features, at most this many (slam_landmarks.hpp);
+  // 0: a pure MSCKF.
+  int slam_features = 0;
   bool observability_constraint = true;  // OC-EKF on Φ and the measurement Jacobians
   bool chi2_gating = true;
   double chi2_probability = 0.95;

@@ -36,6 +36,7 @@ MsckfEstimator::MsckfEstimator(const MsckfConfig& config)
       propagator_(config.imu_noise, config.gravity_mps2),
       noise_meter_(config.noise_from_data),
       policy_(makeClonePolicy(config.clone_policy, config.smsckf, config.keyframe)),
+      slam_(config.slam_features),
       chi2_(config.chi2_probability) {}
 
 Status MsckfEstimator::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eigen::Vector3d& b_g,
@@ -52,6 +53,7 @@ Status MsckfEstimator::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eige
   DSVIO_RETURN_IF_ERROR(state_.initialize(x, P0));
   DSVIO_RETURN_IF_ERROR(initializeCalibration());
   features_.clear();
+  slam_.clear();
   have_last_sample_ = false;
   policy_ = makeClonePolicy(config_.clone_policy, config_.smsckf, config_.keyframe);
   stats_.frames_without_update = 0;
@@ -61,6 +63,7 @@ Status MsckfEstimator::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eige
 void MsckfEstimator::reset() {
   state_ = MsckfState();
   features_.clear();
+  slam_.clear();
   have_last_sample_ = false;
 }
 
@@ -178,6 +181,7 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
   ++stats_.frames;
   const CloneWindowView view{state_.clones(), features_, added.tracking_rate, config_.max_clones};
   policy_->onFrameAdded(view);
+  if (slam_.enabled()) slam_.takeObservations(state_, clone_id, &features_);
 
   std::vector<ProjectedFeature> accepted;
   const std::uint64_t gated_before = stats_.features_rejected_gating;
@@ -194,6 +198,7 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
   for (const BudgetSplit* split : {&ended, &live}) {
     for (FeatureId id : split->use) {
       FeatureTrack* t = features_.find(id);
+      if (split == &live && slam_.enabled() && promoteToLandmark(t, clone_id, &accepted)) continue;
       std::vector<CloneId> all;
       for (const auto& [cid, o] : t->observations) all.push_back(cid);
       useTrack(t, all, &accepted);
@@ -220,6 +225,9 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
       if (!involved.empty() && track.observations.count(clone_id) == 0) {
         useTrack(features_.find(id), all, &accepted);
         waited_out.push_back(id);
+      } else if (!involved.empty() && slam_.enabled() &&
+                 promoteToLandmark(features_.find(id), clone_id, &accepted)) {
+        // A live track that outlived the window's oldest clones: a landmark now.
       } else if (involved.size() >= 2) {
         useTrack(features_.find(id), involved, &accepted);
       }
@@ -249,6 +257,13 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
   }
   if (accepted.empty() || !update_status.isOk()) ++stats_.frames_without_update;
 
+  if (slam_.enabled()) {
+    const Status s = slam_.finishFrame(&state_, clone_id, jacobianOptions(),
+                                       config_.feature_sigma * config_.feature_sigma,
+                                       config_.chi2_gating, &chi2_);
+    if (!s.isOk()) logger()->warn("estimator: landmarks at {}: {}", timeText(frame.t_ns), s.message());
+    stats_.landmarks = slam_.stats().landmarks;
+  }
   checkTimeShiftBound();
   for (CloneId id : remove) {
     DSVIO_RETURN_IF_ERROR(state_.removeClone(id));

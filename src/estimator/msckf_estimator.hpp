@@ -29,6 +29,7 @@
 #include "estimator/msckf_config.hpp"
 #include "estimator/msckf_state.hpp"
 #include "estimator/propagator.hpp"
+#include "estimator/slam_landmarks.hpp"
 
 namespace dsvio::estimator {
 
@@ -55,6 +56,7 @@ struct EstimatorStats {
   int frames_without_update = 0;  // consecutive frames with no accepted feature
   int clones = 0;                 // window size after the last frame
   int tracks = 0;                 // live feature tracks after the last frame
+  int landmarks = 0;              // SLAM landmarks in the state after the last frame
 };
 
 class MsckfEstimator {
@@ -93,6 +95,7 @@ class MsckfEstimator {
   const MsckfState& state() const { return state_; }
   const FeatureMap& features() const { return features_; }
   const EstimatorStats& stats() const { return stats_; }
+  const SlamStats& slamStats() const { return slam_.stats(); }
   // Cascade coupling (pipeline/attitude_coupling.hpp): replaces the IMU orientation mean by stage
   // 1's, so the next propagation integrates velocity and position with it. The covariance is left
   // as it is: stage 2 takes no credit for the accelerometer information that moved the mean (no
@@ -119,6 +122,11 @@ class MsckfEstimator {
   Status initializeCalibration();
   Status augmentCurrentClone(CloneId id);
   void checkTimeShiftBound();
+  // SLAM landmarks (msckf_estimator_slam.cpp). A due live track becomes a landmark when there is
+  // room and it passes the gate: its MSCKF rows join `accepted`; true when promoted.
+  bool promoteToLandmark(FeatureTrack* track, CloneId current,
+                         std::vector<ProjectedFeature>* accepted);
+  FeatureJacobianOptions jacobianOptions() const;
 
   MsckfConfig config_;
   Status config_status_;
@@ -127,6 +135,7 @@ class MsckfEstimator {
   MsckfState state_;
   FeatureMap features_;
   std::unique_ptr<ClonePolicy> policy_;
+  SlamLandmarks slam_;
   Chi2Table chi2_;
   EstimatorStats stats_;
   bool have_last_sample_ = false;

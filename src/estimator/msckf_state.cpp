@@ -78,6 +78,7 @@ Status MsckfState::initialize(const ImuState& imu, const Mat15& P_imu) {
   imu_.q_GtoI = jplNormalize(imu.q_GtoI);
   imu_null_ = nullOf(imu_);
   clones_.clear();
+  landmarks_.clear();
   calib_time_ = calib_extrinsics_ = false;
   calib_.dt_s = 0.0;
   P_ = P_sym;
@@ -112,7 +113,7 @@ void MsckfState::propagate(const ImuState& new_imu, const Mat15& Phi, const Mat1
 Status MsckfState::setCalibration(const CalibState& mean, bool estimate_time,
                                   bool estimate_extrinsics, const Eigen::MatrixXd& P_calib) {
   if (!initialized_) return makeError(kWhere, "setCalibration: state not initialized");
-  if (!clones_.empty() || calibDim() != 0) {
+  if (!clones_.empty() || !landmarks_.empty() || calibDim() != 0) {
     return makeError(kWhere, "setCalibration: only right after initialize");
   }
   const int d =
@@ -159,7 +160,7 @@ Status MsckfState::augmentClone(CloneId id, const Eigen::Isometry3d& T_C0toI) {
 
 Status MsckfState::augmentClone(CloneId id, const Eigen::Vector3d& w_IinI) {
   const CloneJacobians Jc = cloneJacobians(imu_, calib_, w_IinI);
-  Eigen::MatrixXd J(kCloneErrorDim, cloneOffset0());
+  Eigen::MatrixXd J(kCloneErrorDim, landmarkOffset0());
   J.leftCols<kImuErrorDim>() = Jc.imu;
   int c = kImuErrorDim;
   if (calib_time_) J.col(c++) = Jc.time;
@@ -182,7 +183,7 @@ Status MsckfState::augmentWith(CloneId id, const Eigen::Isometry3d& T_C0toI,
   c.q_GtoC0_null = c.q_GtoC0;
   c.p_C0inG_null = c.p_C0inG;
 
-  const int k = cloneOffset0();
+  const int k = landmarkOffset0();
   const int n = dim();
   const Eigen::MatrixXd JP = J * P_.topRows(k);  // 6 × n
   const Mat6 JPJt = JP.leftCols(k) * J.transpose();
@@ -225,6 +226,13 @@ int MsckfState::offsetOf(const StateBlock& block) const {
       return calib_time_ ? kImuErrorDim : -1;
     case StateBlock::Kind::kCalibExtrinsic:
       return calib_extrinsics_ ? kImuErrorDim + (calib_time_ ? kCalibTimeDim : 0) : -1;
+    case StateBlock::Kind::kLandmark:
+      for (size_t i = 0; i < landmarks_.size(); ++i) {
+        if (landmarks_[i].id == block.clone_id) {
+          return landmarkOffset0() + kLandmarkErrorDim * static_cast<int>(i);
+        }
+      }
+      return -1;
     case StateBlock::Kind::kClone:
       break;
   }
@@ -341,6 +349,9 @@ void MsckfState::applyCorrection(const Eigen::VectorXd& dx) {
   if (calib_extrinsics_) {
     calib_.q_ItoC0 = jplMultiply(jplFromSmallAngle(dx.segment<3>(c)), calib_.q_ItoC0);
     calib_.p_C0inI += dx.segment<3>(c + 3);
+  }
+  for (size_t i = 0; i < landmarks_.size(); ++i) {
+    landmarks_[i].p_FinG += dx.segment<3>(landmarkOffset0() + kLandmarkErrorDim * static_cast<int>(i));
   }
   for (size_t i = 0; i < clones_.size(); ++i) {
     const int off = cloneOffset0() + kCloneErrorDim * static_cast<int>(i);

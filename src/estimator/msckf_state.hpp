@@ -3,8 +3,9 @@
 // hand in a small Jacobian over a list of state blocks (OpenVINS' StateHelper idea); no index
 // arithmetic exists outside this class.
 //
-// Covariance layout: [IMU (15) | calibration (0, 1, 6 or 7; calib_state.hpp) | clone_0 (6) |
-// clone_1 (6) | ...], clones in increasing id order.
+// Covariance layout: [IMU (15) | calibration (0, 1, 6 or 7; calib_state.hpp) | landmarks (3 each,
+// in the order added; landmark_state.hpp) | clone_0 (6) | clone_1 (6) | ...], clones in increasing
+// id order. Clones stay last so that augmentation appends (bit-identical without landmarks).
 #pragma once
 
 #include <Eigen/Core>
@@ -13,6 +14,7 @@
 
 #include "core/status.hpp"
 #include "estimator/calib_state.hpp"
+#include "estimator/landmark_state.hpp"
 #include "estimator/msckf_types.hpp"
 
 namespace dsvio::estimator {
@@ -66,6 +68,18 @@ class MsckfState {
   // Marginalizes a clone: drops its mean and its rows/columns of P.
   Status removeClone(CloneId id);
 
+  // SLAM landmarks (msckf_state_landmarks.cpp). Adds a landmark from the invertible part of a
+  // linearized measurement r = H_x x̃_B + H_f p̃_F + n, n ~ N(0, σ² I) (H_f 3×3 invertible, H_x over
+  // `blocks`): p_F ← p̂_F + H_f⁻¹ r, P_FF = H_f⁻¹ (H_x P_BB H_xᵀ + σ² I) H_f⁻ᵀ,
+  // P_Fx = -H_f⁻¹ H_x P_Bx (the delayed initialization: the rest of the rows go to an update).
+  Status addLandmark(const LandmarkState& landmark, const std::vector<StateBlock>& blocks,
+                     const Eigen::MatrixXd& H_x, const Eigen::Matrix3d& H_f,
+                     const Eigen::Vector3d& r, double sigma2);
+  // Marginalizes a landmark.
+  Status removeLandmark(LandmarkId id);
+  const std::vector<LandmarkState>& landmarks() const { return landmarks_; }
+  const LandmarkState* findLandmark(LandmarkId id) const;
+
   // Covariance of the listed blocks, stacked in the given order.
   Eigen::MatrixXd marginalCovariance(const std::vector<StateBlock>& blocks) const;
   // Covariance of the IMU pose [δθ, p̃_IinG] (6×6) and of the velocity (3×3).
@@ -89,14 +103,18 @@ class MsckfState {
   Status blockOffsets(const std::vector<StateBlock>& blocks, std::vector<int>* offsets,
                       int* total_dim) const;
   void applyCorrection(const Eigen::VectorXd& dx);
-  int cloneOffset0() const { return kImuErrorDim + calibDim(); }
-  // J over the first cloneOffset0() columns.
+  int landmarkOffset0() const { return kImuErrorDim + calibDim(); }
+  int cloneOffset0() const {
+    return landmarkOffset0() + kLandmarkErrorDim * static_cast<int>(landmarks_.size());
+  }
+  // J over the first landmarkOffset0() columns (IMU and calibration).
   Status augmentWith(CloneId id, const Eigen::Isometry3d& T_C0toI, const Eigen::MatrixXd& J);
 
   bool initialized_ = false;
   ImuState imu_;
   ImuNullState imu_null_;
   std::vector<CloneState> clones_;
+  std::vector<LandmarkState> landmarks_;
   CalibState calib_;
   bool calib_time_ = false, calib_extrinsics_ = false;
   Eigen::MatrixXd P_;

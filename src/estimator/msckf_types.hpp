@@ -69,16 +69,17 @@ inline constexpr int kCalibTimeDim = 1;
 inline constexpr int kCalibExtrinsicDim = 6;
 
 // One block of the error state an update touches. The calibration blocks (calib_state.hpp) exist
-// only when online calibration is on.
+// only when online calibration is on; landmark blocks (landmark_state.hpp) with slam_features.
 struct StateBlock {
-  enum class Kind { kImu, kClone, kCalibTime, kCalibExtrinsic };
+  enum class Kind { kImu, kClone, kCalibTime, kCalibExtrinsic, kLandmark };
   Kind kind = Kind::kImu;
-  CloneId clone_id = 0;  // for kClone
+  CloneId clone_id = 0;  // for kClone; the landmark id for kLandmark
 
   static StateBlock imu() { return {Kind::kImu, 0}; }
   static StateBlock clone(CloneId id) { return {Kind::kClone, id}; }
   static StateBlock calibTime() { return {Kind::kCalibTime, 0}; }
   static StateBlock calibExtrinsic() { return {Kind::kCalibExtrinsic, 0}; }
+  static StateBlock landmark(std::uint64_t id) { return {Kind::kLandmark, id}; }
   int dim() const {
     switch (kind) {
       case Kind::kImu:
@@ -89,11 +90,14 @@ struct StateBlock {
         return kCalibTimeDim;
       case Kind::kCalibExtrinsic:
         return kCalibExtrinsicDim;
+      case Kind::kLandmark:
+        return 3;
     }
     return 0;
   }
   bool operator==(const StateBlock& o) const {
-    return kind == o.kind && (kind != Kind::kClone || clone_id == o.clone_id);
+    const bool has_id = kind == Kind::kClone || kind == Kind::kLandmark;
+    return kind == o.kind && (!has_id || clone_id == o.clone_id);
   }
 };
 

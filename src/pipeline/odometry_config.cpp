@@ -60,6 +60,8 @@ void addEstimator(io::ConfigSchema& s, OdometryConfig* c) {
   s.add(p + "max_track_length", &m->max_track_length, "live tracks this long are used; 0: off");
   s.add(p + "max_update_rows", &m->max_update_rows,
         "row budget of a frame's update; due tracks beyond it wait; 0: none");
+  s.add(p + "slam_features", &m->slam_features,
+        "long-lived tracks kept as landmarks in the state, at most; 0: none (pure MSCKF)");
   s.add(p + "observability_constraint", &m->observability_constraint, "OC-EKF");
   s.add(p + "chi2_gating", &m->chi2_gating);
   s.add(p + "chi2_probability", &m->chi2_probability);

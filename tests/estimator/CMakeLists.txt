@@ -32,3 +32,8 @@ dsvio_test(attitude_real_imu_test
 dsvio_test(imu_noise_meter_test
   SOURCES imu_noise_meter_test.cpp
   DEPS dsvio_estimator)
+
+# SLAM landmarks in the state (issue 13): Jacobians, delayed initialization, a short Monte-Carlo.
+dsvio_test(slam_landmarks_test
+  SOURCES slam_landmarks_test.cpp sim_runner.cpp
+  DEPS dsvio_estimator dsvio_test_sim_world)

@@ -93,6 +93,7 @@ RunResult runOnSim(const SimData& sim, const MsckfConfig& config, const Mat15& P
     e.dtheta = quatError(rotToJpl(x.R_ItoG.transpose()), est.imuState().q_GtoI);
     e.dp = x.p_IinG - est.imuState().p_IinG;
     e.P = est.poseCovariance();
+    e.landmarks = static_cast<int>(est.state().landmarks().size());
     calibError(sim, est, &e);
     se += e.dp.squaredNorm();
     out.errors.push_back(e);
@@ -109,6 +110,7 @@ RunResult runOnSim(const SimData& sim, const MsckfConfig& config, const Mat15& P
     }
   }
   out.stats = est.stats();
+  out.slam = est.slamStats();
   out.calib = est.calibration();
   if (!out.errors.empty()) {
     out.ate_rmse_m = std::sqrt(se / out.errors.size());

@@ -14,6 +14,7 @@ struct FrameError {
   Eigen::Vector3d dtheta = Eigen::Vector3d::Zero();  // δθ with R_true = (I - [δθ]×) R̂
   Eigen::Vector3d dp = Eigen::Vector3d::Zero();      // p_true - p̂
   Mat6 P = Mat6::Identity();                         // [δθ, p̃] covariance
+  int landmarks = 0;                                 // SLAM landmarks in the state
   // With online calibration: the true error of the calibration states the filter holds, in the
   // state order [δt | δθ_ext, p̃_C0inI], and their covariance.
   Eigen::VectorXd calib_error;
@@ -26,6 +27,7 @@ struct FrameError {
 struct RunResult {
   std::vector<FrameError> errors;
   EstimatorStats stats;
+  SlamStats slam;  // SLAM landmarks (slam_features > 0)
   CalibEstimate calib;  // the estimator's calibration report at the end
   int failed_frames = 0;
   double ate_rmse_m = 0.0;  // without alignment (the filter starts at the truth)
