@@ -290,11 +290,6 @@ Mat6 MsckfState::imuPoseCovariance() const {
 Eigen::Matrix3d MsckfState::velocityCovariance() const { return P_.block<3, 3>(kOffV, kOffV); }
 
 Status MsckfState::ekfUpdate(const std::vector<StateBlock>& blocks, const Eigen::MatrixXd& H,
-                             const Eigen::VectorXd& r, double sigma2) {
-  return ekfUpdate(blocks, H, r, sigma2 * Eigen::MatrixXd::Identity(r.size(), r.size()));
-}
-
-Status MsckfState::ekfUpdate(const std::vector<StateBlock>& blocks, const Eigen::MatrixXd& H,
                              const Eigen::VectorXd& r, const Eigen::MatrixXd& R) {
   if (!initialized_) return makeError(kWhere, "ekfUpdate: state not initialized");
   std::vector<int> offsets;
@@ -347,8 +342,10 @@ void MsckfState::applyCorrection(const Eigen::VectorXd& dx) {
   int c = kImuErrorDim;
   if (calib_time_) calib_.dt_s += dx(c++);
   if (calib_extrinsics_) {
+    const CalibState before = calib_;
     calib_.q_ItoC0 = jplMultiply(jplFromSmallAngle(dx.segment<3>(c)), calib_.q_ItoC0);
     calib_.p_C0inI += dx.segment<3>(c + 3);
+    if (rebase_clone_nulls_) rebaseCloneNulls(before, calib_, &clones_);
   }
   for (size_t i = 0; i < landmarks_.size(); ++i) {
     landmarks_[i].p_FinG += dx.segment<3>(landmarkOffset0() + kLandmarkErrorDim * static_cast<int>(i));

@@ -38,6 +38,8 @@ class MsckfState {
   // IMU).
   Status setCalibration(const CalibState& mean, bool estimate_time, bool estimate_extrinsics,
                         const Eigen::MatrixXd& P_calib);
+  // Whether clone null points follow the extrinsic estimate (rebaseCloneNulls; default on).
+  void setRebaseCloneNulls(bool on) { rebase_clone_nulls_ = on; }
   // Marginalizes the time-shift state and sets its correction back to 0 (the prior).
   void dropTimeShift();
   const CalibState& calib() const { return calib_; }
@@ -93,7 +95,8 @@ class MsckfState {
   // Errors (state unchanged) on size mismatch, unknown blocks, S not PD or non-finite correction.
   Status ekfUpdate(const std::vector<StateBlock>& blocks, const Eigen::MatrixXd& H,
                    const Eigen::VectorXd& r, const Eigen::MatrixXd& R);
-  // Same with R = sigma2 · I.
+  // Same with R = sigma2 · I, as P - K S Kᵀ (equal to the Joseph form for the optimal gain; a
+  // third of its products; ekf_update_isotropic.cpp).
   Status ekfUpdate(const std::vector<StateBlock>& blocks, const Eigen::MatrixXd& H,
                    const Eigen::VectorXd& r, double sigma2);
 
@@ -117,6 +120,7 @@ class MsckfState {
   std::vector<LandmarkState> landmarks_;
   CalibState calib_;
   bool calib_time_ = false, calib_extrinsics_ = false;
+  bool rebase_clone_nulls_ = true;  // calib_jacobians.hpp
   Eigen::MatrixXd P_;
 };
 
