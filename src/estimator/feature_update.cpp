@@ -5,14 +5,15 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <utility>
 
 #include "estimator/stereo_measurement.hpp"
 
 namespace dsvio::estimator {
 
-bool projectFeature(const MsckfState& state, const FeatureTrack& track,
-                    const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
-                    const FeatureJacobianOptions& options, ProjectedFeature* out) {
+bool featureSystem(const MsckfState& state, const FeatureTrack& track,
+                   const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
+                   const FeatureJacobianOptions& options, FeatureSystem* out) {
   const int m = static_cast<int>(clones.size());
   if (m < 2) return false;
   Eigen::MatrixXd H_x = Eigen::MatrixXd::Zero(4 * m, 6 * m);
@@ -33,16 +34,28 @@ bool projectFeature(const MsckfState& state, const FeatureTrack& track,
     H_f.middleRows<4>(4 * i) = J.H_f;
     r.segment<4>(4 * i) = J.residual;
   }
-  // Left nullspace of H_f: with H_f = Q [R; 0], the last 4m-3 columns of Q span it. Apply Qᵀ by
-  // its 3 Householder reflectors (never forming Q).
+  // With H_f = Q [R; 0], the last 4m-3 columns of Q span its left nullspace. Apply Qᵀ by its 3
+  // Householder reflectors (never forming Q).
   const Eigen::HouseholderQR<Eigen::MatrixXd> qr(H_f);
   H_x.applyOnTheLeft(qr.householderQ().adjoint());
   r.applyOnTheLeft(qr.householderQ().adjoint());
-  const int rows = 4 * m - 3;
-  out->id = track.id;
   out->clones = clones;
-  out->H_x = H_x.bottomRows(rows);
-  out->r = r.tail(rows);
+  out->H_x = std::move(H_x);
+  out->r = std::move(r);
+  out->R_f = qr.matrixQR().topRows<3>().triangularView<Eigen::Upper>();
+  return true;
+}
+
+bool projectFeature(const MsckfState& state, const FeatureTrack& track,
+                    const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
+                    const FeatureJacobianOptions& options, ProjectedFeature* out) {
+  FeatureSystem sys;
+  if (!featureSystem(state, track, clones, p_FinG, options, &sys)) return false;
+  const int rows = static_cast<int>(sys.r.size()) - 3;
+  out->id = track.id;
+  out->clones = std::move(sys.clones);
+  out->H_x = sys.H_x.bottomRows(rows);
+  out->r = sys.r.tail(rows);
   return true;
 }
 

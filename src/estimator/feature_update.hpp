@@ -27,6 +27,19 @@ struct FeatureJacobianOptions {
   Eigen::Vector3d g_G = Eigen::Vector3d(0, 0, -9.81);
 };
 
+// The track's stacked stereo system over `clones` at p_FinG (OC-modified when options say so),
+// rotated by Qᵀ of H_f = Q [R_f; 0]: its first 3 rows hold the feature (R_f, upper triangular),
+// the other 4M - 3 do not (the left nullspace projection). False as projectFeature.
+struct FeatureSystem {
+  std::vector<CloneId> clones;  // column blocks of H_x (6 each), in this order
+  Eigen::MatrixXd H_x;          // 4M × 6M
+  Eigen::VectorXd r;            // 4M
+  Eigen::Matrix3d R_f = Eigen::Matrix3d::Zero();
+};
+bool featureSystem(const MsckfState& state, const FeatureTrack& track,
+                   const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
+                   const FeatureJacobianOptions& options, FeatureSystem* out);
+
 // Uses the track's observations in `clones` (all must be in the state and in the track) at the
 // feature position p_FinG. False when a point is behind a camera or fewer than 2 clones remain.
 bool projectFeature(const MsckfState& state, const FeatureTrack& track,

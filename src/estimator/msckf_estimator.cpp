@@ -261,7 +261,8 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
     const Status s = slam_.finishFrame(&state_, clone_id, jacobianOptions(),
                                        config_.feature_sigma * config_.feature_sigma,
                                        config_.chi2_gating, &chi2_);
-    if (!s.isOk()) logger()->warn("estimator: landmarks at {}: {}", timeText(frame.t_ns), s.message());
+    if (!s.isOk())
+      logger()->warn("estimator: landmarks at {}: {}", timeText(frame.t_ns), s.message());
     stats_.landmarks = slam_.stats().landmarks;
   }
   checkTimeShiftBound();
@@ -275,8 +276,7 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
   return update_status;
 }
 
-void MsckfEstimator::useTrack(FeatureTrack* track, const std::vector<CloneId>& use_clones,
-                              std::vector<ProjectedFeature>* accepted) {
+bool MsckfEstimator::triangulate(FeatureTrack* track) const {
   std::vector<TrackObservation> obs;
   obs.reserve(track->observations.size());
   for (const auto& [cid, o] : track->observations) {
@@ -287,29 +287,39 @@ void MsckfEstimator::useTrack(FeatureTrack* track, const std::vector<CloneId>& u
   const Eigen::Vector3d* guess = track->p_FinG ? &*track->p_FinG : nullptr;
   const TriangulationResult tri =
       triangulateTrack(obs, config_.T_C0toC1, config_.triangulation, guess);
-  if (!tri.ok()) {
+  if (!tri.ok()) return false;
+  track->p_FinG = tri.p_FinG;
+  return true;
+}
+
+bool MsckfEstimator::passesGate(const ProjectedFeature& f) {
+  if (!config_.chi2_gating) return true;
+  const double gamma =
+      mahalanobisDistance(state_, f, config_.feature_sigma * config_.feature_sigma);
+  return gamma <= chi2_.quantile(static_cast<int>(f.r.size()));
+}
+
+void MsckfEstimator::useTrack(FeatureTrack* track, const std::vector<CloneId>& use_clones,
+                              std::vector<ProjectedFeature>* accepted) {
+  ProjectedFeature pf;
+  if (!triangulate(track) ||
+      !projectFeature(state_, *track, use_clones, *track->p_FinG, jacobianOptions(), &pf)) {
     ++stats_.features_rejected_triangulation;
     return;
   }
-  track->p_FinG = tri.p_FinG;
+  if (!passesGate(pf)) {
+    ++stats_.features_rejected_gating;
+    return;
+  }
+  accepted->push_back(std::move(pf));
+}
+
+FeatureJacobianOptions MsckfEstimator::jacobianOptions() const {
   FeatureJacobianOptions opt;
   opt.T_C0toC1 = config_.T_C0toC1;
   opt.observability_constraint = config_.observability_constraint;
   opt.g_G = propagator_.gravity();
-  ProjectedFeature pf;
-  if (!projectFeature(state_, *track, use_clones, tri.p_FinG, opt, &pf)) {
-    ++stats_.features_rejected_triangulation;
-    return;
-  }
-  if (config_.chi2_gating) {
-    const double sigma2 = config_.feature_sigma * config_.feature_sigma;
-    const double gamma = mahalanobisDistance(state_, pf, sigma2);
-    if (!(gamma <= chi2_.quantile(static_cast<int>(pf.r.size())))) {
-      ++stats_.features_rejected_gating;
-      return;
-    }
-  }
-  accepted->push_back(std::move(pf));
+  return opt;
 }
 
 }  // namespace dsvio::estimator

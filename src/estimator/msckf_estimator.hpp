@@ -118,6 +118,11 @@ class MsckfEstimator {
   // `use_clones` and gates it; appends to `accepted` when it passes.
   void useTrack(FeatureTrack* track, const std::vector<CloneId>& use_clones,
                 std::vector<ProjectedFeature>* accepted);
+  // Triangulates `track` over all its observations (the last estimate as the guess); on success
+  // stores the point in track->p_FinG.
+  bool triangulate(FeatureTrack* track) const;
+  // The χ² gate at dof = rows (always true with gating off).
+  bool passesGate(const ProjectedFeature& f);
   Status propagateTo(const ImuSample& u0, const ImuSample& u1);
   Status initializeCalibration();
   Status augmentCurrentClone(CloneId id);

@@ -348,7 +348,8 @@ void MsckfState::applyCorrection(const Eigen::VectorXd& dx) {
     if (rebase_clone_nulls_) rebaseCloneNulls(before, calib_, &clones_);
   }
   for (size_t i = 0; i < landmarks_.size(); ++i) {
-    landmarks_[i].p_FinG += dx.segment<3>(landmarkOffset0() + kLandmarkErrorDim * static_cast<int>(i));
+    landmarks_[i].p_FinG +=
+        dx.segment<3>(landmarkOffset0() + kLandmarkErrorDim * static_cast<int>(i));
   }
   for (size_t i = 0; i < clones_.size(); ++i) {
     const int off = cloneOffset0() + kCloneErrorDim * static_cast<int>(i);

@@ -64,8 +64,8 @@ Status MsckfState::addLandmark(const LandmarkState& landmark, const std::vector<
     P_BB.middleRows(c, blocks[i].dim()) = P_xB.middleRows(offsets[i], blocks[i].dim());
     c += blocks[i].dim();
   }
-  const Eigen::MatrixXd A = Hf_inv * H_x;                     // 3 × m
-  const Eigen::MatrixXd P_Fx = -A * P_xB.transpose();         // 3 × n
+  const Eigen::MatrixXd A = Hf_inv * H_x;              // 3 × m
+  const Eigen::MatrixXd P_Fx = -A * P_xB.transpose();  // 3 × n
   Eigen::Matrix3d P_FF = A * P_BB * A.transpose() + sigma2 * Hf_inv * Hf_inv.transpose();
   P_FF = 0.5 * (P_FF + P_FF.transpose());
   if (!P_Fx.allFinite() || !P_FF.allFinite()) {

@@ -1,7 +1,6 @@
 #include "estimator/slam_landmarks.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/QR>
 #include <cmath>
 
 namespace dsvio::estimator {
@@ -9,45 +8,21 @@ namespace dsvio::estimator {
 bool landmarkInitSystem(const MsckfState& state, const FeatureTrack& track,
                         const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
                         const FeatureJacobianOptions& options, LandmarkInitSystem* out) {
-  const int m = static_cast<int>(clones.size());
-  if (m < 2) return false;
-  Eigen::MatrixXd H_x = Eigen::MatrixXd::Zero(4 * m, 6 * m);
-  Eigen::MatrixXd H_f(4 * m, 3);
-  Eigen::VectorXd r(4 * m);
-  for (int i = 0; i < m; ++i) {
-    const CloneState* clone = state.findClone(clones[i]);
-    const auto obs = track.observations.find(clones[i]);
-    if (clone == nullptr || obs == track.observations.end()) return false;
-    StereoJacobians J;
-    if (!stereoJacobians(*clone, p_FinG, obs->second.xy0, obs->second.xy1, options.T_C0toC1, &J)) {
-      return false;
-    }
-    if (options.observability_constraint) {
-      constrainMeasurementJacobian(*clone, p_FinG, options.g_G, &J);
-    }
-    H_x.block<4, 6>(4 * i, 6 * i) = J.H_x;
-    H_f.middleRows<4>(4 * i) = J.H_f;
-    r.segment<4>(4 * i) = J.residual;
-  }
-  // H_f = Q [T; 0]: Qᵀ splits the system into 3 rows with the landmark (T invertible) and the
-  // 4m - 3 rows without it (the same as projectFeature's).
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(H_f);
-  H_x.applyOnTheLeft(qr.householderQ().adjoint());
-  r.applyOnTheLeft(qr.householderQ().adjoint());
-  const Eigen::Matrix3d T = qr.matrixQR().topRows<3>().triangularView<Eigen::Upper>();
-  // A near-singular T (rays almost parallel) would make the initial covariance meaningless.
-  const double t_min = T.diagonal().cwiseAbs().minCoeff();
-  if (!(t_min > 1e-9 * T.diagonal().cwiseAbs().maxCoeff())) return false;
-  const int rows = 4 * m - 3;
+  FeatureSystem sys;
+  if (!featureSystem(state, track, clones, p_FinG, options, &sys)) return false;
+  // A near-singular R_f (rays almost parallel) would make the initial covariance meaningless.
+  const Eigen::Vector3d t = sys.R_f.diagonal().cwiseAbs();
+  if (!(t.minCoeff() > 1e-9 * t.maxCoeff())) return false;
+  const int rows = static_cast<int>(sys.r.size()) - 3;
   out->msckf.id = track.id;
   out->msckf.clones = clones;
-  out->msckf.H_x = H_x.bottomRows(rows);
-  out->msckf.r = r.tail(rows);
+  out->msckf.H_x = sys.H_x.bottomRows(rows);
+  out->msckf.r = sys.r.tail(rows);
   out->blocks.clear();
   for (CloneId id : clones) out->blocks.push_back(StateBlock::clone(id));
-  out->H_x = H_x.topRows<3>();
-  out->H_f = T;
-  out->r = r.head<3>();
+  out->H_x = sys.H_x.topRows<3>();
+  out->H_f = sys.R_f;
+  out->r = sys.r.head<3>();
   out->p_FinG = p_FinG;
   return true;
 }
@@ -110,7 +85,8 @@ Status SlamLandmarks::finishFrame(MsckfState* state, CloneId current,
   for (const LandmarkState& l : state->landmarks()) {
     const auto it = seen_.find(l.id);
     StereoJacobians J;
-    if (clone == nullptr || it == seen_.end() || !landmarkJacobians(*clone, l, it->second, options, &J)) {
+    if (clone == nullptr || it == seen_.end() ||
+        !landmarkJacobians(*clone, l, it->second, options, &J)) {
       drop.push_back(l.id);
       continue;
     }

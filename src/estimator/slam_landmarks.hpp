@@ -5,13 +5,13 @@
 // Life cycle (driven by MsckfEstimator::processFrame, msckf_estimator_slam.cpp):
 // - Promotion: a live track that reached max_track_length (the MSCKF would use it now and consume
 //   its observations) or that has observations in a clone leaving the window (it outlived the
-//   window; the MSCKF would use those now), while there is room. Its stacked, OC-modified stereo system over its clones
-//   [H_x H_f r] is split by the QR of H_f: the rows orthogonal to H_f are exactly the MSCKF's
-//   projected feature (used in the frame's MSCKF update, gated as any track, within the row
-//   budget); the 3 remaining rows (H_f triangular, invertible) initialize the landmark after that
-//   update (MsckfState::addLandmark: delayed initialization, no information used twice). They are
-//   re-linearized at the updated clones (same point p_F): the update moved the clones, and the
-//   landmark mean must follow (r₁ ≈ r₁,before - H_x,1 δx̂).
+//   window; the MSCKF would use those now), while there is room. Its stacked, OC-modified stereo
+//   system over its clones [H_x H_f r] is split by the QR of H_f: the rows orthogonal to H_f are
+//   exactly the MSCKF's projected feature (used in the frame's MSCKF update, gated as any track,
+//   within the row budget); the 3 remaining rows (H_f triangular, invertible) initialize the
+//   landmark after that update (MsckfState::addLandmark: delayed initialization, no information
+//   used twice). They are re-linearized at the updated clones (same point p_F): the update moved
+//   the clones, and the landmark mean must follow (r₁ ≈ r₁,before - H_x,1 δx̂).
 // - Update: every later frame, the landmark's stereo observation in the new clone: residual 4,
 //   H over [clone 6 | landmark 3], gated by its Mahalanobis distance at the χ²(4) quantile; all
 //   passing observations in one stacked update after the MSCKF update.
@@ -46,9 +46,9 @@ namespace dsvio::estimator {
 
 // A track's linearized stereo system split for a delayed landmark initialization.
 struct LandmarkInitSystem {
-  ProjectedFeature msckf;           // rows orthogonal to H_f: the MSCKF update
-  std::vector<StateBlock> blocks;   // the clones of msckf.clones
-  Eigen::MatrixXd H_x;              // 3 × 6M, the initializing rows
+  ProjectedFeature msckf;                         // rows orthogonal to H_f: the MSCKF update
+  std::vector<StateBlock> blocks;                 // the clones of msckf.clones
+  Eigen::MatrixXd H_x;                            // 3 × 6M, the initializing rows
   Eigen::Matrix3d H_f = Eigen::Matrix3d::Zero();  // upper triangular
   Eigen::Vector3d r = Eigen::Vector3d::Zero();
   Eigen::Vector3d p_FinG = Eigen::Vector3d::Zero();  // linearization point (first estimate)
@@ -105,7 +105,7 @@ class SlamLandmarks {
  private:
   int max_ = 0;
   std::map<LandmarkId, StereoObservation> seen_;  // this frame's observations
-  std::map<LandmarkId, int> gated_;              // consecutive gate failures
+  std::map<LandmarkId, int> gated_;               // consecutive gate failures
   struct Pending {
     FeatureTrack track;
     std::vector<CloneId> clones;

@@ -218,8 +218,8 @@ TEST(SlamLandmarks, InitializationCorrectsTheMeanLikeTheJointUpdate) {
   ASSERT_TRUE(s.addLandmark(l, sys2.blocks, sys2.H_x, sys2.H_f, sys2.r, sigma2).isOk());
   const Eigen::Vector3d df = s.landmarks()[0].p_FinG - p_F;
   EXPECT_GT(dx.tail<3>().norm(), 1e-3);
-  EXPECT_LT((df - dx.tail<3>()).norm(), 0.05 * dx.tail<3>().norm()) << df.transpose() << " vs "
-                                                                     << dx.tail<3>().transpose();
+  EXPECT_LT((df - dx.tail<3>()).norm(), 0.05 * dx.tail<3>().norm())
+      << df.transpose() << " vs " << dx.tail<3>().transpose();
   // Without re-linearization the clones' correction would be missing from the landmark.
   const Eigen::Vector3d df_stale = sys.H_f.inverse() * sys.r;
   EXPECT_GT((df_stale - dx.tail<3>()).norm(), (df - dx.tail<3>()).norm());
