@@ -37,7 +37,14 @@ nlohmann::ordered_json estimatorJson(const estimator::EstimatorStats& s) {
           {"updates", s.updates},
           {"updates_failed", s.updates_failed},
           {"clones_removed", s.clones_removed},
-          {"features_deferred", s.features_deferred}};
+          {"features_deferred", s.features_deferred},
+          {"slam",
+           {{"promoted", s.slam.promoted},
+            {"observations_used", s.slam.observations_used},
+            {"rejected_gating", s.slam.rejected_gating},
+            {"marginalized", s.slam.marginalized},
+            {"updates_failed", s.slam.updates_failed},
+            {"landmarks", s.slam.landmarks}}}};
 }
 
 nlohmann::ordered_json odometryJson(const pipeline::OdometryStats& s) {

@@ -263,7 +263,7 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
                                        config_.chi2_gating, &chi2_);
     if (!s.isOk())
       logger()->warn("estimator: landmarks at {}: {}", timeText(frame.t_ns), s.message());
-    stats_.landmarks = slam_.stats().landmarks;
+    stats_.slam = slam_.stats();
   }
   checkTimeShiftBound();
   for (CloneId id : remove) {

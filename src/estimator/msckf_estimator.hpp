@@ -56,7 +56,7 @@ struct EstimatorStats {
   int frames_without_update = 0;  // consecutive frames with no accepted feature
   int clones = 0;                 // window size after the last frame
   int tracks = 0;                 // live feature tracks after the last frame
-  int landmarks = 0;              // SLAM landmarks in the state after the last frame
+  SlamStats slam;                 // SLAM landmarks (slam_features > 0)
 };
 
 class MsckfEstimator {
@@ -95,7 +95,6 @@ class MsckfEstimator {
   const MsckfState& state() const { return state_; }
   const FeatureMap& features() const { return features_; }
   const EstimatorStats& stats() const { return stats_; }
-  const SlamStats& slamStats() const { return slam_.stats(); }
   // Cascade coupling (pipeline/attitude_coupling.hpp): replaces the IMU orientation mean by stage
   // 1's, so the next propagation integrates velocity and position with it. The covariance is left
   // as it is: stage 2 takes no credit for the accelerometer information that moved the mean (no

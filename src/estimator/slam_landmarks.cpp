@@ -53,7 +53,10 @@ void SlamLandmarks::takeObservations(const MsckfState& state, CloneId current,
     FeatureTrack* t = features->find(l.id);
     if (t == nullptr) continue;
     const auto it = t->observations.find(current);
-    if (it == t->observations.end()) continue;
+    if (it == t->observations.end()) {
+      features->erase(l.id);  // lost: its one observation went into the landmark already
+      continue;
+    }
     const StereoObservation o = it->second;
     seen_[l.id] = o;
     t->observations.clear();

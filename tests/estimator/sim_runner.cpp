@@ -110,7 +110,6 @@ RunResult runOnSim(const SimData& sim, const MsckfConfig& config, const Mat15& P
     }
   }
   out.stats = est.stats();
-  out.slam = est.slamStats();
   out.calib = est.calibration();
   if (!out.errors.empty()) {
     out.ate_rmse_m = std::sqrt(se / out.errors.size());

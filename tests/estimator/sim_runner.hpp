@@ -27,7 +27,6 @@ struct FrameError {
 struct RunResult {
   std::vector<FrameError> errors;
   EstimatorStats stats;
-  SlamStats slam;       // SLAM landmarks (slam_features > 0)
   CalibEstimate calib;  // the estimator's calibration report at the end
   int failed_frames = 0;
   double ate_rmse_m = 0.0;  // without alignment (the filter starts at the truth)

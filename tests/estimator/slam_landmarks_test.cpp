@@ -280,8 +280,8 @@ TEST(SlamLandmarks, IdleHooksChangeNothing) {
     ASSERT_EQ(a.errors[f].dtheta, b.errors[f].dtheta) << f;
     ASSERT_EQ(a.errors[f].P, b.errors[f].P) << f;
   }
-  EXPECT_EQ(b.slam.promoted, 0u);
-  EXPECT_EQ(b.stats.landmarks, 0);
+  EXPECT_EQ(b.stats.slam.promoted, 0u);
+  EXPECT_EQ(b.stats.slam.landmarks, 0);
 }
 
 TEST(SlamLandmarks, ShortRunWithLandmarksKeepsAteAndNees) {
@@ -299,13 +299,13 @@ TEST(SlamLandmarks, ShortRunWithLandmarksKeepsAteAndNees) {
     cfg.slam_features = 30;
     const test::RunResult on = test::runOnSim(sim, cfg, test::smallInitialCovariance(), 300 + i);
     EXPECT_EQ(on.failed_frames, 0);
-    std::cout << "run " << i << ": promoted " << on.slam.promoted << ", observations used "
-              << on.slam.observations_used << ", gated out " << on.slam.rejected_gating
-              << ", marginalized " << on.slam.marginalized << "\n";
-    EXPECT_GT(on.slam.promoted, 50u) << "run " << i;
-    EXPECT_GT(on.slam.marginalized, 20u) << "run " << i;
-    EXPECT_GT(on.slam.observations_used, 5 * on.slam.promoted) << "run " << i;
-    EXPECT_EQ(on.slam.updates_failed, 0u);
+    std::cout << "run " << i << ": promoted " << on.stats.slam.promoted << ", observations used "
+              << on.stats.slam.observations_used << ", gated out " << on.stats.slam.rejected_gating
+              << ", marginalized " << on.stats.slam.marginalized << "\n";
+    EXPECT_GT(on.stats.slam.promoted, 50u) << "run " << i;
+    EXPECT_GT(on.stats.slam.marginalized, 20u) << "run " << i;
+    EXPECT_GT(on.stats.slam.observations_used, 5 * on.stats.slam.promoted) << "run " << i;
+    EXPECT_EQ(on.stats.slam.updates_failed, 0u);
     ate_on += on.ate_rmse_m / runs;
     ate_off += off.ate_rmse_m / runs;
     int most = 0;
