@@ -56,6 +56,14 @@ inline constexpr estimator::OnlineCalib kDsvioOnlineCalib = estimator::OnlineCal
 // takes the whole real-IMU replays from 0.0460 to 0.0248 m (V2_01) and 0.1183 to 0.0681 m (V1_03)
 // ATE se3, and leaves the real MH_01 clip at 0.0043 m (the IMU there reads its datasheet level).
 inline constexpr bool kDsvioImuNoiseFromData = true;
+// SLAM landmarks (issue 13 lead b, estimator.slam_features) are not in the preset. Whole real-IMU
+// replays and the real clip, ATE se3 / rotation RMSE, 0 vs 25 vs 50 landmarks:
+//   V1_03  0.0259 m 0.46° / 0.0236 m 0.60° / 0.0266 m 0.90°
+//   V2_01  0.0118 m 0.31° / 0.0112 m 0.30° / 0.0104 m 0.38°
+//   MH_01  0.0043 m 0.44° / 0.0041 m 0.40° / 0.0040 m 0.39° (real clip)
+// for +40 to +60 % estimator time. With the frontend's id renewal off (tracker.max_track_length 0:
+// long-lived landmarks) the replays get worse (V2_01 0.021 / 0.025 / 0.019 m, 0.33 / 0.70 /
+// 0.63°). No count improves accuracy everywhere; rotation worsens with more landmark observations.
 inline constexpr ModePreset kDsvioPreset{
     pipeline::AttitudeMode::kOff, estimator::ClonePolicyKind::kKeyframe, pipeline::InitMode::kAuto,
     kDsvioOnlineCalib, kDsvioImuNoiseFromData};

@@ -18,7 +18,9 @@
 // - Removal: not seen in the frame, behind a camera, or failing the gate on two frames in a row
 //   (one miss is skipped: a consistent filter fails a 95 % gate on 5 % of good observations):
 //   marginalized. A landmark depends on no clone after initialization, so the clone policy removes
-//   clones freely.
+//   clones freely. The frontend continues a track under a fresh id after tracker.max_track_length
+//   frames (default 20, the same as estimator.max_track_length): its landmark then ends as lost
+//   a frame or two after promotion; with tracker.max_track_length 0 it lives as long as the track.
 // Consistency (OC-EKF, as the MSCKF features; stereo_measurement.hpp): each observation's
 // Jacobian is evaluated at the current estimates and then constrained with the clone's
 // augmentation-time pose and the landmark's FIRST estimate, so that H_x N_clone + H_f N_F = 0 for
