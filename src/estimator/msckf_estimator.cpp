@@ -36,6 +36,7 @@ MsckfEstimator::MsckfEstimator(const MsckfConfig& config)
       propagator_(config.imu_noise, config.gravity_mps2),
       noise_meter_(config.noise_from_data),
       policy_(makeClonePolicy(config.clone_policy, config.smsckf, config.keyframe)),
+      slam_(config.slam_features),
       chi2_(config.chi2_probability) {}
 
 Status MsckfEstimator::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eigen::Vector3d& b_g,
@@ -52,6 +53,7 @@ Status MsckfEstimator::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eige
   DSVIO_RETURN_IF_ERROR(state_.initialize(x, P0));
   DSVIO_RETURN_IF_ERROR(initializeCalibration());
   features_.clear();
+  slam_.clear();
   have_last_sample_ = false;
   policy_ = makeClonePolicy(config_.clone_policy, config_.smsckf, config_.keyframe);
   stats_.frames_without_update = 0;
@@ -61,6 +63,7 @@ Status MsckfEstimator::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eige
 void MsckfEstimator::reset() {
   state_ = MsckfState();
   features_.clear();
+  slam_.clear();
   have_last_sample_ = false;
 }
 
@@ -178,6 +181,7 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
   ++stats_.frames;
   const CloneWindowView view{state_.clones(), features_, added.tracking_rate, config_.max_clones};
   policy_->onFrameAdded(view);
+  if (slam_.enabled()) slam_.takeObservations(state_, clone_id, &features_);
 
   std::vector<ProjectedFeature> accepted;
   const std::uint64_t gated_before = stats_.features_rejected_gating;
@@ -194,6 +198,7 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
   for (const BudgetSplit* split : {&ended, &live}) {
     for (FeatureId id : split->use) {
       FeatureTrack* t = features_.find(id);
+      if (split == &live && slam_.enabled() && promoteToLandmark(t, clone_id, &accepted)) continue;
       std::vector<CloneId> all;
       for (const auto& [cid, o] : t->observations) all.push_back(cid);
       useTrack(t, all, &accepted);
@@ -220,6 +225,9 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
       if (!involved.empty() && track.observations.count(clone_id) == 0) {
         useTrack(features_.find(id), all, &accepted);
         waited_out.push_back(id);
+      } else if (!involved.empty() && slam_.enabled() &&
+                 promoteToLandmark(features_.find(id), clone_id, &accepted)) {
+        // A live track that outlived the window's oldest clones: a landmark now.
       } else if (involved.size() >= 2) {
         useTrack(features_.find(id), involved, &accepted);
       }
@@ -249,6 +257,14 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
   }
   if (accepted.empty() || !update_status.isOk()) ++stats_.frames_without_update;
 
+  if (slam_.enabled()) {
+    const Status s = slam_.finishFrame(&state_, clone_id, jacobianOptions(),
+                                       config_.feature_sigma * config_.feature_sigma,
+                                       config_.chi2_gating, &chi2_);
+    if (!s.isOk())
+      logger()->warn("estimator: landmarks at {}: {}", timeText(frame.t_ns), s.message());
+    stats_.slam = slam_.stats();
+  }
   checkTimeShiftBound();
   for (CloneId id : remove) {
     DSVIO_RETURN_IF_ERROR(state_.removeClone(id));
@@ -260,8 +276,7 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
   return update_status;
 }
 
-void MsckfEstimator::useTrack(FeatureTrack* track, const std::vector<CloneId>& use_clones,
-                              std::vector<ProjectedFeature>* accepted) {
+bool MsckfEstimator::triangulate(FeatureTrack* track) const {
   std::vector<TrackObservation> obs;
   obs.reserve(track->observations.size());
   for (const auto& [cid, o] : track->observations) {
@@ -272,29 +287,39 @@ void MsckfEstimator::useTrack(FeatureTrack* track, const std::vector<CloneId>& u
   const Eigen::Vector3d* guess = track->p_FinG ? &*track->p_FinG : nullptr;
   const TriangulationResult tri =
       triangulateTrack(obs, config_.T_C0toC1, config_.triangulation, guess);
-  if (!tri.ok()) {
+  if (!tri.ok()) return false;
+  track->p_FinG = tri.p_FinG;
+  return true;
+}
+
+bool MsckfEstimator::passesGate(const ProjectedFeature& f) {
+  if (!config_.chi2_gating) return true;
+  const double gamma =
+      mahalanobisDistance(state_, f, config_.feature_sigma * config_.feature_sigma);
+  return gamma <= chi2_.quantile(static_cast<int>(f.r.size()));
+}
+
+void MsckfEstimator::useTrack(FeatureTrack* track, const std::vector<CloneId>& use_clones,
+                              std::vector<ProjectedFeature>* accepted) {
+  ProjectedFeature pf;
+  if (!triangulate(track) ||
+      !projectFeature(state_, *track, use_clones, *track->p_FinG, jacobianOptions(), &pf)) {
     ++stats_.features_rejected_triangulation;
     return;
   }
-  track->p_FinG = tri.p_FinG;
+  if (!passesGate(pf)) {
+    ++stats_.features_rejected_gating;
+    return;
+  }
+  accepted->push_back(std::move(pf));
+}
+
+FeatureJacobianOptions MsckfEstimator::jacobianOptions() const {
   FeatureJacobianOptions opt;
   opt.T_C0toC1 = config_.T_C0toC1;
   opt.observability_constraint = config_.observability_constraint;
   opt.g_G = propagator_.gravity();
-  ProjectedFeature pf;
-  if (!projectFeature(state_, *track, use_clones, tri.p_FinG, opt, &pf)) {
-    ++stats_.features_rejected_triangulation;
-    return;
-  }
-  if (config_.chi2_gating) {
-    const double sigma2 = config_.feature_sigma * config_.feature_sigma;
-    const double gamma = mahalanobisDistance(state_, pf, sigma2);
-    if (!(gamma <= chi2_.quantile(static_cast<int>(pf.r.size())))) {
-      ++stats_.features_rejected_gating;
-      return;
-    }
-  }
-  accepted->push_back(std::move(pf));
+  return opt;
 }
 
 }  // namespace dsvio::estimator

@@ -29,6 +29,7 @@
 #include "estimator/msckf_config.hpp"
 #include "estimator/msckf_state.hpp"
 #include "estimator/propagator.hpp"
+#include "estimator/slam_landmarks.hpp"
 
 namespace dsvio::estimator {
 
@@ -55,6 +56,7 @@ struct EstimatorStats {
   int frames_without_update = 0;  // consecutive frames with no accepted feature
   int clones = 0;                 // window size after the last frame
   int tracks = 0;                 // live feature tracks after the last frame
+  SlamStats slam;                 // SLAM landmarks (slam_features > 0)
 };
 
 class MsckfEstimator {
@@ -115,10 +117,20 @@ class MsckfEstimator {
   // `use_clones` and gates it; appends to `accepted` when it passes.
   void useTrack(FeatureTrack* track, const std::vector<CloneId>& use_clones,
                 std::vector<ProjectedFeature>* accepted);
+  // Triangulates `track` over all its observations (the last estimate as the guess); on success
+  // stores the point in track->p_FinG.
+  bool triangulate(FeatureTrack* track) const;
+  // The χ² gate at dof = rows (always true with gating off).
+  bool passesGate(const ProjectedFeature& f);
   Status propagateTo(const ImuSample& u0, const ImuSample& u1);
   Status initializeCalibration();
   Status augmentCurrentClone(CloneId id);
   void checkTimeShiftBound();
+  // SLAM landmarks (msckf_estimator_slam.cpp). A due live track becomes a landmark when there is
+  // room and it passes the gate: its MSCKF rows join `accepted`; true when promoted.
+  bool promoteToLandmark(FeatureTrack* track, CloneId current,
+                         std::vector<ProjectedFeature>* accepted);
+  FeatureJacobianOptions jacobianOptions() const;
 
   MsckfConfig config_;
   Status config_status_;
@@ -127,6 +139,7 @@ class MsckfEstimator {
   MsckfState state_;
   FeatureMap features_;
   std::unique_ptr<ClonePolicy> policy_;
+  SlamLandmarks slam_;
   Chi2Table chi2_;
   EstimatorStats stats_;
   bool have_last_sample_ = false;
