@@ -8,7 +8,7 @@
 # Left out for time (the slowest tests of the Release suite, 3-40 s each there and several times
 # that under ASan; the code they run is covered by shorter tests that do run): the end-to-end
 # fault runs (RobustnessRun.*: 16 s sequences through dsvio run), the 60 s rendered end-to-end run,
-# the Monte-Carlo consistency runs and the multi-seed covariance checks of the initializers, the
+# the Monte-Carlo consistency runs (the SLAM landmarks' one included) and the multi-seed covariance checks of the initializers, the
 # rendered frontend accuracy runs, the real-data CLI and pipeline runs and the long statistical
 # sampling tests of the motion profiles and the IMU bias walk (each 25-150 s under ASan). Set
 # DSVIO_ASAN_EXCLUDE to change the list ("" runs everything).
@@ -31,7 +31,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-asan}
 jobs=${DSVIO_JOBS:-$(nproc)}
-exclude=${DSVIO_ASAN_EXCLUDE-'RobustnessRun\.|Profiles\.(StayWithin|Handheld|Aggressive)|ImuSynth\.BiasRandomWalk|PipelineEndToEnd\.(RenderedSequence|RealMh01)|MonteCarlo|JointGravityUpdate\.Consistent|FrontendSim\.|RunCli\.RealEuroc|DemoCli\.|DynamicInitFilter\.|DynamicInitializer\.(SuggestedCovariance|StartsAtRest|RecoversGravity)|KeyframeClonePolicy\.EstimatorRuns|PipelineCascade\.Real|PipelineOnlineCalib\.Real|AttitudeFilter\.DoesNotDivergeUnderTheAggressive|StartKinds\.'}
+exclude=${DSVIO_ASAN_EXCLUDE-'RobustnessRun\.|Profiles\.(StayWithin|Handheld|Aggressive)|ImuSynth\.BiasRandomWalk|PipelineEndToEnd\.(RenderedSequence|RealMh01)|MonteCarlo|JointGravityUpdate\.Consistent|FrontendSim\.|RunCli\.RealEuroc|DemoCli\.|DynamicInitFilter\.|DynamicInitializer\.(SuggestedCovariance|StartsAtRest|RecoversGravity)|KeyframeClonePolicy\.EstimatorRuns|PipelineCascade\.Real|PipelineOnlineCalib\.Real|AttitudeFilter\.DoesNotDivergeUnderTheAggressive|StartKinds\.|SlamLandmarks\.ShortRun'}
 compiler=()
 fuzz=OFF
 if command -v clang++ >/dev/null 2>&1; then
