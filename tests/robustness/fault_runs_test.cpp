@@ -2,8 +2,7 @@
 // sequence (320 stereo frames). For each fault kind: exit 0, every TUM pose finite with strictly
 // increasing time, the run's skipped counts equal what `dsvio corrupt` reports it injected (and
 // that equals the closed form of the SPEC), and ATE(faulted) <= 2 * ATE(clean) + 5 mm (the floor
-// for a clean ATE of a few mm, where a 2x bound would test noise; with the realistic look and half
-// resolution it is about 6 cm). Each test appends its
+// because the clean ATE is a few mm and a 2x bound on it would test noise). Each test appends its
 // row of the table fault -> ATE clean, ATE faulted, resets to <build>/test_scratch/
 // robustness_shared/table/ (scripts/robustness_table.sh prints it).
 //
