@@ -28,11 +28,9 @@ inline fs::path sharedSequence(const std::string& name, const std::string& sim_a
   return seq;
 }
 
-// 16 s at half resolution (320 stereo frames, a quarter of the rendering and a third of the runs'
-// cost at full size): the clean sequence every fault run is compared to.
+// 16 s at full resolution (320 stereo frames): the clean sequence every fault run is compared to.
 inline fs::path cleanSequence(std::string* failure) {
-  return sharedSequence("clean", "--profile mav --duration 16 --seed 3 --resolution-scale 0.5",
-                        failure);
+  return sharedSequence("clean", "--profile mav --duration 16 --seed 3", failure);
 }
 
 struct RunOutcome {
