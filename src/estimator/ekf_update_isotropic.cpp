@@ -9,6 +9,7 @@
 #include <cmath>
 #include <string>
 
+#include "estimator/block_gather.hpp"
 #include "estimator/msckf_state.hpp"
 
 namespace dsvio::estimator {
@@ -32,11 +33,7 @@ Status MsckfState::ekfUpdate(const std::vector<StateBlock>& blocks, const Eigen:
   }
   const int n = dim();
   // P_Bx: the rows of the blocks H is over (P is symmetric, so rows serve as columns).
-  Eigen::MatrixXd P_Bx(m, n);
-  for (size_t i = 0, row = 0; i < blocks.size(); row += static_cast<size_t>(blocks[i].dim()), ++i) {
-    P_Bx.middleRows(static_cast<Eigen::Index>(row), blocks[i].dim()) =
-        P_.middleRows(offsets[i], blocks[i].dim());
-  }
+  const Eigen::MatrixXd P_Bx = gatherRows(P_, offsets, blocks, m);
   // A compressed H (stackAndCompress) is square upper triangular: half the products.
   const bool triangular = d == m && H.isUpperTriangular(0.0);
   Eigen::MatrixXd HP(d, n);  // H P_Bx
@@ -45,11 +42,7 @@ Status MsckfState::ekfUpdate(const std::vector<StateBlock>& blocks, const Eigen:
   } else {
     HP.noalias() = H * P_Bx;
   }
-  Eigen::MatrixXd HP_B(d, m);  // H P_BB
-  for (size_t i = 0, col = 0; i < blocks.size(); col += static_cast<size_t>(blocks[i].dim()), ++i) {
-    HP_B.middleCols(static_cast<Eigen::Index>(col), blocks[i].dim()) =
-        HP.middleCols(offsets[i], blocks[i].dim());
-  }
+  const Eigen::MatrixXd HP_B = gatherCols(HP, offsets, blocks, m);  // H P_BB
   Eigen::MatrixXd S(d, d);
   if (triangular) {
     S.noalias() = HP_B * H.transpose().triangularView<Eigen::Lower>();

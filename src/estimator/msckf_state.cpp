@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "estimator/block_gather.hpp"
 #include "estimator/calib_jacobians.hpp"
 
 namespace dsvio::estimator {
@@ -17,29 +18,6 @@ ImuNullState nullOf(const ImuState& imu) {
   n.v_IinG = imu.v_IinG;
   n.p_IinG = imu.p_IinG;
   return n;
-}
-
-// Copies rows/cols of `offsets` (each `dim` wide) into a compact matrix: M = P[idx, :] etc.
-Eigen::MatrixXd gatherCols(const Eigen::MatrixXd& P, const std::vector<int>& offsets,
-                           const std::vector<int>& dims, int total) {
-  Eigen::MatrixXd out(P.rows(), total);
-  int c = 0;
-  for (size_t i = 0; i < offsets.size(); ++i) {
-    out.middleCols(c, dims[i]) = P.middleCols(offsets[i], dims[i]);
-    c += dims[i];
-  }
-  return out;
-}
-
-Eigen::MatrixXd gatherRows(const Eigen::MatrixXd& M, const std::vector<int>& offsets,
-                           const std::vector<int>& dims, int total) {
-  Eigen::MatrixXd out(total, M.cols());
-  int r = 0;
-  for (size_t i = 0; i < offsets.size(); ++i) {
-    out.middleRows(r, dims[i]) = M.middleRows(offsets[i], dims[i]);
-    r += dims[i];
-  }
-  return out;
 }
 
 }  // namespace
@@ -198,17 +176,7 @@ Status MsckfState::augmentWith(CloneId id, const Eigen::Isometry3d& T_C0toI,
 Status MsckfState::removeClone(CloneId id) {
   const int off = offsetOf(StateBlock::clone(id));
   if (off < 0) return makeError(kWhere, "removeClone: unknown clone " + std::to_string(id));
-  const int n = dim();
-  const int k = kCloneErrorDim;
-  const int tail = n - off - k;
-  Eigen::MatrixXd P_new(n - k, n - k);
-  P_new.topLeftCorner(off, off) = P_.topLeftCorner(off, off);
-  if (tail > 0) {
-    P_new.topRightCorner(off, tail) = P_.topRightCorner(off, tail);
-    P_new.bottomLeftCorner(tail, off) = P_.bottomLeftCorner(tail, off);
-    P_new.bottomRightCorner(tail, tail) = P_.bottomRightCorner(tail, tail);
-  }
-  P_.swap(P_new);
+  P_ = withoutBlock(P_, off, kCloneErrorDim);
   for (auto it = clones_.begin(); it != clones_.end(); ++it) {
     if (it->id == id) {
       clones_.erase(it);
@@ -305,13 +273,10 @@ Status MsckfState::ekfUpdate(const std::vector<StateBlock>& blocks, const Eigen:
   if (!H.allFinite() || !r.allFinite() || !R.allFinite()) {
     return makeError(kWhere, "ekfUpdate: non-finite Jacobian, residual or noise");
   }
-  std::vector<int> dims;
-  for (const StateBlock& b : blocks) dims.push_back(b.dim());
-
-  const Eigen::MatrixXd P_xB = gatherCols(P_, offsets, dims, m);  // n × m
-  const Eigen::MatrixXd P_BB = gatherRows(P_xB, offsets, dims, m);
+  const Eigen::MatrixXd P_xB = gatherCols(P_, offsets, blocks, m);  // n × m
+  const Eigen::MatrixXd P_BB = gatherRows(P_xB, offsets, blocks, m);
   const Eigen::MatrixXd HP = H * P_xB.transpose();  // d × n  (= H P_Bx)
-  Eigen::MatrixXd S = gatherCols(HP, offsets, dims, m) * H.transpose() + R;
+  Eigen::MatrixXd S = gatherCols(HP, offsets, blocks, m) * H.transpose() + R;
   S = 0.5 * (S + S.transpose());
   const Eigen::LLT<Eigen::MatrixXd> llt(S);
   if (llt.info() != Eigen::Success) {
@@ -325,7 +290,7 @@ Status MsckfState::ekfUpdate(const std::vector<StateBlock>& blocks, const Eigen:
   // P1 = A P = P - K (H P_Bx);  P2 = P1 Aᵀ = P1 - (P1_xB Hᵀ) Kᵀ;  P = P2 + K R Kᵀ.
   Eigen::MatrixXd P1 = P_;
   P1.noalias() -= K * HP;
-  const Eigen::MatrixXd P1H = gatherCols(P1, offsets, dims, m) * H.transpose();  // n × d
+  const Eigen::MatrixXd P1H = gatherCols(P1, offsets, blocks, m) * H.transpose();  // n × d
   P1.noalias() -= P1H * K.transpose();
   P1.noalias() += K * R * K.transpose();
   P_ = 0.5 * (P1 + P1.transpose());

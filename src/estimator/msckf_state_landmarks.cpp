@@ -3,26 +3,13 @@
 #include <Eigen/LU>
 #include <string>
 
+#include "estimator/block_gather.hpp"
 #include "estimator/msckf_state.hpp"
 
 namespace dsvio::estimator {
 namespace {
 
 constexpr const char* kWhere = "estimator/msckf_state";
-
-// P without rows/columns [off, off + k).
-Eigen::MatrixXd withoutBlock(const Eigen::MatrixXd& P, int off, int k) {
-  const int n = static_cast<int>(P.rows());
-  const int tail = n - off - k;
-  Eigen::MatrixXd out(n - k, n - k);
-  out.topLeftCorner(off, off) = P.topLeftCorner(off, off);
-  if (tail > 0) {
-    out.topRightCorner(off, tail) = P.topRightCorner(off, tail);
-    out.bottomLeftCorner(tail, off) = P.bottomLeftCorner(tail, off);
-    out.bottomRightCorner(tail, tail) = P.bottomRightCorner(tail, tail);
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -52,18 +39,8 @@ Status MsckfState::addLandmark(const LandmarkState& landmark, const std::vector<
   }
   const Eigen::Matrix3d Hf_inv = lu.inverse();
   const int n = dim();
-  Eigen::MatrixXd P_xB(n, m);  // P[:, blocks]
-  int c = 0;
-  for (size_t i = 0; i < blocks.size(); ++i) {
-    P_xB.middleCols(c, blocks[i].dim()) = P_.middleCols(offsets[i], blocks[i].dim());
-    c += blocks[i].dim();
-  }
-  Eigen::MatrixXd P_BB(m, m);
-  c = 0;
-  for (size_t i = 0; i < blocks.size(); ++i) {
-    P_BB.middleRows(c, blocks[i].dim()) = P_xB.middleRows(offsets[i], blocks[i].dim());
-    c += blocks[i].dim();
-  }
+  const Eigen::MatrixXd P_xB = gatherCols(P_, offsets, blocks, m);  // P[:, blocks]
+  const Eigen::MatrixXd P_BB = gatherRows(P_xB, offsets, blocks, m);
   const Eigen::MatrixXd A = Hf_inv * H_x;              // 3 × m
   const Eigen::MatrixXd P_Fx = -A * P_xB.transpose();  // 3 × n
   Eigen::Matrix3d P_FF = A * P_BB * A.transpose() + sigma2 * Hf_inv * Hf_inv.transpose();

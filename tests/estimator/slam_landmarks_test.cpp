@@ -124,6 +124,25 @@ FeatureTrack trackOf(const MsckfState& s, const Eigen::Vector3d& p_F, double noi
   return t;
 }
 
+// The track's exact linearized stereo system (no OC) over [state (n) | landmark (3)]: H (4·clones
+// rows) and r, stacked in the clones' order.
+void jointSystem(const MsckfState& s, const FeatureTrack& track, const Eigen::Vector3d& p_F,
+                 Eigen::MatrixXd* H, Eigen::VectorXd* r) {
+  const int n = s.dim();
+  const int rows = 4 * static_cast<int>(s.clones().size());
+  *H = Eigen::MatrixXd::Zero(rows, n + 3);
+  *r = Eigen::VectorXd::Zero(rows);
+  for (int i = 0; i < static_cast<int>(s.clones().size()); ++i) {
+    const CloneState& c = s.clones()[i];
+    StereoJacobians J;
+    EXPECT_TRUE(stereoJacobians(c, p_F, track.observations.at(c.id).xy0,
+                                track.observations.at(c.id).xy1, test::eurocT_C0toC1(), &J));
+    H->block<4, 6>(4 * i, 15 + 6 * i) = J.H_x;
+    H->block<4, 3>(4 * i, n) = J.H_f;
+    r->segment<4>(4 * i) = J.residual;
+  }
+}
+
 TEST(SlamLandmarks, DelayedInitializationIsTheLinearGaussianPosterior) {
   // Linear model r = H_x x̃ + H_f f̃ + n, prior x̃ ~ N(0, P), no prior on f̃: the posterior
   // covariance of [x̃; f̃] is (blkdiag(P⁻¹, 0) + Hᵀ H / σ²)⁻¹. The MSCKF update with the rows
@@ -139,15 +158,9 @@ TEST(SlamLandmarks, DelayedInitializationIsTheLinearGaussianPosterior) {
   const double sigma2 = 1e-5;
 
   // The full linearized system over [state (n) | landmark (3)], no OC (the exact model).
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(4 * 3, n + 3);
-  for (int i = 0; i < 3; ++i) {
-    const CloneState& c = s.clones()[i];
-    StereoJacobians J;
-    ASSERT_TRUE(stereoJacobians(c, p_F, track.observations.at(c.id).xy0,
-                                track.observations.at(c.id).xy1, test::eurocT_C0toC1(), &J));
-    H.block<4, 6>(4 * i, 15 + 6 * i) = J.H_x;
-    H.block<4, 3>(4 * i, n) = J.H_f;
-  }
+  Eigen::MatrixXd H;
+  Eigen::VectorXd r;
+  jointSystem(s, track, p_F, &H, &r);
   Eigen::MatrixXd Lambda = Eigen::MatrixXd::Zero(n + 3, n + 3);
   Lambda.topLeftCorner(n, n) = P0.inverse();
   Lambda += H.transpose() * H / sigma2;
@@ -189,17 +202,9 @@ TEST(SlamLandmarks, InitializationCorrectsTheMeanLikeTheJointUpdate) {
   const double sigma2 = noise * noise;
   const int n = s.dim();
 
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(12, n + 3);
-  Eigen::VectorXd r(12);
-  for (int i = 0; i < 3; ++i) {
-    const CloneState& c = s.clones()[i];
-    StereoJacobians J;
-    ASSERT_TRUE(stereoJacobians(c, p_F, track.observations.at(c.id).xy0,
-                                track.observations.at(c.id).xy1, test::eurocT_C0toC1(), &J));
-    H.block<4, 6>(4 * i, 15 + 6 * i) = J.H_x;
-    H.block<4, 3>(4 * i, n) = J.H_f;
-    r.segment<4>(4 * i) = J.residual;
-  }
+  Eigen::MatrixXd H;
+  Eigen::VectorXd r;
+  jointSystem(s, track, p_F, &H, &r);
   Eigen::MatrixXd Lambda = Eigen::MatrixXd::Zero(n + 3, n + 3);
   Lambda.topLeftCorner(n, n) = s.covariance().inverse();
   Lambda += H.transpose() * H / sigma2;
