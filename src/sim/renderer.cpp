@@ -10,7 +10,6 @@
 namespace dsvio::sim {
 namespace {
 
-constexpr int kTile = CameraRenderer::kTile;
 constexpr int kPacket = kTexturePacket;  // rays per packet
 constexpr float kNearZ = 0.02f;          // near plane for culling obstacles [m]
 constexpr float kWideBearingZ = 0.1f;    // rays this far off-axis disable culling of their tile
