@@ -20,6 +20,29 @@ CloneJacobians cloneJacobians(const ImuState& imu, const CalibState& calib,
   return J;
 }
 
+Eigen::Vector3d fitBodyRate(const std::deque<ImuSample>& recent, TimeNs t_ns, double window_s,
+                            double* var_factor) {
+  if (var_factor) *var_factor = 1.0;
+  if (recent.empty()) return Eigen::Vector3d::Zero();
+  const TimeNs t_newest = recent.back().t_ns;
+  // Normal equations of w(t) = a + b (t - t_ns) over the window; a is the rate at t_ns.
+  double n = 0, sx = 0, sxx = 0;
+  Eigen::Vector3d sy = Eigen::Vector3d::Zero(), sxy = Eigen::Vector3d::Zero();
+  for (auto it = recent.rbegin(); it != recent.rend(); ++it) {
+    if (nsToSec(t_newest - it->t_ns) > window_s) break;
+    const double x = nsToSec(it->t_ns - t_ns);
+    n += 1;
+    sx += x;
+    sxx += x * x;
+    sy += it->w_radps;
+    sxy += x * it->w_radps;
+  }
+  const double det = n * sxx - sx * sx;
+  if (n < 3 || !(det > 1e-9 * n * sxx)) return recent.back().w_radps;
+  if (var_factor) *var_factor = sxx / det;
+  return (sxx * sy - sx * sxy) / det;
+}
+
 void rebaseCloneNulls(const CalibState& before, const CalibState& after,
                       std::vector<CloneState>* clones) {
   const Eigen::Matrix3d R_ItoC0_before = jplToRot(before.q_ItoC0);

@@ -11,8 +11,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <deque>
 #include <vector>
 
+#include "core/types.hpp"
 #include "estimator/calib_state.hpp"
 #include "estimator/msckf_types.hpp"
 
@@ -26,6 +28,16 @@ struct CloneJacobians {
 
 CloneJacobians cloneJacobians(const ImuState& imu, const CalibState& calib,
                               const Eigen::Vector3d& w_IinI);
+
+// The body rate for the time column: a least-squares line through the gyro samples of the last
+// `window_s` (up to the newest) evaluated at `t_ns`, bias not removed. One sample's white noise
+// (σ_c/√dt per axis, 2.4 mrad/s at EuRoC's density and 200 Hz) is as large as the change of the
+// true rate between clones (~0.15 rad/s² × 50 ms), so a time column from the held sample pretends
+// the clones' rates differ where they do not, and that is information on the time shift the
+// measurements do not carry. `*var_factor` (optional): the fitted value's variance per unit sample
+// variance (1 for a single sample). Fewer than 3 samples in the window: the newest sample.
+Eigen::Vector3d fitBodyRate(const std::deque<ImuSample>& recent, TimeNs t_ns, double window_s,
+                            double* var_factor = nullptr);
 
 // The OC-EKF null point of a left-camera clone with cam0's extrinsics in the state.
 //

@@ -36,6 +36,9 @@ Status CalibConfig::validate() const {
   if (!(max_timeshift_correction_s > 0) || !std::isfinite(max_timeshift_correction_s)) {
     return makeError("estimator config", "calib.max_timeshift_correction_s must be positive");
   }
+  if (!(rate_fit_window_s >= 0) || !std::isfinite(rate_fit_window_s)) {
+    return makeError("estimator config", "calib.rate_fit_window_s must be >= 0 and finite");
+  }
   return Status::ok();
 }
 

@@ -48,6 +48,9 @@ struct CalibConfig {
   // extrinsic estimate: the IMU's first estimate composed with the current extrinsics
   // (calib_jacobians.hpp, rebaseCloneNulls). Off: the camera pose at augmentation, kept.
   bool rebase_clone_nulls = true;
+  // The body rate in the time column: a line fitted through the gyro samples of this window up to
+  // the frame (calib_jacobians.hpp, fitBodyRate). 0: the held sample alone.
+  double rate_fit_window_s = 0.5;
   // Set by the pipeline: the prior shift the frames were moved by (for the report) and the IMU
   // buffer span; a prior (or prior + correction) beyond the span is not estimated either.
   double prior_timeshift_s = 0.0;

@@ -55,6 +55,7 @@ Status MsckfEstimator::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eige
   features_.clear();
   slam_.clear();
   have_last_sample_ = false;
+  recent_imu_.clear();
   policy_ = makeClonePolicy(config_.clone_policy, config_.smsckf, config_.keyframe);
   stats_.frames_without_update = 0;
   return Status::ok();
@@ -65,6 +66,7 @@ void MsckfEstimator::reset() {
   features_.clear();
   slam_.clear();
   have_last_sample_ = false;
+  recent_imu_.clear();
 }
 
 Pose MsckfEstimator::pose() const {
@@ -132,6 +134,7 @@ Status MsckfEstimator::propagate(const ImuSample& sample) {
   if (sample.t_ns == t_state) {  // e.g. the sample the filter was initialized at
     last_sample_ = sample;
     have_last_sample_ = true;
+    keepForRateFit(sample);
     ++stats_.imu_samples;
     return Status::ok();
   }
@@ -145,6 +148,7 @@ Status MsckfEstimator::propagate(const ImuSample& sample) {
   DSVIO_RETURN_IF_ERROR(propagateTo(u0, sample));
   last_sample_ = sample;
   have_last_sample_ = true;
+  keepForRateFit(sample);
   ++stats_.imu_samples;
   return Status::ok();
 }

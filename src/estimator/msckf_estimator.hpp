@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <memory>
 
 #include "core/feature_measurements.hpp"
@@ -126,6 +127,7 @@ class MsckfEstimator {
   Status initializeCalibration();
   Status augmentCurrentClone(CloneId id);
   void checkTimeShiftBound();
+  void keepForRateFit(const ImuSample& sample);  // the gyro window of the time column's rate
   // SLAM landmarks (msckf_estimator_slam.cpp). A due live track becomes a landmark when there is
   // room and it passes the gate: its MSCKF rows join `accepted`; true when promoted.
   bool promoteToLandmark(FeatureTrack* track, CloneId current,
@@ -144,6 +146,7 @@ class MsckfEstimator {
   EstimatorStats stats_;
   bool have_last_sample_ = false;
   ImuSample last_sample_;
+  std::deque<ImuSample> recent_imu_;  // with a time-shift state: the rate fit's window
   CloneId next_clone_id_ = 1;
   std::string calib_note_;  // why a calibration state was dropped
 };

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/log.hpp"
+#include "estimator/calib_jacobians.hpp"
 #include "estimator/msckf_estimator.hpp"
 
 namespace dsvio::estimator {
@@ -39,15 +40,32 @@ Status MsckfEstimator::initializeCalibration() {
 Status MsckfEstimator::augmentCurrentClone(CloneId id) {
   // Without online calibration: the fixed-extrinsic path exactly as before (bit-identical runs).
   if (state_.calibDim() == 0) return state_.augmentClone(id, config_.T_C0toI);
-  // The body rate at the clone: the held gyro input minus the bias estimate. One sample's white
-  // noise (σ_c / √dt per axis) would make the time shift look observable at rest, where its
-  // effect is nothing but noise: a rate below three such sigmas counts as no rotation.
-  Eigen::Vector3d w_IinI = have_last_sample_
-                               ? Eigen::Vector3d(last_sample_.w_radps - state_.imu().b_g)
-                               : Eigen::Vector3d::Zero();
-  const double sigma_w = config_.imu_noise.gyro_noise_density / std::sqrt(kNominalImuPeriod_s);
+  // The body rate at the clone: a line through the recent gyro samples at the clone's time (the
+  // held sample alone is as noisy as the rate's change between clones: fitBodyRate), minus the
+  // bias estimate. Its white noise (σ_c / √dt per sample, reduced by the fit) would make the time
+  // shift look observable at rest, where its effect is nothing but noise: a rate below three
+  // such sigmas counts as no rotation.
+  double var_factor = 1.0;
+  Eigen::Vector3d w_IinI = Eigen::Vector3d::Zero();
+  if (have_last_sample_) {
+    const Eigen::Vector3d w_m = config_.calib.rate_fit_window_s > 0
+                                    ? fitBodyRate(recent_imu_, state_.imu().t_ns,
+                                                  config_.calib.rate_fit_window_s, &var_factor)
+                                    : last_sample_.w_radps;
+    w_IinI = w_m - state_.imu().b_g;
+  }
+  const double sigma_w =
+      config_.imu_noise.gyro_noise_density / std::sqrt(kNominalImuPeriod_s) * std::sqrt(var_factor);
   if (w_IinI.norm() < 3.0 * std::sqrt(3.0) * sigma_w) w_IinI.setZero();
   return state_.augmentClone(id, w_IinI);
+}
+
+void MsckfEstimator::keepForRateFit(const ImuSample& sample) {
+  if (!state_.estimatesTime() || config_.calib.rate_fit_window_s <= 0) return;
+  recent_imu_.push_back(sample);
+  while (nsToSec(sample.t_ns - recent_imu_.front().t_ns) > config_.calib.rate_fit_window_s) {
+    recent_imu_.pop_front();
+  }
 }
 
 void MsckfEstimator::checkTimeShiftBound() {

@@ -94,6 +94,8 @@ void addEstimator(io::ConfigSchema& s, OdometryConfig* c) {
         "beyond: time shift not estimated, prior kept");
   s.add(p + "calib.rebase_clone_nulls", &k2->rebase_clone_nulls,
         "with extrinsics: clone first estimates follow the extrinsic estimate");
+  s.add(p + "calib.rate_fit_window_s", &k2->rate_fit_window_s,
+        "time column's body rate: a line through the gyro samples of this window; 0: last sample");
 }
 
 void addInit(io::ConfigSchema& s, OdometryConfig* c) {

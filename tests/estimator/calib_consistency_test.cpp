@@ -32,7 +32,7 @@ CalibConfig calibAll() {
 }
 
 TEST(CalibConsistency, MonteCarloNeesInsideTheBandWithCalibrationStates) {
-  const int runs = envInt("DSVIO_CALIB_MC_RUNS", 8);
+  const int runs = envInt("DSVIO_CALIB_MC_RUNS", 16);
   const double seconds = envInt("DSVIO_CALIB_MC_SECONDS", 20);
   const CalibConfig prior = calibAll();
   const double lo3 = chi2Quantile(0.025, 3 * runs) / runs,
@@ -102,16 +102,21 @@ TEST(CalibConsistency, MonteCarloNeesInsideTheBandWithCalibrationStates) {
   EXPECT_LT(anees_o, hi3);
   EXPECT_GT(anees_p, lo3);
   EXPECT_LT(anees_p, hi3);
-  // Measured 9.26 (8 runs x 20 s). With the clones' OC null points left at their augmentation-time
-  // camera poses (calib.rebase_clone_nulls off) it was 16.6: rotation 10.1, time 7.8.
+  // Measured (clang, Release) 7.58 for 16 runs x 20 s: time 1.62, rotation 3.09, translation 3.00
+  // (8 runs: 7.53; 1.13, 2.75, 3.46). With the time column's body rate from the held gyro sample
+  // (calib.rate_fit_window_s 0) it was 11.9: time 6.0, rotation 4.8 (8 runs: 12.6) — that sample's
+  // white noise, not the rate, set which clones differed along the time shift; with the true rate
+  // in the sim the time NEES is 1.28. With the clones' OC null points left at their
+  // augmentation-time camera poses (calib.rebase_clone_nulls off) rotation was 7.5.
   EXPECT_GT(anees_c, lo7);
   EXPECT_LT(anees_c, hi7);
   EXPECT_LT(nees_rot, hi3);
   EXPECT_LT(nees_trans, hi3);
-  // KNOWN MISS: the time shift alone stays overconfident (3.6 for 1 dof; the band for 8 runs is
-  // 0.27 .. 2.2); the bound is twice the band so that a regression shows.
-  EXPECT_LT(nees_time, 2.0 * chi2Quantile(0.975, runs) / runs);
-  // Inside the prior (5 ms, 1 deg, 1 cm) by the end; measured worst: 3.8 ms, 0.21 deg, 18 mm.
+  const double lo1 = chi2Quantile(0.025, runs) / runs, hi1 = chi2Quantile(0.975, runs) / runs;
+  EXPECT_GT(nees_time, lo1);
+  EXPECT_LT(nees_time, hi1);
+  // Inside the prior (5 ms, 1 deg, 1 cm) by the end; measured worst (16 runs): 2.9 ms, 0.11 deg,
+  // 19 mm.
   EXPECT_LT(final_dt_err, 5e-3);
   EXPECT_LT(final_rot_err, 0.3 / 57.2958);
   EXPECT_LT(final_pos_err, 0.025);

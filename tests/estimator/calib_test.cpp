@@ -4,6 +4,7 @@
 // augmentation keeps it); marginalizing the time state.
 #include <gtest/gtest.h>
 
+#include <deque>
 #include <random>
 
 #include "common/numeric_jacobian.hpp"
@@ -98,6 +99,32 @@ TEST(CalibJacobians, TimeColumnIsTheCameraVelocityOnAnAnalyticTrajectory) {
       dsvio::test::numericJacobian<6, 1>(f, Eigen::Matrix<double, 1, 1>::Zero(), 1e-5);
   ASSERT_GT(J.time.norm(), 0.1);  // a moving trajectory
   EXPECT_MATRIX_NEAR(J.time, J_num, 1e-7);
+}
+
+TEST(CalibJacobians, BodyRateFitIsExactOnALineAndAveragesTheNoise) {
+  // A rate changing linearly in time is recovered at the clone's time, between or past the
+  // samples; samples older than the window are not used.
+  std::deque<ImuSample> recent;
+  const Eigen::Vector3d w0(0.3, -0.2, 0.1), w_dot(0.5, 0.1, -0.4);
+  const TimeNs t0 = 1'000'000'000, period = 5'000'000;
+  for (int k = 0; k < 200; ++k) {
+    ImuSample u;
+    u.t_ns = t0 + k * period;
+    u.w_radps = w0 + w_dot * nsToSec(u.t_ns - t0);
+    if (k < 100) u.w_radps += Eigen::Vector3d::Constant(10.0);  // outside the window
+    recent.push_back(u);
+  }
+  const TimeNs t = recent.back().t_ns + 3'000'000;  // 3 ms past the newest sample
+  double var_factor = 0;
+  const Eigen::Vector3d w = fitBodyRate(recent, t, 0.45, &var_factor);
+  EXPECT_MATRIX_NEAR(w, Eigen::Vector3d(w0 + w_dot * nsToSec(t - t0)), 1e-9);
+  // 91 samples: the line's value at its end has about 4/N of one sample's variance.
+  EXPECT_GT(var_factor, 0.03);
+  EXPECT_LT(var_factor, 0.06);
+  // Too few samples: the newest one, with its own variance.
+  const std::deque<ImuSample> two(recent.end() - 2, recent.end());
+  EXPECT_MATRIX_NEAR(fitBodyRate(two, t, 0.45, &var_factor), two.back().w_radps, 0.0);
+  EXPECT_EQ(var_factor, 1.0);
 }
 
 Eigen::MatrixXd calibPrior() {
