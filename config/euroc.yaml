@@ -51,7 +51,7 @@ estimator:
     sigma_translation_m: 0.01
     max_timeshift_correction_s: 0.05  # beyond: time shift not estimated, prior kept
     rebase_clone_nulls: true  # with extrinsics: clone first estimates follow the extrinsic estimate
-    rate_fit_window_s: 0.5  # time column's body rate: a line through the gyro samples of this window; 0: last sample
+    rate_fit_window_s: 0.0  # time column's body rate: a line through the gyro samples of this window; 0: last sample
 health:
   max_position_std_m: 2.0  # largest 1-sigma
   max_frames_without_update: 40  # starvation; 0: off

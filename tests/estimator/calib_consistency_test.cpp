@@ -31,10 +31,18 @@ CalibConfig calibAll() {
   return c;
 }
 
+// The simulator's gyro noise is white, for which the time column wants the fitted rate (the held
+// sample, the default for real IMUs, gives time NEES 6.0 here: calib_state.hpp).
+CalibConfig calibAllFittedRate() {
+  CalibConfig c = calibAll();
+  c.rate_fit_window_s = 0.5;
+  return c;
+}
+
 TEST(CalibConsistency, MonteCarloNeesInsideTheBandWithCalibrationStates) {
   const int runs = envInt("DSVIO_CALIB_MC_RUNS", 16);
   const double seconds = envInt("DSVIO_CALIB_MC_SECONDS", 20);
-  const CalibConfig prior = calibAll();
+  const CalibConfig prior = calibAllFittedRate();
   const double lo3 = chi2Quantile(0.025, 3 * runs) / runs,
                hi3 = chi2Quantile(0.975, 3 * runs) / runs;
   const double lo7 = chi2Quantile(0.025, 7 * runs) / runs,
