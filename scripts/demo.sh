@@ -8,6 +8,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:-$root/out/demo}
 build=$root/build
 bash "$root/scripts/install_deps.sh"
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+source "$root/scripts/compiler.sh"
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "${dsvio_compiler[@]}" >/dev/null
 cmake --build "$build" --parallel "$(nproc)" --target dsvio
 "$build/apps/dsvio" demo --output "$out"
