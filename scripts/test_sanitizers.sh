@@ -22,9 +22,11 @@
 # 15-60 s each in Release; pipeline_test runs the same Odometry code on short inputs), plus the fuzz
 # targets. DSVIO_ASAN_SKIP_TARGETS changes that list ("" builds all).
 #
-# UBSan instruments the library (src/, every layer) but not the test binaries' own sources
-# (-fno-sanitize=undefined there: UBSan nearly doubles their clang compile time, and the code we ship is the
-# library's). DSVIO_ASAN_TEST_FLAGS="" instruments the tests too.
+# ASan and UBSan instrument the library (src/, every layer) but not the test binaries' own sources
+# (-fno-sanitize=address,undefined there, and no fuzzer coverage): instrumenting them costs a third
+# of their clang compile time, they run faster without it, and the code we ship is the library's.
+# The ASan runtime is linked into every test binary, so the library's heap and stack accesses are
+# checked wherever the memory came from. DSVIO_ASAN_TEST_FLAGS="" instruments the tests too.
 #
 # usage: scripts/test_sanitizers.sh [BUILD_DIR]   (default: build-asan)
 set -euo pipefail
@@ -42,11 +44,13 @@ fi
 debug=-g1
 [ ${#compiler[@]} -gt 0 ] && debug=-gline-tables-only
 flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 $debug"
+test_flags="-fno-sanitize=address,undefined"
+[ "$fuzz" = ON ] && test_flags+=" -fno-sanitize=fuzzer-no-link"
 start=$(date +%s)
 cmake -S "$root" -B "$build" -G Ninja "${compiler[@]}" -DCMAKE_BUILD_TYPE=None \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DDSVIO_BUILD_BENCHMARKS=OFF -DDSVIO_WITH_ROS=OFF -DDSVIO_FUZZ=$fuzz \
-  -DDSVIO_TEST_CXX_FLAGS="${DSVIO_ASAN_TEST_FLAGS--fno-sanitize=undefined}" >/dev/null
+  -DDSVIO_TEST_CXX_FLAGS="${DSVIO_ASAN_TEST_FLAGS-$test_flags}" >/dev/null
 skip=" ${DSVIO_ASAN_SKIP_TARGETS-cli_test robustness_cli_test frontend_sim_test frontend_real_data_test dynamic_init_pipeline_test attitude_coupling_test start_kinds_test} "
 targets=()
 for t in $(ninja -C "$build" -t targets all | grep -v '^cmake_' | sed -n 's/^\([A-Za-z0-9_]*_test\|fuzz_[a-z]*\): phony$/\1/p'); do
