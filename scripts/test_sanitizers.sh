@@ -10,8 +10,10 @@
 # fault runs (RobustnessRun.*: 16 s sequences through dsvio run), the 60 s rendered end-to-end run,
 # the Monte-Carlo consistency runs (the SLAM landmarks' one included) and the multi-seed covariance checks of the initializers, the
 # rendered frontend accuracy runs, the real-data CLI and pipeline runs and the long statistical
-# sampling tests of the motion profiles and the IMU bias walk (each 25-150 s under ASan). Set
-# DSVIO_ASAN_EXCLUDE to change the list ("" runs everything).
+# sampling tests of the motion profiles and the IMU bias walk (each 25-150 s under ASan), and five
+# 24-42 s runs whose code their siblings run in a fraction of that (the estimator's planted-outlier
+# run, the seed-determinism render, the real mocap spline fit and dead reckoning, the attitude
+# filter's simulated flight). Set DSVIO_ASAN_EXCLUDE to change the list ("" runs everything).
 #
 # Built: every *_test target except the CLI ones (cli_test, robustness_cli_test: they run the dsvio
 # binary over the same library code, and the dsvio app with its CLI11 units is a quarter of the
@@ -33,7 +35,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-asan}
 jobs=${DSVIO_JOBS:-$(nproc)}
-exclude=${DSVIO_ASAN_EXCLUDE-'RobustnessRun\.|Profiles\.(StayWithin|Handheld|Aggressive)|ImuSynth\.BiasRandomWalk|PipelineEndToEnd\.(RenderedSequence|RealMh01)|MonteCarlo|JointGravityUpdate\.Consistent|FrontendSim\.|RunCli\.RealEuroc|DemoCli\.|DynamicInitFilter\.|DynamicInitializer\.(SuggestedCovariance|StartsAtRest|RecoversGravity)|KeyframeClonePolicy\.EstimatorRuns|PipelineCascade\.Real|PipelineOnlineCalib\.Real|AttitudeFilter\.DoesNotDivergeUnderTheAggressive|StartKinds\.|SlamLandmarks\.ShortRun'}
+exclude=${DSVIO_ASAN_EXCLUDE-'RobustnessRun\.|Profiles\.(StayWithin|Handheld|Aggressive)|ImuSynth\.BiasRandomWalk|PipelineEndToEnd\.(RenderedSequence|RealMh01)|MonteCarlo|JointGravityUpdate\.Consistent|FrontendSim\.|RunCli\.RealEuroc|DemoCli\.|DynamicInitFilter\.|DynamicInitializer\.(SuggestedCovariance|StartsAtRest|RecoversGravity)|KeyframeClonePolicy\.EstimatorRuns|PipelineCascade\.Real|PipelineOnlineCalib\.Real|AttitudeFilter\.DoesNotDivergeUnderTheAggressive|StartKinds\.|SlamLandmarks\.ShortRun|MsckfEstimator\.GatingRejects|Simulate\.OneSeedGivesIdenticalBytes|Trajectory\.SmoothsRealMocap|ImuSynth\.DeadReckoningReproducesGroundTruthMH01|AttitudeFilter\.StaysBoundedInSimulatedFlight'}
 compiler=()
 fuzz=OFF
 if command -v clang++ >/dev/null 2>&1; then
