@@ -8,9 +8,10 @@
 # Left out for time (the slowest tests of the Release suite, 3-40 s each there and several times
 # that under ASan; the code they run is covered by shorter tests that do run): the end-to-end
 # fault runs (RobustnessRun.*: 16 s sequences through dsvio run), the 60 s rendered end-to-end run,
-# the Monte-Carlo consistency runs (the SLAM landmarks' one included) and the multi-seed covariance checks of the initializers, the
-# rendered frontend accuracy runs, the real-data CLI and pipeline runs and the long statistical
-# sampling tests of the motion profiles and the IMU bias walk (each 25-150 s under ASan), and five
+# the Monte-Carlo consistency runs (the SLAM landmarks' one included) and the multi-seed
+# covariance checks of the initializers, the rendered frontend accuracy runs, the real-data CLI
+# and pipeline runs and the long statistical sampling tests of the motion profiles and the IMU
+# bias walk (each 25-150 s under ASan), and five
 # 24-42 s runs whose code their siblings run in a fraction of that (the estimator's planted-outlier
 # run, the seed-determinism render, the real mocap spline fit and dead reckoning, the attitude
 # filter's simulated flight). Set DSVIO_ASAN_EXCLUDE to change the list ("" runs everything).

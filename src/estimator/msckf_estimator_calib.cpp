@@ -40,11 +40,11 @@ Status MsckfEstimator::initializeCalibration() {
 Status MsckfEstimator::augmentCurrentClone(CloneId id) {
   // Without online calibration: the fixed-extrinsic path exactly as before (bit-identical runs).
   if (state_.calibDim() == 0) return state_.augmentClone(id, config_.T_C0toI);
-  // The body rate at the clone: a line through the recent gyro samples at the clone's time (the
-  // held sample alone is as noisy as the rate's change between clones: fitBodyRate), minus the
-  // bias estimate. Its white noise (σ_c / √dt per sample, reduced by the fit) would make the time
-  // shift look observable at rest, where its effect is nothing but noise: a rate below three
-  // such sigmas counts as no rotation.
+  // The body rate at the clone, minus the bias estimate: the held gyro sample (default), or with
+  // calib.rate_fit_window_s a line through the recent samples at the clone's time (calib_state.hpp
+  // says when each is right). Its white noise (σ_c / √dt per sample, less after a fit) would make
+  // the time shift look observable at rest, where its effect is nothing but noise: a rate below
+  // three such sigmas counts as no rotation.
   double var_factor = 1.0;
   Eigen::Vector3d w_IinI = Eigen::Vector3d::Zero();
   if (have_last_sample_) {
