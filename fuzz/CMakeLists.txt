@@ -1,6 +1,6 @@
 # libFuzzer targets for the parsers (issue 7): CSV, YAML (EuRoC sensor.yaml, Kalibr, pipeline
-# config) and TUM readers. Built with -DDSVIO_FUZZ=ON and clang (the root CMakeLists then
-# instruments every library for coverage); scripts/fuzz.sh builds and runs them. Seed inputs are
+# config) and TUM readers. Built with -DDSVIO_FUZZ=ON and clang (src/CMakeLists.txt then
+# instruments the layers they reach for coverage); scripts/fuzz.sh builds and runs them. Seed inputs are
 # in fuzz/corpus/<target>/.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(WARNING "DSVIO_FUZZ needs clang (libFuzzer): fuzz targets skipped")

@@ -1,10 +1,22 @@
 # One static library per layer (DESIGN.md §2). A layer links only the layers above it, so a wrong-way
 # include fails to link instead of slipping in. `dsvio` is the umbrella target the apps use.
+# Layers the fuzz targets reach (fuzz/): only they carry libFuzzer's coverage instrumentation.
+set(dsvio_fuzzed_layers core camera io pipeline)
+# Layers of Eigen code on already-checked data: DSVIO_NUMERIC_CXX_FLAGS applies to them.
+set(dsvio_numeric_layers estimator sim eval)
+separate_arguments(dsvio_numeric_flag_list UNIX_COMMAND "${DSVIO_NUMERIC_CXX_FLAGS}")
+
 function(dsvio_layer name)
   cmake_parse_arguments(L "" "" "SOURCES;DEPS" ${ARGN})
   add_library(dsvio_${name} STATIC ${L_SOURCES})
   target_include_directories(dsvio_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(dsvio_${name} PUBLIC ${L_DEPS} PRIVATE dsvio_warnings)
+  if(DSVIO_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND name IN_LIST dsvio_fuzzed_layers)
+    target_compile_options(dsvio_${name} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
+  if(name IN_LIST dsvio_numeric_layers)
+    target_compile_options(dsvio_${name} PRIVATE ${dsvio_numeric_flag_list})
+  endif()
 endfunction()
 
 add_subdirectory(core)

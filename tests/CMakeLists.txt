@@ -5,10 +5,11 @@ include(GoogleTest)
 # Real EuRoC subsets are unpacked once into the build tree by a CTest fixture; tests that need them
 # read DSVIO_EUROC_DIR and skip with a message when ../shared is absent.
 set(DSVIO_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of the shared real data")
-set(DSVIO_TEST_EUROC_DIR "${CMAKE_BINARY_DIR}/test_data/euroc")
+# A second build tree can point at the first one's copy (scripts/test_sanitizers.sh does in CI).
+set(DSVIO_TEST_EUROC_DIR "${CMAKE_BINARY_DIR}/test_data/euroc" CACHE PATH "Where the tests' unpacked EuRoC subsets go")
 add_test(NAME unpack_euroc_subsets
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/unpack_test_data.sh ${DSVIO_SHARED_DATA_DIR} ${DSVIO_TEST_EUROC_DIR})
-set_tests_properties(unpack_euroc_subsets PROPERTIES FIXTURES_SETUP euroc_data)
+set_tests_properties(unpack_euroc_subsets PROPERTIES FIXTURES_SETUP euroc_data COST 2000)
 
 add_library(dsvio_test_common INTERFACE)
 target_include_directories(dsvio_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -27,8 +28,13 @@ separate_arguments(DSVIO_TEST_CXX_FLAG_LIST UNIX_COMMAND "${DSVIO_TEST_CXX_FLAGS
 # between the test files of one binary. OFF compiles file by file.
 option(DSVIO_TEST_UNITY_BUILD "Compile each test binary's sources in unity batches" ON)
 
+# FIXTURE: the CTest fixture the binary's tests need (one: discovery cannot pass a list), by
+# default the unpacked real data.
 function(dsvio_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "" "FIXTURE" "SOURCES;DEPS" ${ARGN})
+  if(NOT T_FIXTURE)
+    set(T_FIXTURE euroc_data)
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE dsvio_test_common dsvio_warnings ${T_DEPS})
   target_compile_options(${name} PRIVATE ${DSVIO_TEST_CXX_FLAG_LIST})
@@ -39,7 +45,7 @@ function(dsvio_test name)
     DSVIO_TEST_EUROC_DIR="${DSVIO_TEST_EUROC_DIR}"
     DSVIO_TEST_SHARED_DATA_DIR="${DSVIO_SHARED_DATA_DIR}"
     DSVIO_TEST_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${name} PROPERTIES FIXTURES_REQUIRED euroc_data DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES FIXTURES_REQUIRED ${T_FIXTURE} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(core)

@@ -16,7 +16,15 @@ if(TARGET dsvio)
     DEPS
       dsvio_sim
       dsvio_io
-      nlohmann_json::nlohmann_json)
+      nlohmann_json::nlohmann_json
+    FIXTURE
+      robustness_clean)  # rendered sequences only: no real data needed
   target_compile_definitions(robustness_cli_test PRIVATE DSVIO_EXE="$<TARGET_FILE:dsvio>")
   add_dependencies(robustness_cli_test dsvio)
+  # The clean sequence and its run, which every fault run compares to, made as a CTest fixture:
+  # CTest then runs other tests beside it instead of holding a slot for each fault run that waits.
+  add_test(NAME RobustnessRun.CleanSequenceFixture
+           COMMAND robustness_cli_test --gtest_filter=RobustnessRun.CleanSequenceRunsCleanly)
+  set_tests_properties(RobustnessRun.CleanSequenceFixture PROPERTIES
+                       FIXTURES_SETUP robustness_clean COST 1000)  # started first
 endif()

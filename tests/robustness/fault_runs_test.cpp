@@ -83,6 +83,16 @@ void expectRecovered(const std::string& name, const std::string& spec, const Fau
   recordRow(name, spec, fr);
 }
 
+// Also the CTest fixture that makes the shared clean sequence and run (see CMakeLists.txt).
+TEST(RobustnessRun, CleanSequenceRunsCleanly) {
+  std::string failure;
+  const RunOutcome clean = cleanRun(&failure);
+  ASSERT_TRUE(failure.empty()) << failure;
+  EXPECT_EQ(trajectoryProblem(clean.poses), "");
+  EXPECT_GT(clean.poses.size(), 300U);  // 320 frames rendered, the first ones initialize
+  EXPECT_TRUE(std::isfinite(ateSe3(clean.json)));
+}
+
 TEST(RobustnessRun, DroppedFramesSingleAndOneSecondBurst) {
   const std::string spec = "drop_frames@5,drop_frames@8:1";
   const FaultRun fr = runFault("drop_frames", spec);
