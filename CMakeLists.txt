@@ -13,10 +13,10 @@ option(DSVIO_BUILD_TESTS "Build the unit and integration tests" ON)
 option(DSVIO_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(DSVIO_WERROR "Treat compiler warnings as errors" OFF)
 option(DSVIO_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
-# Extra compile flags for the numeric layers only (estimator, sim, eval: Eigen code on data the
-# parsing layers already checked). scripts/test_sanitizers.sh uses it to leave UBSan's costliest
-# pointer checks off there, which halves those layers' sanitizer build.
-set(DSVIO_NUMERIC_CXX_FLAGS "" CACHE STRING "Extra compile flags for the numeric layers only")
+# Extra compile flags for the layers behind the parsers (every layer but core, camera and io: they
+# work on data those layers checked). scripts/test_sanitizers.sh uses it to leave UBSan's costliest
+# pointer checks off there, which halves their sanitizer build.
+set(DSVIO_INNER_CXX_FLAGS "" CACHE STRING "Extra compile flags for the layers behind the parsers")
 
 # Warnings apply to our targets only (not to the Debian-packaged headers, which are SYSTEM).
 add_library(dsvio_warnings INTERFACE)

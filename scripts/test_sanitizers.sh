@@ -30,9 +30,9 @@
 # of their clang compile time, they run faster without it, and the code we ship is the library's.
 # The ASan runtime is linked into every test binary, so the library's heap and stack accesses are
 # checked wherever the memory came from. DSVIO_ASAN_TEST_FLAGS="" instruments the tests too.
-# The numeric layers (estimator, sim, eval) leave out UBSan's pointer checks, the half of their
-# compile time that finds least there (ASan still checks every access); DSVIO_ASAN_NUMERIC_FLAGS=""
-# keeps them. DSVIO_TEST_DATA_DIR reuses another build's unpacked EuRoC subsets (CI: the Release
+# The layers behind the parsers (all but core, camera, io) leave out UBSan's pointer checks: half
+# their compile time, for checks that find least on data the parsers checked (null and wild
+# accesses still fault under ASan, which checks every access). DSVIO_ASAN_INNER_FLAGS="" keeps them. DSVIO_TEST_DATA_DIR reuses another build's unpacked EuRoC subsets (CI: the Release
 # build's), instead of decoding them again.
 #
 # usage: scripts/test_sanitizers.sh [BUILD_DIR]   (default: build-asan)
@@ -53,8 +53,8 @@ debug=-g1
 flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 $debug"
 test_flags="-fno-sanitize=address,undefined"
 # UBSan's pointer checks (alignment, null, pointer overflow, vptr, object size) nearly double the
-# compile time of Eigen-heavy code; the numeric layers keep ASan and the rest of UBSan.
-numeric_flags="-fno-sanitize=alignment,null,pointer-overflow,vptr,object-size"
+# compile time of Eigen and image code; the layers behind the parsers keep ASan and the rest of UBSan.
+inner_flags="-fno-sanitize=alignment,null,pointer-overflow,vptr,object-size"
 data=()
 [ -n "${DSVIO_TEST_DATA_DIR:-}" ] && data=(-DDSVIO_TEST_EUROC_DIR="$DSVIO_TEST_DATA_DIR")
 start=$(date +%s)
@@ -62,7 +62,7 @@ cmake -S "$root" -B "$build" -G Ninja "${compiler[@]}" -DCMAKE_BUILD_TYPE=None \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DDSVIO_BUILD_BENCHMARKS=OFF -DDSVIO_WITH_ROS=OFF -DDSVIO_FUZZ=$fuzz \
   -DDSVIO_TEST_CXX_FLAGS="${DSVIO_ASAN_TEST_FLAGS-$test_flags}" \
-  -DDSVIO_NUMERIC_CXX_FLAGS="${DSVIO_ASAN_NUMERIC_FLAGS-$numeric_flags}" "${data[@]}" >/dev/null
+  -DDSVIO_INNER_CXX_FLAGS="${DSVIO_ASAN_INNER_FLAGS-$inner_flags}" "${data[@]}" >/dev/null
 skip=" ${DSVIO_ASAN_SKIP_TARGETS-cli_test robustness_cli_test frontend_sim_test frontend_real_data_test dynamic_init_pipeline_test attitude_coupling_test start_kinds_test} "
 targets=()
 for t in $(ninja -C "$build" -t targets all | grep -v '^cmake_' | sed -n 's/^\([A-Za-z0-9_]*_test\|fuzz_[a-z]*\): phony$/\1/p'); do

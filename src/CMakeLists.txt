@@ -2,9 +2,9 @@
 # include fails to link instead of slipping in. `dsvio` is the umbrella target the apps use.
 # Layers the fuzz targets reach (fuzz/): only they carry libFuzzer's coverage instrumentation.
 set(dsvio_fuzzed_layers core camera io pipeline)
-# Layers of Eigen code on already-checked data: DSVIO_NUMERIC_CXX_FLAGS applies to them.
-set(dsvio_numeric_layers estimator sim eval)
-separate_arguments(dsvio_numeric_flag_list UNIX_COMMAND "${DSVIO_NUMERIC_CXX_FLAGS}")
+# Layers that parse files and flags; DSVIO_INNER_CXX_FLAGS applies to all the others.
+set(dsvio_parser_layers core camera io)
+separate_arguments(dsvio_inner_flag_list UNIX_COMMAND "${DSVIO_INNER_CXX_FLAGS}")
 
 function(dsvio_layer name)
   cmake_parse_arguments(L "" "" "SOURCES;DEPS" ${ARGN})
@@ -14,8 +14,8 @@ function(dsvio_layer name)
   if(DSVIO_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND name IN_LIST dsvio_fuzzed_layers)
     target_compile_options(dsvio_${name} PRIVATE -fsanitize=fuzzer-no-link)
   endif()
-  if(name IN_LIST dsvio_numeric_layers)
-    target_compile_options(dsvio_${name} PRIVATE ${dsvio_numeric_flag_list})
+  if(NOT name IN_LIST dsvio_parser_layers)
+    target_compile_options(dsvio_${name} PRIVATE ${dsvio_inner_flag_list})
   endif()
 endfunction()
 
