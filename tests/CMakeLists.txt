@@ -13,9 +13,10 @@ set_tests_properties(unpack_euroc_subsets PROPERTIES FIXTURES_SETUP euroc_data C
 
 add_library(dsvio_test_common INTERFACE)
 target_include_directories(dsvio_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-# Tests write and read fixture images with OpenCV (the library itself uses libpng, io/png_codec).
-target_link_libraries(dsvio_test_common INTERFACE GTest::gtest GTest::gtest_main Eigen3::Eigen
-                                                  opencv_imgcodecs)
+# Not OpenCV's imgcodecs: its ~140 shared libraries (GDAL...) would be mapped by every test
+# process at start, 0.1-0.2 s each over some 900 processes in CI. Fixtures write PNGs with
+# io/png_codec; only png_codec_test links imgcodecs, to compare with it.
+target_link_libraries(dsvio_test_common INTERFACE GTest::gtest GTest::gtest_main Eigen3::Eigen)
 
 # Flags for the test binaries' own sources only: scripts/test_sanitizers.sh keeps UBSan on the
 # library and leaves it off the test code, where it nearly doubles clang's compile time.

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "apps/run_cli.hpp"
 #include "common/test_data.hpp"
@@ -47,10 +48,11 @@ TEST(TrackCli, VideoWritesSideBySidePngs) {
       "track_video");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* name : {"000000.png", "000001.png", "000002.png"}) {
-    const cv::Mat img = cv::imread((video / name).string());
-    ASSERT_FALSE(img.empty()) << name;
-    EXPECT_EQ(img.cols, 2 * 752);
-    EXPECT_EQ(img.rows, 480);
+    const std::string bytes = readText(video / name);
+    const auto img = io::decodePngGray(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), name);
+    ASSERT_TRUE(img.isOk()) << img.message();
+    EXPECT_EQ(img->width, 2 * 752);
+    EXPECT_EQ(img->height, 480);
   }
   EXPECT_FALSE(fs::exists(video / "000003.png"));
 }

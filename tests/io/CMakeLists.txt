@@ -1,5 +1,10 @@
 dsvio_test(io_test
   SOURCES csv_test.cpp trajectory_io_test.cpp calibration_yaml_test.cpp euroc_dataset_test.cpp
           euroc_real_data_test.cpp dataset_summary_test.cpp estimator_config_test.cpp
-          stereo_prefetch_test.cpp png_codec_test.cpp euroc_stream_test.cpp
+          stereo_prefetch_test.cpp euroc_stream_test.cpp
   DEPS dsvio_io dsvio_eval)
+
+# Our PNG codec against OpenCV's (the one test binary that maps imgcodecs' libraries).
+dsvio_test(png_codec_test
+  SOURCES png_codec_test.cpp
+  DEPS dsvio_io opencv_imgcodecs)

@@ -104,7 +104,7 @@ TEST(DatasetSummary, GroundTruthNotCoveringAndBadFirstImage) {
       "#t,x,y,z,qw,qx,qy,qz\n1000000000000,0,0,0,1,0,0,0\n1000100000000,0,0,0,1,0,0,0\n");
   auto ds = EurocDataset::open(root);
   ASSERT_TRUE(ds.isOk()) << ds.message();
-  cv::imwrite(ds->frames()[0].left.string(), cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)));
+  test::writePngImage(ds->frames()[0].left, cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)));
   const DatasetSummary s = summarizeDataset(*ds);
   EXPECT_FALSE(s.ground_truth_covers_frames);
   EXPECT_TRUE(anyContains(s.problems, "ground truth ends 0.150 s before the last image"));

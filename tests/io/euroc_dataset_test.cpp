@@ -208,7 +208,7 @@ TEST(EurocDatasetErrors, CorruptAndWrongSizeImages) {
             cut.string() + ": cannot decode image (corrupt or not an image)");
 
   const auto wrong = ds->frames()[3].left;
-  cv::imwrite(wrong.string(), cv::Mat(20, 40, CV_8UC1, cv::Scalar(128)));
+  test::writePngImage(wrong, cv::Mat(20, 40, CV_8UC1, cv::Scalar(128)));
   auto small = ds->loadStereo(3);
   ASSERT_FALSE(small.isOk());
   EXPECT_EQ(small.message(), wrong.string() + ": image is 40x20 but the calibration says 40x30");

@@ -9,11 +9,11 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <string>
 
 #include "common/test_data.hpp"
 #include "core/time.hpp"
+#include "io/png_codec.hpp"
 
 namespace dsvio::test {
 
@@ -21,6 +21,14 @@ inline void writeText(const std::filesystem::path& path, const std::string& text
   std::filesystem::create_directories(path.parent_path());
   std::ofstream f(path, std::ios::binary);
   f << text;
+}
+
+// An 8-bit gray or BGR cv::Mat as PNG, with the library's encoder: the tests do not link
+// OpenCV's imgcodecs, whose ~140 shared libraries (GDAL...) every test process would map at start.
+inline void writePngImage(const std::filesystem::path& path, const cv::Mat& img) {
+  std::filesystem::create_directories(path.parent_path());
+  const Status s = io::writePng(path, img.data, img.cols, img.rows, img.channels(), img.step);
+  ASSERT_TRUE(s.isOk()) << s.message();
 }
 
 inline std::string readText(const std::filesystem::path& path) {
@@ -162,7 +170,7 @@ inline std::filesystem::path writeFixtureDataset(const std::string& name,
               static_cast<unsigned char>((x * 5 + y * 3 + i * 7 + cam) % 256);
         }
       }
-      cv::imwrite((dir / "data" / file).string(), img);
+      writePngImage(dir / "data" / file, img);
     }
     writeText(dir / "data.csv", csv);
   }
