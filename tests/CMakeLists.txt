@@ -25,7 +25,8 @@ separate_arguments(DSVIO_TEST_CXX_FLAG_LIST UNIX_COMMAND "${DSVIO_TEST_CXX_FLAGS
 
 # The test binaries' sources compile in batches, each batch as one unit (CMake's unity build): they
 # share heavy headers (GoogleTest, Eigen, OpenCV) that are then parsed once per batch instead of once
-# per file, which takes minutes off CI's two builds. File-local names must therefore not clash
+# per file, which takes minutes off CI's two builds. Batches of 12 rather than 6 take a sixth off
+# the estimator tests' compile (45 against 53 CPU-s). File-local names must therefore not clash
 # between the test files of one binary. OFF compiles file by file.
 option(DSVIO_TEST_UNITY_BUILD "Compile each test binary's sources in unity batches" ON)
 
@@ -39,7 +40,7 @@ function(dsvio_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE dsvio_test_common dsvio_warnings ${T_DEPS})
   target_compile_options(${name} PRIVATE ${DSVIO_TEST_CXX_FLAG_LIST})
-  set_target_properties(${name} PROPERTIES UNITY_BUILD ${DSVIO_TEST_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 6)
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ${DSVIO_TEST_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 12)
   # Paths are compiled in (gtest_discover_tests cannot pass a list of environment variables); the
   # environment variables of the same names override them.
   target_compile_definitions(${name} PRIVATE
