@@ -32,8 +32,9 @@
 # checked wherever the memory came from. DSVIO_ASAN_TEST_FLAGS="" instruments the tests too.
 # The layers behind the parsers (all but core, camera, io) leave out UBSan's pointer checks: half
 # their compile time, for checks that find least on data the parsers checked (null and wild
-# accesses still fault under ASan, which checks every access). DSVIO_ASAN_INNER_FLAGS="" keeps them. DSVIO_TEST_DATA_DIR reuses another build's unpacked EuRoC subsets (CI: the Release
-# build's), instead of decoding them again.
+# accesses still fault under ASan, which checks every access). DSVIO_ASAN_INNER_FLAGS="" keeps
+# them. DSVIO_TEST_DATA_DIR reuses another build's unpacked EuRoC subsets (CI: the Release
+# build's) instead of decoding them again.
 #
 # usage: scripts/test_sanitizers.sh [BUILD_DIR]   (default: build-asan)
 set -euo pipefail
@@ -51,7 +52,9 @@ fi
 debug=-g1
 [ ${#compiler[@]} -gt 0 ] && debug=-gline-tables-only
 flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 $debug"
-test_flags="-fno-sanitize=address,undefined"
+# No line tables in the test objects either (-7 % of their compile): reports still name the
+# test's functions, and the library's frames keep their lines.
+test_flags="-fno-sanitize=address,undefined -g0"
 # UBSan's pointer checks (alignment, null, pointer overflow, vptr, object size) nearly double the
 # compile time of Eigen and image code; the layers behind the parsers keep ASan and the rest of UBSan.
 inner_flags="-fno-sanitize=alignment,null,pointer-overflow,vptr,object-size"

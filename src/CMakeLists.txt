@@ -2,7 +2,7 @@
 # include fails to link instead of slipping in. `dsvio` is the umbrella target the apps use.
 # Layers the fuzz targets reach (fuzz/): only they carry libFuzzer's coverage instrumentation.
 set(dsvio_fuzzed_layers core camera io pipeline)
-# Layers that parse files and flags; DSVIO_INNER_CXX_FLAGS applies to all the others.
+# The layers that read files (the parsers); DSVIO_INNER_CXX_FLAGS applies to all the others.
 set(dsvio_parser_layers core camera io)
 separate_arguments(dsvio_inner_flag_list UNIX_COMMAND "${DSVIO_INNER_CXX_FLAGS}")
 
