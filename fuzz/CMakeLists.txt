@@ -1,7 +1,6 @@
 # libFuzzer targets for the parsers (issue 7): CSV, YAML (EuRoC sensor.yaml, Kalibr, pipeline
-# config) and TUM readers. Built with -DDSVIO_FUZZ=ON and clang (src/CMakeLists.txt then
-# instruments the layers they reach for coverage); scripts/fuzz.sh builds and runs them. Seed inputs are
-# in fuzz/corpus/<target>/.
+# config) and TUM readers. Built with -DDSVIO_FUZZ=ON and clang; scripts/fuzz.sh builds and runs
+# them. Seed inputs are in fuzz/corpus/<target>/.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(WARNING "DSVIO_FUZZ needs clang (libFuzzer): fuzz targets skipped")
   return()
@@ -13,3 +12,8 @@ foreach(target csv yaml tum)
   target_link_libraries(fuzz_${target} PRIVATE dsvio_io dsvio_warnings)
 endforeach()
 target_link_libraries(fuzz_yaml PRIVATE dsvio_pipeline)
+# libFuzzer's coverage only in the layers the targets parse with: elsewhere it slows the sanitizer
+# build and, under ASan, the estimator's tests several-fold.
+foreach(layer core camera io pipeline)
+  target_compile_options(dsvio_${layer} PRIVATE -fsanitize=fuzzer-no-link)
+endforeach()

@@ -1,7 +1,5 @@
 # One static library per layer (DESIGN.md §2). A layer links only the layers above it, so a wrong-way
 # include fails to link instead of slipping in. `dsvio` is the umbrella target the apps use.
-# Layers the fuzz targets reach (fuzz/): only they carry libFuzzer's coverage instrumentation.
-set(dsvio_fuzzed_layers core camera io pipeline)
 # The layers that read files (the parsers); DSVIO_INNER_CXX_FLAGS applies to all the others.
 set(dsvio_parser_layers core camera io)
 separate_arguments(dsvio_inner_flag_list UNIX_COMMAND "${DSVIO_INNER_CXX_FLAGS}")
@@ -11,9 +9,6 @@ function(dsvio_layer name)
   add_library(dsvio_${name} STATIC ${L_SOURCES})
   target_include_directories(dsvio_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(dsvio_${name} PUBLIC ${L_DEPS} PRIVATE dsvio_warnings)
-  if(DSVIO_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND name IN_LIST dsvio_fuzzed_layers)
-    target_compile_options(dsvio_${name} PRIVATE -fsanitize=fuzzer-no-link)
-  endif()
   if(NOT name IN_LIST dsvio_parser_layers)
     target_compile_options(dsvio_${name} PRIVATE ${dsvio_inner_flag_list})
   endif()

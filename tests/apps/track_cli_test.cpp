@@ -5,11 +5,11 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <vector>
 
 #include "apps/run_cli.hpp"
 #include "common/test_data.hpp"
 #include "io/fixture.hpp"
+#include "io/image_file.hpp"
 
 namespace dsvio::test {
 namespace {
@@ -48,8 +48,7 @@ TEST(TrackCli, VideoWritesSideBySidePngs) {
       "track_video");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* name : {"000000.png", "000001.png", "000002.png"}) {
-    const std::string bytes = readText(video / name);
-    const auto img = io::decodePngGray(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), name);
+    const auto img = io::readGrayImage(video / name);
     ASSERT_TRUE(img.isOk()) << img.message();
     EXPECT_EQ(img->width, 2 * 752);
     EXPECT_EQ(img->height, 480);

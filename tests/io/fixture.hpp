@@ -26,7 +26,6 @@ inline void writeText(const std::filesystem::path& path, const std::string& text
 // An 8-bit gray or BGR cv::Mat as PNG, with the library's encoder: the tests do not link
 // OpenCV's imgcodecs, whose ~140 shared libraries (GDAL...) every test process would map at start.
 inline void writePngImage(const std::filesystem::path& path, const cv::Mat& img) {
-  std::filesystem::create_directories(path.parent_path());
   const Status s = io::writePng(path, img.data, img.cols, img.rows, img.channels(), img.step);
   ASSERT_TRUE(s.isOk()) << s.message();
 }
