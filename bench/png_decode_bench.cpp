@@ -1,8 +1,12 @@
-// PNG decode per image: OpenCV's imdecode (what io used before) against io::decodePngGray (libpng's
-// simplified API, what io uses now) and io::readGrayImage (file read + chunk/CRC check + decode).
+// PNG decode per image: OpenCV's imdecode (what io used first), libpng's simplified API (what io
+// used next, and still uses for PNG kinds other than 8-bit gray), io::decodePngGray (io/png_gray8's
+// libdeflate path for these images) and io::readGrayImage (file read + chunk/CRC check + decode).
 // Input: the real MH_01_easy_0to10s cam0 images (752x480 gray) under DSVIO_EUROC_DIR (default
-// build/test_data/euroc), all held in memory so that the disk is not measured.
+// build/test_data/euroc), all held in memory so that the disk is not measured. The allocator is
+// set up as `dsvio` sets it (apps/main.cpp), so that freed image buffers are reused, not refaulted.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
+#include <png.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -18,6 +22,12 @@
 namespace {
 
 namespace fs = std::filesystem;
+
+const bool kAllocatorAsInDsvio = [] {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  return true;
+}();
 
 struct Files {
   std::vector<fs::path> paths;
@@ -55,7 +65,23 @@ void BM_OpenCvImdecode(benchmark::State& state) {
 }
 BENCHMARK(BM_OpenCvImdecode)->Unit(benchmark::kMillisecond);
 
-void BM_LibpngDecode(benchmark::State& state) {
+void BM_LibpngSimplifiedApi(benchmark::State& state) {
+  const Files& f = files();
+  if (f.bytes.empty()) return state.SkipWithError("no images (set DSVIO_EUROC_DIR)");
+  size_t k = 0;
+  for (auto _ : state) {
+    const auto& b = f.bytes[k++ % f.bytes.size()];
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    png_image_begin_read_from_memory(&image, b.data(), b.size());
+    image.format = PNG_FORMAT_GRAY;
+    std::vector<std::uint8_t> pixels(PNG_IMAGE_SIZE(image));
+    benchmark::DoNotOptimize(png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr));
+  }
+}
+BENCHMARK(BM_LibpngSimplifiedApi)->Unit(benchmark::kMillisecond);
+
+void BM_DecodePngGray(benchmark::State& state) {
   const Files& f = files();
   if (f.bytes.empty()) return state.SkipWithError("no images (set DSVIO_EUROC_DIR)");
   size_t k = 0;
@@ -64,7 +90,7 @@ void BM_LibpngDecode(benchmark::State& state) {
     benchmark::DoNotOptimize(img.isOk());
   }
 }
-BENCHMARK(BM_LibpngDecode)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DecodePngGray)->Unit(benchmark::kMillisecond);
 
 void BM_ReadGrayImage(benchmark::State& state) {
   const Files& f = files();

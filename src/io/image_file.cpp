@@ -1,6 +1,6 @@
 #include "io/image_file.hpp"
 
-#include <zlib.h>
+#include <libdeflate.h>
 
 #include <array>
 #include <fstream>
@@ -13,11 +13,9 @@ namespace {
 
 constexpr std::array<std::uint8_t, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 
-// CRC-32 as PNG defines it (ISO 3309), over `n` bytes: zlib's (table-sliced, much faster than a
-// byte loop; zlib is there for libpng anyway).
-std::uint32_t pngCrc32(const std::uint8_t* data, size_t n) {
-  return static_cast<std::uint32_t>(::crc32(0L, data, static_cast<uInt>(n)));
-}
+// CRC-32 as PNG defines it (ISO 3309), over `n` bytes: libdeflate's (carry-less multiply where the
+// CPU has it; several times zlib's speed, which counted on every EuRoC image).
+std::uint32_t pngCrc32(const std::uint8_t* data, size_t n) { return libdeflate_crc32(0, data, n); }
 
 std::uint32_t bigEndian32(const std::uint8_t* p) {
   return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |

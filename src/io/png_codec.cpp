@@ -6,6 +6,9 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
+#include <utility>
+
+#include "io/png_gray8.hpp"
 
 namespace dsvio::io {
 namespace {
@@ -65,6 +68,7 @@ bool encodeRows(WriteContext* ctx, const std::uint8_t* pixels, int width, int he
 }  // namespace
 
 Expected<ImageU8> decodePngGray(const std::vector<std::uint8_t>& bytes, const std::string& where) {
+  if (auto image = decodeGray8Png(bytes.data(), bytes.size())) return std::move(*image);
   png_image image;
   std::memset(&image, 0, sizeof image);
   image.version = PNG_IMAGE_VERSION;

@@ -1,10 +1,12 @@
-// PNG encode/decode with libpng, for 8-bit grayscale and 8-bit BGR images.
+// PNG encode/decode for 8-bit grayscale and 8-bit BGR images: libpng, and io/png_gray8 for the
+// common 8-bit gray kind (libdeflate, 2.2x faster than libpng on the EuRoC images).
 //
 // Why not OpenCV's imgcodecs: Debian's libopencv-imgcodecs pulls in GDAL and about 140 shared
 // libraries, which every process linking it maps at start (most of `dsvio`'s memory before any data
-// is read), and its PNG path is slower than libpng's simplified API on the EuRoC images
-// (bench/png_decode_bench, CPU per 752x480 image: 4.65 vs 3.96 ms). The pixels are the same (PNG
-// is lossless; tests/io/png_codec_test). Errors are values: libpng's messages never reach stderr.
+// is read), and it decodes no faster than libpng's simplified API (bench/png_decode_bench, CPU per
+// 752x480 EuRoC image: OpenCV 3.40, libpng 3.40, io/png_gray8 1.54 ms). The pixels are the same
+// (PNG is lossless; tests/io/png_codec_test). Errors are values: libpng's messages never reach
+// stderr.
 #pragma once
 
 #include <cstdint>
@@ -18,7 +20,8 @@
 namespace dsvio::io {
 
 // Decodes a PNG of any colour type and bit depth to 8-bit grayscale (colour is converted with
-// libpng's luminance weights). `where` names the file in errors.
+// libpng's luminance weights; 8-bit gray goes through io/png_gray8). `where` names the file in
+// errors.
 Expected<ImageU8> decodePngGray(const std::vector<std::uint8_t>& bytes, const std::string& where);
 
 // Encodes `channels` (1: gray, 3: BGR as OpenCV stores it) interleaved 8-bit pixels, rows

@@ -1,5 +1,6 @@
 // io/png_codec against OpenCV's codec (which io used before): decoding gives OpenCV's pixels for
-// gray images of every bit depth and filter OpenCV writes, and for the real EuRoC images; what we
+// gray images of every bit depth and filter OpenCV writes, and for the real EuRoC images (through
+// the fast path, io/png_gray8); what we
 // encode (gray and BGR) OpenCV reads back unchanged; bad bytes are one-line errors.
 #include "io/png_codec.hpp"
 
@@ -13,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "common/test_data.hpp"
+#include "io/png_gray8.hpp"
 
 namespace dsvio::io {
 namespace {
@@ -98,6 +100,10 @@ TEST(PngCodec, RealEurocImagesDecodeAsOpenCvDecodesThem) {
                                           std::istreambuf_iterator<char>());
     auto ours = decodePngGray(bytes, e.path().string());
     ASSERT_TRUE(ours.isOk()) << ours.message();
+    // Through the fast decoder (io/png_gray8), not libpng's fallback.
+    const auto fast = decodeGray8Png(bytes.data(), bytes.size());
+    ASSERT_TRUE(fast.has_value()) << e.path();
+    EXPECT_EQ(fast->pixels, ours->pixels);
     const cv::Mat theirs = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
     ASSERT_EQ(theirs.total(), ours->pixels.size());
     EXPECT_EQ(0, std::memcmp(theirs.data, ours->pixels.data(), ours->pixels.size())) << e.path();

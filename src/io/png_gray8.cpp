@@ -1,0 +1,170 @@
+#include "io/png_gray8.hpp"
+
+#include <libdeflate.h>
+
+#include <algorithm>
+#include <cstring>
+#include <memory>
+#include <utility>
+#include <vector>
+
+namespace dsvio::io {
+namespace {
+
+constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+// Larger images go to libpng, which has its own limits and messages.
+constexpr std::size_t kMaxRawBytes = std::size_t{1} << 28;
+
+std::uint32_t bigEndian32(const std::uint8_t* p) {
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
+         std::uint32_t{p[3]};
+}
+
+bool isType(const std::uint8_t* type, const char* name) { return std::memcmp(type, name, 4) == 0; }
+
+// Ancillary chunks leave the stored samples alone, except transparency (an alpha channel).
+// Unknown critical chunks (upper-case first letter) and a palette are libpng's to judge.
+bool isInert(const std::uint8_t* type) {
+  const bool ancillary = (type[0] & 0x20) != 0;
+  return ancillary && !isType(type, "tRNS");
+}
+
+struct Chunks {
+  std::uint32_t width = 0, height = 0;
+  std::vector<std::uint8_t> idat;  // the zlib stream, IDAT chunks joined
+};
+
+// Walks the chunks with every length and CRC checked; false for anything this decoder leaves to
+// libpng.
+bool readChunks(const std::uint8_t* bytes, std::size_t size, Chunks* out) {
+  if (size < 8 || std::memcmp(bytes, kSignature, 8) != 0) return false;
+  std::size_t pos = 8;
+  bool have_header = false, idat_done = false;
+  while (true) {
+    if (size - pos < 12) return false;
+    const std::uint32_t length = bigEndian32(bytes + pos);
+    if (length > size - pos - 12) return false;
+    const std::uint8_t* type = bytes + pos + 4;
+    const std::uint8_t* data = type + 4;
+    if (libdeflate_crc32(0, type, 4 + std::size_t{length}) != bigEndian32(data + length)) {
+      return false;
+    }
+    pos += 12 + std::size_t{length};
+    if (!have_header) {
+      // 8-bit gray (colour type 0), compression 0, filter method 0, no interlacing.
+      if (!isType(type, "IHDR") || length != 13 || data[8] != 8 || data[9] != 0 || data[10] != 0 ||
+          data[11] != 0 || data[12] != 0) {
+        return false;
+      }
+      out->width = bigEndian32(data);
+      out->height = bigEndian32(data + 4);
+      have_header = true;
+    } else if (isType(type, "IDAT")) {
+      if (idat_done) return false;  // IDAT chunks must be consecutive
+      out->idat.insert(out->idat.end(), data, data + length);
+    } else if (isType(type, "IEND")) {
+      return !out->idat.empty();
+    } else if (!isInert(type)) {
+      return false;
+    } else if (!out->idat.empty()) {
+      idat_done = true;
+    }
+  }
+}
+
+}  // namespace
+
+int paethPredictor(int a, int b, int c) {
+  // The spec's form (p = a + b - c; the one of a, b, c nearest p, ties to a then b) picks by
+  // |b - c|, |a - c| and |a + b - 2c|, which a compiler turns into branches that the image
+  // mispredicts. Equivalent form: with lo = min(a, b), hi = max(a, b) and t = 3c - a - b, the
+  // nearest is hi when t <= lo (c far below both), lo when hi <= t (c far above both), else c.
+  // Two selects on values known early (tested against the spec's form for every a, b, c).
+  const int lo = std::min(a, b), hi = std::max(a, b);
+  const int t = 3 * c - a - b;
+  const int near_lo_or_c = hi <= t ? lo : c;
+  return t <= lo ? hi : near_lo_or_c;
+}
+
+namespace {
+
+// Undoes one row's filter (PNG spec §9, one byte per pixel). `prev` is the row above, decoded
+// (zeros for the first row). Returns false for an unknown filter type.
+bool unfilterRow(int filter, const std::uint8_t* src, const std::uint8_t* prev, std::uint8_t* dst,
+                 std::size_t width) {
+  switch (filter) {
+    case 0:
+      std::memmove(dst, src, width);  // in place: the two overlap
+      return true;
+    case 1: {
+      std::uint8_t a = 0;
+      for (std::size_t x = 0; x < width; ++x) dst[x] = a = static_cast<std::uint8_t>(src[x] + a);
+      return true;
+    }
+    case 2:
+      for (std::size_t x = 0; x < width; ++x) dst[x] = static_cast<std::uint8_t>(src[x] + prev[x]);
+      return true;
+    case 3: {
+      unsigned a = 0;
+      for (std::size_t x = 0; x < width; ++x) {
+        dst[x] = static_cast<std::uint8_t>(src[x] + ((a + prev[x]) >> 1));
+        a = dst[x];
+      }
+      return true;
+    }
+    case 4: {
+      int a = 0, c = 0;  // left and upper-left, decoded
+      for (std::size_t x = 0; x < width; ++x) {
+        const int b = prev[x];
+        a = static_cast<std::uint8_t>(src[x] + paethPredictor(a, b, c));
+        dst[x] = static_cast<std::uint8_t>(a);
+        c = b;
+      }
+      return true;
+    }
+    default:
+      return false;
+  }
+}
+
+struct DecompressorDeleter {
+  void operator()(libdeflate_decompressor* d) const { libdeflate_free_decompressor(d); }
+};
+
+}  // namespace
+
+std::optional<ImageU8> decodeGray8Png(const std::uint8_t* bytes, std::size_t size) {
+  Chunks chunks;
+  if (!readChunks(bytes, size, &chunks)) return std::nullopt;
+  const std::size_t width = chunks.width, height = chunks.height;
+  if (width == 0 || height == 0 || width >= kMaxRawBytes) return std::nullopt;
+  const std::size_t row_bytes = width + 1;  // the filter type, then the samples
+  if (height > kMaxRawBytes / row_bytes) return std::nullopt;
+  std::vector<std::uint8_t> raw(row_bytes * height);
+  const std::unique_ptr<libdeflate_decompressor, DecompressorDeleter> inflater(
+      libdeflate_alloc_decompressor());
+  if (inflater == nullptr) return std::nullopt;
+  std::size_t inflated = 0;
+  // Exactly the image's bytes, no more and no fewer (libpng reports either case).
+  if (libdeflate_zlib_decompress(inflater.get(), chunks.idat.data(), chunks.idat.size(), raw.data(),
+                                 raw.size(), &inflated) != LIBDEFLATE_SUCCESS ||
+      inflated != raw.size()) {
+    return std::nullopt;
+  }
+  // Rows are unfiltered in place, each moved y bytes down over its filter bytes: a row's sample x
+  // is read before anything at or after it is written, and the row above is already final.
+  const std::vector<std::uint8_t> zeros(width, 0);
+  for (std::size_t y = 0; y < height; ++y) {
+    const std::uint8_t* row = raw.data() + y * row_bytes;
+    const std::uint8_t* prev = y == 0 ? zeros.data() : raw.data() + (y - 1) * width;
+    if (!unfilterRow(row[0], row + 1, prev, raw.data() + y * width, width)) return std::nullopt;
+  }
+  raw.resize(width * height);
+  ImageU8 image;
+  image.width = static_cast<int>(width);
+  image.height = static_cast<int>(height);
+  image.pixels = std::move(raw);
+  return image;
+}
+
+}  // namespace dsvio::io
