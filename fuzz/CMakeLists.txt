@@ -1,11 +1,11 @@
 # libFuzzer targets for the parsers (issue 7): CSV, YAML (EuRoC sensor.yaml, Kalibr, pipeline
-# config) and TUM readers. Built with -DDSVIO_FUZZ=ON and clang; scripts/fuzz.sh builds and runs
+# config), TUM and PNG readers. Built with -DDSVIO_FUZZ=ON and clang; scripts/fuzz.sh builds and runs
 # them. Seed inputs are in fuzz/corpus/<target>/.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(WARNING "DSVIO_FUZZ needs clang (libFuzzer): fuzz targets skipped")
   return()
 endif()
-foreach(target csv yaml tum)
+foreach(target csv yaml tum png)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <utility>
 
+#include "io/png_chunks.hpp"
 #include "io/png_gray8.hpp"
 
 namespace dsvio::io {
@@ -67,7 +68,31 @@ bool encodeRows(WriteContext* ctx, const std::uint8_t* pixels, int width, int he
 
 }  // namespace
 
+std::string checkPngStructure(const std::vector<std::uint8_t>& bytes) {
+  if (!png::hasSignature(bytes.data(), bytes.size())) return "not a PNG file (bad signature)";
+  std::size_t pos = sizeof png::kSignature;
+  bool first = true;
+  while (true) {
+    if (bytes.size() - pos < 12) return "PNG file is truncated";
+    const std::uint32_t length = png::bigEndian32(&bytes[pos]);
+    if (length > bytes.size() - pos - 12) return "PNG file is truncated";
+    const std::uint8_t* type = &bytes[pos + 4];
+    const std::string name(reinterpret_cast<const char*>(type), 4);
+    if (first && name != "IHDR") return "PNG file does not start with an IHDR chunk";
+    first = false;
+    if (png::crc32(type, 4 + std::size_t{length}) != png::bigEndian32(type + 4 + length)) {
+      return "PNG chunk " + name + " has a bad CRC (corrupt file)";
+    }
+    pos += 12 + std::size_t{length};
+    if (name == "IEND") return "";
+  }
+}
+
 Expected<ImageU8> decodePngGray(const std::vector<std::uint8_t>& bytes, const std::string& where) {
+  // libpng is not handed a file that fails this: some damaged files make it allocate and clear
+  // huge buffers, and its own messages are less clear.
+  const std::string problem = checkPngStructure(bytes);
+  if (!problem.empty()) return makeError(where, "cannot decode image: " + problem);
   if (auto image = decodeGray8Png(bytes.data(), bytes.size())) return std::move(*image);
   png_image image;
   std::memset(&image, 0, sizeof image);

@@ -20,12 +20,16 @@
 namespace dsvio::io {
 
 // Decodes a PNG of any colour type and bit depth to 8-bit grayscale (colour is converted with
-// libpng's luminance weights; 8-bit gray goes through io/png_gray8). `where` names the file in
-// errors.
+// libpng's luminance weights; 8-bit gray goes through io/png_gray8). The file's structure is
+// checked first (signature, every chunk's length and CRC, an IEND at the end). `where` names the
+// file in errors.
 Expected<ImageU8> decodePngGray(const std::vector<std::uint8_t>& bytes, const std::string& where);
 
 // Encodes `channels` (1: gray, 3: BGR as OpenCV stores it) interleaved 8-bit pixels, rows
 // `stride` bytes apart. Fast zlib settings (the simulator writes many images).
+// Empty string when `bytes` is a structurally sound PNG, else what is wrong.
+std::string checkPngStructure(const std::vector<std::uint8_t>& bytes);
+
 Expected<std::vector<std::uint8_t>> encodePng(const std::uint8_t* pixels, int width, int height,
                                               int channels, std::size_t stride,
                                               const std::string& where);

@@ -8,17 +8,13 @@
 #include <utility>
 #include <vector>
 
+#include "io/png_chunks.hpp"
+
 namespace dsvio::io {
 namespace {
 
-constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 // Larger images go to libpng, which has its own limits and messages.
 constexpr std::size_t kMaxRawBytes = std::size_t{1} << 28;
-
-std::uint32_t bigEndian32(const std::uint8_t* p) {
-  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
-         std::uint32_t{p[3]};
-}
 
 bool isType(const std::uint8_t* type, const char* name) { return std::memcmp(type, name, 4) == 0; }
 
@@ -37,16 +33,16 @@ struct Chunks {
 // Walks the chunks with every length and CRC checked; false for anything this decoder leaves to
 // libpng.
 bool readChunks(const std::uint8_t* bytes, std::size_t size, Chunks* out) {
-  if (size < 8 || std::memcmp(bytes, kSignature, 8) != 0) return false;
+  if (!png::hasSignature(bytes, size)) return false;
   std::size_t pos = 8;
   bool have_header = false, idat_done = false;
   while (true) {
     if (size - pos < 12) return false;
-    const std::uint32_t length = bigEndian32(bytes + pos);
+    const std::uint32_t length = png::bigEndian32(bytes + pos);
     if (length > size - pos - 12) return false;
     const std::uint8_t* type = bytes + pos + 4;
     const std::uint8_t* data = type + 4;
-    if (libdeflate_crc32(0, type, 4 + std::size_t{length}) != bigEndian32(data + length)) {
+    if (png::crc32(type, 4 + std::size_t{length}) != png::bigEndian32(data + length)) {
       return false;
     }
     pos += 12 + std::size_t{length};
@@ -56,8 +52,8 @@ bool readChunks(const std::uint8_t* bytes, std::size_t size, Chunks* out) {
           data[11] != 0 || data[12] != 0) {
         return false;
       }
-      out->width = bigEndian32(data);
-      out->height = bigEndian32(data + 4);
+      out->width = png::bigEndian32(data);
+      out->height = png::bigEndian32(data + 4);
       have_header = true;
     } else if (isType(type, "IDAT")) {
       if (idat_done) return false;  // IDAT chunks must be consecutive
