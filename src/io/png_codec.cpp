@@ -133,6 +133,11 @@ Expected<std::vector<std::uint8_t>> encodePng(const std::uint8_t* pixels, int wi
       stride < static_cast<std::size_t>(width) * static_cast<std::size_t>(channels)) {
     return makeError(where, "cannot encode PNG: bad image size or channel count");
   }
+  if (channels == 1) {
+    auto png = encodeGray8Png(pixels, width, height, stride);
+    if (png.empty()) return makeError(where, "cannot encode PNG: out of memory");
+    return png;
+  }
   std::vector<std::uint8_t> bytes;
   bytes.reserve(static_cast<std::size_t>(width) * height * channels / 2);
   WriteContext ctx;

@@ -25,10 +25,12 @@ namespace dsvio::io {
 // file in errors.
 Expected<ImageU8> decodePngGray(const std::vector<std::uint8_t>& bytes, const std::string& where);
 
-// Encodes `channels` (1: gray, 3: BGR as OpenCV stores it) interleaved 8-bit pixels, rows
-// `stride` bytes apart. Fast zlib settings (the simulator writes many images).
 // Empty string when `bytes` is a structurally sound PNG, else what is wrong.
 std::string checkPngStructure(const std::vector<std::uint8_t>& bytes);
+
+// Encodes `channels` (1: gray, 3: BGR as OpenCV stores it) interleaved 8-bit pixels, rows
+// `stride` bytes apart. Fast zlib settings (the simulator writes many images); gray goes
+// through io/png_gray8.
 
 Expected<std::vector<std::uint8_t>> encodePng(const std::uint8_t* pixels, int width, int height,
                                               int channels, std::size_t stride,

@@ -1,6 +1,7 @@
 #include "io/png_gray8.hpp"
 
 #include <libdeflate.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cstring>
@@ -161,6 +162,70 @@ std::optional<ImageU8> decodeGray8Png(const std::uint8_t* bytes, std::size_t siz
   image.height = static_cast<int>(height);
   image.pixels = std::move(raw);
   return image;
+}
+
+namespace {
+
+void put32(std::vector<std::uint8_t>* out, std::uint32_t v) {
+  for (int shift = 24; shift >= 0; shift -= 8)
+    out->push_back(static_cast<std::uint8_t>(v >> shift));
+}
+
+// Appends a chunk whose data is already in place after an 8-byte gap left for length and type.
+void finishChunk(std::vector<std::uint8_t>* png, std::size_t start, const char* type) {
+  const std::size_t length = png->size() - start - 8;
+  std::uint8_t* head = png->data() + start;
+  for (int k = 0; k < 4; ++k) head[k] = static_cast<std::uint8_t>(length >> (24 - 8 * k));
+  std::memcpy(head + 4, type, 4);
+  put32(png, png::crc32(head + 4, 4 + length));
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encodeGray8Png(const std::uint8_t* pixels, int width, int height,
+                                         std::size_t stride) {
+  const std::size_t w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
+  // Paeth on every row (the first row's upper neighbours are zeros, so it is Sub there): the
+  // predictors use the original samples, so the loop has no carried dependency and vectorizes.
+  std::vector<std::uint8_t> raw((w + 1) * h);
+  const std::vector<std::uint8_t> zeros(w, 0);
+  for (std::size_t y = 0; y < h; ++y) {
+    const std::uint8_t* row = pixels + y * stride;
+    const std::uint8_t* up = y == 0 ? zeros.data() : pixels + (y - 1) * stride;
+    std::uint8_t* out = raw.data() + y * (w + 1);
+    out[0] = 4;
+    out[1] = static_cast<std::uint8_t>(row[0] - up[0]);  // a = c = 0: the predictor is b
+    for (std::size_t x = 1; x < w; ++x) {
+      out[x + 1] = static_cast<std::uint8_t>(row[x] - paethPredictor(row[x - 1], up[x], up[x - 1]));
+    }
+  }
+  std::vector<std::uint8_t> png(png::kSignature, png::kSignature + sizeof png::kSignature);
+  std::size_t start = png.size();
+  png.resize(start + 8);
+  put32(&png, static_cast<std::uint32_t>(w));
+  put32(&png, static_cast<std::uint32_t>(h));
+  png.insert(png.end(), {8, 0, 0, 0, 0});  // 8-bit gray, deflate, adaptive filters, no interlace
+  finishChunk(&png, start, "IHDR");
+
+  z_stream zs{};
+  if (deflateInit2(&zs, Z_BEST_SPEED, Z_DEFLATED, 15, 8, Z_RLE) != Z_OK) return {};
+  start = png.size();
+  const uLong bound = deflateBound(&zs, static_cast<uLong>(raw.size()));
+  png.resize(start + 8 + bound);
+  zs.next_in = raw.data();
+  zs.avail_in = static_cast<uInt>(raw.size());
+  zs.next_out = png.data() + start + 8;
+  zs.avail_out = static_cast<uInt>(bound);
+  const int status = deflate(&zs, Z_FINISH);
+  const std::size_t compressed = zs.total_out;
+  deflateEnd(&zs);
+  if (status != Z_STREAM_END) return {};
+  png.resize(start + 8 + compressed);
+  finishChunk(&png, start, "IDAT");
+  start = png.size();
+  png.resize(start + 8);
+  finishChunk(&png, start, "IEND");
+  return png;
 }
 
 }  // namespace dsvio::io

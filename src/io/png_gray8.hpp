@@ -1,7 +1,9 @@
-// A fast decoder for the one PNG kind cameras write: 8-bit grayscale, not interlaced (every EuRoC
-// image). It inflates with libdeflate in one call and undoes the row filters itself, about 2.5x
-// faster than libpng on the EuRoC images (bench/png_decode_bench), so that the decode of a stereo
-// pair is no longer the longest stage of `dsvio run`.
+// A fast decoder and encoder for the one PNG kind cameras write: 8-bit grayscale, not interlaced
+// (every EuRoC image). The decoder inflates with libdeflate in one call and undoes the row filters
+// itself, 2.2x faster than libpng on the EuRoC images (bench/png_decode_bench), so that the decode
+// of a stereo pair is no longer the longest stage of `dsvio run`. The encoder (the simulator's
+// images) filters every row with Paeth and deflates with zlib's fast run-length setting: 2x
+// faster than libpng's adaptive filtering at the same zlib setting, files about 3 % larger.
 //
 // It returns the stored samples, as libpng and OpenCV do for this kind. Anything else (other
 // colour types or depths, interlacing, transparency, damaged or unusual data) gives no image, and
@@ -11,12 +13,18 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "core/types.hpp"
 
 namespace dsvio::io {
 
 std::optional<ImageU8> decodeGray8Png(const std::uint8_t* bytes, std::size_t size);
+
+// The PNG file of `width` x `height` 8-bit gray pixels, rows `stride` bytes apart; empty when zlib
+// fails (out of memory).
+std::vector<std::uint8_t> encodeGray8Png(const std::uint8_t* pixels, int width, int height,
+                                         std::size_t stride);
 
 // PNG's Paeth predictor (spec §9.4) from the left (a), upper (b) and upper-left (c) samples.
 int paethPredictor(int a, int b, int c);

@@ -1,6 +1,6 @@
-// io/png_gray8 (the fast 8-bit gray decoder) against PNGs assembled here by hand from known pixels:
-// every filter type, split and late image-data chunks, and the cases it must leave to libpng
-// (other kinds, transparency, damaged data), where io::decodePngGray still answers.
+// io/png_gray8 (the fast 8-bit gray decoder and encoder) against PNGs assembled here by hand from
+// known pixels: every filter type, split and late image-data chunks, and the cases it must leave
+// to libpng (other kinds, transparency, damaged data), where io::decodePngGray still answers.
 #include "io/png_gray8.hpp"
 
 #include <gtest/gtest.h>
@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "io/png_codec.hpp"
@@ -193,6 +194,25 @@ TEST(PngGray8, DamagedDataGivesNoImageAndLibpngsError) {
   // Every cut of the file: no image from the fast path, and no crash (ASan in CI).
   for (std::size_t n = 0; n < good.size(); ++n) {
     EXPECT_FALSE(decodeGray8Png(good.data(), n).has_value()) << n;
+  }
+}
+
+TEST(PngGray8, EncodesFilesThatDecodeToThePixels) {
+  // Rows `stride` apart with padding that must not leak into the file. (OpenCV reads the encoder's
+  // files back in png_codec_test: a decoder that is not ours.)
+  for (const auto& [width, height] : {std::pair{1, 1}, std::pair{61, 23}, std::pair{752, 4}}) {
+    const Image im = testImage(width, height, 11);
+    const std::size_t stride = width + 5;
+    Bytes padded(stride * height, 0xAB);
+    for (int y = 0; y < height; ++y) {
+      std::copy_n(im.pixels.begin() + y * width, width, padded.begin() + y * stride);
+    }
+    const Bytes png = encodeGray8Png(padded.data(), width, height, stride);
+    ASSERT_FALSE(png.empty());
+    EXPECT_EQ(checkPngStructure(png), "");
+    const auto back = decodeGray8Png(png.data(), png.size());
+    ASSERT_TRUE(back.has_value()) << width << "x" << height;
+    EXPECT_EQ(back->pixels, im.pixels) << width << "x" << height;
   }
 }
 
