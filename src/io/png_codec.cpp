@@ -135,7 +135,7 @@ Expected<std::vector<std::uint8_t>> encodePng(const std::uint8_t* pixels, int wi
   }
   if (channels == 1) {
     auto png = encodeGray8Png(pixels, width, height, stride);
-    if (png.empty()) return makeError(where, "cannot encode PNG: out of memory");
+    if (png.empty()) return makeError(where, "cannot encode PNG: image too large or out of memory");
     return png;
   }
   std::vector<std::uint8_t> bytes;

@@ -124,6 +124,20 @@ bool unfilterRow(int filter, const std::uint8_t* src, const std::uint8_t* prev, 
   }
 }
 
+void put32(std::vector<std::uint8_t>* out, std::uint32_t v) {
+  for (int shift = 24; shift >= 0; shift -= 8)
+    out->push_back(static_cast<std::uint8_t>(v >> shift));
+}
+
+// Appends a chunk whose data is already in place after an 8-byte gap left for length and type.
+void finishChunk(std::vector<std::uint8_t>* png, std::size_t start, const char* type) {
+  const std::size_t length = png->size() - start - 8;
+  std::uint8_t* head = png->data() + start;
+  for (int k = 0; k < 4; ++k) head[k] = static_cast<std::uint8_t>(length >> (24 - 8 * k));
+  std::memcpy(head + 4, type, 4);
+  put32(png, png::crc32(head + 4, 4 + length));
+}
+
 struct DecompressorDeleter {
   void operator()(libdeflate_decompressor* d) const { libdeflate_free_decompressor(d); }
 };
@@ -164,27 +178,10 @@ std::optional<ImageU8> decodeGray8Png(const std::uint8_t* bytes, std::size_t siz
   return image;
 }
 
-namespace {
-
-void put32(std::vector<std::uint8_t>* out, std::uint32_t v) {
-  for (int shift = 24; shift >= 0; shift -= 8)
-    out->push_back(static_cast<std::uint8_t>(v >> shift));
-}
-
-// Appends a chunk whose data is already in place after an 8-byte gap left for length and type.
-void finishChunk(std::vector<std::uint8_t>* png, std::size_t start, const char* type) {
-  const std::size_t length = png->size() - start - 8;
-  std::uint8_t* head = png->data() + start;
-  for (int k = 0; k < 4; ++k) head[k] = static_cast<std::uint8_t>(length >> (24 - 8 * k));
-  std::memcpy(head + 4, type, 4);
-  put32(png, png::crc32(head + 4, 4 + length));
-}
-
-}  // namespace
-
 std::vector<std::uint8_t> encodeGray8Png(const std::uint8_t* pixels, int width, int height,
                                          std::size_t stride) {
   const std::size_t w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
+  if ((w + 1) * h > kMaxRawBytes) return {};  // zlib's one-call sizes are 32-bit
   // Paeth on every row (the first row's upper neighbours are zeros, so it is Sub there): the
   // predictors use the original samples, so the loop has no carried dependency and vectorizes.
   std::vector<std::uint8_t> raw((w + 1) * h);

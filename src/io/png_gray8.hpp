@@ -21,8 +21,8 @@ namespace dsvio::io {
 
 std::optional<ImageU8> decodeGray8Png(const std::uint8_t* bytes, std::size_t size);
 
-// The PNG file of `width` x `height` 8-bit gray pixels, rows `stride` bytes apart; empty when zlib
-// fails (out of memory).
+// The PNG file of `width` x `height` 8-bit gray pixels, rows `stride` bytes apart; empty for an
+// image over 256 MB or when zlib fails (out of memory).
 std::vector<std::uint8_t> encodeGray8Png(const std::uint8_t* pixels, int width, int height,
                                          std::size_t stride);
 
