@@ -23,6 +23,7 @@
 #include "frontend/track_scoring.hpp"
 #include "frontend/track_statistics.hpp"
 #include "io/euroc_dataset.hpp"
+#include "pipeline/odometry_config.hpp"
 
 namespace dsvio::app {
 namespace {
@@ -32,8 +33,9 @@ struct TrackArgs {
   std::filesystem::path calib;
   std::filesystem::path json;
   std::filesystem::path video;
+  std::filesystem::path config;
   long max_frames = 0;
-  std::string photometric = "match_right_to_left";
+  std::string photometric;  // empty: the configuration's (match_right_to_left by default)
   bool no_gyro = false;
   int threads = 1;
 };
@@ -81,6 +83,14 @@ nlohmann::ordered_json toJson(const frontend::TrackStatistics& s,
                     {"stereo_matches", score->epipolar_px.size()},
                     {"epipolar_median_px", score->epipolar_median_px},
                     {"epipolar_within_1px_pct", score->epipolar_within_1px_pct}};
+    nlohmann::ordered_json buckets = nlohmann::ordered_json::array();
+    for (const auto& b : score->by_length) {
+      buckets.push_back({{"min_frames", b.min_frames},
+                         {"max_frames", b.max_frames},
+                         {"tracks", b.tracks},
+                         {"reprojection_median_px", b.reprojection_median_px}});
+    }
+    j["scoring"]["by_track_length"] = buckets;
   }
   nlohmann::ordered_json frames = nlohmann::ordered_json::array();
   for (size_t k = 0; k < measurements.size(); ++k) {
@@ -119,6 +129,13 @@ std::string summaryText(const frontend::TrackStatistics& s,
        << " tracks triangulated with true poses, " << score->tracks_failed << " failed)\n";
     os << "epipolar         median " << fmt("%.3f", score->epipolar_median_px) << " px, "
        << fmt("%.2f", score->epipolar_within_1px_pct) << " % within 1 px\n";
+    os << "by track length  median reprojection";
+    for (const auto& b : score->by_length) {
+      os << ", " << b.min_frames << (b.max_frames > 0 ? "-" + std::to_string(b.max_frames) : "+")
+         << ": " << (b.tracks > 0 ? fmt("%.3f", b.reprojection_median_px) + " px" : "-") << " ("
+         << b.tracks << ")";
+    }
+    os << "\n";
   } else {
     os << "scoring          skipped (no ground truth)\n";
   }
@@ -138,10 +155,18 @@ int runTrack(const TrackArgs& args) {
   }
 
   frontend::TrackerConfig config;
+  if (!args.config.empty()) {
+    auto loaded = pipeline::loadOdometryConfig(args.config.string());
+    if (!loaded) return fail(loaded.message());
+    config = loaded->tracker;
+  }
+  if (args.photometric == "match_right_to_left") {
+    config.photometric = frontend::PhotometricMode::kMatchRightToLeft;
+  }
   if (args.photometric == "none") config.photometric = frontend::PhotometricMode::kNone;
   if (args.photometric == "equalize") config.photometric = frontend::PhotometricMode::kEqualize;
   if (args.photometric == "clahe") config.photometric = frontend::PhotometricMode::kClahe;
-  config.use_gyro_prediction = !args.no_gyro;
+  if (args.no_gyro) config.use_gyro_prediction = false;
   frontend::setOpenCvThreads(args.threads);
   const StereoRigCalibration& rig = dataset->calibration();
   auto tracker = frontend::StereoTracker::create(rig, config);
@@ -224,10 +249,12 @@ void addTrackCommand(CLI::App& app, CommandAction& action) {
                   "Write one PNG per frame with the tracks drawn (left | right) into DIR");
   cmd->add_option("--max-frames", args->max_frames, "Process only the first N frames (0: all)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--config,-c", args->config,
+                  "Pipeline configuration YAML (as for `dsvio run`); its tracker section is used");
   cmd->add_option("--photometric", args->photometric,
-                  "Left/right photometric compensation before KLT")
-      ->check(CLI::IsMember({"none", "match_right_to_left", "equalize", "clahe"}))
-      ->capture_default_str();
+                  "Left/right photometric compensation before KLT (default: the configuration's, "
+                  "match_right_to_left)")
+      ->check(CLI::IsMember({"none", "match_right_to_left", "equalize", "clahe"}));
   cmd->add_flag("--no-gyro", args->no_gyro, "Do not seed temporal KLT with the gyro rotation");
   cmd->add_option("--threads", args->threads, "OpenCV worker threads")
       ->check(CLI::PositiveNumber)

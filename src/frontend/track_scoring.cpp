@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <iterator>
 #include <map>
 
 #include "core/pose_interpolation.hpp"
@@ -116,6 +117,9 @@ TrackScore scoreTracks(const std::vector<FeatureMeasurements>& measurements,
     }
   }
   score.tracks_total = tracks.size();
+  const int bounds[][2] = {{2, 5}, {6, 10}, {11, 20}, {21, 40}, {41, 0}};
+  std::vector<std::vector<double>> bucket_px(std::size(bounds));
+  for (const auto& b : bounds) score.by_length.push_back({b[0], b[1], 0, 0.0});
   for (const auto& [id, obs] : tracks) {
     const auto it = frames_seen.find(id);
     if (it == frames_seen.end() || it->second < options.min_frames) continue;
@@ -128,11 +132,20 @@ TrackScore scoreTracks(const std::vector<FeatureMeasurements>& measurements,
       continue;
     }
     ++score.tracks_scored;
+    std::size_t bucket = 0;
+    while (bucket + 1 < score.by_length.size() && it->second > score.by_length[bucket].max_frames) {
+      ++bucket;
+    }
+    ++score.by_length[bucket].tracks;
     for (const auto& o : obs) {
       const Eigen::Vector3d p = o.obs.R_GtoC * (*X - o.obs.p_CinG);
       const Eigen::Vector2d uv = o.camera->normalizedToPixel(p.hnormalized());
       score.reprojection_px.push_back((uv - o.camera->normalizedToPixel(o.obs.xy)).norm());
+      bucket_px[bucket].push_back(score.reprojection_px.back());
     }
+  }
+  for (std::size_t b = 0; b < bucket_px.size(); ++b) {
+    score.by_length[b].reprojection_median_px = quantile(bucket_px[b], 0.5);
   }
   const auto& r = score.reprojection_px;
   score.reprojection_median_px = quantile(r, 0.5);

@@ -17,6 +17,16 @@
 
 namespace dsvio::frontend {
 
+// Reprojection error of the observations of tracks seen in [min_frames, max_frames] frames. Drift
+// (a track sliding off its point) grows with length, noise does not: long tracks scoring worse
+// than short ones is drift.
+struct LengthBucket {
+  int min_frames = 0;
+  int max_frames = 0;  // 0: no upper bound
+  std::size_t tracks = 0;
+  double reprojection_median_px = 0.0;
+};
+
 struct TrackScore {
   std::size_t tracks_total = 0;
   std::size_t tracks_scored = 0;  // observed in >= min_frames frames and triangulated
@@ -28,6 +38,7 @@ struct TrackScore {
   double reprojection_p90_px = 0.0;
   double epipolar_median_px = 0.0;
   double epipolar_within_1px_pct = 0.0;  // % of stereo matches within 1 px of the epipolar line
+  std::vector<LengthBucket> by_length;   // 2-5, 6-10, 11-20, 21-40, 41+ frames (empty ones too)
 };
 
 struct ScoringOptions {

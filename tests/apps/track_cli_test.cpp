@@ -40,6 +40,35 @@ TEST(TrackCli, RealMh01FiguresAndJson) {
   EXPECT_GT(j.at("scoring").at("epipolar_within_1px_pct").get<double>(), 50.0);
 }
 
+TEST(TrackCli, ConfigSetsTheTrackerAndScoresByTrackLength) {
+  DSVIO_REQUIRE_EUROC(dir, "MH_01_easy_0to10s");
+  const fs::path scratch = scratchDir("track_cli_config");
+  writeText(scratch / "thin.yaml",
+            "tracker:\n  min_features_per_cell: 2\n  max_features_per_cell: 2\n");
+  const fs::path json = scratch / "track.json";
+  const CliResult r =
+      runDsvio("track --dataset '" + dir.string() + "' --max-frames 10 --config '" +
+                   (scratch / "thin.yaml").string() + "' --json '" + json.string() + "'",
+               "track_config");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("by track length  median reprojection, 2-5: "), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(slurp(json));
+  // 4 x 5 grid cells of at most 2 features (the default's minimum is over 50 per frame).
+  EXPECT_LE(j.at("features_per_frame").at("median").get<double>(), 40.0);
+  const auto& buckets = j.at("scoring").at("by_track_length");
+  ASSERT_EQ(buckets.size(), 5u);
+  EXPECT_EQ(buckets.at(0).at("min_frames").get<int>(), 2);
+  EXPECT_GT(buckets.at(1).at("tracks").get<int>(), 0);  // 6-10 frames: the 10-frame run's tracks
+
+  writeText(scratch / "bad.yaml", "tracker:\n  no_such_key: 1\n");
+  const CliResult bad = runDsvio(
+      "track --dataset '" + dir.string() + "' --config '" + (scratch / "bad.yaml").string() + "'",
+      "track_bad_config");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_NE(bad.err.find("bad.yaml"), std::string::npos) << bad.err;
+}
+
 TEST(TrackCli, VideoWritesSideBySidePngs) {
   DSVIO_REQUIRE_EUROC(dir, "MH_01_easy_0to10s");
   const fs::path video = scratchDir("track_cli_video") / "frames";

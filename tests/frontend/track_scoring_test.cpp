@@ -1,5 +1,6 @@
 // Track scoring against closed forms: exact synthetic tracks score zero, pixel noise scores at its
-// level, a planted drift shows up, epipolar errors are measured per match.
+// level, a planted drift shows up (also in the long tracks' length bucket), epipolar errors are
+// measured per match.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -107,6 +108,29 @@ TEST(TrackScoring, DriftAndMissingPosesAndShortTracks) {
   EXPECT_GT(max_err, 1.0);                    // the drifting track
   EXPECT_LT(s.reprojection_median_px, 1e-6);  // everything else
   EXPECT_LT(s.epipolar_within_1px_pct, 100.0);
+}
+
+TEST(TrackScoring, DriftShowsInTheLongTracksBucket) {
+  auto run = makeRun(0.0);
+  // Tracks 0-19 end after 3 frames; tracks 20-39 run all 8 frames and drift 0.3 px per frame.
+  for (size_t k = 0; k < run.measurements.size(); ++k) {
+    auto& f = run.measurements[k].features;
+    for (auto& o : f) {
+      if (o.id >= 20) o.xy0.y() += 0.3 * static_cast<double>(k) / 458.0;
+    }
+    if (k >= 3) f.erase(f.begin(), f.begin() + 20);
+  }
+  const TrackScore s = scoreTracks(run.measurements, run.poses, run.rig);
+  ASSERT_EQ(s.by_length.size(), 5u);
+  EXPECT_EQ(s.by_length[0].min_frames, 2);
+  EXPECT_EQ(s.by_length[0].max_frames, 5);
+  EXPECT_EQ(s.by_length[0].tracks, 20u);
+  EXPECT_EQ(s.by_length[1].tracks, 20u);
+  for (size_t b = 2; b < s.by_length.size(); ++b) EXPECT_EQ(s.by_length[b].tracks, 0u);
+  EXPECT_EQ(s.by_length[4].max_frames, 0);  // open-ended
+  EXPECT_LT(s.by_length[0].reprojection_median_px, 1e-6);
+  // The fit spreads the 2.1 px of drift over the 8 frames: a fraction of a pixel remains.
+  EXPECT_GT(s.by_length[1].reprojection_median_px, 0.1);
 }
 
 TEST(TrackScoring, InterpolatesGroundTruth) {
