@@ -88,7 +88,9 @@ nlohmann::ordered_json toJson(const frontend::TrackStatistics& s,
       buckets.push_back({{"min_frames", b.min_frames},
                          {"max_frames", b.max_frames},
                          {"tracks", b.tracks},
-                         {"reprojection_median_px", b.reprojection_median_px}});
+                         {"reprojection_median_px",
+                          b.tracks > 0 ? nlohmann::ordered_json(b.reprojection_median_px)
+                                       : nlohmann::ordered_json()}});
     }
     j["scoring"]["by_track_length"] = buckets;
   }
@@ -160,12 +162,8 @@ int runTrack(const TrackArgs& args) {
     if (!loaded) return fail(loaded.message());
     config = loaded->tracker;
   }
-  if (args.photometric == "match_right_to_left") {
-    config.photometric = frontend::PhotometricMode::kMatchRightToLeft;
-  }
-  if (args.photometric == "none") config.photometric = frontend::PhotometricMode::kNone;
-  if (args.photometric == "equalize") config.photometric = frontend::PhotometricMode::kEqualize;
-  if (args.photometric == "clahe") config.photometric = frontend::PhotometricMode::kClahe;
+  if (!args.photometric.empty())
+    config.photometric = *frontend::parsePhotometricMode(args.photometric);
   if (args.no_gyro) config.use_gyro_prediction = false;
   frontend::setOpenCvThreads(args.threads);
   const StereoRigCalibration& rig = dataset->calibration();
@@ -252,10 +250,15 @@ void addTrackCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--config,-c", args->config,
                   "Pipeline configuration YAML (as for `dsvio run`); its tracker section is used");
   cmd->add_option("--photometric", args->photometric,
-                  "Left/right photometric compensation before KLT (default: the configuration's, "
-                  "match_right_to_left)")
-      ->check(CLI::IsMember({"none", "match_right_to_left", "equalize", "clahe"}));
-  cmd->add_flag("--no-gyro", args->no_gyro, "Do not seed temporal KLT with the gyro rotation");
+                  "Left/right photometric compensation before KLT: none, match_right_to_left, "
+                  "equalize or clahe (default: the configuration's, match_right_to_left)")
+      ->check([](const std::string& name) {
+        return frontend::parsePhotometricMode(name) ? std::string()
+                                                    : "not a photometric mode: " + name;
+      });
+  cmd->add_flag(
+      "--no-gyro", args->no_gyro,
+      "Do not seed temporal KLT with the gyro rotation (whatever the configuration says)");
   cmd->add_option("--threads", args->threads, "OpenCV worker threads")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -3,6 +3,7 @@
 // odd: the rest is a PNG file whose chunk CRCs the target fixes first (chunk walking, headers);
 // even: the next two bytes are width and height, the rest the filtered rows, which the target
 // compresses into a valid 8-bit gray PNG (filter types, row counts, sizes that do not match).
+// Whatever the fast path decodes must match libpng's decode of the same bytes.
 #include <zlib.h>
 
 #include <algorithm>
@@ -13,7 +14,9 @@
 
 #include "fuzz_input.hpp"
 #include "io/image_file.hpp"
+#include "io/png_chunks.hpp"
 #include "io/png_codec.hpp"
+#include "io/png_gray8.hpp"
 
 namespace {
 
@@ -22,11 +25,6 @@ using Bytes = std::vector<std::uint8_t>;
 void put32(Bytes* out, std::uint32_t v) {
   for (int shift = 24; shift >= 0; shift -= 8)
     out->push_back(static_cast<std::uint8_t>(v >> shift));
-}
-
-std::uint32_t get32(const std::uint8_t* p) {
-  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
-         std::uint32_t{p[3]};
 }
 
 void putChunk(Bytes* png, const char* type, const Bytes& data) {
@@ -41,7 +39,7 @@ void putChunk(Bytes* png, const char* type, const Bytes& data) {
 void fixCrcs(Bytes* png) {
   std::size_t pos = 8;
   while (pos + 12 <= png->size()) {
-    const std::uint32_t length = get32(png->data() + pos);
+    const std::uint32_t length = dsvio::io::png::bigEndian32(png->data() + pos);
     if (length > png->size() - pos - 12) return;
     const std::uint32_t crc =
         static_cast<std::uint32_t>(crc32(0L, png->data() + pos + 4, static_cast<uInt>(length + 4)));
@@ -85,7 +83,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (image && image->pixels.size() != static_cast<std::size_t>(image->width) * image->height) {
     std::abort();
   }
-  const auto decoded = dsvio::io::decodePngGray(png, "fuzz.png");
-  if (image && decoded && image->pixels != decoded->pixels) std::abort();
+  // Differential: what the fast path decodes, libpng decodes to the same pixels (but for a gAMA
+  // chunk, which libpng applies and the fast path, as OpenCV, does not).
+  const auto fast = dsvio::io::decodeGray8Png(png.data(), png.size());
+  const std::string gama = "gAMA";
+  if (fast && std::search(png.begin(), png.end(), gama.begin(), gama.end()) == png.end()) {
+    const auto libpng = dsvio::io::decodePngGrayLibpng(png, "fuzz.png");
+    if (libpng && libpng->pixels != fast->pixels) std::abort();
+  }
+  if (fast && !image) std::abort();  // the fast path only takes files the reader accepts
   return 0;
 }

@@ -120,6 +120,7 @@ TrackScore scoreTracks(const std::vector<FeatureMeasurements>& measurements,
   const int bounds[][2] = {{2, 5}, {6, 10}, {11, 20}, {21, 40}, {41, 0}};
   std::vector<std::vector<double>> bucket_px(std::size(bounds));
   for (const auto& b : bounds) score.by_length.push_back({b[0], b[1], 0, 0.0});
+  score.by_length.front().min_frames = std::min(options.min_frames, 2);  // 1 with min_frames 1
   for (const auto& [id, obs] : tracks) {
     const auto it = frames_seen.find(id);
     if (it == frames_seen.end() || it->second < options.min_frames) continue;

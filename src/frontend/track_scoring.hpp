@@ -24,7 +24,7 @@ struct LengthBucket {
   int min_frames = 0;
   int max_frames = 0;  // 0: no upper bound
   std::size_t tracks = 0;
-  double reprojection_median_px = 0.0;
+  double reprojection_median_px = 0.0;  // 0 when the bucket has no tracks
 };
 
 struct TrackScore {
@@ -38,7 +38,8 @@ struct TrackScore {
   double reprojection_p90_px = 0.0;
   double epipolar_median_px = 0.0;
   double epipolar_within_1px_pct = 0.0;  // % of stereo matches within 1 px of the epipolar line
-  std::vector<LengthBucket> by_length;   // 2-5, 6-10, 11-20, 21-40, 41+ frames (empty ones too)
+  std::vector<LengthBucket> by_length;   // 2-5, 6-10, 11-20, 21-40, 41+ frames (empty ones too;
+                                         // the first from min_frames when that is 1)
 };
 
 struct ScoringOptions {

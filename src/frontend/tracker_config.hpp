@@ -4,7 +4,9 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/status.hpp"
@@ -23,6 +25,8 @@ enum class PhotometricMode {
 
 std::string toString(DetectorType type);
 std::string toString(PhotometricMode mode);
+// The mode toString names ("none", "match_right_to_left", "equalize", "clahe"); nullopt otherwise.
+std::optional<PhotometricMode> parsePhotometricMode(std::string_view name);
 
 struct TrackerConfig {
   // ---- Grid detection ------------------------------------------------------------------------

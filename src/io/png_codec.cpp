@@ -88,22 +88,28 @@ std::string checkPngStructure(const std::vector<std::uint8_t>& bytes) {
   }
 }
 
-Expected<ImageU8> decodePngGray(const std::vector<std::uint8_t>& bytes, const std::string& where) {
-  // libpng is not handed a file that fails this: some damaged files make it allocate and clear
-  // huge buffers, and its own messages are less clear.
+Expected<ImageU8> decodePngGrayLibpng(const std::vector<std::uint8_t>& bytes,
+                                      const std::string& where) {
+  // libpng is not handed a file that fails this: its messages are less clear.
   const std::string problem = checkPngStructure(bytes);
   if (!problem.empty()) return makeError(where, "cannot decode image: " + problem);
-  if (auto image = decodeGray8Png(bytes.data(), bytes.size())) return std::move(*image);
   png_image image;
   std::memset(&image, 0, sizeof image);
   image.version = PNG_IMAGE_VERSION;
   if (png_image_begin_read_from_memory(&image, bytes.data(), bytes.size()) == 0) {
     return makeError(where, std::string("cannot decode image: ") + image.message);
   }
+  // A header claiming more pixels than the file's data could inflate to (at least one bit per
+  // pixel, deflate's ratio at most about 1032:1) is damaged: nothing is allocated for it.
+  const std::size_t pixels = static_cast<std::size_t>(image.width) * image.height;
+  if (pixels / 8 > 1040 * bytes.size()) {
+    png_image_free(&image);
+    return makeError(where, "cannot decode image: its size does not match its data (corrupt file)");
+  }
   ImageU8 out;
   out.width = static_cast<int>(image.width);
   out.height = static_cast<int>(image.height);
-  out.pixels.resize(static_cast<std::size_t>(image.width) * image.height);
+  out.pixels.resize(pixels);
   bool ok = false;
   if ((image.format & PNG_FORMAT_FLAG_LINEAR) != 0) {
     // 16-bit input: read 16-bit luminance and keep the high byte (what OpenCV does); libpng's own
@@ -124,6 +130,12 @@ Expected<ImageU8> decodePngGray(const std::vector<std::uint8_t>& bytes, const st
     return makeError(where, "cannot decode image: " + message);
   }
   return out;
+}
+
+Expected<ImageU8> decodePngGray(const std::vector<std::uint8_t>& bytes, const std::string& where) {
+  // The fast path checks every chunk itself; whatever it declines, libpng decodes or explains.
+  if (auto image = decodeGray8Png(bytes.data(), bytes.size())) return std::move(*image);
+  return decodePngGrayLibpng(bytes, where);
 }
 
 Expected<std::vector<std::uint8_t>> encodePng(const std::uint8_t* pixels, int width, int height,

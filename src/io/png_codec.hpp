@@ -19,11 +19,17 @@
 
 namespace dsvio::io {
 
-// Decodes a PNG of any colour type and bit depth to 8-bit grayscale (colour is converted with
-// libpng's luminance weights; 8-bit gray goes through io/png_gray8). The file's structure is
-// checked first (signature, every chunk's length and CRC, an IEND at the end). `where` names the
-// file in errors.
+// Decodes a PNG of any colour type and bit depth to 8-bit grayscale: 8-bit gray through
+// io/png_gray8 (the stored samples), everything else with libpng (colour converted with its
+// luminance weights, 16-bit reduced to the high byte as OpenCV does). The file's structure is
+// checked (signature, every chunk's length and CRC, an IEND at the end). `where` names the file in
+// errors.
 Expected<ImageU8> decodePngGray(const std::vector<std::uint8_t>& bytes, const std::string& where);
+
+// decodePngGray without the fast path: libpng for every kind (for comparisons; it applies a gAMA
+// chunk's gamma to 8-bit gray, which the fast path and OpenCV do not).
+Expected<ImageU8> decodePngGrayLibpng(const std::vector<std::uint8_t>& bytes,
+                                      const std::string& where);
 
 // Empty string when `bytes` is a structurally sound PNG, else what is wrong.
 std::string checkPngStructure(const std::vector<std::uint8_t>& bytes);
@@ -31,7 +37,6 @@ std::string checkPngStructure(const std::vector<std::uint8_t>& bytes);
 // Encodes `channels` (1: gray, 3: BGR as OpenCV stores it) interleaved 8-bit pixels, rows
 // `stride` bytes apart. Fast zlib settings (the simulator writes many images); gray goes
 // through io/png_gray8.
-
 Expected<std::vector<std::uint8_t>> encodePng(const std::uint8_t* pixels, int width, int height,
                                               int channels, std::size_t stride,
                                               const std::string& where);

@@ -16,6 +16,9 @@ namespace {
 
 // Larger images go to libpng, which has its own limits and messages.
 constexpr std::size_t kMaxRawBytes = std::size_t{1} << 28;
+// Deflate expands at most about 1032:1, so a header claiming more than this per byte of image data
+// is a damaged file, and nothing is allocated for it.
+constexpr std::size_t kMaxInflateRatio = 1040;
 
 bool isType(const std::uint8_t* type, const char* name) { return std::memcmp(type, name, 4) == 0; }
 
@@ -151,6 +154,7 @@ std::optional<ImageU8> decodeGray8Png(const std::uint8_t* bytes, std::size_t siz
   if (width == 0 || height == 0 || width >= kMaxRawBytes) return std::nullopt;
   const std::size_t row_bytes = width + 1;  // the filter type, then the samples
   if (height > kMaxRawBytes / row_bytes) return std::nullopt;
+  if (row_bytes * height > kMaxInflateRatio * chunks.idat.size()) return std::nullopt;
   std::vector<std::uint8_t> raw(row_bytes * height);
   const std::unique_ptr<libdeflate_decompressor, DecompressorDeleter> inflater(
       libdeflate_alloc_decompressor());
@@ -180,8 +184,9 @@ std::optional<ImageU8> decodeGray8Png(const std::uint8_t* bytes, std::size_t siz
 
 std::vector<std::uint8_t> encodeGray8Png(const std::uint8_t* pixels, int width, int height,
                                          std::size_t stride) {
+  if (width <= 0 || height <= 0) return {};
   const std::size_t w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
-  if ((w + 1) * h > kMaxRawBytes) return {};  // zlib's one-call sizes are 32-bit
+  if (stride < w || (w + 1) * h > kMaxRawBytes) return {};  // zlib's one-call sizes are 32-bit
   // Paeth on every row (the first row's upper neighbours are zeros, so it is Sub there): the
   // predictors use the original samples, so the loop has no carried dependency and vectorizes.
   std::vector<std::uint8_t> raw((w + 1) * h);

@@ -2,12 +2,9 @@
 // (every EuRoC image). The decoder inflates with libdeflate in one call and undoes the row filters
 // itself, 2.2x faster than libpng on the EuRoC images (bench/png_decode_bench), so that the decode
 // of a stereo pair is no longer the longest stage of `dsvio run`. The encoder (the simulator's
-// images) filters every row with Paeth and deflates with zlib's fast run-length setting: 2x
-// faster than libpng's adaptive filtering at the same zlib setting, files about 3 % larger.
-//
-// It returns the stored samples, as libpng and OpenCV do for this kind. Anything else (other
-// colour types or depths, interlacing, transparency, damaged or unusual data) gives no image, and
-// io::decodePngGray then uses libpng, which converts or reports the problem in its own words.
+// images) filters every row with Paeth and deflates with zlib's fast run-length setting: 1.8x
+// faster than libpng's adaptive filtering at the same zlib setting, files about 2 % larger.
+#pragma once
 #pragma once
 
 #include <cstddef>
@@ -19,10 +16,16 @@
 
 namespace dsvio::io {
 
+// The stored samples of an 8-bit gray, non-interlaced PNG, as OpenCV's decoder gives them (a gAMA
+// or colour-space chunk is not applied; libpng's simplified API would apply gAMA). Every chunk's
+// length and CRC is checked. nullopt for anything else: other colour types or depths,
+// interlacing, transparency (tRNS), unknown critical chunks, damaged data, or an image larger than
+// its compressed data could hold. io::decodePngGray then hands the file to libpng, which converts
+// it or reports the problem in its own words.
 std::optional<ImageU8> decodeGray8Png(const std::uint8_t* bytes, std::size_t size);
 
-// The PNG file of `width` x `height` 8-bit gray pixels, rows `stride` bytes apart; empty for an
-// image over 256 MB or when zlib fails (out of memory).
+// The PNG file of `width` x `height` 8-bit gray pixels, rows `stride` bytes apart; empty for a
+// size that is not positive, a stride below the width, an image over 256 MB, or a zlib failure.
 std::vector<std::uint8_t> encodeGray8Png(const std::uint8_t* pixels, int width, int height,
                                          std::size_t stride);
 

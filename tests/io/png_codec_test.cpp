@@ -65,6 +65,12 @@ TEST(PngCodec, EncodesWhatOpenCvReadsBack) {
   const cv::Mat back = cv::imdecode(*bytes, cv::IMREAD_UNCHANGED);
   ASSERT_EQ(back.type(), CV_8UC1);
   EXPECT_EQ(cv::norm(back, gray, cv::NORM_INF), 0.0);
+  // Rows with padding between them (a region of a larger image).
+  const cv::Mat wide = randomImage(40, 45, CV_8UC1, 4);
+  const cv::Mat region = wide(cv::Rect(3, 0, 31, 40));
+  auto padded = encodePng(region.data, region.cols, region.rows, 1, region.step, "p.png");
+  ASSERT_TRUE(padded.isOk()) << padded.message();
+  EXPECT_EQ(cv::norm(cv::imdecode(*padded, cv::IMREAD_UNCHANGED), region, cv::NORM_INF), 0.0);
 
   cv::Mat bgr(20, 17, CV_8UC3);
   cv::randu(bgr, 0, 256);
@@ -100,10 +106,11 @@ TEST(PngCodec, RealEurocImagesDecodeAsOpenCvDecodesThem) {
                                           std::istreambuf_iterator<char>());
     auto ours = decodePngGray(bytes, e.path().string());
     ASSERT_TRUE(ours.isOk()) << ours.message();
-    // Through the fast decoder (io/png_gray8), not libpng's fallback.
-    const auto fast = decodeGray8Png(bytes.data(), bytes.size());
-    ASSERT_TRUE(fast.has_value()) << e.path();
-    EXPECT_EQ(fast->pixels, ours->pixels);
+    // Through the fast decoder (io/png_gray8), and libpng agrees.
+    ASSERT_TRUE(decodeGray8Png(bytes.data(), bytes.size()).has_value()) << e.path();
+    const auto libpng = decodePngGrayLibpng(bytes, e.path().string());
+    ASSERT_TRUE(libpng.isOk()) << libpng.message();
+    EXPECT_EQ(libpng->pixels, ours->pixels);
     const cv::Mat theirs = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
     ASSERT_EQ(theirs.total(), ours->pixels.size());
     EXPECT_EQ(0, std::memcmp(theirs.data, ours->pixels.data(), ours->pixels.size())) << e.path();

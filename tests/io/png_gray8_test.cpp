@@ -135,9 +135,9 @@ TEST(PngGray8, DecodesEveryFilterTypeToTheStoredPixels) {
     EXPECT_EQ(fast->width, im.width);
     EXPECT_EQ(fast->height, im.height);
     EXPECT_EQ(fast->pixels, im.pixels) << "filter plan " << k;
-    const auto viaCodec = decodePngGray(png, "plan.png");
-    ASSERT_TRUE(viaCodec.isOk()) << viaCodec.message();
-    EXPECT_EQ(viaCodec->pixels, im.pixels);
+    const auto libpng = decodePngGrayLibpng(png, "plan.png");  // an independent decoder
+    ASSERT_TRUE(libpng.isOk()) << libpng.message();
+    EXPECT_EQ(libpng->pixels, im.pixels);
   }
 }
 
@@ -189,12 +189,48 @@ TEST(PngGray8, DamagedDataGivesNoImageAndLibpngsError) {
   const Bytes good = assemblePng(im.width, im.height, deflate(raw), {});
   ASSERT_TRUE(decodeGray8Png(good.data(), good.size()).has_value());
   Bytes bad_crc = good;
-  bad_crc[40] ^= 0x10;  // inside the first IDAT chunk
+  bad_crc[8 + 25 + 8 + 3] ^= 0x10;  // a data byte of the first IDAT chunk (after signature, IHDR)
   EXPECT_FALSE(decodeGray8Png(bad_crc.data(), bad_crc.size()).has_value());
   // Every cut of the file: no image from the fast path, and no crash (ASan in CI).
   for (std::size_t n = 0; n < good.size(); ++n) {
     EXPECT_FALSE(decodeGray8Png(good.data(), n).has_value()) << n;
   }
+}
+
+TEST(PngGray8, GammaChunkLeavesTheStoredSamples) {
+  // As OpenCV decodes it; libpng's simplified API would gamma-correct a gAMA of 1.0.
+  const Image im{4, 1, Bytes{10, 64, 128, 200}};
+  Bytes png = assemblePng(im.width, im.height, deflate(filterRows(im, {0})), {});
+  Bytes gamma;
+  put32(&gamma, 100000);                            // gamma 1.0
+  Bytes with_gamma(png.begin(), png.begin() + 33);  // signature and IHDR
+  putChunk(&with_gamma, "gAMA", gamma);
+  with_gamma.insert(with_gamma.end(), png.begin() + 33, png.end());
+  const auto fast = decodeGray8Png(with_gamma.data(), with_gamma.size());
+  ASSERT_TRUE(fast.has_value());
+  EXPECT_EQ(fast->pixels, im.pixels);
+  const auto libpng = decodePngGrayLibpng(with_gamma, "gamma.png");
+  ASSERT_TRUE(libpng.isOk());
+  EXPECT_NE(libpng->pixels, im.pixels);
+}
+
+TEST(PngGray8, HugeHeaderOverTinyDataAllocatesNothing) {
+  // Valid CRCs, a 1e6 x 1e6 header over a few bytes of data: an error, never a huge allocation.
+  const Image im = testImage(4, 4, 2);
+  Bytes png = assemblePng(1000000, 1000000, deflate(filterRows(im, {0})), {});
+  EXPECT_FALSE(decodeGray8Png(png.data(), png.size()).has_value());
+  const auto decoded = decodePngGray(png, "huge.png");
+  ASSERT_FALSE(decoded.isOk());
+  EXPECT_EQ(decoded.message().rfind("huge.png: cannot decode image", 0), 0u) << decoded.message();
+}
+
+TEST(PngGray8, EncoderRefusesBadSizes) {
+  const Bytes pixels(64, 1);
+  EXPECT_TRUE(encodeGray8Png(pixels.data(), 0, 4, 8).empty());
+  EXPECT_TRUE(encodeGray8Png(pixels.data(), -1, 4, 8).empty());
+  EXPECT_TRUE(encodeGray8Png(pixels.data(), 8, 0, 8).empty());
+  EXPECT_TRUE(encodeGray8Png(pixels.data(), 8, 4, 7).empty());  // stride below the width
+  EXPECT_FALSE(encodeGray8Png(pixels.data(), 8, 4, 8).empty());
 }
 
 TEST(PngGray8, EncodesFilesThatDecodeToThePixels) {
