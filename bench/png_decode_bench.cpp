@@ -6,7 +6,6 @@
 // set up as `dsvio` sets it (apps/main.cpp), so that freed image buffers are reused, not refaulted.
 #include <benchmark/benchmark.h>
 #include <malloc.h>
-#include <png.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -70,13 +69,8 @@ void BM_LibpngSimplifiedApi(benchmark::State& state) {
   if (f.bytes.empty()) return state.SkipWithError("no images (set DSVIO_EUROC_DIR)");
   size_t k = 0;
   for (auto _ : state) {
-    const auto& b = f.bytes[k++ % f.bytes.size()];
-    png_image image{};
-    image.version = PNG_IMAGE_VERSION;
-    png_image_begin_read_from_memory(&image, b.data(), b.size());
-    image.format = PNG_FORMAT_GRAY;
-    std::vector<std::uint8_t> pixels(PNG_IMAGE_SIZE(image));
-    benchmark::DoNotOptimize(png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr));
+    auto img = dsvio::io::decodePngGrayLibpng(f.bytes[k++ % f.bytes.size()], "bench");
+    benchmark::DoNotOptimize(img.isOk());
   }
 }
 BENCHMARK(BM_LibpngSimplifiedApi)->Unit(benchmark::kMillisecond);
