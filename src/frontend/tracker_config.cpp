@@ -6,20 +6,23 @@
 namespace dsvio::frontend {
 
 // Every field once, so that equality and printing cannot drift apart from the struct.
-#define DSVIO_TRACKER_CONFIG_FIELDS(X)                                                           \
-  X(grid_rows)                                                                                   \
-  X(grid_cols)                                                                                   \
-  X(min_features_per_cell)                                                                       \
-  X(max_features_per_cell)                                                                       \
-  X(min_distance_px) X(border_px) X(detection_cooldown_frames) X(detector) X(shi_tomasi_quality) \
-      X(shi_tomasi_min_eigen) X(fast_threshold) X(pyramid_levels) X(predicted_levels)            \
-          X(stereo_tracked_levels) X(patch_size_px) X(klt_max_iterations) X(klt_epsilon)         \
-              X(forward_backward_check) X(forward_backward_threshold_px) X(use_gyro_prediction)  \
-                  X(use_velocity_prediction) X(refine_rotation) X(gyro_bias_gain)                \
-                      X(stereo_seed_depths_m) X(stereo_epipolar_threshold_px) X(use_ransac)      \
-                          X(ransac_threshold_px) X(ransac_max_iterations) X(ransac_confidence)   \
-                              X(ransac_seed) X(photometric) X(clahe_clip_limit) X(clahe_tiles)   \
-                                  X(max_track_length)
+// Laid out by hand: clang-format lays this list out differently from one run to the next.
+// clang-format off
+#define DSVIO_TRACKER_CONFIG_FIELDS(X)                                                             \
+  X(grid_rows)                                                                                     \
+  X(grid_cols)                                                                                     \
+  X(min_features_per_cell)                                                                         \
+  X(max_features_per_cell) X(min_distance_px) X(border_px) X(detection_cooldown_frames)            \
+      X(detector) X(shi_tomasi_quality) X(shi_tomasi_min_eigen) X(fast_threshold)                  \
+          X(pyramid_levels) X(predicted_levels) X(stereo_tracked_levels) X(patch_size_px)          \
+              X(klt_max_iterations) X(klt_epsilon) X(forward_backward_check)                       \
+                  X(forward_backward_threshold_px) X(use_gyro_prediction)                          \
+                      X(use_velocity_prediction) X(refine_rotation) X(gyro_bias_gain)              \
+                          X(stereo_seed_depths_m) X(stereo_epipolar_threshold_px) X(use_ransac)    \
+                              X(ransac_threshold_px) X(ransac_max_iterations) X(ransac_confidence) \
+                                  X(ransac_seed) X(photometric) X(clahe_clip_limit) X(clahe_tiles) \
+                                      X(max_track_length)
+// clang-format on
 
 std::string toString(DetectorType type) {
   return type == DetectorType::kFast ? "fast" : "shi_tomasi";
