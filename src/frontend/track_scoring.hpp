@@ -17,9 +17,10 @@
 
 namespace dsvio::frontend {
 
-// Reprojection error of the observations of tracks seen in [min_frames, max_frames] frames. Drift
-// (a track sliding off its point) grows with length, noise does not: long tracks scoring worse
-// than short ones is drift.
+// Reprojection error of the observations of tracks seen in [min_frames, max_frames] frames.
+// Tracking noise scores the same at every length; drift (a track sliding off its point) grows with
+// it, and so does the ground truth's own error (a long track spans more of it), which this scoring
+// cannot tell apart from drift.
 struct LengthBucket {
   int min_frames = 0;
   int max_frames = 0;  // 0: no upper bound
