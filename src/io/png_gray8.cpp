@@ -94,7 +94,7 @@ bool unfilterRow(int filter, const std::uint8_t* src, const std::uint8_t* prev, 
                  std::size_t width) {
   switch (filter) {
     case 0:
-      std::memmove(dst, src, width);  // in place: the two overlap
+      std::memcpy(dst, src, width);
       return true;
     case 1: {
       std::uint8_t a = 0;
@@ -141,6 +141,24 @@ void finishChunk(std::vector<std::uint8_t>* png, std::size_t start, const char* 
   put32(png, png::crc32(head + 4, 4 + length));
 }
 
+// Two Paeth rows at once (most rows of camera images are Paeth): each sample waits for its left
+// neighbour, so one row is a chain of dependent steps; the second row's step x needs only the
+// first row's step x, so the two chains run side by side in the CPU.
+void unpaethRowPair(const std::uint8_t* src0, const std::uint8_t* src1, const std::uint8_t* prev,
+                    std::uint8_t* dst0, std::uint8_t* dst1, std::size_t width) {
+  int a0 = 0, c0 = 0, a1 = 0, c1 = 0;
+  for (std::size_t x = 0; x < width; ++x) {
+    const int b0 = prev[x];
+    a0 = static_cast<std::uint8_t>(src0[x] + paethPredictor(a0, b0, c0));
+    dst0[x] = static_cast<std::uint8_t>(a0);
+    const int b1 = a0;
+    a1 = static_cast<std::uint8_t>(src1[x] + paethPredictor(a1, b1, c1));
+    dst1[x] = static_cast<std::uint8_t>(a1);
+    c0 = b0;
+    c1 = b1;
+  }
+}
+
 struct DecompressorDeleter {
   void operator()(libdeflate_decompressor* d) const { libdeflate_free_decompressor(d); }
 };
@@ -166,19 +184,24 @@ std::optional<ImageU8> decodeGray8Png(const std::uint8_t* bytes, std::size_t siz
       inflated != raw.size()) {
     return std::nullopt;
   }
-  // Rows are unfiltered in place, each moved y bytes down over its filter bytes: a row's sample x
-  // is read before anything at or after it is written, and the row above is already final.
-  const std::vector<std::uint8_t> zeros(width, 0);
-  for (std::size_t y = 0; y < height; ++y) {
-    const std::uint8_t* row = raw.data() + y * row_bytes;
-    const std::uint8_t* prev = y == 0 ? zeros.data() : raw.data() + (y - 1) * width;
-    if (!unfilterRow(row[0], row + 1, prev, raw.data() + y * width, width)) return std::nullopt;
-  }
-  raw.resize(width * height);
   ImageU8 image;
   image.width = static_cast<int>(width);
   image.height = static_cast<int>(height);
-  image.pixels = std::move(raw);
+  image.pixels.resize(width * height);
+  const std::vector<std::uint8_t> zeros(width, 0);
+  std::size_t y = 0;
+  while (y < height) {
+    const std::uint8_t* row = raw.data() + y * row_bytes;
+    const std::uint8_t* prev = y == 0 ? zeros.data() : image.pixels.data() + (y - 1) * width;
+    std::uint8_t* dst = image.pixels.data() + y * width;
+    if (y + 1 < height && row[0] == 4 && row[row_bytes] == 4) {
+      unpaethRowPair(row + 1, row + row_bytes + 1, prev, dst, dst + width, width);
+      y += 2;
+      continue;
+    }
+    if (!unfilterRow(row[0], row + 1, prev, dst, width)) return std::nullopt;
+    ++y;
+  }
   return image;
 }
 
