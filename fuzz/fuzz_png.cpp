@@ -41,11 +41,8 @@ void fixCrcs(Bytes* png) {
   while (pos + 12 <= png->size()) {
     const std::uint32_t length = dsvio::io::png::bigEndian32(png->data() + pos);
     if (length > png->size() - pos - 12) return;
-    const std::uint32_t crc =
-        static_cast<std::uint32_t>(crc32(0L, png->data() + pos + 4, static_cast<uInt>(length + 4)));
-    Bytes fixed;
-    put32(&fixed, crc);
-    std::copy(fixed.begin(), fixed.end(), png->begin() + pos + 8 + length);
+    dsvio::io::png::storeBigEndian32(png->data() + pos + 8 + length,
+                                     dsvio::io::png::crc32(png->data() + pos + 4, length + 4));
     pos += 12 + std::size_t{length};
   }
 }

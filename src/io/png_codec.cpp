@@ -69,23 +69,7 @@ bool encodeRows(WriteContext* ctx, const std::uint8_t* pixels, int width, int he
 }  // namespace
 
 std::string checkPngStructure(const std::vector<std::uint8_t>& bytes) {
-  if (!png::hasSignature(bytes.data(), bytes.size())) return "not a PNG file (bad signature)";
-  std::size_t pos = sizeof png::kSignature;
-  bool first = true;
-  while (true) {
-    if (bytes.size() - pos < 12) return "PNG file is truncated";
-    const std::uint32_t length = png::bigEndian32(&bytes[pos]);
-    if (length > bytes.size() - pos - 12) return "PNG file is truncated";
-    const std::uint8_t* type = &bytes[pos + 4];
-    const std::string name(reinterpret_cast<const char*>(type), 4);
-    if (first && name != "IHDR") return "PNG file does not start with an IHDR chunk";
-    first = false;
-    if (png::crc32(type, 4 + std::size_t{length}) != png::bigEndian32(type + 4 + length)) {
-      return "PNG chunk " + name + " has a bad CRC (corrupt file)";
-    }
-    pos += 12 + std::size_t{length};
-    if (name == "IEND") return "";
-  }
+  return png::walkChunks(bytes.data(), bytes.size(), [](const png::Chunk&) { return true; });
 }
 
 Expected<ImageU8> decodePngGrayLibpng(const std::vector<std::uint8_t>& bytes,

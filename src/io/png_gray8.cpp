@@ -20,56 +20,40 @@ constexpr std::size_t kMaxRawBytes = std::size_t{1} << 28;
 // is a damaged file, and nothing is allocated for it.
 constexpr std::size_t kMaxInflateRatio = 1040;
 
-bool isType(const std::uint8_t* type, const char* name) { return std::memcmp(type, name, 4) == 0; }
-
 // Ancillary chunks leave the stored samples alone, except transparency (an alpha channel).
 // Unknown critical chunks (upper-case first letter) and a palette are libpng's to judge.
-bool isInert(const std::uint8_t* type) {
-  const bool ancillary = (type[0] & 0x20) != 0;
-  return ancillary && !isType(type, "tRNS");
-}
+bool isInert(const png::Chunk& chunk) { return (chunk.type[0] & 0x20) != 0 && !chunk.is("tRNS"); }
 
 struct Chunks {
   std::uint32_t width = 0, height = 0;
   std::vector<std::uint8_t> idat;  // the zlib stream, IDAT chunks joined
 };
 
-// Walks the chunks with every length and CRC checked; false for anything this decoder leaves to
-// libpng.
+// The header and image data of a sound 8-bit gray, non-interlaced PNG; false for anything this
+// decoder leaves to libpng.
 bool readChunks(const std::uint8_t* bytes, std::size_t size, Chunks* out) {
-  if (!png::hasSignature(bytes, size)) return false;
-  std::size_t pos = 8;
-  bool have_header = false, idat_done = false;
-  while (true) {
-    if (size - pos < 12) return false;
-    const std::uint32_t length = png::bigEndian32(bytes + pos);
-    if (length > size - pos - 12) return false;
-    const std::uint8_t* type = bytes + pos + 4;
-    const std::uint8_t* data = type + 4;
-    if (png::crc32(type, 4 + std::size_t{length}) != png::bigEndian32(data + length)) {
-      return false;
-    }
-    pos += 12 + std::size_t{length};
-    if (!have_header) {
-      // 8-bit gray (colour type 0), compression 0, filter method 0, no interlacing.
-      if (!isType(type, "IHDR") || length != 13 || data[8] != 8 || data[9] != 0 || data[10] != 0 ||
-          data[11] != 0 || data[12] != 0) {
-        return false;
+  bool ours = true, ended = false, idat_done = false, header = true;
+  const std::string problem = png::walkChunks(bytes, size, [&](const png::Chunk& c) {
+    if (header) {  // IHDR: 8-bit gray, compression 0, filter method 0, no interlacing
+      header = false;
+      const std::uint8_t* d = c.data;
+      ours = c.length == 13 && d[8] == 8 && d[9] == 0 && d[10] == 0 && d[11] == 0 && d[12] == 0;
+      if (ours) {
+        out->width = png::bigEndian32(d);
+        out->height = png::bigEndian32(d + 4);
       }
-      out->width = png::bigEndian32(data);
-      out->height = png::bigEndian32(data + 4);
-      have_header = true;
-    } else if (isType(type, "IDAT")) {
-      if (idat_done) return false;  // IDAT chunks must be consecutive
-      out->idat.insert(out->idat.end(), data, data + length);
-    } else if (isType(type, "IEND")) {
-      return !out->idat.empty();
-    } else if (!isInert(type)) {
-      return false;
-    } else if (!out->idat.empty()) {
-      idat_done = true;
+    } else if (c.is("IDAT")) {
+      ours = !idat_done;  // IDAT chunks must be consecutive
+      out->idat.insert(out->idat.end(), c.data, c.data + c.length);
+    } else if (c.is("IEND")) {
+      ended = true;
+    } else {
+      ours = isInert(c);
+      idat_done = !out->idat.empty();
     }
-  }
+    return ours;
+  });
+  return problem.empty() && ours && ended && !out->idat.empty();
 }
 
 }  // namespace
@@ -128,15 +112,15 @@ bool unfilterRow(int filter, const std::uint8_t* src, const std::uint8_t* prev, 
 }
 
 void put32(std::vector<std::uint8_t>* out, std::uint32_t v) {
-  for (int shift = 24; shift >= 0; shift -= 8)
-    out->push_back(static_cast<std::uint8_t>(v >> shift));
+  out->resize(out->size() + 4);
+  png::storeBigEndian32(out->data() + out->size() - 4, v);
 }
 
 // Appends a chunk whose data is already in place after an 8-byte gap left for length and type.
 void finishChunk(std::vector<std::uint8_t>* png, std::size_t start, const char* type) {
   const std::size_t length = png->size() - start - 8;
   std::uint8_t* head = png->data() + start;
-  for (int k = 0; k < 4; ++k) head[k] = static_cast<std::uint8_t>(length >> (24 - 8 * k));
+  png::storeBigEndian32(head, static_cast<std::uint32_t>(length));
   std::memcpy(head + 4, type, 4);
   put32(png, png::crc32(head + 4, 4 + length));
 }

@@ -224,6 +224,14 @@ TEST(PngGray8, HugeHeaderOverTinyDataAllocatesNothing) {
   EXPECT_EQ(decoded.message().rfind("huge.png: cannot decode image", 0), 0u) << decoded.message();
 }
 
+TEST(PngGray8, ShortHeaderChunkIsNotReadPastItsEnd) {
+  Bytes png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  putChunk(&png, "IHDR", Bytes{0, 0, 0});     // 3 bytes instead of 13, and the file ends there
+  const Bytes exact(png.begin(), png.end());  // no spare capacity: ASan sees a read past the end
+  EXPECT_FALSE(decodeGray8Png(exact.data(), exact.size()).has_value());
+  EXPECT_FALSE(decodePngGray(exact, "short_header.png").isOk());
+}
+
 TEST(PngGray8, EncoderRefusesBadSizes) {
   const Bytes pixels(64, 1);
   EXPECT_TRUE(encodeGray8Png(pixels.data(), 0, 4, 8).empty());
