@@ -13,6 +13,10 @@ namespace dsvio::io::png {
 
 constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 
+// Deflate expands at most about 1032:1: a header claiming more image bytes than this many per byte
+// of compressed data is a damaged file, and nothing is allocated for it.
+constexpr std::size_t kMaxInflateRatio = 1040;
+
 inline bool hasSignature(const std::uint8_t* bytes, std::size_t size) {
   return size >= sizeof kSignature && std::memcmp(bytes, kSignature, sizeof kSignature) == 0;
 }

@@ -84,9 +84,9 @@ Expected<ImageU8> decodePngGrayLibpng(const std::vector<std::uint8_t>& bytes,
     return makeError(where, std::string("cannot decode image: ") + image.message);
   }
   // A header claiming more pixels than the file's data could inflate to (at least one bit per
-  // pixel, deflate's ratio at most about 1032:1) is damaged: nothing is allocated for it.
+  // pixel) is damaged: nothing is allocated for it.
   const std::size_t pixels = static_cast<std::size_t>(image.width) * image.height;
-  if (pixels / 8 > 1040 * bytes.size()) {
+  if (pixels / 8 > png::kMaxInflateRatio * bytes.size()) {
     png_image_free(&image);
     return makeError(where, "cannot decode image: its size does not match its data (corrupt file)");
   }

@@ -16,9 +16,6 @@ namespace {
 
 // Larger images go to libpng, which has its own limits and messages.
 constexpr std::size_t kMaxRawBytes = std::size_t{1} << 28;
-// Deflate expands at most about 1032:1, so a header claiming more than this per byte of image data
-// is a damaged file, and nothing is allocated for it.
-constexpr std::size_t kMaxInflateRatio = 1040;
 
 // Ancillary chunks leave the stored samples alone, except transparency (an alpha channel).
 // Unknown critical chunks (upper-case first letter) and a palette are libpng's to judge.
@@ -156,7 +153,7 @@ std::optional<ImageU8> decodeGray8Png(const std::uint8_t* bytes, std::size_t siz
   if (width == 0 || height == 0 || width >= kMaxRawBytes) return std::nullopt;
   const std::size_t row_bytes = width + 1;  // the filter type, then the samples
   if (height > kMaxRawBytes / row_bytes) return std::nullopt;
-  if (row_bytes * height > kMaxInflateRatio * chunks.idat.size()) return std::nullopt;
+  if (row_bytes * height > png::kMaxInflateRatio * chunks.idat.size()) return std::nullopt;
   std::vector<std::uint8_t> raw(row_bytes * height);
   const std::unique_ptr<libdeflate_decompressor, DecompressorDeleter> inflater(
       libdeflate_alloc_decompressor());
