@@ -23,7 +23,7 @@
 namespace dsvio::app {
 namespace {
 
-nlohmann::ordered_json estimatorJson(const estimator::EstimatorStats& s) {
+nlohmann::ordered_json estimatorJson(const estimator::EstimatorStats& s, double focal_px) {
   return {{"frames", s.frames},
           {"imu_samples", s.imu_samples},
           {"imu_rejected", s.imu_rejected},
@@ -38,6 +38,7 @@ nlohmann::ordered_json estimatorJson(const estimator::EstimatorStats& s) {
           {"updates_failed", s.updates_failed},
           {"clones_removed", s.clones_removed},
           {"features_deferred", s.features_deferred},
+          {"feature_sigma_px", s.feature_sigma * focal_px},  // at the end (measured or configured)
           {"slam",
            {{"promoted", s.slam.promoted},
             {"observations_used", s.slam.observations_used},
@@ -130,7 +131,7 @@ void buildJson(const RunOptions& o, const pipeline::OdometryConfig& config,
   j["decode_failures"] = r->decode_failures;
   j["skipped"] = skippedJson(s, r->decode_failures);
   j["odometry"] = odometryJson(s);
-  j["estimator"] = estimatorJson(r->estimator);
+  j["estimator"] = estimatorJson(r->estimator, pipeline::meanFocalPx(dataset.calibration()));
   if (r->ate_se3) {
     j["ate"] = {{"se3", r->ate_se3->report.toJson()}, {"posyaw", r->ate_posyaw->report.toJson()}};
   } else {
@@ -272,7 +273,8 @@ namespace {
 
 struct RunArgs {
   RunOptions options;
-  std::string mode, attitude, clone_policy, init, online_calib, imu_noise;  // empty: not given
+  // Empty: not given.
+  std::string mode, attitude, clone_policy, init, online_calib, imu_noise, feature_noise;
   std::filesystem::path json;
   bool print_config = false;
 };
@@ -418,6 +420,12 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
                   "imu.noise_window_s, never below the calibration's densities; --mode dsvio's) "
                   "or datasheet (the calibration's) (overrides --mode and --config)")
       ->check(CLI::IsMember({"measured", "datasheet"}));
+  cmd->add_option("--feature-noise", args->feature_noise,
+                  "Image noise of the updates: measured (the tracks' scatter about their "
+                  "triangulated points over estimator.feature_noise_window_frames, within 0.25-2x "
+                  "of estimator.feature_sigma_px) or configured (estimator.feature_sigma_px; the "
+                  "default, and --mode dsvio's) (overrides --mode and --config)")
+      ->check(CLI::IsMember({"measured", "configured"}));
   cmd->add_option("--calib-log", args->options.calib_log,
                   "Write the online calibration estimates over time as CSV to FILE");
   cmd->add_option("--write-calib", args->options.write_calib,
@@ -435,6 +443,7 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
     if (!args->online_calib.empty())
       c.online_calib = *estimator::parseOnlineCalib(args->online_calib);
     if (!args->imu_noise.empty()) c.imu_noise_from_data = args->imu_noise == "measured";
+    if (!args->feature_noise.empty()) c.feature_noise_from_data = args->feature_noise == "measured";
     action = [args] { return runRun(*args); };
   });
 }

@@ -21,7 +21,8 @@ struct ModePreset {
   estimator::ClonePolicyKind clone_policy;
   pipeline::InitMode init;  // the initialization when --init is not given
   estimator::OnlineCalib online_calib = estimator::OnlineCalib::kNone;
-  bool imu_noise_from_data = false;  // propagation noise measured from the IMU stream
+  bool imu_noise_from_data = false;      // propagation noise measured from the IMU stream
+  bool feature_noise_from_data = false;  // image noise measured from the tracks
 };
 
 inline constexpr ModePreset kSmsckfPreset{
@@ -64,9 +65,18 @@ inline constexpr bool kDsvioImuNoiseFromData = true;
 // for +40 to +60 % estimator time. With the frontend's id renewal off (tracker.max_track_length 0:
 // long-lived landmarks) the replays get worse (V2_01 0.021 / 0.025 / 0.019 m, 0.33 / 0.70 /
 // 0.63°). No count improves accuracy everywhere; rotation worsens with more landmark observations.
+// Image noise measured from the tracks (estimator/feature_noise_meter.hpp, README "Image noise
+// from the data") is not in the preset: it does not pay on real data. Against the configured 1 px,
+// ATE se3: real MH_01 clip 0.0043 -> 0.0041 m (own init) but 0.0054 -> 0.0061 m (ground-truth
+// init); whole real-IMU replays seed 1 V2_01 0.0118 -> 0.0106, V1_03 0.0259 -> 0.0202 m, but the
+// same replays rendered with seed 2 0.0126 -> 0.0135 and 0.0300 -> 0.0306 m; the rendered suite's
+// nine EuRoC-trajectory sequences -15 % on average (7 of 9 better), udel_gore +10 % (a smaller σ
+// trusts the calibration's disparity bias at 10 m more).
+inline constexpr bool kDsvioFeatureNoiseFromData = false;
 inline constexpr ModePreset kDsvioPreset{
-    pipeline::AttitudeMode::kOff, estimator::ClonePolicyKind::kKeyframe, pipeline::InitMode::kAuto,
-    kDsvioOnlineCalib, kDsvioImuNoiseFromData};
+    pipeline::AttitudeMode::kOff, estimator::ClonePolicyKind::kKeyframe,
+    pipeline::InitMode::kAuto,    kDsvioOnlineCalib,
+    kDsvioImuNoiseFromData,       kDsvioFeatureNoiseFromData};
 
 // The paper's literal design: the cascade (stage 1 on every IMU sample, its attitude mean handed to
 // stage 2, stage 2's orientation, gyro bias and covariance written back after each frame), the
@@ -118,7 +128,8 @@ struct EstimatorChoice {
   std::optional<estimator::ClonePolicyKind> clone_policy;
   std::optional<pipeline::InitMode> init;
   std::optional<estimator::OnlineCalib> online_calib;
-  std::optional<bool> imu_noise_from_data;  // --imu-noise measured | datasheet
+  std::optional<bool> imu_noise_from_data;      // --imu-noise measured | datasheet
+  std::optional<bool> feature_noise_from_data;  // --feature-noise measured | configured
 };
 
 // Applies the preset and the explicit flags over `config` (defaults or --config file) and sets
@@ -133,12 +144,15 @@ inline void applyEstimatorChoice(const EstimatorChoice& choice, pipeline::Odomet
       config->init = preset->init;
       config->msckf.calib.mode = preset->online_calib;
       if (preset->imu_noise_from_data) config->msckf.noise_from_data.enabled = true;
+      if (preset->feature_noise_from_data) config->msckf.feature_noise_from_data.enabled = true;
     }
     if (*choice.mode == "paper") applyPaperParameters(config);
   }
   if (choice.online_calib) config->msckf.calib.mode = *choice.online_calib;
   if (choice.imu_noise_from_data)
     config->msckf.noise_from_data.enabled = *choice.imu_noise_from_data;
+  if (choice.feature_noise_from_data)
+    config->msckf.feature_noise_from_data.enabled = *choice.feature_noise_from_data;
   if (choice.attitude) config->attitude.mode = *choice.attitude;
   if (choice.clone_policy) config->msckf.clone_policy = *choice.clone_policy;
   if (choice.init) config->init = *choice.init;
@@ -149,7 +163,8 @@ inline std::string modeName(const pipeline::OdometryConfig& config) {
   const auto is = [&](const ModePreset& p) {
     return config.attitude.mode == p.attitude && config.msckf.clone_policy == p.clone_policy &&
            config.msckf.calib.mode == p.online_calib &&
-           config.msckf.noise_from_data.enabled == p.imu_noise_from_data;
+           config.msckf.noise_from_data.enabled == p.imu_noise_from_data &&
+           config.msckf.feature_noise_from_data.enabled == p.feature_noise_from_data;
   };
   const estimator::GravityUpdateConfig& g = config.attitude.gravity;
   if (is(kPaperPreset) && g.window_s == 0.0 && !config.attitude.cascade_consistent) return "paper";

@@ -18,6 +18,8 @@ imu:
 estimator:
   window: 20  # camera clones N
   feature_sigma_px: 1.0  # image noise per coordinate
+  feature_noise_from_data: false  # image noise measured from the tracks, 0.25-2x feature_sigma_px
+  feature_noise_window_frames: 40
   min_track_length: 3
   max_track_length: 20  # live tracks this long are used; 0: off
   max_update_rows: 500  # row budget of a frame's update; due tracks beyond it wait; 0: none

@@ -59,13 +59,22 @@ bool projectFeature(const MsckfState& state, const FeatureTrack& track,
   return true;
 }
 
-double mahalanobisDistance(const MsckfState& state, const ProjectedFeature& f, double sigma2) {
+Eigen::MatrixXd innovationCovarianceWithoutNoise(const MsckfState& state,
+                                                 const ProjectedFeature& f) {
   std::vector<StateBlock> blocks;
   for (CloneId id : f.clones) blocks.push_back(StateBlock::clone(id));
   const Eigen::MatrixXd P = state.marginalCovariance(blocks);
-  Eigen::MatrixXd S = f.H_x * P * f.H_x.transpose();
+  return f.H_x * P * f.H_x.transpose();
+}
+
+double mahalanobisDistance(const Eigen::MatrixXd& HPHt, const Eigen::VectorXd& r, double sigma2) {
+  Eigen::MatrixXd S = HPHt;
   S.diagonal().array() += sigma2;
-  return f.r.dot(S.ldlt().solve(f.r));
+  return r.dot(S.ldlt().solve(r));
+}
+
+double mahalanobisDistance(const MsckfState& state, const ProjectedFeature& f, double sigma2) {
+  return mahalanobisDistance(innovationCovarianceWithoutNoise(state, f), f.r, sigma2);
 }
 
 namespace {

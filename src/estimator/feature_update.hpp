@@ -48,6 +48,11 @@ bool projectFeature(const MsckfState& state, const FeatureTrack& track,
 
 // rᵀ (H P Hᵀ + σ² I)⁻¹ r for one projected feature.
 double mahalanobisDistance(const MsckfState& state, const ProjectedFeature& f, double sigma2);
+// H P Hᵀ of the feature's rows over its clones: its innovation covariance without image noise.
+Eigen::MatrixXd innovationCovarianceWithoutNoise(const MsckfState& state,
+                                                 const ProjectedFeature& f);
+// rᵀ (HPHt + σ² I)⁻¹ r.
+double mahalanobisDistance(const Eigen::MatrixXd& HPHt, const Eigen::VectorXd& r, double sigma2);
 
 struct StackedMeasurement {
   std::vector<StateBlock> blocks;  // clones in increasing id order

@@ -29,6 +29,13 @@ Status MsckfConfig::validate() const {
     return makeError(where, "T_C0toI and T_C0toC1 must be finite rigid transforms");
   }
   if (!(feature_sigma > 0)) return makeError(where, "feature_sigma must be positive");
+  const FeatureNoiseMeterConfig& fn = feature_noise_from_data;
+  if (fn.window_frames < 1 || fn.min_rows < 0 || !(fn.min_ratio > 0) || !(fn.min_ratio <= 1) ||
+      !(fn.max_ratio >= 1) || !std::isfinite(fn.max_ratio)) {
+    return makeError(where,
+                     "feature_noise_from_data: window_frames >= 1, min_rows >= 0 and "
+                     "0 < min_ratio <= 1 <= max_ratio (finite) are required");
+  }
   if (max_clones < 3) return makeError(where, "max_clones must be at least 3");
   if (min_track_length < 2) return makeError(where, "min_track_length must be at least 2");
   if (max_track_length != 0 && max_track_length < min_track_length) {

@@ -9,6 +9,7 @@
 #include "core/types.hpp"
 #include "estimator/calib_state.hpp"
 #include "estimator/clone_policy.hpp"
+#include "estimator/feature_noise_meter.hpp"
 #include "estimator/gravity_update.hpp"
 #include "estimator/imu_noise_meter.hpp"
 #include "estimator/triangulation.hpp"
@@ -24,6 +25,9 @@ struct MsckfConfig {
   Eigen::Isometry3d T_C0toI = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_C0toC1 = Eigen::Isometry3d::Identity();
   double feature_sigma = 1.0 / 458.0;  // image noise per coordinate, normalized units
+  // The image noise measured from the updates' innovations (feature_noise_meter.hpp), bounded
+  // around feature_sigma.
+  FeatureNoiseMeterConfig feature_noise_from_data;
 
   int max_clones = 20;       // window size N (S-MSCKF's EuRoC setting)
   int min_track_length = 3;  // ended tracks with fewer observations are dropped unused

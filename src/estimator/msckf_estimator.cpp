@@ -35,6 +35,7 @@ MsckfEstimator::MsckfEstimator(const MsckfConfig& config)
       config_status_(config.validate()),
       propagator_(config.imu_noise, config.gravity_mps2),
       noise_meter_(config.noise_from_data),
+      feature_noise_(config.feature_noise_from_data, config.feature_sigma),
       policy_(makeClonePolicy(config.clone_policy, config.smsckf, config.keyframe)),
       slam_(config.slam_features),
       chi2_(config.chi2_probability) {}
@@ -246,8 +247,7 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
   Status update_status = Status::ok();
   if (!accepted.empty()) {
     const StackedMeasurement m = stackAndCompress(accepted);
-    const double sigma2 = config_.feature_sigma * config_.feature_sigma;
-    update_status = state_.ekfUpdate(m.blocks, m.H, m.r, sigma2);
+    update_status = state_.ekfUpdate(m.blocks, m.H, m.r, feature_noise_.sigma2());
     if (update_status.isOk()) {
       ++stats_.updates;
       stats_.features_used += accepted.size();
@@ -263,12 +263,13 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
 
   if (slam_.enabled()) {
     const Status s = slam_.finishFrame(&state_, clone_id, jacobianOptions(),
-                                       config_.feature_sigma * config_.feature_sigma,
-                                       config_.chi2_gating, &chi2_);
+                                       feature_noise_.sigma2(), config_.chi2_gating, &chi2_);
     if (!s.isOk())
       logger()->warn("estimator: landmarks at {}: {}", timeText(frame.t_ns), s.message());
     stats_.slam = slam_.stats();
   }
+  feature_noise_.endFrame();  // the next frame's updates weigh with what this one showed
+  stats_.feature_sigma = feature_noise_.sigma();
   checkTimeShiftBound();
   for (CloneId id : remove) {
     DSVIO_RETURN_IF_ERROR(state_.removeClone(id));
@@ -297,10 +298,22 @@ bool MsckfEstimator::triangulate(FeatureTrack* track) const {
 }
 
 bool MsckfEstimator::passesGate(const ProjectedFeature& f) {
-  if (!config_.chi2_gating) return true;
-  const double gamma =
-      mahalanobisDistance(state_, f, config_.feature_sigma * config_.feature_sigma);
-  return gamma <= chi2_.quantile(static_cast<int>(f.r.size()));
+  const bool measure = config_.feature_noise_from_data.enabled;
+  if (!config_.chi2_gating && !measure) return true;
+  const Eigen::MatrixXd HPHt = innovationCovarianceWithoutNoise(state_, f);
+  const int rows = static_cast<int>(f.r.size());
+  const double quantile = chi2_.quantile(rows);
+  // The meter's sample passes a gate at the configured σ, not at its own estimate: gated by its
+  // own estimate, it would keep only the residuals that agree with it and shrink (measured: to
+  // its lower bound within a second on the real clip).
+  if (measure) {
+    const double configured2 = config_.feature_sigma * config_.feature_sigma;
+    if (!config_.chi2_gating || mahalanobisDistance(HPHt, f.r, configured2) <= quantile) {
+      feature_noise_.addFeature(f.r.squaredNorm(), rows);
+    }
+  }
+  return !config_.chi2_gating ||
+         mahalanobisDistance(HPHt, f.r, feature_noise_.sigma2()) <= quantile;
 }
 
 void MsckfEstimator::useTrack(FeatureTrack* track, const std::vector<CloneId>& use_clones,

@@ -58,6 +58,7 @@ struct EstimatorStats {
   int clones = 0;                 // window size after the last frame
   int tracks = 0;                 // live feature tracks after the last frame
   SlamStats slam;                 // SLAM landmarks (slam_features > 0)
+  double feature_sigma = 0.0;     // image noise the updates use now (normalized units)
 };
 
 class MsckfEstimator {
@@ -138,6 +139,7 @@ class MsckfEstimator {
   Status config_status_;
   ImuPropagator propagator_;
   ImuNoiseMeter noise_meter_;
+  FeatureNoiseMeter feature_noise_;
   MsckfState state_;
   FeatureMap features_;
   std::unique_ptr<ClonePolicy> policy_;

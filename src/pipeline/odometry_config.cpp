@@ -56,6 +56,9 @@ void addEstimator(io::ConfigSchema& s, OdometryConfig* c) {
   const std::string p = "estimator.";
   s.add(p + "window", &m->max_clones, "camera clones N");
   s.add(p + "feature_sigma_px", &c->feature_sigma_px, "image noise per coordinate");
+  s.add(p + "feature_noise_from_data", &m->feature_noise_from_data.enabled,
+        "image noise measured from the tracks, 0.25-2x feature_sigma_px");
+  s.add(p + "feature_noise_window_frames", &m->feature_noise_from_data.window_frames);
   s.add(p + "min_track_length", &m->min_track_length);
   s.add(p + "max_track_length", &m->max_track_length, "live tracks this long are used; 0: off");
   s.add(p + "max_update_rows", &m->max_update_rows,

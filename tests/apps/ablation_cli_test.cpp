@@ -44,10 +44,16 @@ TEST(EstimatorFlagsCli, ModePresetsAndExplicitFlagsInThePrintedConfig) {
   // coupling.
   EXPECT_TRUE(contains(dsvio, "clone_policy: keyframe")) << dsvio;
   EXPECT_TRUE(contains(dsvio, "attitude:\n  mode: off")) << dsvio;
-  EXPECT_TRUE(contains(dsvio, "noise_from_data: true")) << dsvio;  // issue 13
-  EXPECT_TRUE(contains(defaults, "noise_from_data: false")) << defaults;
-  EXPECT_TRUE(contains(config("--mode dsvio --imu-noise datasheet"), "noise_from_data: false"));
-  EXPECT_TRUE(contains(config("--imu-noise measured"), "noise_from_data: true"));
+  // Issue 13: the IMU noise (imu.noise_from_data) and the image noise measured from the data.
+  EXPECT_TRUE(contains(dsvio, "\n  noise_from_data: true")) << dsvio;
+  EXPECT_TRUE(contains(defaults, "\n  noise_from_data: false")) << defaults;
+  EXPECT_TRUE(contains(config("--mode dsvio --imu-noise datasheet"), "\n  noise_from_data: false"));
+  EXPECT_TRUE(contains(config("--imu-noise measured"), "\n  noise_from_data: true"));
+  EXPECT_TRUE(contains(dsvio, "feature_noise_from_data: false")) << dsvio;  // README
+  EXPECT_TRUE(contains(defaults, "feature_noise_from_data: false")) << defaults;
+  EXPECT_TRUE(
+      contains(config("--mode dsvio --feature-noise measured"), "feature_noise_from_data: true"));
+  EXPECT_EQ(config("--feature-noise configured"), defaults);
   EXPECT_TRUE(contains(config("--mode dsvio --attitude joint"), "attitude:\n  mode: joint"));
   const std::string mixed = config("--mode dsvio --attitude cascade --clone-policy smsckf");
   EXPECT_TRUE(contains(mixed, "clone_policy: smsckf")) << mixed;

@@ -33,6 +33,11 @@ dsvio_test(imu_noise_meter_test
   SOURCES imu_noise_meter_test.cpp
   DEPS dsvio_estimator)
 
+# The image-noise meter (issue 13): synthetic residuals, and in the filter on the simulated world.
+dsvio_test(feature_noise_meter_test
+  SOURCES feature_noise_meter_test.cpp sim_runner.cpp
+  DEPS dsvio_estimator dsvio_test_sim_world)
+
 # SLAM landmarks in the state (issue 13): Jacobians, delayed initialization, a short Monte-Carlo.
 dsvio_test(slam_landmarks_test
   SOURCES slam_landmarks_test.cpp sim_runner.cpp
