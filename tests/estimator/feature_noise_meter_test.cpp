@@ -32,9 +32,14 @@ void feed(FeatureNoiseMeter* m, std::mt19937_64& rng, double sigma, int frames, 
   }
 }
 
-TEST(FeatureNoiseMeter, MeasuresTheWhiteNoiseOfItsResiduals) {
+FeatureNoiseMeterConfig enabledConfig() {
   FeatureNoiseMeterConfig c;
   c.enabled = true;
+  return c;
+}
+
+TEST(FeatureNoiseMeter, MeasuresTheWhiteNoiseOfItsResiduals) {
+  const FeatureNoiseMeterConfig c = enabledConfig();
   FeatureNoiseMeter m(c, 1.0);
   std::mt19937_64 rng(3);
   feed(&m, rng, 0.5, 60, 30);
@@ -44,8 +49,7 @@ TEST(FeatureNoiseMeter, MeasuresTheWhiteNoiseOfItsResiduals) {
 }
 
 TEST(FeatureNoiseMeter, KeepsTheConfiguredSigmaUntilItHasEnoughRows) {
-  FeatureNoiseMeterConfig c;
-  c.enabled = true;
+  FeatureNoiseMeterConfig c = enabledConfig();
   c.min_rows = 300;
   FeatureNoiseMeter m(c, 1.0);
   std::mt19937_64 rng(4);
@@ -58,8 +62,7 @@ TEST(FeatureNoiseMeter, KeepsTheConfiguredSigmaUntilItHasEnoughRows) {
 }
 
 TEST(FeatureNoiseMeter, FollowsAChangeWithinItsWindow) {
-  FeatureNoiseMeterConfig c;
-  c.enabled = true;
+  FeatureNoiseMeterConfig c = enabledConfig();
   c.window_frames = 10;
   FeatureNoiseMeter m(c, 1.0);
   std::mt19937_64 rng(5);
@@ -75,8 +78,7 @@ TEST(FeatureNoiseMeter, FollowsAChangeWithinItsWindow) {
 }
 
 TEST(FeatureNoiseMeter, StaysWithinItsBoundsAndIgnoresBadInput) {
-  FeatureNoiseMeterConfig c;
-  c.enabled = true;
+  FeatureNoiseMeterConfig c = enabledConfig();
   c.min_ratio = 0.25;
   c.max_ratio = 2.0;
   std::mt19937_64 rng(6);
