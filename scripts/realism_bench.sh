@@ -6,7 +6,8 @@
 #   scripts/realism_bench.sh [CLIP] [OUT] [SEEDS...]
 # CLIP: a real EuRoC clip with images (default build/test_data/euroc/MH_01_easy_0to10s).
 # OUT: output folder (default out/realism). SEEDS: default 1 2 3 4 5 6.
-# SIM_ARGS: extra `dsvio sim` flags (e.g. "--clean"). Renders are reused when OUT/s<seed>/mav0
+# SIM_ARGS: extra `dsvio sim` flags (e.g. "--clean", or "--replay-knots 0.05" for a clip whose
+# ground truth is sparse). Renders are reused when OUT/s<seed>/mav0
 # exists (delete OUT after a change of the look). DSVIO=path: the binary.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -29,7 +30,8 @@ names=(real)
 for s in "${SEEDS[@]}"; do
   if [ ! -d "$OUT/s$s/mav0" ]; then
     # shellcheck disable=SC2086
-    "$DSVIO" sim --replay "$CLIP" --output "$OUT/s$s" --seed "$s" ${SIM_ARGS:-} >/dev/null 2>&1
+    "$DSVIO" sim --replay "$CLIP" --output "$OUT/s$s" --seed "$s" ${SIM_ARGS:-} \
+      >"$OUT/s$s.sim.log" 2>&1 || { tail -n 1 "$OUT/s$s.sim.log" >&2; exit 1; }
   fi
   measure "s$s" "$OUT/s$s"
   names+=("s$s")

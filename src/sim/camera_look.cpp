@@ -10,8 +10,8 @@ constexpr int kSettleIterations = 8;
 
 Pose poseAt(const Trajectory& trajectory, TimeNs t_ns, const CaptureOptions& options) {
   const TimeNs t = std::clamp(t_ns, trajectory.startNs(), trajectory.endNs());
-  const Pose truth = trajectory.evaluate(t).pose;
-  return options.truth_error ? options.truth_error->apply(t, truth) : truth;
+  const KinematicState truth = trajectory.evaluate(t);
+  return options.truth_error ? options.truth_error->apply(t, truth) : truth.pose;
 }
 
 }  // namespace

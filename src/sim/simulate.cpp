@@ -89,12 +89,14 @@ TruthErrorConfig replayTruthError(const SimConfig& c, const SequencePlan& plan) 
 
 std::string truthErrorNotes(const TruthErrorConfig& t) {
   if (t.position_rms_m <= 0.0 && t.rotation_rms_rad <= 0.0) return "";
-  char buf[256];
+  char buf[384];
   std::snprintf(buf, sizeof buf,
                 "ground_truth_error: position_rms_mm=%.9g rotation_rms_deg=%.9g band_hz=%.9g-%.9g "
-                "(rendered rig = ground truth + error; ground truth written unchanged)\n",
+                "full_from_speed_mps=%.9g full_from_rate_radps=%.9g (rendered rig = ground truth "
+                "+ error, in proportion below those; ground truth written unchanged)\n",
                 1e3 * t.position_rms_m, t.rotation_rms_rad * 180.0 / 3.14159265358979323846,
-                t.min_frequency_hz, t.max_frequency_hz);
+                t.min_frequency_hz, t.max_frequency_hz, t.reference_speed_mps,
+                t.reference_rate_radps);
   return buf;
 }
 

@@ -1,5 +1,6 @@
 #include "sim/truth_error.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/rotation.hpp"
@@ -18,7 +19,10 @@ double unit(std::uint64_t seed, int axis, int term, std::uint64_t tag) {
 }  // namespace
 
 TruthError::TruthError(const TruthErrorConfig& c)
-    : active_(c.position_rms_m > 0.0 || c.rotation_rms_rad > 0.0), t0_ns_(c.t0_ns) {
+    : active_(c.position_rms_m > 0.0 || c.rotation_rms_rad > 0.0),
+      t0_ns_(c.t0_ns),
+      reference_speed_mps_(c.reference_speed_mps),
+      reference_rate_radps_(c.reference_rate_radps) {
   const double log_lo = std::log(c.min_frequency_hz), log_hi = std::log(c.max_frequency_hz);
   auto draw = [&](Axis& axis, double rms, int a, std::uint64_t tag) {
     double power = 0.0;
@@ -56,11 +60,17 @@ Eigen::Vector3d TruthError::rotationError(TimeNs t_ns) const {
   return {eval(rotation_[0], t_s), eval(rotation_[1], t_s), eval(rotation_[2], t_s)};
 }
 
-Pose TruthError::apply(TimeNs t_ns, const Pose& truth) const {
-  if (!active_) return truth;
+Pose TruthError::apply(TimeNs t_ns, const KinematicState& truth) const {
+  if (!active_) return truth.pose;
+  const auto scale = [](double motion, double reference) {
+    return reference > 0.0 ? std::min(1.0, motion / reference) : 1.0;
+  };
+  const double s_p = scale(truth.v_IinG.norm(), reference_speed_mps_);
+  const double s_r = scale(truth.w_IinI.norm(), reference_rate_radps_);
   Pose p;
-  p.p_IinG = truth.p_IinG + positionError(t_ns);
-  p.q_ItoG = (truth.q_ItoG * Eigen::Quaterniond(expSO3(rotationError(t_ns)))).normalized();
+  p.p_IinG = truth.pose.p_IinG + s_p * positionError(t_ns);
+  p.q_ItoG =
+      (truth.pose.q_ItoG * Eigen::Quaterniond(expSO3(s_r * rotationError(t_ns)))).normalized();
   return p;
 }
 

@@ -9,6 +9,12 @@
 // axis a sum of sinusoids with frequencies log-uniform in a band and random phases, drawn from the
 // seed and scaled to a given RMS. The written ground truth stays the real rows; the perturbation's
 // size is recorded in simulation.txt.
+//
+// The size follows the motion: the position error is scaled by min(1, speed / 0.1 m/s),
+// the rotation error by min(1, rate / 0.1 rad/s). A ground truth at rest is nearly exact (the
+// real V1_01 clip, still under Vicon, gives 0.18 px reprojection against it, where a constant-size
+// error made its replay 0.59-0.63 px), while in motion its errors (time alignment, marker and prism
+// calibration, the fusion's lag) are of the given size (the real MH_01 clip, moving: 0.57 px).
 #pragma once
 
 #include <array>
@@ -18,6 +24,7 @@
 #include "core/status.hpp"
 #include "core/time.hpp"
 #include "core/types.hpp"
+#include "sim/trajectory.hpp"
 
 namespace dsvio::sim {
 
@@ -26,7 +33,10 @@ struct TruthErrorConfig {
   double rotation_rms_rad = 0.0;  // per axis, in the body frame I
   double min_frequency_hz = 0.1;  // band of the error: slower than the motion's detail,
   double max_frequency_hz = 2.0;  // faster than a constant offset the calibration absorbs
-  TimeNs t0_ns = 0;               // phases refer to this instant (the sequence start)
+  // Motion at which the error reaches its full size (below: in proportion; 0: always full).
+  double reference_speed_mps = 0.1;
+  double reference_rate_radps = 0.1;
+  TimeNs t0_ns = 0;  // phases refer to this instant (the sequence start)
   std::uint64_t seed = 0;
 };
 
@@ -42,8 +52,9 @@ class TruthError {
   // Position error [m] in G and rotation error [rad] (rotation vector in I) at t_ns.
   Eigen::Vector3d positionError(TimeNs t_ns) const;
   Eigen::Vector3d rotationError(TimeNs t_ns) const;
-  // The pose the rig really had when the ground truth says `truth`: p + δp, q · exp(δθ).
-  Pose apply(TimeNs t_ns, const Pose& truth) const;
+  // The pose the rig really had when the ground truth says `truth` (its pose, velocity and body
+  // rate): p + s_p δp, q · exp(s_r δθ), with the motion scales above.
+  Pose apply(TimeNs t_ns, const KinematicState& truth) const;
 
  private:
   struct Axis {
@@ -52,6 +63,7 @@ class TruthError {
   static double eval(const Axis& axis, double t_s);
   bool active_ = false;
   TimeNs t0_ns_ = 0;
+  double reference_speed_mps_ = 0.0, reference_rate_radps_ = 0.0;
   std::array<Axis, 3> position_{}, rotation_{};
 };
 

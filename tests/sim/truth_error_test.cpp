@@ -59,23 +59,63 @@ TEST(TruthError, IsSmoothWithinItsBand) {
   EXPECT_GT(fastest, 0.1 * bound);  // and it does move
 }
 
+// A state moving at least as fast as the references (full error), at the given pose.
+KinematicState moving(const Eigen::Quaterniond& q_ItoG, const Eigen::Vector3d& p_IinG) {
+  KinematicState s;
+  s.pose.q_ItoG = q_ItoG;
+  s.pose.p_IinG = p_IinG;
+  s.v_IinG = Eigen::Vector3d(0.3, -0.2, 0.1);
+  s.w_IinI = Eigen::Vector3d(0.0, 0.25, -0.1);
+  return s;
+}
+
 TEST(TruthError, AppliesPositionInGAndRotationInTheBody) {
   const TruthError e(config(5));
-  Pose truth;
-  truth.q_ItoG = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
-  truth.p_IinG = Eigen::Vector3d(4.0, -1.0, 0.9);
+  const KinematicState truth =
+      moving(Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())),
+             Eigen::Vector3d(4.0, -1.0, 0.9));
   const TimeNs t = config(5).t0_ns + 1'234'567'890;
   const Pose p = e.apply(t, truth);
-  EXPECT_LT((p.p_IinG - truth.p_IinG - e.positionError(t)).norm(), 1e-15);
+  EXPECT_LT((p.p_IinG - truth.pose.p_IinG - e.positionError(t)).norm(), 1e-15);
   const Eigen::Matrix3d R_err =
-      truth.q_ItoG.toRotationMatrix().transpose() * p.q_ItoG.toRotationMatrix();
+      truth.pose.q_ItoG.toRotationMatrix().transpose() * p.q_ItoG.toRotationMatrix();
   EXPECT_LT((logSO3(R_err) - e.rotationError(t)).norm(), 1e-12);
   // Deterministic per seed, different across seeds; none without a size.
   EXPECT_EQ(TruthError(config(5)).positionError(t), e.positionError(t));
   EXPECT_NE(TruthError(config(6)).positionError(t), e.positionError(t));
   const TruthError none{TruthErrorConfig{}};
   EXPECT_FALSE(none.active());
-  EXPECT_EQ(none.apply(t, truth).p_IinG, truth.p_IinG);
+  EXPECT_EQ(none.apply(t, truth).p_IinG, truth.pose.p_IinG);
+}
+
+TEST(TruthError, FollowsTheMotionAndVanishesAtRest) {
+  TruthErrorConfig c = config(7);
+  c.reference_speed_mps = 0.2;  // full size from 0.2 m/s and 0.2 rad/s
+  c.reference_rate_radps = 0.2;
+  const TruthError e(c);
+  const TimeNs t = c.t0_ns + 987'654'321;
+  KinematicState s = moving(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1.0, 2.0, 3.0));
+  // At rest the rendered rig is the ground truth.
+  s.v_IinG.setZero();
+  s.w_IinI.setZero();
+  Pose p = e.apply(t, s);
+  EXPECT_EQ(p.p_IinG, s.pose.p_IinG);
+  EXPECT_LT(p.q_ItoG.angularDistance(s.pose.q_ItoG), 1e-15);
+  // Half the reference speed and rate: half the error; each scale from its own motion.
+  s.v_IinG = Eigen::Vector3d(0.0, 0.1, 0.0);
+  s.w_IinI = Eigen::Vector3d(0.1, 0.0, 0.0);
+  p = e.apply(t, s);
+  EXPECT_LT((p.p_IinG - s.pose.p_IinG - 0.5 * e.positionError(t)).norm(), 1e-15);
+  EXPECT_LT((logSO3(p.q_ItoG.toRotationMatrix()) - 0.5 * e.rotationError(t)).norm(), 1e-12);
+  s.w_IinI.setZero();
+  EXPECT_LT(e.apply(t, s).q_ItoG.angularDistance(s.pose.q_ItoG), 1e-15);
+  // Reference 0: the full error whatever the motion.
+  TruthErrorConfig always = c;
+  always.reference_speed_mps = 0.0;
+  always.reference_rate_radps = 0.0;
+  s.v_IinG.setZero();
+  EXPECT_LT((TruthError(always).apply(t, s).p_IinG - s.pose.p_IinG - e.positionError(t)).norm(),
+            1e-15);
 }
 
 TEST(TruthError, ParsesDegMm) {
