@@ -304,8 +304,7 @@ bool MsckfEstimator::passesGate(const ProjectedFeature& f) {
   const int rows = static_cast<int>(f.r.size());
   const double quantile = chi2_.quantile(rows);
   // The meter's sample passes a gate at the configured σ, not at its own estimate: gated by its
-  // own estimate, it would keep only the residuals that agree with it and shrink (measured: to
-  // its lower bound within a second on the real clip).
+  // own estimate, it keeps only the residuals that agree with it and shrinks (feature_noise_meter).
   if (measure) {
     const double configured2 = config_.feature_sigma * config_.feature_sigma;
     if (!config_.chi2_gating || mahalanobisDistance(HPHt, f.r, configured2) <= quantile) {
