@@ -13,8 +13,8 @@
 //   covariance, which is conservative with the IMU noise measured from the data, and came out at
 //   the lower bound (0.25 px) on the replays, where it made ATE worse (V1_03 +25 %).
 // - The sample passes a χ² gate at the configured σ, not at the meter's own value: gated by its own
-//   estimate, the meter keeps only the residuals that agree with it and shrinks (the difference
-//   form did: to its lower bound within a second on the real clip).
+//   estimate, the meter keeps only the residuals that agree with it and shrinks to its lower bound
+//   (real clip: 0.25 px at the end and ATE 0.0041 -> 0.0065 m; V1_03 replay 0.0202 -> 0.0289 m).
 // Deterministic: per-frame sums in a ring, summed afresh at each frame.
 #pragma once
 
