@@ -5,7 +5,6 @@
 // images) filters every row with Paeth and deflates with zlib's fast run-length setting: 1.8x
 // faster than libpng's adaptive filtering at the same zlib setting, files about 2 % larger.
 #pragma once
-#pragma once
 
 #include <cstddef>
 #include <cstdint>
