@@ -83,6 +83,11 @@ nlohmann::ordered_json toJson(const frontend::TrackStatistics& s,
                     {"stereo_matches", score->epipolar_px.size()},
                     {"epipolar_median_px", score->epipolar_median_px},
                     {"epipolar_within_1px_pct", score->epipolar_within_1px_pct}};
+    const frontend::EpipolarField& field = score->epipolar_field;
+    j["scoring"]["epipolar_field_rms_px"] =
+        field.fitted ? nlohmann::ordered_json(field.field_rms_px) : nlohmann::ordered_json();
+    j["scoring"]["epipolar_per_match_median_px"] =
+        field.fitted ? nlohmann::ordered_json(field.per_match_median_px) : nlohmann::ordered_json();
     nlohmann::ordered_json buckets = nlohmann::ordered_json::array();
     for (const auto& b : score->by_length) {
       buckets.push_back({{"min_frames", b.min_frames},
@@ -131,6 +136,11 @@ std::string summaryText(const frontend::TrackStatistics& s,
        << " tracks triangulated with true poses, " << score->tracks_failed << " failed)\n";
     os << "epipolar         median " << fmt("%.3f", score->epipolar_median_px) << " px, "
        << fmt("%.2f", score->epipolar_within_1px_pct) << " % within 1 px\n";
+    if (score->epipolar_field.fitted) {
+      os << "epipolar split   smooth field (calibration) "
+         << fmt("%.3f", score->epipolar_field.field_rms_px) << " px rms, per match median "
+         << fmt("%.3f", score->epipolar_field.per_match_median_px) << " px\n";
+    }
     os << "by track length  median reprojection";
     for (const auto& b : score->by_length) {
       os << ", " << b.min_frames << (b.max_frames > 0 ? "-" + std::to_string(b.max_frames) : "+")

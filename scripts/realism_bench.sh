@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Issue 12 (benchmark, not a CI test): the real clip against its replays (real IMU and stamps,
 # rendered images) on several seeds, by `dsvio track` and `dsvio run --mode dsvio` (own init).
-# Prints one row per figure: real, each seed, and the range of rendered / real.
+# Prints one row per figure: real, each seed, and the range of rendered / real. The epipolar error
+# is also split into its smooth field (calibration) and per-match part (frontend/epipolar_field).
 #
 #   scripts/realism_bench.sh [CLIP] [OUT] [SEEDS...]
 # CLIP: a real EuRoC clip with images (default build/test_data/euroc/MH_01_easy_0to10s).
@@ -45,8 +46,11 @@ def fig(n):
     s = t["scoring"]
     return {"features per frame (median)": t["features_per_frame"]["median"],
             "track length (median, frames)": t["track_length"]["median"],
+            "track length (mean, frames)": t["track_length"]["mean"],
             "stereo match rate": t["stereo_match_rate"],
             "epipolar error (median, px)": s["epipolar_median_px"],
+            "  of it: smooth field, rms (px)": s["epipolar_field_rms_px"],
+            "  of it: per match, median (px)": s["epipolar_per_match_median_px"],
             "reprojection vs ground truth (median, px)": s["reprojection_median_px"],
             "ATE, own init (m)": r["ate"]["se3"]["ate_rmse_m"]}
 figs = {n: fig(n) for n in names}

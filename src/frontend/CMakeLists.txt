@@ -14,6 +14,7 @@ dsvio_layer(frontend
     stereo_tracker.cpp
     stereo_tracker_steps.cpp
     track_scoring.cpp
+    epipolar_field.cpp
     track_statistics.cpp
     track_drawing.cpp
     warm_up.cpp

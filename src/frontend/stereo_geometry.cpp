@@ -14,12 +14,17 @@ StereoGeometry::StereoGeometry(const StereoRigCalibration& rig) {
   f1_px_ = 0.5 * (rig.cam1.fx + rig.cam1.fy);
 }
 
-double StereoGeometry::epipolarErrorPx(const Eigen::Vector2d& xy0,
-                                       const Eigen::Vector2d& xy1) const {
+double StereoGeometry::signedEpipolarErrorPx(const Eigen::Vector2d& xy0,
+                                             const Eigen::Vector2d& xy1) const {
   const Eigen::Vector3d line = E_ * xy0.homogeneous();
   const double n = line.head<2>().norm();
   if (!(n > 0.0)) return std::numeric_limits<double>::infinity();
-  return std::abs(xy1.homogeneous().dot(line)) / n * f1_px_;
+  return xy1.homogeneous().dot(line) / n * f1_px_;
+}
+
+double StereoGeometry::epipolarErrorPx(const Eigen::Vector2d& xy0,
+                                       const Eigen::Vector2d& xy1) const {
+  return std::abs(signedEpipolarErrorPx(xy0, xy1));
 }
 
 std::optional<double> StereoGeometry::depthInC0(const Eigen::Vector2d& xy0,

@@ -22,6 +22,9 @@ class StereoGeometry {
   // Distance of xy1 to the epipolar line of xy0 in the right image, in right-camera pixels (the
   // normalized-plane distance times the mean focal length of cam1).
   double epipolarErrorPx(const Eigen::Vector2d& xy0, const Eigen::Vector2d& xy1) const;
+  // The same with a sign: positive on the side of the line its normal E xy0 (first two rows)
+  // points to; infinite for a degenerate line.
+  double signedEpipolarErrorPx(const Eigen::Vector2d& xy0, const Eigen::Vector2d& xy1) const;
 
   // Depth along C0's z of the point seen at xy0 and xy1 (least squares on the two rays); nullopt
   // when the rays are parallel or the point is behind either camera.

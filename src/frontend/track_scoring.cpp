@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cmath>
 #include <iterator>
 #include <map>
 
@@ -78,10 +79,15 @@ void scoreEpipolar(const std::vector<FeatureMeasurements>& measurements,
                    const StereoRigCalibration& rig, TrackScore& score) {
   const StereoGeometry stereo(rig);
   score.epipolar_px.clear();
+  std::vector<EpipolarSample> samples;
   for (const auto& m : measurements) {
-    for (const auto& f : m.features)
-      score.epipolar_px.push_back(stereo.epipolarErrorPx(f.xy0, f.xy1));
+    for (const auto& f : m.features) {
+      const double e = stereo.signedEpipolarErrorPx(f.xy0, f.xy1);
+      score.epipolar_px.push_back(std::abs(e));
+      if (std::isfinite(e)) samples.push_back({f.xy0, e});
+    }
   }
+  score.epipolar_field = fitEpipolarField(samples);
   score.epipolar_median_px = quantile(score.epipolar_px, 0.5);
   const auto within = std::count_if(score.epipolar_px.begin(), score.epipolar_px.end(),
                                     [](double e) { return e <= 1.0; });

@@ -14,6 +14,7 @@
 #include "camera/rig_calibration.hpp"
 #include "core/feature_measurements.hpp"
 #include "core/types.hpp"
+#include "frontend/epipolar_field.hpp"
 
 namespace dsvio::frontend {
 
@@ -39,6 +40,7 @@ struct TrackScore {
   double reprojection_p90_px = 0.0;
   double epipolar_median_px = 0.0;
   double epipolar_within_1px_pct = 0.0;  // % of stereo matches within 1 px of the epipolar line
+  EpipolarField epipolar_field;          // the epipolar error split into calibration and matching
   std::vector<LengthBucket> by_length;   // 2-5, 6-10, 11-20, 21-40, 41+ frames (empty ones too;
                                          // the first from min_frames when that is 1)
 };

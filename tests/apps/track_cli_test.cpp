@@ -38,6 +38,12 @@ TEST(TrackCli, RealMh01FiguresAndJson) {
   EXPECT_GT(j.at("scoring").at("tracks_scored").get<int>(), 100);
   EXPECT_LT(j.at("scoring").at("reprojection_median_px").get<double>(), 1.0);
   EXPECT_GT(j.at("scoring").at("epipolar_within_1px_pct").get<double>(), 50.0);
+  // The split of the epipolar error: both parts below the whole's 1 px scale on real EuRoC.
+  EXPECT_NE(r.out.find("epipolar split"), std::string::npos) << r.out;
+  EXPECT_GT(j.at("scoring").at("epipolar_field_rms_px").get<double>(), 0.0);
+  EXPECT_LT(j.at("scoring").at("epipolar_field_rms_px").get<double>(), 1.0);
+  EXPECT_GT(j.at("scoring").at("epipolar_per_match_median_px").get<double>(), 0.0);
+  EXPECT_LT(j.at("scoring").at("epipolar_per_match_median_px").get<double>(), 1.0);
 }
 
 TEST(TrackCli, ConfigSetsTheTrackerAndScoresByTrackLength) {

@@ -7,6 +7,7 @@ dsvio_test(frontend_test
     photometric_test.cpp
     grid_detector_test.cpp
     track_scoring_test.cpp
+    epipolar_field_test.cpp
     stereo_tracker_test.cpp
     stereo_tracker_robustness_test.cpp
   DEPS dsvio_frontend)

@@ -102,5 +102,28 @@ TEST(FrontendSim, RightCameraGainKeepsStereoMatchRate) {
   EXPECT_LE(score.reprojection_median_px, 0.2);
 }
 
+// The epipolar split on real tracks: with the exact rig the field is near zero; scored with a rig
+// whose stereo rotation is off by 1 mrad about C1's x axis, the epipolar lines move by about
+// f · 1 mrad everywhere, which the field takes up while the per-match part stays as it was.
+TEST(FrontendSim, EpipolarSplitPutsAStereoRotationErrorIntoTheField) {
+  const TrackedRun run = track(simulateSequence("split", "mav", 2.0), TrackerConfig{});
+  TrackScore exact, rotated;
+  scoreEpipolar(run.measurements, run.rig, exact);
+  ASSERT_TRUE(exact.epipolar_field.fitted);
+  EXPECT_LT(exact.epipolar_field.field_rms_px, 0.05);
+
+  StereoRigCalibration off = run.rig;
+  const double angle = 1e-3;
+  const Eigen::Isometry3d T_C0toC1 =
+      Eigen::Isometry3d(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX())) * run.rig.T_C0toC1();
+  off.T_C1toI = run.rig.T_C0toI * T_C0toC1.inverse();
+  scoreEpipolar(run.measurements, off, rotated);
+  ASSERT_TRUE(rotated.epipolar_field.fitted);
+  const double expected_px = angle * 0.5 * (run.rig.cam1.fx + run.rig.cam1.fy);
+  EXPECT_NEAR(rotated.epipolar_field.field_rms_px, expected_px, 0.15 * expected_px);
+  EXPECT_NEAR(rotated.epipolar_field.per_match_median_px, exact.epipolar_field.per_match_median_px,
+              0.2 * exact.epipolar_field.per_match_median_px + 0.01);
+}
+
 }  // namespace
 }  // namespace dsvio::frontend
