@@ -44,9 +44,14 @@ out, names = sys.argv[1], sys.argv[2:]
 def fig(n):
     t = json.load(open(f"{out}/{n}.track.json")); r = json.load(open(f"{out}/{n}.run.json"))
     s = t["scoring"]
+    # Tracks of one frame are not scored, so they are the total minus the buckets and failures.
+    buckets = s["by_track_length"]
+    one = s["tracks_total"] - sum(b["tracks"] for b in buckets) - s["tracks_failed"]
+    short = one + sum(b["tracks"] for b in buckets if 0 < b["max_frames"] <= 10)
     return {"features per frame (median)": t["features_per_frame"]["median"],
             "track length (median, frames)": t["track_length"]["median"],
             "track length (mean, frames)": t["track_length"]["mean"],
+            "  tracks ending within 10 frames (share)": short / s["tracks_total"],
             "stereo match rate": t["stereo_match_rate"],
             "epipolar error (median, px)": s["epipolar_median_px"],
             "  of it: smooth field, rms (px)": s["epipolar_field_rms_px"],
