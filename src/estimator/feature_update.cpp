@@ -73,10 +73,6 @@ double mahalanobisDistance(const Eigen::MatrixXd& HPHt, const Eigen::VectorXd& r
   return r.dot(S.ldlt().solve(r));
 }
 
-double mahalanobisDistance(const MsckfState& state, const ProjectedFeature& f, double sigma2) {
-  return mahalanobisDistance(innovationCovarianceWithoutNoise(state, f), f.r, sigma2);
-}
-
 namespace {
 
 // Folds one feature's rows (its columns scattered into `Hf`, which spans the global columns

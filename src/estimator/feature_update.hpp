@@ -46,8 +46,6 @@ bool projectFeature(const MsckfState& state, const FeatureTrack& track,
                     const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
                     const FeatureJacobianOptions& options, ProjectedFeature* out);
 
-// rᵀ (H P Hᵀ + σ² I)⁻¹ r for one projected feature.
-double mahalanobisDistance(const MsckfState& state, const ProjectedFeature& f, double sigma2);
 // H P Hᵀ of the feature's rows over its clones: its innovation covariance without image noise.
 Eigen::MatrixXd innovationCovarianceWithoutNoise(const MsckfState& state,
                                                  const ProjectedFeature& f);

@@ -299,20 +299,22 @@ bool MsckfEstimator::triangulate(FeatureTrack* track) const {
 
 bool MsckfEstimator::passesGate(const ProjectedFeature& f) {
   const bool measure = config_.feature_noise_from_data.enabled;
-  if (!config_.chi2_gating && !measure) return true;
-  const Eigen::MatrixXd HPHt = innovationCovarianceWithoutNoise(state_, f);
   const int rows = static_cast<int>(f.r.size());
+  if (!config_.chi2_gating) {
+    if (measure) feature_noise_.addFeature(f.r.squaredNorm(), rows);
+    return true;
+  }
+  const Eigen::MatrixXd HPHt = innovationCovarianceWithoutNoise(state_, f);
   const double quantile = chi2_.quantile(rows);
   // The meter's sample passes a gate at the configured σ, not at its own estimate: gated by its
   // own estimate, it keeps only the residuals that agree with it and shrinks (feature_noise_meter).
   if (measure) {
     const double configured2 = config_.feature_sigma * config_.feature_sigma;
-    if (!config_.chi2_gating || mahalanobisDistance(HPHt, f.r, configured2) <= quantile) {
+    if (mahalanobisDistance(HPHt, f.r, configured2) <= quantile) {
       feature_noise_.addFeature(f.r.squaredNorm(), rows);
     }
   }
-  return !config_.chi2_gating ||
-         mahalanobisDistance(HPHt, f.r, feature_noise_.sigma2()) <= quantile;
+  return mahalanobisDistance(HPHt, f.r, feature_noise_.sigma2()) <= quantile;
 }
 
 void MsckfEstimator::useTrack(FeatureTrack* track, const std::vector<CloneId>& use_clones,

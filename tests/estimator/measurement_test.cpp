@@ -218,7 +218,8 @@ TEST(FeatureUpdate, MahalanobisDistanceIsTheDenseQuadraticForm) {
   const Eigen::MatrixXd S =
       f.H_x * P_ff * f.H_x.transpose() + sigma2 * Eigen::MatrixXd::Identity(5, 5);
   const double expected = f.r.dot(S.inverse() * f.r);
-  EXPECT_NEAR(mahalanobisDistance(s, f, sigma2), expected, 1e-9 * expected);
+  EXPECT_NEAR(mahalanobisDistance(innovationCovarianceWithoutNoise(s, f), f.r, sigma2), expected,
+              1e-9 * expected);
 }
 
 // Compression keeps the information: the compressed (H, r) has the stacked system's Hᵀ H and
