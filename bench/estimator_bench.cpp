@@ -10,9 +10,9 @@
 #include <algorithm>
 #include <vector>
 
-#include "estimator/attitude_filter.hpp"
-#include "estimator/gravity_update.hpp"
-#include "estimator/msckf_estimator.hpp"
+#include "estimator/attitude/attitude_filter.hpp"
+#include "estimator/attitude/gravity_update.hpp"
+#include "estimator/msckf/msckf_estimator.hpp"
 #include "pipeline/attitude_coupling.hpp"
 #include "sim_world.hpp"
 

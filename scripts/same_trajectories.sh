@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Behaviour check for refactors: two dsvio binaries must write bit-identical trajectories on the
-# real MH_01 clip, a replay of real V2_01 sensors and a rendered sequence, for every --mode.
+# real MH_01 clip, a replay of real V2_01 sensors and a rendered sequence, for every --mode, each
+# with its own start and from the ground truth (smsckf's static start waits for a still rig).
 #
 #   scripts/same_trajectories.sh REF_DSVIO NEW_DSVIO [WORK]
 # REF_DSVIO: the binary before the change (e.g. a build of the previous commit), NEW_DSVIO after.
@@ -22,24 +23,28 @@ fi
 replay="$WORK/data/V2_01_replay"
 if [ ! -f "$replay/.complete" ]; then
   "$REF" sim --replay "$SHARED/euroc_sensors/V2_01_easy" --start 5 --duration 20 --seed 1 \
-    --output "$replay" >/dev/null
+    --output "$replay" >/dev/null 2>&1
   touch "$replay/.complete"
 fi
 render="$WORK/data/MH_01_render"
 if [ ! -f "$render/.complete" ]; then
   "$REF" sim --trajectory "$SHARED/trajectories/euroc_MH_01_easy.txt" --duration 20 --seed 3 \
-    --output "$render" >/dev/null
+    --output "$render" >/dev/null 2>&1
   touch "$render/.complete"
 fi
 
 failed=0
 for data in "$clip" "$replay" "$render"; do
-  for mode in smsckf dsvio paper; do
-    name="$(basename "$data")_$mode"
+  for run in smsckf dsvio paper smsckf:groundtruth dsvio:groundtruth paper:groundtruth; do
+    mode=${run%%:*}
+    init=()
+    [ "$run" != "$mode" ] && init=(--init "${run#*:}")
+    name="$(basename "$data")_${run/:/_}"
     for which in ref new; do
       bin=$REF
       [ "$which" = new ] && bin=$NEW
-      "$bin" run --dataset "$data" --mode "$mode" --output "$WORK/$name.$which.txt" >/dev/null 2>&1
+      "$bin" run --dataset "$data" --mode "$mode" "${init[@]}" --output "$WORK/$name.$which.txt" \
+        >/dev/null 2>&1
     done
     if cmp -s "$WORK/$name.ref.txt" "$WORK/$name.new.txt"; then
       echo "same      $name ($(wc -l <"$WORK/$name.new.txt") poses)"

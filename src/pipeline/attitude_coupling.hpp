@@ -49,10 +49,11 @@
 
 #include "core/status.hpp"
 #include "core/types.hpp"
-#include "estimator/attitude_filter.hpp"
-#include "estimator/gravity_update.hpp"
-#include "estimator/gravity_window.hpp"
-#include "estimator/msckf_estimator.hpp"
+#include "estimator/attitude/attitude_filter.hpp"
+#include "estimator/attitude/gravity_update.hpp"
+#include "estimator/attitude/gravity_window.hpp"
+#include "estimator/msckf/msckf_estimator.hpp"
+#include "estimator/msckf/stage_link.hpp"
 
 namespace dsvio::pipeline {
 

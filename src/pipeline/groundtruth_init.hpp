@@ -10,7 +10,7 @@
 
 #include "core/status.hpp"
 #include "core/types.hpp"
-#include "estimator/msckf_types.hpp"
+#include "estimator/state/msckf_types.hpp"
 #include "pipeline/odometry_config.hpp"
 
 namespace dsvio::pipeline {

@@ -4,7 +4,7 @@
 #include <utility>
 
 #include "core/log.hpp"
-#include "estimator/health.hpp"
+#include "estimator/filter/health.hpp"
 #include "pipeline/groundtruth_init.hpp"
 
 namespace dsvio::pipeline {

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "core/rotation.hpp"
-#include "estimator/msckf_types.hpp"
+#include "estimator/state/msckf_types.hpp"
 
 namespace dsvio::estimator::test {
 

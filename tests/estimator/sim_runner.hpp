@@ -2,12 +2,19 @@
 // the true error and the filter's covariance after every frame.
 #pragma once
 
+#include <cstdlib>
 #include <vector>
 
-#include "estimator/msckf_estimator.hpp"
+#include "estimator/msckf/msckf_estimator.hpp"
 #include "sim_world.hpp"
 
 namespace dsvio::estimator::test {
+
+// An integer from the environment (Monte-Carlo sizes), or the fallback.
+inline int envInt(const char* name, int fallback) {
+  const char* v = std::getenv(name);
+  return v ? std::atoi(v) : fallback;
+}
 
 struct FrameError {
   TimeNs t_ns = 0;

@@ -19,7 +19,7 @@
 
 #include "core/feature_measurements.hpp"
 #include "core/types.hpp"
-#include "estimator/msckf_types.hpp"
+#include "estimator/state/msckf_types.hpp"
 
 namespace dsvio::estimator::test {
 

@@ -5,9 +5,9 @@
 #include <gtest/gtest.h>
 
 #include "core/rotation.hpp"
-#include "estimator/msckf_state.hpp"
-#include "estimator/propagator.hpp"
-#include "estimator/stereo_measurement.hpp"
+#include "estimator/filter/propagator.hpp"
+#include "estimator/filter/stereo_measurement.hpp"
+#include "estimator/state/msckf_state.hpp"
 
 namespace dsvio::estimator {
 namespace {

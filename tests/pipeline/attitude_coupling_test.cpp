@@ -10,7 +10,7 @@
 #include <random>
 
 #include "error_state.hpp"
-#include "estimator/chi2.hpp"
+#include "estimator/filter/chi2.hpp"
 #include "pipeline/attitude_coupling.hpp"
 #include "sim_runner.hpp"
 

@@ -1,0 +1,162 @@
+#include "estimator/filter/feature_update.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <utility>
+
+#include "estimator/filter/stereo_measurement.hpp"
+
+namespace dsvio::estimator {
+
+bool featureSystem(const MsckfState& state, const FeatureTrack& track,
+                   const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
+                   const FeatureJacobianOptions& options, FeatureSystem* out) {
+  const int m = static_cast<int>(clones.size());
+  if (m < 2) return false;
+  Eigen::MatrixXd H_x = Eigen::MatrixXd::Zero(4 * m, 6 * m);
+  Eigen::MatrixXd H_f(4 * m, 3);
+  Eigen::VectorXd r(4 * m);
+  for (int i = 0; i < m; ++i) {
+    const CloneState* clone = state.findClone(clones[i]);
+    const auto obs = track.observations.find(clones[i]);
+    if (clone == nullptr || obs == track.observations.end()) return false;
+    StereoJacobians J;
+    if (!stereoJacobians(*clone, p_FinG, obs->second.xy0, obs->second.xy1, options.T_C0toC1, &J)) {
+      return false;
+    }
+    if (options.observability_constraint) {
+      constrainMeasurementJacobian(*clone, p_FinG, options.g_G, &J);
+    }
+    H_x.block<4, 6>(4 * i, 6 * i) = J.H_x;
+    H_f.middleRows<4>(4 * i) = J.H_f;
+    r.segment<4>(4 * i) = J.residual;
+  }
+  // With H_f = Q [R; 0], the last 4m-3 columns of Q span its left nullspace. Apply Qᵀ by its 3
+  // Householder reflectors (never forming Q).
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(H_f);
+  H_x.applyOnTheLeft(qr.householderQ().adjoint());
+  r.applyOnTheLeft(qr.householderQ().adjoint());
+  out->clones = clones;
+  out->H_x = std::move(H_x);
+  out->r = std::move(r);
+  out->R_f = qr.matrixQR().topRows<3>().triangularView<Eigen::Upper>();
+  return true;
+}
+
+bool projectFeature(const MsckfState& state, const FeatureTrack& track,
+                    const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
+                    const FeatureJacobianOptions& options, ProjectedFeature* out) {
+  FeatureSystem sys;
+  if (!featureSystem(state, track, clones, p_FinG, options, &sys)) return false;
+  const int rows = static_cast<int>(sys.r.size()) - 3;
+  out->id = track.id;
+  out->clones = std::move(sys.clones);
+  out->H_x = sys.H_x.bottomRows(rows);
+  out->r = sys.r.tail(rows);
+  return true;
+}
+
+Eigen::MatrixXd innovationCovarianceWithoutNoise(const MsckfState& state,
+                                                 const ProjectedFeature& f) {
+  std::vector<StateBlock> blocks;
+  for (CloneId id : f.clones) blocks.push_back(StateBlock::clone(id));
+  const Eigen::MatrixXd P = state.marginalCovariance(blocks);
+  return f.H_x * P * f.H_x.transpose();
+}
+
+double mahalanobisDistance(const Eigen::MatrixXd& HPHt, const Eigen::VectorXd& r, double sigma2) {
+  Eigen::MatrixXd S = HPHt;
+  S.diagonal().array() += sigma2;
+  return r.dot(S.ldlt().solve(r));
+}
+
+namespace {
+
+// Folds one feature's rows (its columns scattered into `Hf`, which spans the global columns
+// first_col.. onwards) into the upper-triangular R and its right-hand side z by Householder
+// reflections, one per column from first_col on: [R; Hf] = Q [R'; 0], z' the matching part of
+// Qᵀ [z; rf]. Only the feature's rows and R's rows from first_col on are touched, so a feature
+// costs rows × (columns it spans)², not the whole stack's rows × all columns² of a dense QR.
+void foldRows(Eigen::MatrixXd& Hf, Eigen::VectorXd& rf, int first_col,
+              Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& R,
+              Eigen::VectorXd& z) {
+  const int cols = static_cast<int>(R.cols());
+  for (int j = first_col; j < cols; ++j) {
+    const int c = j - first_col;  // column of Hf
+    const double x0 = R(j, j);
+    const double tail2 = Hf.col(c).squaredNorm();
+    if (tail2 == 0.0) continue;
+    const double beta = x0 >= 0.0 ? -std::sqrt(x0 * x0 + tail2) : std::sqrt(x0 * x0 + tail2);
+    const double tau = (beta - x0) / beta;
+    Hf.col(c) /= (x0 - beta);  // the reflector's essential part v (its first entry is 1)
+    R(j, j) = beta;
+    for (int l = j + 1; l < cols; ++l) {
+      const double w = tau * (R(j, l) + Hf.col(c).dot(Hf.col(l - first_col)));
+      R(j, l) -= w;
+      Hf.col(l - first_col) -= w * Hf.col(c);
+    }
+    const double w = tau * (z(j) + Hf.col(c).dot(rf));
+    z(j) -= w;
+    rf -= w * Hf.col(c);
+  }
+}
+
+}  // namespace
+
+StackedMeasurement stackAndCompress(const std::vector<ProjectedFeature>& features) {
+  StackedMeasurement out;
+  std::map<CloneId, int> col_of;
+  int rows = 0;
+  for (const ProjectedFeature& f : features) {
+    for (CloneId id : f.clones) col_of[id] = 0;
+    rows += static_cast<int>(f.r.size());
+  }
+  int cols = 0;
+  for (auto& [id, col] : col_of) {
+    col = cols;
+    cols += kCloneErrorDim;
+    out.blocks.push_back(StateBlock::clone(id));
+  }
+  if (rows <= cols) {  // nothing to compress: the rows as they are
+    out.H = Eigen::MatrixXd::Zero(rows, cols);
+    out.r.resize(rows);
+    int row = 0;
+    for (const ProjectedFeature& f : features) {
+      const int fr = static_cast<int>(f.r.size());
+      for (size_t i = 0; i < f.clones.size(); ++i) {
+        out.H.block(row, col_of[f.clones[i]], fr, kCloneErrorDim) =
+            f.H_x.middleCols(kCloneErrorDim * static_cast<int>(i), kCloneErrorDim);
+      }
+      out.r.segment(row, fr) = f.r;
+      row += fr;
+    }
+    return out;
+  }
+  // H = Q [R; 0]: the update with (R, Q1ᵀ r) carries the same information. Built feature by
+  // feature (each spans a few clones; issue 14: the dense QR of ~900 × 126 was the heavy frames').
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> R =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>::Zero(cols, cols);
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(cols);
+  Eigen::MatrixXd Hf;
+  Eigen::VectorXd rf;
+  for (const ProjectedFeature& f : features) {
+    int first = cols;
+    for (CloneId id : f.clones) first = std::min(first, col_of[id]);
+    const int fr = static_cast<int>(f.r.size());
+    Hf.setZero(fr, cols - first);
+    for (size_t i = 0; i < f.clones.size(); ++i) {
+      Hf.middleCols(col_of[f.clones[i]] - first, kCloneErrorDim) =
+          f.H_x.middleCols(kCloneErrorDim * static_cast<int>(i), kCloneErrorDim);
+    }
+    rf = f.r;
+    foldRows(Hf, rf, first, R, z);
+  }
+  out.H = R;
+  out.r = z;
+  return out;
+}
+
+}  // namespace dsvio::estimator

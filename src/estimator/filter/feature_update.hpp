@@ -1,0 +1,65 @@
+// From feature tracks to one EKF update: per feature, stack its stereo residuals and Jacobians over
+// the clones that observed it, project onto the left nullspace of H_f (Householder QR of H_f; the
+// feature position drops out), gate by the Mahalanobis distance at the χ² quantile with
+// dof = rows after projection; then stack all accepted features and compress by QR when the rows
+// exceed the columns (Mourikis & Roumeliotis 2007).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "estimator/filter/feature_map.hpp"
+#include "estimator/state/msckf_state.hpp"
+
+namespace dsvio::estimator {
+
+struct ProjectedFeature {
+  FeatureId id = 0;
+  std::vector<CloneId> clones;  // column blocks of H_x (6 each), in this order
+  Eigen::MatrixXd H_x;          // (4M - 3) × 6M
+  Eigen::VectorXd r;            // 4M - 3
+};
+
+struct FeatureJacobianOptions {
+  Eigen::Isometry3d T_C0toC1 = Eigen::Isometry3d::Identity();
+  bool observability_constraint = true;
+  Eigen::Vector3d g_G = Eigen::Vector3d(0, 0, -9.81);
+};
+
+// The track's stacked stereo system over `clones` at p_FinG (OC-modified when options say so),
+// rotated by Qᵀ of H_f = Q [R_f; 0]: its first 3 rows hold the feature (R_f, upper triangular),
+// the other 4M - 3 do not (the left nullspace projection). False as projectFeature.
+struct FeatureSystem {
+  std::vector<CloneId> clones;  // column blocks of H_x (6 each), in this order
+  Eigen::MatrixXd H_x;          // 4M × 6M
+  Eigen::VectorXd r;            // 4M
+  Eigen::Matrix3d R_f = Eigen::Matrix3d::Zero();
+};
+bool featureSystem(const MsckfState& state, const FeatureTrack& track,
+                   const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
+                   const FeatureJacobianOptions& options, FeatureSystem* out);
+
+// Uses the track's observations in `clones` (all must be in the state and in the track) at the
+// feature position p_FinG. False when a point is behind a camera or fewer than 2 clones remain.
+bool projectFeature(const MsckfState& state, const FeatureTrack& track,
+                    const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
+                    const FeatureJacobianOptions& options, ProjectedFeature* out);
+
+// H P Hᵀ of the feature's rows over its clones: its innovation covariance without image noise.
+Eigen::MatrixXd innovationCovarianceWithoutNoise(const MsckfState& state,
+                                                 const ProjectedFeature& f);
+// rᵀ (HPHt + σ² I)⁻¹ r.
+double mahalanobisDistance(const Eigen::MatrixXd& HPHt, const Eigen::VectorXd& r, double sigma2);
+
+struct StackedMeasurement {
+  std::vector<StateBlock> blocks;  // clones in increasing id order
+  Eigen::MatrixXd H;
+  Eigen::VectorXd r;
+};
+
+// All features in one system over the union of their clones; QR-compressed to at most
+// (6 × clones) rows. With R = σ² I before, R stays σ² I (orthonormal projections).
+StackedMeasurement stackAndCompress(const std::vector<ProjectedFeature>& features);
+
+}  // namespace dsvio::estimator

@@ -1,0 +1,104 @@
+#include "estimator/filter/health.hpp"
+
+#include <fmt/format.h>
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+namespace dsvio::estimator {
+namespace {
+
+// Rounding in long runs leaves eigenvalues of about -1e-14 in the correlation matrix's dependent
+// directions; a real loss of semidefiniteness is far larger.
+constexpr double kCorrelationEigenTolerance = 1e-9;
+
+bool finiteMean(const MsckfState& s) {
+  const ImuState& x = s.imu();
+  if (!x.q_GtoI.allFinite() || !x.b_g.allFinite() || !x.v_IinG.allFinite() || !x.b_a.allFinite() ||
+      !x.p_IinG.allFinite()) {
+    return false;
+  }
+  for (const CloneState& c : s.clones()) {
+    if (!c.q_GtoC0.allFinite() || !c.p_C0inG.allFinite()) return false;
+  }
+  return true;
+}
+
+HealthReport fail(HealthIssue issue, std::string message, double pos_std = 0.0) {
+  HealthReport r;
+  r.issue = issue;
+  r.message = std::move(message);
+  r.position_std_m = pos_std;
+  return r;
+}
+
+}  // namespace
+
+const char* toString(HealthIssue issue) {
+  switch (issue) {
+    case HealthIssue::kNone:
+      return "healthy";
+    case HealthIssue::kNonFiniteState:
+      return "non-finite state";
+    case HealthIssue::kNonFiniteCovariance:
+      return "non-finite covariance";
+    case HealthIssue::kCovarianceNotPd:
+      return "covariance not positive semidefinite";
+    case HealthIssue::kPositionUncertain:
+      return "position uncertainty too large";
+    case HealthIssue::kStarved:
+      return "no visual updates";
+  }
+  return "unknown";
+}
+
+HealthReport checkHealth(const MsckfState& state, const HealthConfig& config,
+                         int frames_without_update) {
+  if (!state.initialized()) return fail(HealthIssue::kNonFiniteState, "not initialized");
+  if (!finiteMean(state)) return fail(HealthIssue::kNonFiniteState, "non-finite state estimate");
+  const Eigen::MatrixXd& P = state.covariance();
+  if (!P.allFinite()) return fail(HealthIssue::kNonFiniteCovariance, "non-finite covariance");
+  const double asym = (P - P.transpose()).cwiseAbs().maxCoeff();
+  const double scale = std::max(1e-300, P.diagonal().cwiseAbs().maxCoeff());
+  if (asym > 1e-9 * scale || P.diagonal().minCoeff() <= 0.0) {
+    return fail(HealthIssue::kCovarianceNotPd,
+                fmt::format("covariance is not symmetric positive semidefinite (asym {:.2e}, "
+                            "min variance {:.2e}, scale {:.2e})",
+                            asym, P.diagonal().minCoeff(), scale));
+  }
+  // Right after augmentation P is only semidefinite (a clone is a function of the IMU state and
+  // the calibration). The pivots of an LDLᵀ of such a matrix are not a usable test: after a pivot
+  // that should be zero comes out as rounding, the later ones are divided by it, and with the
+  // calibration states' small variances (s², rad²) they came out near -1e-10 on real runs whose
+  // smallest eigenvalue was -3e-20. So test the correlation matrix C = D^-1/2 P D^-1/2 (unit
+  // diagonal, unit-free): C + ε I is positive definite, which Cholesky decides stably, exactly
+  // when no eigenvalue of C is below -ε.
+  const Eigen::VectorXd inv_sd = P.diagonal().cwiseSqrt().cwiseInverse();
+  Eigen::MatrixXd C = inv_sd.asDiagonal() * P * inv_sd.asDiagonal();
+  C.diagonal().array() += kCorrelationEigenTolerance;
+  if (Eigen::LLT<Eigen::MatrixXd>(C).info() != Eigen::Success) {
+    return fail(HealthIssue::kCovarianceNotPd,
+                fmt::format("covariance is not positive semidefinite (its correlation matrix has "
+                            "an eigenvalue below -{:.0e}; scale {:.2e})",
+                            kCorrelationEigenTolerance, scale));
+  }
+  const Eigen::Matrix3d P_pos = state.imuPoseCovariance().bottomRightCorner<3, 3>();
+  const double pos_std = std::sqrt(std::max(
+      0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(P_pos).eigenvalues().maxCoeff()));
+  if (pos_std > config.max_position_std_m) {
+    return fail(
+        HealthIssue::kPositionUncertain,
+        fmt::format("position std {:.3f} m above {:.3f} m", pos_std, config.max_position_std_m),
+        pos_std);
+  }
+  if (config.max_frames_without_update > 0 &&
+      frames_without_update > config.max_frames_without_update) {
+    return fail(HealthIssue::kStarved,
+                fmt::format("{} frames without a visual update", frames_without_update), pos_std);
+  }
+  HealthReport ok;
+  ok.position_std_m = pos_std;
+  return ok;
+}
+
+}  // namespace dsvio::estimator

@@ -1,0 +1,39 @@
+// Filter health: is the estimate still usable? Reports non-finite state or covariance, a
+// covariance that lost positive definiteness (or symmetry), an exploding position uncertainty,
+// and starvation (too many frames without a visual update). The caller (the pipeline) decides to
+// reset and re-initialize; the estimator itself never emits a NaN pose.
+#pragma once
+
+#include <string>
+
+#include "estimator/state/msckf_state.hpp"
+
+namespace dsvio::estimator {
+
+struct HealthConfig {
+  double max_position_std_m = 2.0;     // largest 1σ of the position (largest eigenvalue)
+  int max_frames_without_update = 40;  // 2 s at 20 Hz
+};
+
+enum class HealthIssue {
+  kNone,
+  kNonFiniteState,
+  kNonFiniteCovariance,
+  kCovarianceNotPd,
+  kPositionUncertain,
+  kStarved
+};
+const char* toString(HealthIssue issue);
+
+struct HealthReport {
+  HealthIssue issue = HealthIssue::kNone;
+  std::string message;  // empty when healthy
+  double position_std_m = 0.0;
+  bool healthy() const { return issue == HealthIssue::kNone; }
+};
+
+// frames_without_update: EstimatorStats::frames_without_update (pass 0 to skip that check).
+HealthReport checkHealth(const MsckfState& state, const HealthConfig& config,
+                         int frames_without_update = 0);
+
+}  // namespace dsvio::estimator

@@ -1,0 +1,126 @@
+// MsckfEstimator's online calibration (calib_state.hpp): the prior at initialization, the clone
+// augmentation through the calibration states, the time-shift bound and the report.
+#include <cmath>
+
+#include "core/log.hpp"
+#include "estimator/msckf/msckf_estimator.hpp"
+#include "estimator/state/calib_jacobians.hpp"
+
+namespace dsvio::estimator {
+namespace {
+constexpr double kNominalImuPeriod_s = 0.005;  // 200 Hz (EuRoC); only scales the rest threshold
+}  // namespace
+
+Status MsckfEstimator::initializeCalibration() {
+  const CalibConfig& c = config_.calib;
+  if (c.mode == OnlineCalib::kNone) return Status::ok();
+  calib_note_.clear();
+  bool time = estimatesTime(c.mode);
+  const bool extrinsics = estimatesExtrinsics(c.mode);
+  if (time && std::abs(c.prior_timeshift_s) > c.max_abs_timeshift_s) {
+    calib_note_ = "prior time shift " + std::to_string(c.prior_timeshift_s) +
+                  " s exceeds the IMU buffer (" + std::to_string(c.max_abs_timeshift_s) +
+                  " s): not estimated, prior kept";
+    logger()->warn("estimator: {}", calib_note_);
+    time = false;
+  }
+  if (!time && !extrinsics) return Status::ok();
+  Eigen::VectorXd sigma(time * kCalibTimeDim + extrinsics * kCalibExtrinsicDim);
+  int i = 0;
+  if (time) sigma(i++) = c.sigma_timeshift_s;
+  if (extrinsics) {
+    sigma.segment<3>(i).setConstant(c.sigma_rotation_rad);
+    sigma.segment<3>(i + 3).setConstant(c.sigma_translation_m);
+  }
+  const Eigen::MatrixXd P = sigma.cwiseProduct(sigma).asDiagonal();
+  state_.setRebaseCloneNulls(c.rebase_clone_nulls);
+  return state_.setCalibration(CalibState::fromExtrinsic(config_.T_C0toI), time, extrinsics, P);
+}
+
+Status MsckfEstimator::augmentCurrentClone(CloneId id) {
+  // Without online calibration: the fixed-extrinsic path exactly as before (bit-identical runs).
+  if (state_.calibDim() == 0) return state_.augmentClone(id, config_.T_C0toI);
+  // The body rate at the clone, minus the bias estimate: the held gyro sample (default), or with
+  // calib.rate_fit_window_s a line through the recent samples at the clone's time (calib_state.hpp
+  // says when each is right). Its white noise (σ_c / √dt per sample, less after a fit) would make
+  // the time shift look observable at rest, where its effect is nothing but noise: a rate below
+  // three such sigmas counts as no rotation.
+  double var_factor = 1.0;
+  Eigen::Vector3d w_IinI = Eigen::Vector3d::Zero();
+  if (have_last_sample_) {
+    const Eigen::Vector3d w_m = config_.calib.rate_fit_window_s > 0
+                                    ? fitBodyRate(recent_imu_, state_.imu().t_ns,
+                                                  config_.calib.rate_fit_window_s, &var_factor)
+                                    : last_sample_.w_radps;
+    w_IinI = w_m - state_.imu().b_g;
+  }
+  const double sigma_w =
+      config_.imu_noise.gyro_noise_density / std::sqrt(kNominalImuPeriod_s) * std::sqrt(var_factor);
+  if (w_IinI.norm() < 3.0 * std::sqrt(3.0) * sigma_w) w_IinI.setZero();
+  return state_.augmentClone(id, w_IinI);
+}
+
+void MsckfEstimator::keepForRateFit(const ImuSample& sample) {
+  if (!state_.estimatesTime() || config_.calib.rate_fit_window_s <= 0) return;
+  recent_imu_.push_back(sample);
+  while (nsToSec(sample.t_ns - recent_imu_.front().t_ns) > config_.calib.rate_fit_window_s) {
+    recent_imu_.pop_front();
+  }
+}
+
+void MsckfEstimator::checkTimeShiftBound() {
+  if (!state_.estimatesTime()) return;
+  const CalibConfig& c = config_.calib;
+  const double dt = state_.calib().dt_s;
+  if (std::abs(dt) <= c.max_timeshift_correction_s &&
+      std::abs(c.prior_timeshift_s + dt) <= c.max_abs_timeshift_s) {
+    return;
+  }
+  calib_note_ = "time-shift correction " + std::to_string(dt) + " s beyond " +
+                std::to_string(c.max_timeshift_correction_s) +
+                " s (or past the IMU buffer): not estimated, prior kept";
+  logger()->warn("estimator: {}", calib_note_);
+  state_.dropTimeShift();
+}
+
+TimeNs MsckfEstimator::imuTimeOf(TimeNs frame_t_ns) const {
+  if (!state_.initialized() || !state_.estimatesTime()) return frame_t_ns;
+  return frame_t_ns + static_cast<TimeNs>(std::llround(state_.calib().dt_s * 1e9));
+}
+
+CalibEstimate MsckfEstimator::calibration() const {
+  const CalibConfig& c = config_.calib;
+  CalibEstimate e;
+  e.note = calib_note_;
+  const bool on = state_.initialized() && state_.calibDim() > 0;
+  const CalibState x = on ? state_.calib() : CalibState::fromExtrinsic(config_.T_C0toI);
+  e.dt_s = x.dt_s;
+  e.timeshift_cam_imu_s = c.prior_timeshift_s + x.dt_s;
+  e.T_C0toI = x.T_C0toI();
+  e.sigma_dt_s = estimatesTime(c.mode) ? c.sigma_timeshift_s : 0.0;
+  if (estimatesExtrinsics(c.mode)) {
+    e.sigma_rotation_rad.setConstant(c.sigma_rotation_rad);
+    Eigen::Matrix<double, 6, 6> P = Eigen::Matrix<double, 6, 6>::Zero();
+    P.topLeftCorner<3, 3>().diagonal().setConstant(c.sigma_rotation_rad * c.sigma_rotation_rad);
+    P.bottomRightCorner<3, 3>().diagonal().setConstant(c.sigma_translation_m *
+                                                       c.sigma_translation_m);
+    const Eigen::Matrix<double, 3, 6> J = kalibrTranslationJacobian(x);
+    e.sigma_p_IinC0_m = (J * P * J.transpose()).diagonal().cwiseSqrt();
+  }
+  if (!on) return e;
+  e.time_estimated = state_.estimatesTime();
+  e.extrinsics_estimated = state_.estimatesExtrinsics();
+  if (e.time_estimated) {
+    e.sigma_dt_s =
+        std::sqrt(std::max(0.0, state_.marginalCovariance({StateBlock::calibTime()})(0, 0)));
+  }
+  if (e.extrinsics_estimated) {
+    const Eigen::MatrixXd P = state_.marginalCovariance({StateBlock::calibExtrinsic()});
+    e.sigma_rotation_rad = P.topLeftCorner<3, 3>().diagonal().cwiseMax(0.0).cwiseSqrt();
+    const Eigen::Matrix<double, 3, 6> J = kalibrTranslationJacobian(x);
+    e.sigma_p_IinC0_m = (J * P * J.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();
+  }
+  return e;
+}
+
+}  // namespace dsvio::estimator

@@ -1,0 +1,156 @@
+#include "estimator/slam/slam_landmarks.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+namespace dsvio::estimator {
+
+bool landmarkInitSystem(const MsckfState& state, const FeatureTrack& track,
+                        const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
+                        const FeatureJacobianOptions& options, LandmarkInitSystem* out) {
+  FeatureSystem sys;
+  if (!featureSystem(state, track, clones, p_FinG, options, &sys)) return false;
+  // A near-singular R_f (rays almost parallel) would make the initial covariance meaningless.
+  const Eigen::Vector3d t = sys.R_f.diagonal().cwiseAbs();
+  if (!(t.minCoeff() > 1e-9 * t.maxCoeff())) return false;
+  const int rows = static_cast<int>(sys.r.size()) - 3;
+  out->msckf.id = track.id;
+  out->msckf.clones = clones;
+  out->msckf.H_x = sys.H_x.bottomRows(rows);
+  out->msckf.r = sys.r.tail(rows);
+  out->blocks.clear();
+  for (CloneId id : clones) out->blocks.push_back(StateBlock::clone(id));
+  out->H_x = sys.H_x.topRows<3>();
+  out->H_f = sys.R_f;
+  out->r = sys.r.head<3>();
+  out->p_FinG = p_FinG;
+  return true;
+}
+
+bool landmarkJacobians(const CloneState& clone, const LandmarkState& landmark,
+                       const StereoObservation& obs, const FeatureJacobianOptions& options,
+                       StereoJacobians* out) {
+  if (!stereoJacobians(clone, landmark.p_FinG, obs.xy0, obs.xy1, options.T_C0toC1, out)) {
+    return false;
+  }
+  if (options.observability_constraint) {
+    constrainMeasurementJacobian(clone, landmark.p_FinG_first, options.g_G, out);
+  }
+  return true;
+}
+
+void SlamLandmarks::clear() {
+  seen_.clear();
+  gated_.clear();
+  pending_.clear();
+  stats_.landmarks = 0;
+}
+
+void SlamLandmarks::takeObservations(const MsckfState& state, CloneId current,
+                                     FeatureMap* features) {
+  seen_.clear();
+  for (const LandmarkState& l : state.landmarks()) {
+    FeatureTrack* t = features->find(l.id);
+    if (t == nullptr) continue;
+    const auto it = t->observations.find(current);
+    if (it == t->observations.end()) {
+      features->erase(l.id);  // lost: its one observation went into the landmark already
+      continue;
+    }
+    const StereoObservation o = it->second;
+    seen_[l.id] = o;
+    t->observations.clear();
+    t->observations[current] = o;
+  }
+}
+
+bool SlamLandmarks::holds(const MsckfState& state, LandmarkId id) const {
+  if (state.findLandmark(id) != nullptr) return true;
+  for (const Pending& p : pending_) {
+    if (p.track.id == id) return true;
+  }
+  return false;
+}
+
+void SlamLandmarks::addPending(const FeatureTrack& track, std::vector<CloneId> clones,
+                               const Eigen::Vector3d& p_FinG) {
+  pending_.push_back({track, std::move(clones), p_FinG});
+}
+
+Status SlamLandmarks::finishFrame(MsckfState* state, CloneId current,
+                                  const FeatureJacobianOptions& options, double sigma2, bool gating,
+                                  Chi2Table* chi2) {
+  Status status = Status::ok();
+  const CloneState* clone = state->findClone(current);
+  std::vector<LandmarkId> drop;
+  std::vector<LandmarkId> used;
+  std::vector<StereoJacobians> jac;
+  for (const LandmarkState& l : state->landmarks()) {
+    const auto it = seen_.find(l.id);
+    StereoJacobians J;
+    if (clone == nullptr || it == seen_.end() ||
+        !landmarkJacobians(*clone, l, it->second, options, &J)) {
+      drop.push_back(l.id);
+      continue;
+    }
+    if (gating) {
+      const Eigen::MatrixXd P =
+          state->marginalCovariance({StateBlock::clone(current), StateBlock::landmark(l.id)});
+      Eigen::Matrix<double, 4, 9> H;
+      H << J.H_x, J.H_f;
+      Eigen::Matrix4d S = H * P * H.transpose();
+      S.diagonal().array() += sigma2;
+      const double gamma = J.residual.dot(S.ldlt().solve(J.residual));
+      if (!(gamma <= chi2->quantile(4))) {
+        ++stats_.rejected_gating;
+        if (++gated_[l.id] >= 2) drop.push_back(l.id);
+        continue;
+      }
+    }
+    gated_.erase(l.id);
+    used.push_back(l.id);
+    jac.push_back(J);
+  }
+  if (!used.empty()) {
+    const int k = static_cast<int>(used.size());
+    std::vector<StateBlock> blocks{StateBlock::clone(current)};
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(4 * k, kCloneErrorDim + kLandmarkErrorDim * k);
+    Eigen::VectorXd r(4 * k);
+    for (int i = 0; i < k; ++i) {
+      blocks.push_back(StateBlock::landmark(used[i]));
+      H.block<4, 6>(4 * i, 0) = jac[i].H_x;
+      H.block<4, 3>(4 * i, kCloneErrorDim + kLandmarkErrorDim * i) = jac[i].H_f;
+      r.segment<4>(4 * i) = jac[i].residual;
+    }
+    status = state->ekfUpdate(blocks, H, r, sigma2);
+    if (status.isOk()) {
+      stats_.observations_used += used.size();
+    } else {
+      ++stats_.updates_failed;
+    }
+  }
+  for (LandmarkId id : drop) {
+    if (state->removeLandmark(id).isOk()) ++stats_.marginalized;
+    gated_.erase(id);
+  }
+  for (const Pending& p : pending_) {
+    LandmarkInitSystem sys;
+    if (!landmarkInitSystem(*state, p.track, p.clones, p.p_FinG, options, &sys)) continue;
+    LandmarkState l;
+    l.id = p.track.id;
+    l.p_FinG = p.p_FinG;
+    l.p_FinG_first = p.p_FinG;
+    const Status s = state->addLandmark(l, sys.blocks, sys.H_x, sys.H_f, sys.r, sigma2);
+    if (s.isOk()) {
+      ++stats_.promoted;
+    } else if (status.isOk()) {
+      status = s;
+    }
+  }
+  pending_.clear();
+  seen_.clear();
+  stats_.landmarks = static_cast<int>(state->landmarks().size());
+  return status;
+}
+
+}  // namespace dsvio::estimator

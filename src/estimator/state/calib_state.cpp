@@ -1,0 +1,68 @@
+#include "estimator/state/calib_state.hpp"
+
+#include <cmath>
+
+namespace dsvio::estimator {
+
+std::string toString(OnlineCalib mode) {
+  switch (mode) {
+    case OnlineCalib::kNone:
+      return "none";
+    case OnlineCalib::kTime:
+      return "time";
+    case OnlineCalib::kExtrinsics:
+      return "extrinsics";
+    case OnlineCalib::kAll:
+      return "all";
+  }
+  return "none";
+}
+
+Expected<OnlineCalib> parseOnlineCalib(std::string_view name) {
+  for (OnlineCalib m :
+       {OnlineCalib::kNone, OnlineCalib::kTime, OnlineCalib::kExtrinsics, OnlineCalib::kAll}) {
+    if (name == toString(m)) return m;
+  }
+  return makeError("--online-calib", "unknown online calibration '" + std::string(name) +
+                                         "' (none, time, extrinsics, all)");
+}
+
+Status CalibConfig::validate() const {
+  if (!(sigma_timeshift_s > 0) || !(sigma_rotation_rad > 0) || !(sigma_translation_m > 0) ||
+      !std::isfinite(sigma_timeshift_s) || !std::isfinite(sigma_rotation_rad) ||
+      !std::isfinite(sigma_translation_m)) {
+    return makeError("estimator config", "calibration prior sigmas must be positive and finite");
+  }
+  if (!(max_timeshift_correction_s > 0) || !std::isfinite(max_timeshift_correction_s)) {
+    return makeError("estimator config", "calib.max_timeshift_correction_s must be positive");
+  }
+  if (!(rate_fit_window_s >= 0) || !std::isfinite(rate_fit_window_s)) {
+    return makeError("estimator config", "calib.rate_fit_window_s must be >= 0 and finite");
+  }
+  return Status::ok();
+}
+
+CalibState CalibState::fromExtrinsic(const Eigen::Isometry3d& T_C0toI) {
+  CalibState c;
+  c.q_ItoC0 = rotToJpl(T_C0toI.linear().transpose());
+  c.p_C0inI = T_C0toI.translation();
+  return c;
+}
+
+Eigen::Isometry3d CalibState::T_C0toI() const {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = jplToRot(q_ItoC0).transpose();
+  T.translation() = p_C0inI;
+  return T;
+}
+
+Eigen::Matrix<double, 3, 6> kalibrTranslationJacobian(const CalibState& calib) {
+  const Eigen::Matrix3d R_ItoC0 = jplToRot(calib.q_ItoC0);
+  const Eigen::Vector3d p_IinC0 = -R_ItoC0 * calib.p_C0inI;
+  Eigen::Matrix<double, 3, 6> J;
+  J.leftCols<3>() = skew(p_IinC0);
+  J.rightCols<3>() = -R_ItoC0;
+  return J;
+}
+
+}  // namespace dsvio::estimator

@@ -1,0 +1,270 @@
+#include "estimator/filter/stereo_measurement.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "common/numeric_jacobian.hpp"
+#include "error_state.hpp"
+#include "estimator/filter/feature_update.hpp"
+#include "estimator/state/msckf_state.hpp"
+#include "euroc_rig.hpp"
+
+namespace dsvio::estimator {
+namespace {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+CloneState sampleClone() {
+  CloneState c;
+  c.id = 4;
+  c.q_GtoC0 = jplNormalize(QuatJpl(-0.4, 0.5, 0.5, 0.55));
+  c.p_C0inG = Eigen::Vector3d(0.5, -1.0, 1.2);
+  c.q_GtoC0_null = c.q_GtoC0;
+  c.p_C0inG_null = c.p_C0inG;
+  return c;
+}
+
+// A point 4 m in front of the clone's left camera, a little off axis.
+Eigen::Vector3d pointInFront(const CloneState& c) {
+  return jplToRot(c.q_GtoC0).transpose() * Eigen::Vector3d(0.4, -0.3, 4.0) + c.p_C0inG;
+}
+
+TEST(StereoMeasurement, JacobiansMatchFiniteDifferences) {
+  const Eigen::Isometry3d T01 = test::eurocT_C0toC1();
+  const CloneState c = sampleClone();
+  const Eigen::Vector3d p_F = pointInFront(c);
+  const Eigen::Vector2d xy0(0.1, -0.05), xy1(0.08, -0.05);
+  StereoJacobians J;
+  ASSERT_TRUE(stereoJacobians(c, p_F, xy0, xy1, T01, &J));
+  const Eigen::Vector4d h = *predictStereo(c.q_GtoC0, c.p_C0inG, p_F, T01);
+  EXPECT_MATRIX_NEAR(J.residual, Eigen::Vector4d(xy0.x(), xy0.y(), xy1.x(), xy1.y()) - h, 1e-15);
+
+  // The residual is z - h, so H = ∂h/∂x (r ≈ H x̃ + n).
+  const auto f_x = [&](const Vec6& d) -> Eigen::Vector4d {
+    return *predictStereo(test::perturbQuat(c.q_GtoC0, d.head<3>()), c.p_C0inG + d.tail<3>(), p_F,
+                          T01);
+  };
+  const auto H_x_num = dsvio::test::numericJacobian<4, 6>(f_x, Vec6::Zero(), 1e-7);
+  EXPECT_MATRIX_NEAR(J.H_x, H_x_num, 1e-8);
+  const auto f_f = [&](const Eigen::Vector3d& p) -> Eigen::Vector4d {
+    return *predictStereo(c.q_GtoC0, c.p_C0inG, p, T01);
+  };
+  const auto H_f_num = dsvio::test::numericJacobian<4, 3>(f_f, p_F, 1e-7);
+  EXPECT_MATRIX_NEAR(J.H_f, H_f_num, 1e-8);
+}
+
+TEST(StereoMeasurement, PointBehindIsRejected) {
+  const CloneState c = sampleClone();
+  const Eigen::Vector3d p_behind =
+      jplToRot(c.q_GtoC0).transpose() * Eigen::Vector3d(0.1, 0.1, -3.0) + c.p_C0inG;
+  StereoJacobians J;
+  EXPECT_FALSE(stereoJacobians(c, p_behind, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                               test::eurocT_C0toC1(), &J));
+  EXPECT_FALSE(predictStereo(c.q_GtoC0, c.p_C0inG, p_behind, test::eurocT_C0toC1()).has_value());
+}
+
+// Nullspace directions of one clone and one feature at the clone's first estimate.
+Eigen::Matrix<double, 9, 4> cloneFeatureNullspace(const CloneState& c, const Eigen::Vector3d& p_F,
+                                                  const Eigen::Vector3d& g) {
+  Eigen::Matrix<double, 9, 4> N = Eigen::Matrix<double, 9, 4>::Zero();
+  N.block<3, 3>(3, 0) = Eigen::Matrix3d::Identity();
+  N.block<3, 3>(6, 0) = Eigen::Matrix3d::Identity();
+  N.block<3, 1>(0, 3) = jplToRot(c.q_GtoC0_null) * g;
+  N.block<3, 1>(3, 3) = -skew(c.p_C0inG_null) * g;
+  N.block<3, 1>(6, 3) = -skew(p_F) * g;
+  return N;
+}
+
+TEST(StereoMeasurement, ObservabilityConstraintZeroesTheNullspace) {
+  const Eigen::Vector3d g(0, 0, -9.81);
+  CloneState c = sampleClone();
+  // An update moved the clone away from its first estimate.
+  c.q_GtoC0 = test::perturbQuat(c.q_GtoC0, Eigen::Vector3d(0.02, -0.03, 0.01));
+  c.p_C0inG += Eigen::Vector3d(0.05, 0.02, -0.04);
+  const Eigen::Vector3d p_F = pointInFront(c);
+  StereoJacobians J;
+  ASSERT_TRUE(stereoJacobians(c, p_F, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                              test::eurocT_C0toC1(), &J));
+  const auto N = cloneFeatureNullspace(c, p_F, g);
+  Eigen::Matrix<double, 4, 9> H;
+  H << J.H_x, J.H_f;
+  EXPECT_GT((H * N).cwiseAbs().maxCoeff(), 1e-3);  // the plain Jacobian breaks the nullspace
+
+  const StereoJacobians J_plain = J;
+  constrainMeasurementJacobian(c, p_F, g, &J);
+  H << J.H_x, J.H_f;
+  EXPECT_LT((H * N).cwiseAbs().maxCoeff(), 1e-14);
+  // The modification is small (of the size of the update).
+  EXPECT_LT((J.H_x - J_plain.H_x).norm(), 0.1 * J_plain.H_x.norm());
+
+  // At the first estimate the true Jacobian already respects the nullspace.
+  const CloneState c0 = sampleClone();
+  const Eigen::Vector3d p_F0 = pointInFront(c0);
+  ASSERT_TRUE(stereoJacobians(c0, p_F0, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                              test::eurocT_C0toC1(), &J));
+  H << J.H_x, J.H_f;
+  EXPECT_LT((H * cloneFeatureNullspace(c0, p_F0, g)).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(StereoMeasurement, ProjectedJacobianKeepsTheSystemNullspace) {
+  // The nullspace-projected, stacked measurement of a real MsckfState (clones moved by an update
+  // after augmentation) annihilates the state's unobservable directions with OC, not without.
+  const Eigen::Vector3d g(0, 0, -9.81);
+  const Eigen::Isometry3d T_C0toI = test::eurocT_C0toI();
+  MsckfState s;
+  ASSERT_TRUE(s.initialize(test::sampleImuState(), 1e-4 * Mat15::Identity()).isOk());
+  for (CloneId id = 1; id <= 3; ++id) {
+    ImuState next = s.imu();
+    next.p_IinG += Eigen::Vector3d(0.2, 0.1 * static_cast<double>(id), 0.0);
+    next.q_GtoI = test::perturbQuat(next.q_GtoI, Eigen::Vector3d(0.0, 0.05, 0.02));
+    s.propagate(next, Mat15::Identity(), 1e-4 * Mat15::Identity());
+    ASSERT_TRUE(s.augmentClone(id, T_C0toI).isOk());
+  }
+  // An unrelated update moves every clone off its first estimate.
+  Eigen::MatrixXd H_u = Eigen::MatrixXd::Identity(6, 6);
+  Eigen::VectorXd r_u(6);
+  r_u << 0.01, -0.02, 0.01, 0.03, -0.02, 0.02;
+  ASSERT_TRUE(s.ekfUpdate({StateBlock::clone(2)}, H_u, r_u, 1e-4).isOk());
+
+  FeatureTrack track;
+  track.id = 9;
+  const Eigen::Vector3d p_F = pointInFront(s.clones()[0]);
+  std::vector<CloneId> ids;
+  for (const CloneState& c : s.clones()) {
+    const auto z = *predictStereo(c.q_GtoC0, c.p_C0inG, p_F, test::eurocT_C0toC1());
+    track.observations[c.id] = StereoObservation{z.head<2>(), z.tail<2>()};
+    ids.push_back(c.id);
+  }
+  Eigen::MatrixXd N(18, 4);  // the clones' part of the system nullspace
+  for (int i = 0; i < 3; ++i) {
+    const CloneState& c = s.clones()[i];
+    N.block<3, 3>(6 * i, 0).setZero();
+    N.block<3, 3>(6 * i + 3, 0).setIdentity();
+    N.block<3, 1>(6 * i, 3) = jplToRot(c.q_GtoC0_null) * g;
+    N.block<3, 1>(6 * i + 3, 3) = -skew(c.p_C0inG_null) * g;
+  }
+  FeatureJacobianOptions opt;
+  opt.T_C0toC1 = test::eurocT_C0toC1();
+  opt.g_G = g;
+  ProjectedFeature pf;
+  opt.observability_constraint = false;
+  ASSERT_TRUE(projectFeature(s, track, ids, p_F, opt, &pf));
+  EXPECT_EQ(pf.H_x.rows(), 9);
+  EXPECT_GT((pf.H_x * N).cwiseAbs().maxCoeff(), 1e-3);
+  opt.observability_constraint = true;
+  ASSERT_TRUE(projectFeature(s, track, ids, p_F, opt, &pf));
+  EXPECT_LT((pf.H_x * N).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(FeatureUpdate, ProjectionRemovesTheFeatureError) {
+  // To first order the projected residual does not depend on the feature position.
+  const Eigen::Isometry3d T_C0toI = test::eurocT_C0toI();
+  MsckfState s;
+  ASSERT_TRUE(s.initialize(test::sampleImuState(), 1e-4 * Mat15::Identity()).isOk());
+  for (CloneId id = 1; id <= 4; ++id) {
+    ImuState next = s.imu();
+    next.p_IinG += Eigen::Vector3d(0.15, -0.1, 0.05 * static_cast<double>(id));
+    s.propagate(next, Mat15::Identity(), Mat15::Zero());
+    ASSERT_TRUE(s.augmentClone(id, T_C0toI).isOk());
+  }
+  const Eigen::Vector3d p_F = pointInFront(s.clones()[1]);
+  FeatureTrack track;
+  std::vector<CloneId> ids;
+  int k = 0;
+  for (const CloneState& c : s.clones()) {
+    const auto z = *predictStereo(c.q_GtoC0, c.p_C0inG, p_F, test::eurocT_C0toC1());
+    const Eigen::Vector2d noise(1e-3 * std::sin(k), 1e-3 * std::cos(3 * k));
+    track.observations[c.id] = StereoObservation{z.head<2>() + noise, z.tail<2>() - noise};
+    ids.push_back(c.id);
+    ++k;
+  }
+  FeatureJacobianOptions opt;
+  opt.T_C0toC1 = test::eurocT_C0toC1();
+  opt.observability_constraint = false;
+  ProjectedFeature a, b;
+  ASSERT_TRUE(projectFeature(s, track, ids, p_F, opt, &a));
+  const Eigen::Vector3d dp(1e-4, -2e-4, 1.5e-4);
+  ASSERT_TRUE(projectFeature(s, track, ids, p_F + dp, opt, &b));
+  // The projection basis itself changes with p_F, so compare norms (basis-independent).
+  const double change = std::abs(a.r.norm() - b.r.norm());
+  EXPECT_LT(change, 1e-6);
+  StereoJacobians J;
+  ASSERT_TRUE(stereoJacobians(s.clones()[0], p_F, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                              opt.T_C0toC1, &J));
+  EXPECT_GT((J.H_f * dp).norm(), 10 * change);  // unprojected, the same shift is much larger
+}
+
+// The gating distance is rᵀ (H P Hᵀ + σ² I)⁻¹ r over the feature's clones, however formed.
+TEST(FeatureUpdate, MahalanobisDistanceIsTheDenseQuadraticForm) {
+  MsckfState s;
+  ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(6)).isOk());
+  for (CloneId id : {1, 2, 3}) {
+    ASSERT_TRUE(s.augmentClone(id, test::eurocT_C0toI()).isOk());
+    ImuState next = s.imu();
+    next.p_IinG += 0.1 * next.v_IinG;
+    s.propagate(next, Mat15::Identity(), 1e-3 * Mat15::Identity());
+  }
+  ProjectedFeature f;
+  f.clones = {1, 3};
+  f.H_x = Eigen::MatrixXd::Random(5, 12);
+  f.r = 0.01 * Eigen::VectorXd::Random(5);
+  const double sigma2 = 1e-4;
+  const Eigen::MatrixXd& P = s.covariance();
+  Eigen::MatrixXd P_ff(12, 12);  // clones 1 and 3: the first and third after the IMU block
+  const int o1 = 15, o3 = 15 + 12;
+  P_ff << P.block(o1, o1, 6, 6), P.block(o1, o3, 6, 6), P.block(o3, o1, 6, 6),
+      P.block(o3, o3, 6, 6);
+  const Eigen::MatrixXd S =
+      f.H_x * P_ff * f.H_x.transpose() + sigma2 * Eigen::MatrixXd::Identity(5, 5);
+  const double expected = f.r.dot(S.inverse() * f.r);
+  EXPECT_NEAR(mahalanobisDistance(innovationCovarianceWithoutNoise(s, f), f.r, sigma2), expected,
+              1e-9 * expected);
+}
+
+// Compression keeps the information: the compressed (H, r) has the stacked system's Hᵀ H and
+// Hᵀ r, over features spanning different clones (more rows than columns).
+TEST(FeatureUpdate, StackAndCompressKeepsTheNormalEquations) {
+  std::vector<ProjectedFeature> features;
+  const std::vector<std::vector<CloneId>> spans = {{3, 4, 5, 6},       {1, 2}, {2, 3, 5}, {5, 6},
+                                                   {1, 2, 3, 4, 5, 6}, {4, 6}, {1, 6}};
+  std::srand(3);
+  for (int rep = 0; rep < 3; ++rep) {
+    for (const auto& span : spans) {
+      ProjectedFeature f;
+      f.clones = span;
+      const int m = static_cast<int>(span.size());
+      f.H_x = Eigen::MatrixXd::Random(4 * m - 3, 6 * m);
+      f.r = Eigen::VectorXd::Random(4 * m - 3);
+      features.push_back(f);
+    }
+  }
+  // The dense stack, columns by clone id.
+  int rows = 0;
+  for (const auto& f : features) rows += static_cast<int>(f.r.size());
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(rows, 36);
+  Eigen::VectorXd r(rows);
+  int row = 0;
+  for (const auto& f : features) {
+    for (size_t i = 0; i < f.clones.size(); ++i) {
+      H.block(row, 6 * static_cast<int>(f.clones[i] - 1), f.r.size(), 6) =
+          f.H_x.middleCols(6 * static_cast<int>(i), 6);
+    }
+    r.segment(row, f.r.size()) = f.r;
+    row += static_cast<int>(f.r.size());
+  }
+  ASSERT_GT(rows, 36);
+  const StackedMeasurement m = stackAndCompress(features);
+  ASSERT_EQ(m.blocks.size(), 6u);
+  for (size_t i = 0; i < 6; ++i) EXPECT_EQ(m.blocks[i].clone_id, i + 1);
+  ASSERT_EQ(m.H.cols(), 36);
+  EXPECT_LE(m.H.rows(), 36);
+  EXPECT_MATRIX_NEAR(m.H.transpose() * m.H, H.transpose() * H, 1e-10);
+  EXPECT_MATRIX_NEAR(m.H.transpose() * m.r, H.transpose() * r, 1e-10);
+  // Upper triangular (a square-root factor of the information).
+  EXPECT_MATRIX_NEAR(m.H.triangularView<Eigen::StrictlyLower>().toDenseMatrix(),
+                     Eigen::MatrixXd::Zero(36, 36), 0.0);
+}
+
+}  // namespace
+}  // namespace dsvio::estimator
