@@ -1,5 +1,5 @@
 # Google Benchmark targets, one per layer that has hot code. Run them from the build folder;
-# figures go in the issue notes, never into test assertions.
+# figures go in docs/, never into test assertions.
 file(GLOB DSVIO_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 foreach(src ${DSVIO_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)

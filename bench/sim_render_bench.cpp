@@ -1,7 +1,7 @@
 // Rendering speed of the simulator: one 752×480 EuRoC stereo pair (both cameras, radiance plus
 // noise/quantization), with the AVX2 path and the portable 4-lane path, the same with the
 // realistic look (motion blur sub-frames, sensor model), and PNG encoding of one image as written
-// by the ASL writer. Figures go in the issue notes.
+// by the ASL writer. Figures go in docs/.
 //
 //   ninja -C build sim_render_bench && ./build/bench/sim_render_bench
 #include <benchmark/benchmark.h>

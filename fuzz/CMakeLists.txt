@@ -1,4 +1,4 @@
-# libFuzzer targets for the parsers (issue 7): CSV, YAML (EuRoC sensor.yaml, Kalibr, pipeline
+# libFuzzer targets for the parsers: CSV, YAML (EuRoC sensor.yaml, Kalibr, pipeline
 # config), TUM and PNG readers. Built with -DDSVIO_FUZZ=ON and clang; scripts/fuzz.sh builds and runs
 # them. Seed inputs are in fuzz/corpus/<target>/.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

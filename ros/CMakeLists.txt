@@ -1,4 +1,4 @@
-# The ROS1 tools (issue 8): optional, added by src/rosbag/CMakeLists.txt when the bag layer is
+# The ROS1 tools: optional, added by src/rosbag/CMakeLists.txt when the bag layer is
 # built. Targets:
 #   dsvio_asl_to_bag  EuRoC ASL folder -> ROS1 bag (needs only the bag layer)
 #   dsvio_node        subscribes to stereo images + IMU, publishes odometry, path, TF, track image

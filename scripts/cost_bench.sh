@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Cost of `dsvio run` on one dataset (issue 14's table): frontend + estimator per frame (mean, p99,
+# Cost of `dsvio run` on one dataset (docs/cost.md): frontend + estimator per frame (mean, p99,
 # max and their ratio to the mean), the whole run's wall and CPU time, peak RSS, and what the bare
 # process costs (`dsvio --help`: shared libraries mapped, peak RSS).
 #

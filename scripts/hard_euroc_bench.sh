@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 13 part 1 (benchmark, not a CI test): `--mode dsvio` over whole replays of V2_01, V1_03
+# Benchmark, not a CI test: `--mode dsvio` over whole replays of V2_01, V1_03
 # and V1_03 with the right camera's gain at 1.6, each starting by itself. Per sequence: ATE se3 and
 # posyaw, RPE over 10 m, rotation RMSE, ms/frame mean and p99, init time, % of frames with poses,
 # resets, divergence (the suite's --details table; every figure in the JSON).

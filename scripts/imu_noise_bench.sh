@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# IMU noise from the data (issue 13, estimator/imu_noise_meter.hpp): `dsvio run --mode dsvio` with
+# IMU noise from the data (estimator/imu_noise_meter.hpp): `dsvio run --mode dsvio` with
 # --imu-noise datasheet and measured over the whole real-IMU replays and the real MH_01 clip; prints
 # ATE se3 (rotation RMSE), ATE posyaw and the per-frame CPU cost of each run.
 #

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Makes a EuRoC folder whose IMU and ground-truth CSVs span MINUTES (200 Hz, the real clip's rows
 repeated with shifted stamps and positions) around the real clip's images, to measure what the CSVs
-cost in memory without rendering a long sequence (issue 14).
+cost in memory without rendering a long sequence.
 
 usage: scripts/long_csv_dataset.py SOURCE_CLIP OUTPUT_DIR [MINUTES] [--list-frames]   (default 30)
   --list-frames: the cam0/cam1 lists span MINUTES too (20 Hz rows after the clip's, naming images

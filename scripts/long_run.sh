@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Long run (issue 7): renders a MINUTES-long sequence at low resolution with `dsvio sim` (mav
+# Long run: renders a MINUTES-long sequence at low resolution with `dsvio sim` (mav
 # profile), runs `dsvio run` over it and samples the process every few seconds: resident memory
 # (VmRSS, VmHWM from /proc/PID/status) and poses written so far (the TUM file is flushed per
 # pose). Reports peak RSS when the run reaches 5, 15 and 30 min of sequence time and the wall

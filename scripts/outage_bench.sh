@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Vision-outage benchmark of the DS-VIO stage-1 couplings (issue 15): OUTAGE_S (default 3) seconds
+# Vision-outage benchmark of the DS-VIO stage-1 couplings: OUTAGE_S (default 3) seconds
 # of black frames (`dsvio corrupt`, lens cap) at each START of a EuRoC ASL sequence with ground
 # truth, one outage per copy; every coupling (off, cascade, joint) runs on the clean sequence and
 # on each copy (`--mode dsvio --init groundtruth`). Prints a Markdown table: ATE se3 of the whole

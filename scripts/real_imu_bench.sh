@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# DS-VIO's additions and online calibration on real IMU data (issues 15 and 16): runs `dsvio run`
+# DS-VIO's additions and online calibration on real IMU data: runs `dsvio run`
 # over whole-sequence real-IMU replays and the real MH_01 clip, then prints the tables
 # (scripts/real_imu_tables.py).
 #

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Markdown tables from the runs of scripts/real_imu_bench.sh (issues 15 and 16).
+"""Markdown tables from the runs of scripts/real_imu_bench.sh.
 
   real_imu_tables.py --runs DIR --replays DIR [--clip-truth CLIP]
 

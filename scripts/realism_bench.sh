@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 12 (benchmark, not a CI test): the real clip against its replays (real IMU and stamps,
+# Benchmark, not a CI test: the real clip against its replays (real IMU and stamps,
 # rendered images) on several seeds, by `dsvio track` and `dsvio run --mode dsvio` (own init).
 # Prints one row per figure: real, each seed, and the range of rendered / real. The epipolar error
 # is also split into its smooth field (calibration) and per-match part (frontend/epipolar_field).

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The fault table of issue 7 (fault -> ATE clean, ATE faulted, resets): runs the end-to-end fault
+# The fault table (fault -> ATE clean, ATE faulted, resets): runs the end-to-end fault
 # tests (tests/robustness/fault_runs_test.cpp, RobustnessRun.*) in BUILD_DIR and prints the rows
 # they record.
 # usage: scripts/robustness_table.sh [BUILD_DIR]   (default: build)

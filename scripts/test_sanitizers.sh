@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (issue 7), in its own build
+# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer, in its own build
 # folder: -fsanitize=address,undefined -fno-omit-frame-pointer -O1 with line tables, any UB report
 # fatal, the optional ROS layer left out (its bag code is Debian ROS C++ more than ours).
 # With clang the same build also holds the libFuzzer targets (DSVIO_FUZZ=ON), so scripts/fuzz.sh

@@ -1,4 +1,4 @@
-# Optional ROS1 bag layer (issue 8): reads and writes ROS1 bags with Debian's librosbag-storage-dev,
+# Optional ROS1 bag layer: reads and writes ROS1 bags with Debian's librosbag-storage-dev,
 # without a ROS master. Built only when the bag libraries and the sensor_msgs headers are found; a
 # machine without ROS builds everything else unchanged. Users test DSVIO_HAVE_ROSBAG (PUBLIC).
 #

@@ -1,7 +1,7 @@
 // The realistic look of rendered sequences: the parameters that make rendered EuRoC-like images
 // about as hard for a tracker as the real MH_01 ones (measured with `dsvio track` against the real
-// clip; README). The clean look of earlier versions (busy texture everywhere, fixed exposure, no
-// blur, additive Gaussian noise) stays available behind SimConfig::clean.
+// clip; docs/realism.md). The clean look of earlier versions (busy texture everywhere, fixed
+// exposure, no blur, additive Gaussian noise) stays available behind SimConfig::clean.
 //
 // What the realistic look adds, each with its own module:
 // - scene (scene_look.hpp): a machine-hall sized room (far walls), many quiet low-texture areas

@@ -40,16 +40,16 @@ TEST(EstimatorFlagsCli, ModePresetsAndExplicitFlagsInThePrintedConfig) {
   EXPECT_TRUE(contains(defaults, "attitude:\n  mode: off")) << defaults;
   EXPECT_EQ(config("--mode smsckf"), defaults);
   const std::string dsvio = config("--mode dsvio");
-  // The preset the ablation chose (README "Ablation"): keyframe clone removal, no attitude
+  // The preset the ablation chose (docs/ablation.md): keyframe clone removal, no attitude
   // coupling.
   EXPECT_TRUE(contains(dsvio, "clone_policy: keyframe")) << dsvio;
   EXPECT_TRUE(contains(dsvio, "attitude:\n  mode: off")) << dsvio;
-  // Issue 13: the IMU noise (imu.noise_from_data) and the image noise measured from the data.
+  // The noise measured from the data: the IMU's (imu.noise_from_data) and the image's.
   EXPECT_TRUE(contains(dsvio, "\n  noise_from_data: true")) << dsvio;
   EXPECT_TRUE(contains(defaults, "\n  noise_from_data: false")) << defaults;
   EXPECT_TRUE(contains(config("--mode dsvio --imu-noise datasheet"), "\n  noise_from_data: false"));
   EXPECT_TRUE(contains(config("--imu-noise measured"), "\n  noise_from_data: true"));
-  EXPECT_TRUE(contains(dsvio, "feature_noise_from_data: false")) << dsvio;  // README
+  EXPECT_TRUE(contains(dsvio, "feature_noise_from_data: false")) << dsvio;  // docs/feature_noise.md
   EXPECT_TRUE(contains(defaults, "feature_noise_from_data: false")) << defaults;
   EXPECT_TRUE(
       contains(config("--mode dsvio --feature-noise measured"), "feature_noise_from_data: true"));

@@ -33,7 +33,7 @@ TEST(FrontendRealData, Mh01KeepsFiftyFeaturesEveryFrameAndScoresWell) {
     poses.push_back(interpolateGroundTruth(ds->groundTruth(), m->t_ns));
     all.push_back(*m);
   }
-  // Against triangulation with the (imperfect) ground-truth poses; the bound is 0.6 px.
+  // Against triangulation with the (imperfect) ground-truth poses; the bound is 0.6 px.
   const TrackScore score = scoreTracks(all, poses, ds->calibration());
   EXPECT_GT(score.tracks_scored, 300u);
   EXPECT_LT(score.reprojection_median_px, 0.6);

@@ -1,4 +1,4 @@
-# Robustness (issue 7). robustness_test: fault SPEC parsing and the dataset filter (FaultSpec.*,
+# Robustness. robustness_test: fault SPEC parsing and the dataset filter (FaultSpec.*,
 # FaultFilter.*; the sim library only). robustness_cli_test: `dsvio corrupt` and `dsvio run` on
 # faulted copies of one rendered sequence (RobustnessRun.*, the slow end-to-end tests;
 # scripts/test_sanitizers.sh leaves them out).

@@ -20,9 +20,9 @@ using test::runDsvio;
 
 std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
-// The acceptance test. Both runs use the same Kalibr files (the ASL folder's sensor.yaml
-// files print the same rig with other rounding), default static initialization on the static
-// start, single-threaded deterministic mode.
+// The bag layer's acceptance test: a run on a bag equals the run on its ASL folder. Both runs use
+// the same Kalibr files (the ASL folder's sensor.yaml files print the same rig with other
+// rounding), default static initialization on the static start, single-threaded deterministic mode.
 TEST(BagCli, RunOnBagEqualsRunOnAslFolderByteForByte) {
   const auto seq = test::simSequence();
   ASSERT_TRUE(std::filesystem::exists(seq.bag));

@@ -133,7 +133,8 @@ TEST(Profiles, StaticStartIsExactlyStillForTwoSeconds) {
   EXPECT_GT(traj.evaluate(traj.startNs() + secToNs(kStaticStartHoldS + 0.05)).v_IinG.norm(), 0.0);
 }
 
-// Issue 13's start kinds. Held by hand: jitter of 5-10 mm/s and small rates for 5 s, then a walk.
+// The start kinds of --init auto. Held by hand: jitter of 5-10 mm/s and small rates for 5 s, then a
+// walk.
 TEST(Profiles, HandheldStillJittersThenWalks) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     const Trajectory traj = fitProfile("handheld-still", 12.0, seed);
