@@ -9,8 +9,8 @@
 // by iteratively reweighted least squares (Huber, then Tukey weights; scale from the median
 // absolute deviation), so gross mismatches do not bend it. Deterministic (no sampling). It needs
 // matches that motion spreads over the image: at rest the same hundred features repeat, and their
-// own lasting errors are fitted as a field (the still V1_01 clip: field 0.21 px rms of a 0.12 px
-// median error).
+// own lasting errors are fitted as a field, so at rest the field overstates the calibration's part
+// (docs/realism.md).
 #pragma once
 
 #include <Eigen/Core>

@@ -1,10 +1,10 @@
 // PNG encode/decode for 8-bit grayscale and 8-bit BGR images: libpng, and io/png_gray8 for the
-// common 8-bit gray kind (libdeflate, 2.7x faster than libpng on the EuRoC images).
+// common 8-bit gray kind (libdeflate and our own row unfiltering, faster than libpng).
 //
 // Why not OpenCV's imgcodecs: Debian's libopencv-imgcodecs pulls in GDAL and about 140 shared
 // libraries, which every process linking it maps at start (most of `dsvio`'s memory before any data
-// is read), and it decodes no faster than libpng's simplified API (bench/png_decode_bench, CPU per
-// 752x480 EuRoC image: OpenCV 3.40, libpng 3.40, io/png_gray8 1.27 ms). The pixels are the same
+// is read), and it decodes no faster than libpng's simplified API (bench/png_decode_bench; the
+// figures are in docs/cost.md). The pixels are the same
 // (PNG is lossless; tests/io/png_codec_test). Errors are values: libpng's messages never reach
 // stderr.
 #pragma once

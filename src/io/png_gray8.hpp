@@ -1,9 +1,10 @@
 // A fast decoder and encoder for the one PNG kind cameras write: 8-bit grayscale, not interlaced
 // (every EuRoC image). The decoder inflates with libdeflate in one call and undoes the row filters
-// itself, 2.7x faster than libpng on the EuRoC images (bench/png_decode_bench), so that the decode
-// of a stereo pair is no longer the longest stage of `dsvio run`. The encoder (the simulator's
-// images) filters every row with Paeth and deflates with zlib's fast run-length setting: 1.8x
-// faster than libpng's adaptive filtering at the same zlib setting, files about 2 % larger.
+// itself, much faster than libpng on the EuRoC images (bench/png_decode_bench; docs/cost.md), so
+// that the decode of a stereo pair is no longer the longest stage of `dsvio run`. The encoder (the
+// simulator's images) filters every row with Paeth and deflates with zlib's fast run-length
+// setting: faster than libpng's adaptive filtering at the same zlib setting, for files a little
+// larger.
 #pragma once
 
 #include <cstddef>

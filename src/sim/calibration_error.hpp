@@ -12,12 +12,9 @@
 //
 // These are the spreads Kalibr reports for a good camera/IMU calibration (reprojection error
 // ~0.1-0.2 px, extrinsic std ~0.05 deg / ~1 mm) and the differences seen between independent
-// calibrations of the EuRoC rig. The intrinsic and stereo ranges were narrowed (from 0.1-0.3 px and
-// 0.02-0.05 deg) so that the median epipolar error of `dsvio track` on the replay of the real MH_01
-// clip (0.40 px) is within 1.5x of the real images' (0.32 px); the wider ranges gave 0.56 px. With
-// the near floor of the hall (scene_look.cpp) they gave 0.50 px, of which the tracker alone (the
-// true calibration: `dsvio track --calib simulation_true_camchain-imucam.yaml`) 0.21 px, so they
-// were halved again (0.04-0.1 px, 0.008-0.018 deg, 0.05-0.15 mm): 0.24-0.32 px on seeds 1-3.
+// calibrations of the EuRoC rig. The intrinsic and stereo ranges were narrowed twice from wider
+// first choices, so that the median epipolar error of `dsvio track` on the replay of the real MH_01
+// clip stays within 1.5x of the real images' (the steps and their figures: docs/simulator.md).
 // Faults on demand replace or add to them: a camera-IMU error of a given size (`--extrinsic-error
 // DEG,MM`, axis and direction from the seed) and a true camera-IMU time shift (`--timeshift-ms`,
 // Kalibr's timeshift_cam_imu: t_imu = t_cam + shift) while the written calibration says 0. Errors

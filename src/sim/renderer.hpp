@@ -51,8 +51,8 @@ RenderScene compileScene(const Scene& scene);
 
 class CameraRenderer {
  public:
-  // Builds the bearing tables (a few hundred ms at 752×480). Errors on invalid intrinsics or when a
-  // pixel cannot be unprojected.
+  // Builds the bearing tables (slow: an unprojection per pixel and sub-pixel position). Errors on
+  // invalid intrinsics or when a pixel cannot be unprojected.
   static Expected<CameraRenderer> create(const CameraIntrinsics& intrinsics,
                                          const Eigen::Isometry3d& T_CtoI);
 

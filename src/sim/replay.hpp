@@ -27,16 +27,12 @@
 namespace dsvio::sim {
 
 // Knots of the replay fit: the largest spacing that keeps the fit within 1 mm and 0.05 deg of
-// every ground-truth sample of the whole V2_01_easy and V1_03_difficult sequences, with margin.
-// Deviation (rms / max) of the fit from the samples against the spacing, whole sequences:
-//   V2_01_easy       25 ms: 0.047 / 0.28 mm, 0.016 / 0.073 deg; 20 ms: 0.031 / 0.21, 0.012 / 0.060
-//                    15 ms: 0.024 / 0.18 mm, 0.004 / 0.025 deg; 10 ms: 0.017 / 0.14, 0.002 / 0.017
-//   V1_03_difficult  25 ms: 0.035 / 0.16 mm, 0.011 / 0.052 deg; 20 ms: 0.023 / 0.17, 0.007 / 0.027
-//                    15 ms: 0.020 / 0.13 mm, 0.004 / 0.017 deg; 10 ms: 0.013 / 0.08, 0.003 / 0.012
-// The residual keeps falling with the spacing (EuRoC's 17-column ground truth is a smoothed
-// estimate, not raw mocap), so what limits it is the motion, not noise; 15 ms still averages
-// three samples per knot, so a single bad sample is not followed. (The MH_01 clip's re-published
-// ground truth has 5-6 mm one-sample steps: the fit stays 3-4 mm off there, 0.15 mm rms.)
+// every ground-truth sample of the whole V2_01_easy and V1_03_difficult sequences, with margin
+// (the fit's deviation against the spacing: docs/simulator.md). The residual keeps falling with
+// the spacing (EuRoC's 17-column ground truth is a smoothed estimate, not raw mocap), so what
+// limits it is the motion, not noise; 15 ms still averages three samples per knot, so a single
+// bad sample is not followed. (The MH_01 clip's re-published ground truth has 5-6 mm one-sample
+// steps, which the fit does not follow.)
 constexpr double kReplayKnotSpacingS = 0.015;
 
 // A text table of the recording kept as bytes: the lines before the first data row, and each

@@ -11,10 +11,10 @@
 // size is recorded in simulation.txt.
 //
 // The size follows the motion: the position error is scaled by min(1, speed / 0.1 m/s),
-// the rotation error by min(1, rate / 0.1 rad/s). A ground truth at rest is nearly exact (the
-// real V1_01 clip, still under Vicon, gives 0.18 px reprojection against it, where a constant-size
-// error made its replay 0.59-0.63 px), while in motion its errors (time alignment, marker and prism
-// calibration, the fusion's lag) are of the given size (the real MH_01 clip, moving: 0.57 px).
+// the rotation error by min(1, rate / 0.1 rad/s). A ground truth at rest is nearly exact (a still
+// real clip under Vicon reprojects against it far better than its replay did with an error of
+// constant size), while in motion its errors (time alignment, marker and prism calibration, the
+// fusion's lag) are of the given size (as on the moving real MH_01 clip; docs/simulator.md).
 #pragma once
 
 #include <array>
