@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "core/text_file.hpp"
-#include "estimator/state/calib_state.hpp"
+#include "estimator/calib/calib_state.hpp"
 #include "io/calibration_yaml.hpp"
 #include "pipeline/odometry_config.hpp"
 #include "pipeline/refined_calibration.hpp"

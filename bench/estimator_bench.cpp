@@ -148,7 +148,7 @@ void BM_JointGravityUpdate(benchmark::State& state) {
   const auto m = jointGravityMeasurement(est.imuState(), sample.a_mps2, 9.81, s2, {});
   // The same measurement applied repeatedly: the cost does not depend on the values.
   for (auto _ : state) {
-    benchmark::DoNotOptimize(est.applyUpdate(m->blocks, m->H, m->r, m->R).isOk());
+    benchmark::DoNotOptimize(est.applyUpdate({est.state().imuVariable()}, m->H, m->r, m->R).isOk());
   }
   state.counters["states"] = est.state().dim();
 }

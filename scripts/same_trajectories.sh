@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Behaviour check for refactors: two dsvio binaries must write bit-identical trajectories on the
 # real MH_01 clip, a replay of real V2_01 sensors and a rendered sequence, for every --mode, each
-# with its own start and from the ground truth (smsckf's static start waits for a still rig).
+# with its own start and from the ground truth (smsckf's static start waits for a still rig), and
+# with the optional states on: online calibration, SLAM landmarks.
 #
 #   scripts/same_trajectories.sh REF_DSVIO NEW_DSVIO [WORK]
 # REF_DSVIO: the binary before the change (e.g. a build of the previous commit), NEW_DSVIO after.
@@ -33,18 +34,23 @@ if [ ! -f "$render/.complete" ]; then
   touch "$render/.complete"
 fi
 
+printf 'estimator:\n  slam_features: 25\n' >"$WORK/slam.yaml"
+runs=(
+  "smsckf|--mode smsckf" "dsvio|--mode dsvio" "paper|--mode paper"
+  "smsckf_gt|--mode smsckf --init groundtruth" "dsvio_gt|--mode dsvio --init groundtruth"
+  "paper_gt|--mode paper --init groundtruth"
+  "calib_gt|--mode dsvio --init groundtruth --online-calib all"
+  "slam_gt|--mode dsvio --init groundtruth --config $WORK/slam.yaml"
+)
 failed=0
 for data in "$clip" "$replay" "$render"; do
-  for run in smsckf dsvio paper smsckf:groundtruth dsvio:groundtruth paper:groundtruth; do
-    mode=${run%%:*}
-    init=()
-    [ "$run" != "$mode" ] && init=(--init "${run#*:}")
-    name="$(basename "$data")_${run/:/_}"
+  for run in "${runs[@]}"; do
+    name="$(basename "$data")_${run%%|*}"
+    read -r -a flags <<<"${run#*|}"
     for which in ref new; do
       bin=$REF
       [ "$which" = new ] && bin=$NEW
-      "$bin" run --dataset "$data" --mode "$mode" "${init[@]}" --output "$WORK/$name.$which.txt" \
-        >/dev/null 2>&1
+      "$bin" run --dataset "$data" "${flags[@]}" --output "$WORK/$name.$which.txt" >/dev/null 2>&1
     done
     if cmp -s "$WORK/$name.ref.txt" "$WORK/$name.new.txt"; then
       echo "same      $name ($(wc -l <"$WORK/$name.new.txt") poses)"

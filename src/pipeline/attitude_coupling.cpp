@@ -46,7 +46,7 @@ void AttitudeCoupling::onInitialized(const estimator::MsckfEstimator& estimator)
   c.gravity = config_.gravity;
   estimator::AttitudeFilter f(c);
   const estimator::Mat6 P =
-      estimator.state().marginalCovariance({estimator::StateBlock::imu()}).topLeftCorner<6, 6>();
+      estimator.state().marginalCovariance({estimator.state().imuVariable()}).topLeftCorner<6, 6>();
   const Status st =
       f.initialize(estimator.timeNs(), estimator.imuState().q_GtoI, estimator.imuState().b_g, P);
   if (!st) {

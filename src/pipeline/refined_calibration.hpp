@@ -5,7 +5,7 @@
 #pragma once
 
 #include "camera/rig_calibration.hpp"
-#include "estimator/state/calib_state.hpp"
+#include "estimator/calib/calib_state.hpp"
 
 namespace dsvio::pipeline {
 

@@ -13,7 +13,8 @@ function(dsvio_estimator_test part)
 endfunction()
 
 dsvio_test(estimator_sim_world_test SOURCES sim_world_test.cpp DEPS dsvio_test_sim_world)
-dsvio_estimator_test(state SOURCES state_test.cpp calib_test.cpp)
+dsvio_estimator_test(state SOURCES state_test.cpp)
+dsvio_estimator_test(calib SOURCES calib_test.cpp)
 dsvio_estimator_test(filter
   SOURCES propagator_test.cpp chi2_test.cpp measurement_test.cpp triangulation_test.cpp
     feature_map_test.cpp health_test.cpp update_budget_test.cpp)

@@ -25,24 +25,24 @@ namespace {
 
 // The true error of the filter's calibration states (calib_state.hpp order).
 void calibError(const SimData& sim, const MsckfEstimator& est, FrameError* e) {
-  const MsckfState& s = est.state();
-  std::vector<StateBlock> blocks;
+  const OnlineCalibration& calib = est.onlineCalibration();
+  VariableList blocks;
   std::vector<double> err;
-  if (s.estimatesTime()) {
-    blocks.push_back(StateBlock::calibTime());
-    err.push_back(sim.config.timeshift_s - s.calib().dt_s);
+  if (calib.estimatesTime()) {
+    blocks.push_back(calib.timeVariable());
+    err.push_back(sim.config.timeshift_s - calib.mean().dt_s);
   }
-  if (s.estimatesExtrinsics()) {
-    blocks.push_back(StateBlock::calibExtrinsic());
+  if (calib.estimatesExtrinsics()) {
+    blocks.push_back(calib.extrinsicVariable());
     const CalibState truth = CalibState::fromExtrinsic(sim.T_C0toI_true);
-    const Eigen::Vector3d dth = quatError(truth.q_ItoC0, s.calib().q_ItoC0);
-    const Eigen::Vector3d dp = truth.p_C0inI - s.calib().p_C0inI;
+    const Eigen::Vector3d dth = quatError(truth.q_ItoC0, calib.mean().q_ItoC0);
+    const Eigen::Vector3d dp = truth.p_C0inI - calib.mean().p_C0inI;
     for (int i = 0; i < 3; ++i) err.push_back(dth(i));
     for (int i = 0; i < 3; ++i) err.push_back(dp(i));
   }
   if (blocks.empty()) return;
   e->calib_error = Eigen::Map<const Eigen::VectorXd>(err.data(), static_cast<int>(err.size()));
-  e->calib_P = s.marginalCovariance(blocks);
+  e->calib_P = est.state().marginalCovariance(blocks);
 }
 
 }  // namespace
@@ -93,7 +93,7 @@ RunResult runOnSim(const SimData& sim, const MsckfConfig& config, const Mat15& P
     e.dtheta = quatError(rotToJpl(x.R_ItoG.transpose()), est.imuState().q_GtoI);
     e.dp = x.p_IinG - est.imuState().p_IinG;
     e.P = est.poseCovariance();
-    e.landmarks = static_cast<int>(est.state().landmarks().size());
+    e.landmarks = static_cast<int>(est.landmarks().landmarks().size());
     calibError(sim, est, &e);
     se += e.dp.squaredNorm();
     out.errors.push_back(e);

@@ -179,7 +179,7 @@ TEST(AttitudeCoupling, CascadeWritesBackAndDrivesStageTwo) {
       ASSERT_TRUE(est.processFrame(sim.frames[f]).isOk());
       coupling.afterFrame(est);
       const estimator::Mat6 P =
-          est.state().marginalCovariance({estimator::StateBlock::imu()}).topLeftCorner<6, 6>();
+          est.state().marginalCovariance({est.state().imuVariable()}).topLeftCorner<6, 6>();
       EXPECT_LT((coupling.stage1()->qGtoI() - est.imuState().q_GtoI).norm(), 1e-15);
       EXPECT_EQ(coupling.stage1()->gyroBias(), est.imuState().b_g);
       EXPECT_LT((coupling.stage1()->covariance() - P).norm(), 1e-12 * P.norm());
@@ -219,7 +219,7 @@ TEST(AttitudeCoupling, ConsistentCascadeConditionsStageTwo) {
     if (coupling.stats().gravity_updates > updates_before) {
       EXPECT_LT(est.state().covariance().trace(), trace_before);
       const estimator::Mat6 P =
-          est.state().marginalCovariance({estimator::StateBlock::imu()}).topLeftCorner<6, 6>();
+          est.state().marginalCovariance({est.state().imuVariable()}).topLeftCorner<6, 6>();
       EXPECT_LT((coupling.stage1()->covariance() - P).norm(), 1e-12 * P.norm());
       ++shrunk;
     }

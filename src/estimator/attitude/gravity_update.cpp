@@ -46,7 +46,6 @@ std::optional<GravityMeasurement> jointGravityMeasurement(const ImuState& imu,
   if (!sigma2) return std::nullopt;
   const Eigen::Matrix3d R_GtoI = jplToRot(imu.q_GtoI);
   GravityMeasurement m;
-  m.blocks = {StateBlock::imu()};
   m.H = Eigen::MatrixXd::Zero(3, kImuErrorDim);
   m.H.block<3, 3>(0, kOffTheta) = gravityReadingJacobian(R_GtoI, gravity_mps2);
   m.H.block<3, 3>(0, kOffBa) = Eigen::Matrix3d::Identity();

@@ -57,10 +57,9 @@ Eigen::Vector3d predictedGravityReading(const Eigen::Matrix3d& R_GtoI, double gr
 // ∂ẑ/∂δθ = [R̂_GtoI (0, 0, g)]×.
 Eigen::Matrix3d gravityReadingJacobian(const Eigen::Matrix3d& R_GtoI, double gravity_mps2);
 
-// The joint-mode measurement over StateBlock::imu(): r = a_m - (R̂ g_up + b̂_a), H (3×15) with
+// The joint-mode measurement over the IMU error state: r = a_m - (R̂ g_up + b̂_a), H (3×15) with
 // [R̂ g_up]× at δθ and I at b̃_a.
 struct GravityMeasurement {
-  std::vector<StateBlock> blocks;
   Eigen::MatrixXd H;
   Eigen::VectorXd r;
   Eigen::MatrixXd R;

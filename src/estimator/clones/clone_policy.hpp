@@ -9,11 +9,12 @@
 
 #include "estimator/filter/feature_map.hpp"
 #include "estimator/state/msckf_types.hpp"
+#include "estimator/state/value_list.hpp"
 
 namespace dsvio::estimator {
 
 struct CloneWindowView {
-  const std::vector<CloneState>& clones;  // increasing id; the newest (just added) is last
+  ValueList<CloneState> clones;  // increasing id; the newest (just added) is last
   const FeatureMap& features;
   double tracking_rate = 0.0;  // of the newest frame
   int max_clones = 20;

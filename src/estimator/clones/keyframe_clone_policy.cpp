@@ -7,7 +7,7 @@
 namespace dsvio::estimator {
 namespace {
 
-const CloneState* findIn(const std::vector<CloneState>& clones, CloneId id) {
+const CloneState* findIn(const ValueList<CloneState>& clones, CloneId id) {
   for (const CloneState& c : clones) {
     if (c.id == id) return &c;
   }
@@ -17,7 +17,7 @@ const CloneState* findIn(const std::vector<CloneState>& clones, CloneId id) {
 }  // namespace
 
 void KeyframeClonePolicy::onFrameAdded(const CloneWindowView& window) {
-  const std::vector<CloneState>& clones = window.clones;
+  const ValueList<CloneState>& clones = window.clones;
   if (clones.empty()) return;
   // Forget keyframes that left the window.
   for (auto it = keyframes_.begin(); it != keyframes_.end();) {
@@ -58,7 +58,7 @@ void KeyframeClonePolicy::onFrameAdded(const CloneWindowView& window) {
 }
 
 std::vector<CloneId> KeyframeClonePolicy::selectClonesToRemove(const CloneWindowView& window) {
-  const std::vector<CloneState>& c = window.clones;
+  const ValueList<CloneState>& c = window.clones;
   const int n = static_cast<int>(c.size());
   std::vector<CloneId> out;
   if (n <= window.max_clones) return out;

@@ -7,7 +7,7 @@
 namespace dsvio::estimator {
 
 std::vector<CloneId> SmsckfClonePolicy::selectClonesToRemove(const CloneWindowView& window) {
-  const std::vector<CloneState>& c = window.clones;
+  const ValueList<CloneState>& c = window.clones;
   const int n = static_cast<int>(c.size());
   std::vector<CloneId> out;
   if (n <= window.max_clones) return out;

@@ -61,9 +61,7 @@ bool projectFeature(const MsckfState& state, const FeatureTrack& track,
 
 Eigen::MatrixXd innovationCovarianceWithoutNoise(const MsckfState& state,
                                                  const ProjectedFeature& f) {
-  std::vector<StateBlock> blocks;
-  for (CloneId id : f.clones) blocks.push_back(StateBlock::clone(id));
-  const Eigen::MatrixXd P = state.marginalCovariance(blocks);
+  const Eigen::MatrixXd P = state.marginalCovariance(state.cloneVariables(f.clones));
   return f.H_x * P * f.H_x.transpose();
 }
 
@@ -118,7 +116,7 @@ StackedMeasurement stackAndCompress(const std::vector<ProjectedFeature>& feature
   for (auto& [id, col] : col_of) {
     col = cols;
     cols += kCloneErrorDim;
-    out.blocks.push_back(StateBlock::clone(id));
+    out.clones.push_back(id);
   }
   if (rows <= cols) {  // nothing to compress: the rows as they are
     out.H = Eigen::MatrixXd::Zero(rows, cols);

@@ -53,7 +53,7 @@ Eigen::MatrixXd innovationCovarianceWithoutNoise(const MsckfState& state,
 double mahalanobisDistance(const Eigen::MatrixXd& HPHt, const Eigen::VectorXd& r, double sigma2);
 
 struct StackedMeasurement {
-  std::vector<StateBlock> blocks;  // clones in increasing id order
+  std::vector<CloneId> clones;  // column blocks of H (6 each), increasing id
   Eigen::MatrixXd H;
   Eigen::VectorXd r;
 };

@@ -12,18 +12,6 @@ namespace {
 // directions; a real loss of semidefiniteness is far larger.
 constexpr double kCorrelationEigenTolerance = 1e-9;
 
-bool finiteMean(const MsckfState& s) {
-  const ImuState& x = s.imu();
-  if (!x.q_GtoI.allFinite() || !x.b_g.allFinite() || !x.v_IinG.allFinite() || !x.b_a.allFinite() ||
-      !x.p_IinG.allFinite()) {
-    return false;
-  }
-  for (const CloneState& c : s.clones()) {
-    if (!c.q_GtoC0.allFinite() || !c.p_C0inG.allFinite()) return false;
-  }
-  return true;
-}
-
 HealthReport fail(HealthIssue issue, std::string message, double pos_std = 0.0) {
   HealthReport r;
   r.issue = issue;
@@ -55,7 +43,7 @@ const char* toString(HealthIssue issue) {
 HealthReport checkHealth(const MsckfState& state, const HealthConfig& config,
                          int frames_without_update) {
   if (!state.initialized()) return fail(HealthIssue::kNonFiniteState, "not initialized");
-  if (!finiteMean(state)) return fail(HealthIssue::kNonFiniteState, "non-finite state estimate");
+  if (!state.finite()) return fail(HealthIssue::kNonFiniteState, "non-finite state estimate");
   const Eigen::MatrixXd& P = state.covariance();
   if (!P.allFinite()) return fail(HealthIssue::kNonFiniteCovariance, "non-finite covariance");
   const double asym = (P - P.transpose()).cwiseAbs().maxCoeff();

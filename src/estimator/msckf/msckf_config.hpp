@@ -8,11 +8,11 @@
 #include "core/status.hpp"
 #include "core/types.hpp"
 #include "estimator/attitude/gravity_update.hpp"
+#include "estimator/calib/calib_state.hpp"
 #include "estimator/clones/clone_policy.hpp"
 #include "estimator/filter/triangulation.hpp"
 #include "estimator/noise/feature_noise_meter.hpp"
 #include "estimator/noise/imu_noise_meter.hpp"
-#include "estimator/state/calib_state.hpp"
 
 namespace dsvio::estimator {
 

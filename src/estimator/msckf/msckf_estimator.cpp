@@ -52,9 +52,10 @@ Status MsckfEstimator::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eige
   x.b_a = b_a;
   x.p_IinG = p_IinG;
   DSVIO_RETURN_IF_ERROR(state_.initialize(x, P0));
+  calib_.detach();
+  slam_.clear();
   DSVIO_RETURN_IF_ERROR(initializeCalibration());
   features_.clear();
-  slam_.clear();
   have_last_sample_ = false;
   recent_imu_.clear();
   policy_ = makeClonePolicy(config_.clone_policy, config_.smsckf, config_.keyframe);
@@ -63,7 +64,8 @@ Status MsckfEstimator::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eige
 }
 
 void MsckfEstimator::reset() {
-  state_ = MsckfState();
+  state_.clear();
+  calib_.detach();
   features_.clear();
   slam_.clear();
   have_last_sample_ = false;
@@ -77,9 +79,9 @@ Pose MsckfEstimator::pose() const {
   return p;
 }
 
-Status MsckfEstimator::applyUpdate(const std::vector<StateBlock>& blocks, const Eigen::MatrixXd& H,
+Status MsckfEstimator::applyUpdate(const VariableList& vars, const Eigen::MatrixXd& H,
                                    const Eigen::VectorXd& r, const Eigen::MatrixXd& R) {
-  return state_.ekfUpdate(blocks, H, r, R);
+  return state_.ekfUpdate(vars, H, r, R);
 }
 
 Status MsckfEstimator::overrideOrientation(const QuatJpl& q_GtoI) {
@@ -186,7 +188,7 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
   ++stats_.frames;
   const CloneWindowView view{state_.clones(), features_, added.tracking_rate, config_.max_clones};
   policy_->onFrameAdded(view);
-  if (slam_.enabled()) slam_.takeObservations(state_, clone_id, &features_);
+  slam_.takeObservations(clone_id, &features_);
 
   std::vector<ProjectedFeature> accepted;
   const std::uint64_t gated_before = stats_.features_rejected_gating;
@@ -203,7 +205,7 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
   for (const BudgetSplit* split : {&ended, &live}) {
     for (FeatureId id : split->use) {
       FeatureTrack* t = features_.find(id);
-      if (split == &live && slam_.enabled() && promoteToLandmark(t, clone_id, &accepted)) continue;
+      if (split == &live && promoteToLandmark(t, clone_id, &accepted)) continue;
       std::vector<CloneId> all;
       for (const auto& [cid, o] : t->observations) all.push_back(cid);
       useTrack(t, all, &accepted);
@@ -230,8 +232,7 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
       if (!involved.empty() && track.observations.count(clone_id) == 0) {
         useTrack(features_.find(id), all, &accepted);
         waited_out.push_back(id);
-      } else if (!involved.empty() && slam_.enabled() &&
-                 promoteToLandmark(features_.find(id), clone_id, &accepted)) {
+      } else if (!involved.empty() && promoteToLandmark(features_.find(id), clone_id, &accepted)) {
         // A live track that outlived the window's oldest clones: a landmark now.
       } else if (involved.size() >= 2) {
         useTrack(features_.find(id), involved, &accepted);
@@ -247,7 +248,8 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
   Status update_status = Status::ok();
   if (!accepted.empty()) {
     const StackedMeasurement m = stackAndCompress(accepted);
-    update_status = state_.ekfUpdate(m.blocks, m.H, m.r, feature_noise_.sigma2());
+    update_status =
+        state_.ekfUpdate(state_.cloneVariables(m.clones), m.H, m.r, feature_noise_.sigma2());
     if (update_status.isOk()) {
       ++stats_.updates;
       stats_.features_used += accepted.size();
@@ -261,13 +263,12 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
   }
   if (accepted.empty() || !update_status.isOk()) ++stats_.frames_without_update;
 
-  if (slam_.enabled()) {
-    const Status s = slam_.finishFrame(&state_, clone_id, jacobianOptions(),
-                                       feature_noise_.sigma2(), config_.chi2_gating, &chi2_);
-    if (!s.isOk())
-      logger()->warn("estimator: landmarks at {}: {}", timeText(frame.t_ns), s.message());
-    stats_.slam = slam_.stats();
+  const Status slam_status = slam_.finishFrame(
+      &state_, clone_id, jacobianOptions(), feature_noise_.sigma2(), config_.chi2_gating, &chi2_);
+  if (!slam_status.isOk()) {
+    logger()->warn("estimator: landmarks at {}: {}", timeText(frame.t_ns), slam_status.message());
   }
+  stats_.slam = slam_.stats();
   feature_noise_.endFrame();  // the next frame's updates weigh with what this one showed
   stats_.feature_sigma = feature_noise_.sigma();
   checkTimeShiftBound();

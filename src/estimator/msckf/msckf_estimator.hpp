@@ -23,6 +23,7 @@
 #include "core/feature_measurements.hpp"
 #include "core/status.hpp"
 #include "core/types.hpp"
+#include "estimator/calib/online_calibration.hpp"
 #include "estimator/clones/clone_policy.hpp"
 #include "estimator/filter/chi2.hpp"
 #include "estimator/filter/feature_map.hpp"
@@ -84,9 +85,9 @@ class MsckfEstimator {
   }
   Status processFrame(const FeatureMeasurements& frame);
 
-  // An update from another measurement source (e.g. a gravity measurement) over state blocks.
-  Status applyUpdate(const std::vector<StateBlock>& blocks, const Eigen::MatrixXd& H,
-                     const Eigen::VectorXd& r, const Eigen::MatrixXd& R);
+  // An update from another measurement source (e.g. a gravity measurement) over state variables.
+  Status applyUpdate(const VariableList& vars, const Eigen::MatrixXd& H, const Eigen::VectorXd& r,
+                     const Eigen::MatrixXd& R);
 
   TimeNs timeNs() const { return state_.imu().t_ns; }
   const ImuState& imuState() const { return state_.imu(); }
@@ -95,6 +96,8 @@ class MsckfEstimator {
   Mat6 poseCovariance() const { return state_.imuPoseCovariance(); }
   Eigen::Matrix3d velocityCovariance() const { return state_.velocityCovariance(); }
   const MsckfState& state() const { return state_; }
+  const OnlineCalibration& onlineCalibration() const { return calib_; }
+  const SlamLandmarks& landmarks() const { return slam_; }
   const FeatureMap& features() const { return features_; }
   const EstimatorStats& stats() const { return stats_; }
   // Cascade coupling (pipeline/attitude_coupling.hpp): replaces the IMU orientation mean by stage
@@ -141,6 +144,7 @@ class MsckfEstimator {
   ImuNoiseMeter noise_meter_;
   FeatureNoiseMeter feature_noise_;
   MsckfState state_;
+  OnlineCalibration calib_;
   FeatureMap features_;
   std::unique_ptr<ClonePolicy> policy_;
   SlamLandmarks slam_;

@@ -1,10 +1,10 @@
-// MsckfEstimator's online calibration (calib_state.hpp): the prior at initialization, the clone
-// augmentation through the calibration states, the time-shift bound and the report.
+// MsckfEstimator's online calibration (calib/online_calibration.hpp): the prior at initialization,
+// the clone augmentation through the calibration states, the time-shift bound and the report.
 #include <cmath>
 
 #include "core/log.hpp"
+#include "estimator/calib/calib_jacobians.hpp"
 #include "estimator/msckf/msckf_estimator.hpp"
-#include "estimator/state/calib_jacobians.hpp"
 
 namespace dsvio::estimator {
 namespace {
@@ -33,13 +33,13 @@ Status MsckfEstimator::initializeCalibration() {
     sigma.segment<3>(i + 3).setConstant(c.sigma_translation_m);
   }
   const Eigen::MatrixXd P = sigma.cwiseProduct(sigma).asDiagonal();
-  state_.setRebaseCloneNulls(c.rebase_clone_nulls);
-  return state_.setCalibration(CalibState::fromExtrinsic(config_.T_C0toI), time, extrinsics, P);
+  return calib_.attach(&state_, CalibState::fromExtrinsic(config_.T_C0toI), time, extrinsics, P,
+                       c.rebase_clone_nulls);
 }
 
 Status MsckfEstimator::augmentCurrentClone(CloneId id) {
   // Without online calibration: the fixed-extrinsic path exactly as before (bit-identical runs).
-  if (state_.calibDim() == 0) return state_.augmentClone(id, config_.T_C0toI);
+  if (!calib_.estimatesAny()) return state_.augmentClone(id, config_.T_C0toI);
   // The body rate at the clone, minus the bias estimate: the held gyro sample (default), or with
   // calib.rate_fit_window_s a line through the recent samples at the clone's time (calib_state.hpp
   // says when each is right). Its white noise (σ_c / √dt per sample, less after a fit) would make
@@ -57,11 +57,11 @@ Status MsckfEstimator::augmentCurrentClone(CloneId id) {
   const double sigma_w =
       config_.imu_noise.gyro_noise_density / std::sqrt(kNominalImuPeriod_s) * std::sqrt(var_factor);
   if (w_IinI.norm() < 3.0 * std::sqrt(3.0) * sigma_w) w_IinI.setZero();
-  return state_.augmentClone(id, w_IinI);
+  return calib_.augmentClone(&state_, id, w_IinI);
 }
 
 void MsckfEstimator::keepForRateFit(const ImuSample& sample) {
-  if (!state_.estimatesTime() || config_.calib.rate_fit_window_s <= 0) return;
+  if (!calib_.estimatesTime() || config_.calib.rate_fit_window_s <= 0) return;
   recent_imu_.push_back(sample);
   while (nsToSec(sample.t_ns - recent_imu_.front().t_ns) > config_.calib.rate_fit_window_s) {
     recent_imu_.pop_front();
@@ -69,9 +69,9 @@ void MsckfEstimator::keepForRateFit(const ImuSample& sample) {
 }
 
 void MsckfEstimator::checkTimeShiftBound() {
-  if (!state_.estimatesTime()) return;
+  if (!calib_.estimatesTime()) return;
   const CalibConfig& c = config_.calib;
-  const double dt = state_.calib().dt_s;
+  const double dt = calib_.mean().dt_s;
   if (std::abs(dt) <= c.max_timeshift_correction_s &&
       std::abs(c.prior_timeshift_s + dt) <= c.max_abs_timeshift_s) {
     return;
@@ -80,20 +80,21 @@ void MsckfEstimator::checkTimeShiftBound() {
                 std::to_string(c.max_timeshift_correction_s) +
                 " s (or past the IMU buffer): not estimated, prior kept";
   logger()->warn("estimator: {}", calib_note_);
-  state_.dropTimeShift();
+  const Status dropped = calib_.dropTimeShift(&state_);
+  if (!dropped.isOk()) logger()->warn("estimator: {}", dropped.message());
 }
 
 TimeNs MsckfEstimator::imuTimeOf(TimeNs frame_t_ns) const {
-  if (!state_.initialized() || !state_.estimatesTime()) return frame_t_ns;
-  return frame_t_ns + static_cast<TimeNs>(std::llround(state_.calib().dt_s * 1e9));
+  if (!state_.initialized() || !calib_.estimatesTime()) return frame_t_ns;
+  return frame_t_ns + static_cast<TimeNs>(std::llround(calib_.mean().dt_s * 1e9));
 }
 
 CalibEstimate MsckfEstimator::calibration() const {
   const CalibConfig& c = config_.calib;
   CalibEstimate e;
   e.note = calib_note_;
-  const bool on = state_.initialized() && state_.calibDim() > 0;
-  const CalibState x = on ? state_.calib() : CalibState::fromExtrinsic(config_.T_C0toI);
+  const bool on = state_.initialized() && calib_.estimatesAny();
+  const CalibState x = on ? calib_.mean() : CalibState::fromExtrinsic(config_.T_C0toI);
   e.dt_s = x.dt_s;
   e.timeshift_cam_imu_s = c.prior_timeshift_s + x.dt_s;
   e.T_C0toI = x.T_C0toI();
@@ -108,14 +109,14 @@ CalibEstimate MsckfEstimator::calibration() const {
     e.sigma_p_IinC0_m = (J * P * J.transpose()).diagonal().cwiseSqrt();
   }
   if (!on) return e;
-  e.time_estimated = state_.estimatesTime();
-  e.extrinsics_estimated = state_.estimatesExtrinsics();
+  e.time_estimated = calib_.estimatesTime();
+  e.extrinsics_estimated = calib_.estimatesExtrinsics();
   if (e.time_estimated) {
     e.sigma_dt_s =
-        std::sqrt(std::max(0.0, state_.marginalCovariance({StateBlock::calibTime()})(0, 0)));
+        std::sqrt(std::max(0.0, state_.marginalCovariance({calib_.timeVariable()})(0, 0)));
   }
   if (e.extrinsics_estimated) {
-    const Eigen::MatrixXd P = state_.marginalCovariance({StateBlock::calibExtrinsic()});
+    const Eigen::MatrixXd P = state_.marginalCovariance({calib_.extrinsicVariable()});
     e.sigma_rotation_rad = P.topLeftCorner<3, 3>().diagonal().cwiseMax(0.0).cwiseSqrt();
     const Eigen::Matrix<double, 3, 6> J = kalibrTranslationJacobian(x);
     e.sigma_p_IinC0_m = (J * P * J.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();

@@ -6,8 +6,7 @@ namespace dsvio::estimator {
 bool MsckfEstimator::promoteToLandmark(FeatureTrack* track, CloneId current,
                                        std::vector<ProjectedFeature>* accepted) {
   const auto now = track->observations.find(current);
-  if (!slam_.hasRoom(state_) || now == track->observations.end() ||
-      slam_.holds(state_, track->id)) {
+  if (!slam_.hasRoom() || now == track->observations.end() || slam_.holds(track->id)) {
     return false;
   }
   std::vector<CloneId> clones;

@@ -19,7 +19,7 @@ Expected<bool> applyJointGravityUpdate(MsckfEstimator& estimator, const ImuSampl
   const std::optional<GravityMeasurement> m = jointGravityMeasurement(
       estimator.imuState(), sample.a_mps2, estimator.config().gravity_mps2, sensor_sigma2, config);
   if (!m) return false;
-  DSVIO_RETURN_IF_ERROR(estimator.applyUpdate(m->blocks, m->H, m->r, m->R));
+  DSVIO_RETURN_IF_ERROR(estimator.applyUpdate({estimator.state().imuVariable()}, m->H, m->r, m->R));
   return true;
 }
 
@@ -36,7 +36,7 @@ Status applyWindowedGravityUpdate(MsckfEstimator& estimator, const WindowedGravi
   H.block<3, 3>(0, kOffTheta) = gravityReadingJacobian(R_GtoI, g);
   H.block<3, 3>(0, kOffBa) = Eigen::Matrix3d::Identity();
   const Eigen::VectorXd r = m.z_mps2 - predictedGravityReading(R_GtoI, g) - imu.b_a;
-  return estimator.applyUpdate({StateBlock::imu()}, H, r, m.R);
+  return estimator.applyUpdate({estimator.state().imuVariable()}, H, r, m.R);
 }
 
 Status writeBackFromStage2(const MsckfEstimator& stage2, AttitudeFilter* stage1) {
@@ -46,7 +46,8 @@ Status writeBackFromStage2(const MsckfEstimator& stage2, AttitudeFilter* stage1)
   if (stage2.timeNs() < stage1->timeNs()) {
     return makeError(kWhere, "write-back: stage 2 is behind stage 1");
   }
-  const Mat6 P = stage2.state().marginalCovariance({StateBlock::imu()}).topLeftCorner<6, 6>();
+  const Mat6 P =
+      stage2.state().marginalCovariance({stage2.state().imuVariable()}).topLeftCorner<6, 6>();
   return stage1->setStateAt(stage2.timeNs(), stage2.imuState().q_GtoI, stage2.imuState().b_g, P);
 }
 

@@ -1,6 +1,7 @@
 #include "estimator/slam/slam_landmarks.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 
 namespace dsvio::estimator {
@@ -18,8 +19,6 @@ bool landmarkInitSystem(const MsckfState& state, const FeatureTrack& track,
   out->msckf.clones = clones;
   out->msckf.H_x = sys.H_x.bottomRows(rows);
   out->msckf.r = sys.r.tail(rows);
-  out->blocks.clear();
-  for (CloneId id : clones) out->blocks.push_back(StateBlock::clone(id));
   out->H_x = sys.H_x.topRows<3>();
   out->H_f = sys.R_f;
   out->r = sys.r.head<3>();
@@ -40,16 +39,41 @@ bool landmarkJacobians(const CloneState& clone, const LandmarkState& landmark,
 }
 
 void SlamLandmarks::clear() {
+  in_state_.clear();
+  listLandmarks();
   seen_.clear();
   gated_.clear();
   pending_.clear();
   stats_.landmarks = 0;
 }
 
-void SlamLandmarks::takeObservations(const MsckfState& state, CloneId current,
-                                     FeatureMap* features) {
+void SlamLandmarks::listLandmarks() {
+  std::vector<const LandmarkState*> values;
+  values.reserve(in_state_.size());
+  for (const LandmarkVariable* l : in_state_) values.push_back(&l->value);
+  landmark_values_ = ValueList<LandmarkState>(std::move(values));
+}
+
+const LandmarkState* SlamLandmarks::find(LandmarkId id) const {
+  for (const LandmarkVariable* l : in_state_) {
+    if (l->value.id == id) return &l->value;
+  }
+  return nullptr;
+}
+
+Status SlamLandmarks::marginalize(LandmarkId id, MsckfState* state) {
+  const auto it = std::find_if(in_state_.begin(), in_state_.end(),
+                               [id](const LandmarkVariable* l) { return l->value.id == id; });
+  if (it == in_state_.end()) return makeError("estimator/slam_landmarks", "unknown landmark");
+  DSVIO_RETURN_IF_ERROR(state->remove(*it));
+  in_state_.erase(it);
+  listLandmarks();
+  return Status::ok();
+}
+
+void SlamLandmarks::takeObservations(CloneId current, FeatureMap* features) {
   seen_.clear();
-  for (const LandmarkState& l : state.landmarks()) {
+  for (const LandmarkState& l : landmarks()) {
     FeatureTrack* t = features->find(l.id);
     if (t == nullptr) continue;
     const auto it = t->observations.find(current);
@@ -64,8 +88,8 @@ void SlamLandmarks::takeObservations(const MsckfState& state, CloneId current,
   }
 }
 
-bool SlamLandmarks::holds(const MsckfState& state, LandmarkId id) const {
-  if (state.findLandmark(id) != nullptr) return true;
+bool SlamLandmarks::holds(LandmarkId id) const {
+  if (find(id) != nullptr) return true;
   for (const Pending& p : pending_) {
     if (p.track.id == id) return true;
   }
@@ -82,10 +106,12 @@ Status SlamLandmarks::finishFrame(MsckfState* state, CloneId current,
                                   Chi2Table* chi2) {
   Status status = Status::ok();
   const CloneState* clone = state->findClone(current);
+  const StateVariable* clone_var = state->cloneVariable(current);
   std::vector<LandmarkId> drop;
-  std::vector<LandmarkId> used;
+  std::vector<const LandmarkVariable*> used;
   std::vector<StereoJacobians> jac;
-  for (const LandmarkState& l : state->landmarks()) {
+  for (const LandmarkVariable* var : in_state_) {
+    const LandmarkState& l = var->value;
     const auto it = seen_.find(l.id);
     StereoJacobians J;
     if (clone == nullptr || it == seen_.end() ||
@@ -94,8 +120,7 @@ Status SlamLandmarks::finishFrame(MsckfState* state, CloneId current,
       continue;
     }
     if (gating) {
-      const Eigen::MatrixXd P =
-          state->marginalCovariance({StateBlock::clone(current), StateBlock::landmark(l.id)});
+      const Eigen::MatrixXd P = state->marginalCovariance({clone_var, var});
       Eigen::Matrix<double, 4, 9> H;
       H << J.H_x, J.H_f;
       Eigen::Matrix4d S = H * P * H.transpose();
@@ -108,21 +133,21 @@ Status SlamLandmarks::finishFrame(MsckfState* state, CloneId current,
       }
     }
     gated_.erase(l.id);
-    used.push_back(l.id);
+    used.push_back(var);
     jac.push_back(J);
   }
   if (!used.empty()) {
     const int k = static_cast<int>(used.size());
-    std::vector<StateBlock> blocks{StateBlock::clone(current)};
+    VariableList vars{clone_var};
     Eigen::MatrixXd H = Eigen::MatrixXd::Zero(4 * k, kCloneErrorDim + kLandmarkErrorDim * k);
     Eigen::VectorXd r(4 * k);
     for (int i = 0; i < k; ++i) {
-      blocks.push_back(StateBlock::landmark(used[i]));
+      vars.push_back(used[i]);
       H.block<4, 6>(4 * i, 0) = jac[i].H_x;
       H.block<4, 3>(4 * i, kCloneErrorDim + kLandmarkErrorDim * i) = jac[i].H_f;
       r.segment<4>(4 * i) = jac[i].residual;
     }
-    status = state->ekfUpdate(blocks, H, r, sigma2);
+    status = state->ekfUpdate(vars, H, r, sigma2);
     if (status.isOk()) {
       stats_.observations_used += used.size();
     } else {
@@ -130,7 +155,7 @@ Status SlamLandmarks::finishFrame(MsckfState* state, CloneId current,
     }
   }
   for (LandmarkId id : drop) {
-    if (state->removeLandmark(id).isOk()) ++stats_.marginalized;
+    if (marginalize(id, state).isOk()) ++stats_.marginalized;
     gated_.erase(id);
   }
   for (const Pending& p : pending_) {
@@ -140,16 +165,19 @@ Status SlamLandmarks::finishFrame(MsckfState* state, CloneId current,
     l.id = p.track.id;
     l.p_FinG = p.p_FinG;
     l.p_FinG_first = p.p_FinG;
-    const Status s = state->addLandmark(l, sys.blocks, sys.H_x, sys.H_f, sys.r, sigma2);
-    if (s.isOk()) {
+    const Expected<LandmarkVariable*> added = initializeLandmark(
+        state, l, state->cloneVariables(p.clones), sys.H_x, sys.H_f, sys.r, sigma2);
+    if (added) {
+      in_state_.push_back(*added);
+      listLandmarks();
       ++stats_.promoted;
     } else if (status.isOk()) {
-      status = s;
+      status = added.error();
     }
   }
   pending_.clear();
   seen_.clear();
-  stats_.landmarks = static_cast<int>(state->landmarks().size());
+  stats_.landmarks = static_cast<int>(in_state_.size());
   return status;
 }
 

@@ -9,7 +9,7 @@
 //   system over its clones [H_x H_f r] is split by the QR of H_f: the rows orthogonal to H_f are
 //   exactly the MSCKF's projected feature (used in the frame's MSCKF update, gated as any track,
 //   within the row budget); the 3 remaining rows (H_f triangular, invertible) initialize the
-//   landmark after that update (MsckfState::addLandmark: delayed initialization, no information
+//   landmark after that update (initializeLandmark: delayed initialization, no information
 //   used twice). They are re-linearized at the updated clones (same point p_F): the update moved
 //   the clones, and the landmark mean must follow (r₁ ≈ r₁,before - H_x,1 δx̂).
 // - Update: every later frame, the landmark's stereo observation in the new clone: residual 4,
@@ -42,15 +42,16 @@
 #include "estimator/filter/feature_map.hpp"
 #include "estimator/filter/feature_update.hpp"
 #include "estimator/filter/stereo_measurement.hpp"
+#include "estimator/slam/landmark_state.hpp"
 #include "estimator/state/msckf_state.hpp"
+#include "estimator/state/value_list.hpp"
 
 namespace dsvio::estimator {
 
 // A track's linearized stereo system split for a delayed landmark initialization.
 struct LandmarkInitSystem {
-  ProjectedFeature msckf;                         // rows orthogonal to H_f: the MSCKF update
-  std::vector<StateBlock> blocks;                 // the clones of msckf.clones
-  Eigen::MatrixXd H_x;                            // 3 × 6M, the initializing rows
+  ProjectedFeature msckf;  // rows orthogonal to H_f: the MSCKF update
+  Eigen::MatrixXd H_x;     // 3 × 6M over msckf.clones, the initializing rows
   Eigen::Matrix3d H_f = Eigen::Matrix3d::Zero();  // upper triangular
   Eigen::Vector3d r = Eigen::Vector3d::Zero();
   Eigen::Vector3d p_FinG = Eigen::Vector3d::Zero();  // linearization point (first estimate)
@@ -64,6 +65,15 @@ bool landmarkInitSystem(const MsckfState& state, const FeatureTrack& track,
 
 // One stereo observation of a landmark in a clone: residual z - h and H_x (clone), H_f
 // (landmark); with the OC constraint at the clone's null pose and the landmark's first estimate.
+// Adds a landmark to the state from the invertible part of a linearized measurement
+// r = H_x x̃_B + H_f p̃_F + n, n ~ N(0, σ² I) (H_f 3×3 invertible, H_x over the variables `from`):
+// p_F ← p̂_F + H_f⁻¹ r, P_FF = H_f⁻¹ (H_x P_BB H_xᵀ + σ² I) H_f⁻ᵀ, P_Fx = -H_f⁻¹ H_x P_Bx (the
+// delayed initialization: the rest of the rows go to an update).
+Expected<LandmarkVariable*> initializeLandmark(MsckfState* state, const LandmarkState& landmark,
+                                               const VariableList& from, const Eigen::MatrixXd& H_x,
+                                               const Eigen::Matrix3d& H_f, const Eigen::Vector3d& r,
+                                               double sigma2);
+
 bool landmarkJacobians(const CloneState& clone, const LandmarkState& landmark,
                        const StereoObservation& obs, const FeatureJacobianOptions& options,
                        StereoJacobians* out);
@@ -81,17 +91,19 @@ class SlamLandmarks {
  public:
   explicit SlamLandmarks(int max_landmarks = 0) : max_(max_landmarks) {}
   bool enabled() const { return max_ > 0; }
+  // Forgets every landmark (after the state was initialized or cleared again).
   void clear();
+  // The landmarks in the state, in the order added.
+  const ValueList<LandmarkState>& landmarks() const { return landmark_values_; }
+  const LandmarkState* find(LandmarkId id) const;
 
   // After the frame is in the feature map: takes this frame's observations of the landmarks out
   // of their tracks. Each such track keeps only its newest observation, so it continues (the
   // tracking rate and the frontend's id stay) but never reaches an MSCKF update.
-  void takeObservations(const MsckfState& state, CloneId current, FeatureMap* features);
-  bool hasRoom(const MsckfState& state) const {
-    return static_cast<int>(state.landmarks().size() + pending_.size()) < max_;
-  }
+  void takeObservations(CloneId current, FeatureMap* features);
+  bool hasRoom() const { return static_cast<int>(in_state_.size() + pending_.size()) < max_; }
   // A landmark in the state or waiting for its initialization.
-  bool holds(const MsckfState& state, LandmarkId id) const;
+  bool holds(LandmarkId id) const;
   // A promoted track (its observations in `clones`, triangulated at p_FinG): initialized by
   // finishFrame, after the MSCKF update that uses its other rows.
   void addPending(const FeatureTrack& track, std::vector<CloneId> clones,
@@ -105,7 +117,12 @@ class SlamLandmarks {
   const SlamStats& stats() const { return stats_; }
 
  private:
+  void listLandmarks();
+  Status marginalize(LandmarkId id, MsckfState* state);
+
   int max_ = 0;
+  std::vector<LandmarkVariable*> in_state_;  // owned by the state
+  ValueList<LandmarkState> landmark_values_;
   std::map<LandmarkId, StereoObservation> seen_;  // this frame's observations
   std::map<LandmarkId, int> gated_;               // consecutive gate failures
   struct Pending {

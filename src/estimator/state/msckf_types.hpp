@@ -1,5 +1,5 @@
-// Plain state types of the stage-2 MSCKF: the IMU state, its OC-EKF "null" (first-estimate) point,
-// the camera clones and the identifiers of the state blocks an update touches.
+// Plain state types of the stage-2 MSCKF: the IMU state, its OC-EKF "null" (first-estimate) point
+// and the camera clones (their variables: imu_variable.hpp, clone_variable.hpp).
 //
 // Conventions (core/rotation.hpp): JPL q_GtoI with R_GtoI = jplToRot(q_GtoI); the orientation error
 // δθ is defined by R_GtoI = (I - [δθ]×) R̂_GtoI (i.e. q = δq ⊗ q̂, δq ≈ [δθ/2, 1]); every other
@@ -63,42 +63,6 @@ struct CloneState {
   // The pose at augmentation time (first estimate), for the OC-modified measurement Jacobian.
   QuatJpl q_GtoC0_null = QuatJpl(0, 0, 0, 1);
   Eigen::Vector3d p_C0inG_null = Eigen::Vector3d::Zero();
-};
-
-inline constexpr int kCalibTimeDim = 1;
-inline constexpr int kCalibExtrinsicDim = 6;
-
-// One block of the error state an update touches. The calibration blocks (calib_state.hpp) exist
-// only when online calibration is on; landmark blocks (landmark_state.hpp) with slam_features.
-struct StateBlock {
-  enum class Kind { kImu, kClone, kCalibTime, kCalibExtrinsic, kLandmark };
-  Kind kind = Kind::kImu;
-  CloneId clone_id = 0;  // for kClone; the landmark id for kLandmark
-
-  static StateBlock imu() { return {Kind::kImu, 0}; }
-  static StateBlock clone(CloneId id) { return {Kind::kClone, id}; }
-  static StateBlock calibTime() { return {Kind::kCalibTime, 0}; }
-  static StateBlock calibExtrinsic() { return {Kind::kCalibExtrinsic, 0}; }
-  static StateBlock landmark(std::uint64_t id) { return {Kind::kLandmark, id}; }
-  int dim() const {
-    switch (kind) {
-      case Kind::kImu:
-        return kImuErrorDim;
-      case Kind::kClone:
-        return kCloneErrorDim;
-      case Kind::kCalibTime:
-        return kCalibTimeDim;
-      case Kind::kCalibExtrinsic:
-        return kCalibExtrinsicDim;
-      case Kind::kLandmark:
-        return 3;
-    }
-    return 0;
-  }
-  bool operator==(const StateBlock& o) const {
-    const bool has_id = kind == Kind::kClone || kind == Kind::kLandmark;
-    return kind == o.kind && (!has_id || clone_id == o.clone_id);
-  }
 };
 
 }  // namespace dsvio::estimator

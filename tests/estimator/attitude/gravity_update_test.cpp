@@ -38,8 +38,6 @@ TEST(JointGravityUpdate, JacobianMatchesFiniteDifferences) {
       jplToRot(x.q_GtoI).col(2) * kG_mps2 + Eigen::Vector3d(0.1, 0.05, -0.02);
   const auto m = jointGravityMeasurement(x, a_m, kG_mps2, 1e-4, GravityUpdateConfig{});
   ASSERT_TRUE(m.has_value());
-  ASSERT_EQ(m->blocks.size(), 1u);
-  EXPECT_TRUE(m->blocks[0] == StateBlock::imu());
   // r(x̂ ⊞ δx) ≈ r(x̂) - H δx, i.e. H = ∂ẑ/∂δx.
   const std::function<Eigen::Vector3d(const Vec15&)> zhat = [&](const Vec15& d) {
     const ImuState y = test::boxplus(x, d);

@@ -5,47 +5,50 @@
 #include <cmath>
 
 #include "error_state.hpp"
+#include "estimator/calib/online_calibration.hpp"
 #include "euroc_rig.hpp"
 
 namespace dsvio::estimator {
 namespace {
 
-MsckfState healthyState() {
-  MsckfState s;
-  EXPECT_TRUE(s.initialize(test::sampleImuState(), 1e-4 * Mat15::Identity()).isOk());
-  EXPECT_TRUE(s.augmentClone(1, test::eurocT_C0toI()).isOk());
-  return s;
+void healthyState(MsckfState* s) {
+  EXPECT_TRUE(s->initialize(test::sampleImuState(), 1e-4 * Mat15::Identity()).isOk());
+  EXPECT_TRUE(s->augmentClone(1, test::eurocT_C0toI()).isOk());
 }
 
-MsckfState healthyState2() {
-  MsckfState s;
-  EXPECT_TRUE(s.initialize(test::sampleImuState(), 1e-4 * Mat15::Identity()).isOk());
+void healthyState2(MsckfState* s) {
+  EXPECT_TRUE(s->initialize(test::sampleImuState(), 1e-4 * Mat15::Identity()).isOk());
   Eigen::VectorXd sd(7);
   sd << 1e-4, 7e-4, 7e-4, 7e-4, 2e-3, 2e-3, 2e-3;
   const Eigen::MatrixXd P_calib = sd.cwiseProduct(sd).asDiagonal();
-  EXPECT_TRUE(s.setCalibration(CalibState::fromExtrinsic(test::eurocT_C0toI()), true, true, P_calib)
-                  .isOk());
+  OnlineCalibration calib;
+  EXPECT_TRUE(
+      calib.attach(s, CalibState::fromExtrinsic(test::eurocT_C0toI()), true, true, P_calib, true)
+          .isOk());
   for (CloneId id = 1; id <= 20; ++id) {
-    EXPECT_TRUE(s.augmentClone(id, Eigen::Vector3d(0.3, -0.2, 0.5)).isOk());
+    EXPECT_TRUE(calib.augmentClone(s, id, Eigen::Vector3d(0.3, -0.2, 0.5)).isOk());
   }
-  return s;
 }
 
 TEST(Health, HealthyState) {
-  const HealthReport r = checkHealth(healthyState(), {});
+  MsckfState s;
+  healthyState(&s);
+  const HealthReport r = checkHealth(s, {});
   EXPECT_TRUE(r.healthy()) << r.message;
   EXPECT_NEAR(r.position_std_m, 0.01, 1e-12);
   EXPECT_FALSE(checkHealth(MsckfState(), {}).healthy());
 }
 
 TEST(Health, DetectsNonFiniteValues) {
-  MsckfState s = healthyState();
+  MsckfState s;
+  healthyState(&s);
   ImuState x = s.imu();
   x.v_IinG.x() = std::nan("");
   s.propagate(x, Mat15::Identity(), Mat15::Zero());
   EXPECT_EQ(checkHealth(s, {}).issue, HealthIssue::kNonFiniteState);
 
-  MsckfState s2 = healthyState();
+  MsckfState s2;
+  healthyState(&s2);
   Mat15 Q = Mat15::Zero();
   Q(4, 4) = std::numeric_limits<double>::infinity();
   s2.propagate(s2.imu(), Mat15::Identity(), Q);
@@ -53,7 +56,8 @@ TEST(Health, DetectsNonFiniteValues) {
 }
 
 TEST(Health, DetectsLossOfPositiveDefiniteness) {
-  MsckfState s = healthyState();
+  MsckfState s;
+  healthyState(&s);
   Mat15 Q = Mat15::Zero();
   Q(7, 7) = -2e-4;  // drives one variance negative
   s.propagate(s.imu(), Mat15::Identity(), Q);
@@ -64,7 +68,8 @@ TEST(Health, DetectsLossOfPositiveDefiniteness) {
 
 TEST(Health, DetectsIndefiniteCovarianceWithPositiveVariances) {
   // Every variance stays positive, but velocity x and y get a correlation of 1.5: indefinite.
-  MsckfState s = healthyState();
+  MsckfState s;
+  healthyState(&s);
   Mat15 Q = Mat15::Zero();
   Q(6, 7) = Q(7, 6) = 1.5e-4;
   s.propagate(s.imu(), Mat15::Identity(), Q);
@@ -75,12 +80,14 @@ TEST(Health, DetectsIndefiniteCovarianceWithPositiveVariances) {
 TEST(Health, SemidefiniteWithCalibrationStatesOfSmallVariance) {
   // Clones that are exact functions of the IMU state and of well-converged calibration states
   // (0.1 ms, 0.04 deg, 2 mm): semidefinite, healthy.
-  MsckfState s = healthyState2();
+  MsckfState s;
+  healthyState2(&s);
   EXPECT_TRUE(checkHealth(s, {}).healthy()) << checkHealth(s, {}).message;
 }
 
 TEST(Health, DetectsLargePositionUncertaintyAndStarvation) {
-  MsckfState s = healthyState();
+  MsckfState s;
+  healthyState(&s);
   Mat15 Q = Mat15::Zero();
   Q.bottomRightCorner<3, 3>() = 9.0 * Eigen::Matrix3d::Identity();  // 3 m
   s.propagate(s.imu(), Mat15::Identity(), Q);

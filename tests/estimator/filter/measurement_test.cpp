@@ -125,7 +125,7 @@ TEST(StereoMeasurement, ProjectedJacobianKeepsTheSystemNullspace) {
   Eigen::MatrixXd H_u = Eigen::MatrixXd::Identity(6, 6);
   Eigen::VectorXd r_u(6);
   r_u << 0.01, -0.02, 0.01, 0.03, -0.02, 0.02;
-  ASSERT_TRUE(s.ekfUpdate({StateBlock::clone(2)}, H_u, r_u, 1e-4).isOk());
+  ASSERT_TRUE(s.ekfUpdate({s.cloneVariable(2)}, H_u, r_u, 1e-4).isOk());
 
   FeatureTrack track;
   track.id = 9;
@@ -255,8 +255,8 @@ TEST(FeatureUpdate, StackAndCompressKeepsTheNormalEquations) {
   }
   ASSERT_GT(rows, 36);
   const StackedMeasurement m = stackAndCompress(features);
-  ASSERT_EQ(m.blocks.size(), 6u);
-  for (size_t i = 0; i < 6; ++i) EXPECT_EQ(m.blocks[i].clone_id, i + 1);
+  ASSERT_EQ(m.clones.size(), 6u);
+  for (size_t i = 0; i < 6; ++i) EXPECT_EQ(m.clones[i], i + 1);
   ASSERT_EQ(m.H.cols(), 36);
   EXPECT_LE(m.H.rows(), 36);
   EXPECT_MATRIX_NEAR(m.H.transpose() * m.H, H.transpose() * H, 1e-10);

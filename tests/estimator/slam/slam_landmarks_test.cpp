@@ -24,8 +24,8 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 const Eigen::Vector3d kG(0, 0, -9.81);
 
 // A state with three clones along a short path, moved off their first estimates by an update.
-MsckfState stateWithClones() {
-  MsckfState s;
+void stateWithClones(MsckfState* state) {
+  MsckfState& s = *state;
   EXPECT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(3) * 1e-2).isOk());
   for (CloneId id = 1; id <= 3; ++id) {
     ImuState next = s.imu();
@@ -37,7 +37,6 @@ MsckfState stateWithClones() {
   // Process noise after the last clone: P is then positive definite (a clone is an exact function
   // of the IMU state it was taken from).
   s.propagate(s.imu(), Mat15::Identity(), 1e-4 * Mat15::Identity());
-  return s;
 }
 
 Eigen::Vector3d pointInFront(const CloneState& c) {
@@ -53,7 +52,8 @@ FeatureJacobianOptions options(bool oc) {
 }
 
 TEST(SlamLandmarks, ObservationJacobiansMatchFiniteDifferences) {
-  const MsckfState s = stateWithClones();
+  MsckfState s;
+  stateWithClones(&s);
   const CloneState& c = s.clones()[1];
   LandmarkState l;
   l.id = 7;
@@ -81,7 +81,8 @@ TEST(SlamLandmarks, ObservationJacobiansMatchFiniteDifferences) {
 TEST(SlamLandmarks, ConstrainedJacobianKeepsTheNullspaceAtTheFirstEstimates) {
   // Clone and landmark have moved since their first estimates; with OC the observation still
   // annihilates [clone; landmark] translation and yaw evaluated at the first estimates.
-  MsckfState s = stateWithClones();
+  MsckfState s;
+  stateWithClones(&s);
   CloneState c = s.clones()[2];
   c.q_GtoC0 = test::perturbQuat(c.q_GtoC0, Eigen::Vector3d(0.01, -0.02, 0.015));
   c.p_C0inG += Eigen::Vector3d(0.03, -0.02, 0.01);
@@ -146,9 +147,10 @@ void jointSystem(const MsckfState& s, const FeatureTrack& track, const Eigen::Ve
 TEST(SlamLandmarks, DelayedInitializationIsTheLinearGaussianPosterior) {
   // Linear model r = H_x x̃ + H_f f̃ + n, prior x̃ ~ N(0, P), no prior on f̃: the posterior
   // covariance of [x̃; f̃] is (blkdiag(P⁻¹, 0) + Hᵀ H / σ²)⁻¹. The MSCKF update with the rows
-  // orthogonal to H_f followed by addLandmark with the other 3 must give exactly that. Exact
+  // orthogonal to H_f followed by initializeLandmark with the other 3 must give exactly that. Exact
   // observations keep the linearization point fixed (no correction).
-  MsckfState s = stateWithClones();
+  MsckfState s;
+  stateWithClones(&s);
   const Eigen::MatrixXd P0 = s.covariance();
   const int n = s.dim();
   const Eigen::Vector3d p_F = pointInFront(s.clones()[0]);
@@ -169,15 +171,15 @@ TEST(SlamLandmarks, DelayedInitializationIsTheLinearGaussianPosterior) {
   LandmarkInitSystem sys;
   ASSERT_TRUE(landmarkInitSystem(s, track, ids, p_F, options(false), &sys));
   ASSERT_EQ(sys.msckf.r.size(), 9);
-  std::vector<StateBlock> blocks;
-  for (CloneId id : ids) blocks.push_back(StateBlock::clone(id));
-  ASSERT_TRUE(s.ekfUpdate(blocks, sys.msckf.H_x, sys.msckf.r, sigma2).isOk());
+  ASSERT_TRUE(s.ekfUpdate(s.cloneVariables(ids), sys.msckf.H_x, sys.msckf.r, sigma2).isOk());
   LandmarkState l;
   l.id = track.id;
   l.p_FinG = l.p_FinG_first = p_F;
-  ASSERT_TRUE(s.addLandmark(l, sys.blocks, sys.H_x, sys.H_f, sys.r, sigma2).isOk());
+  const Expected<LandmarkVariable*> added =
+      initializeLandmark(&s, l, s.cloneVariables(ids), sys.H_x, sys.H_f, sys.r, sigma2);
+  ASSERT_TRUE(added.isOk());
   ASSERT_EQ(s.dim(), n + 3);
-  ASSERT_EQ(s.landmarks().size(), 1u);
+  ASSERT_EQ(s.addedCount(), 1);
   // The state's layout is [IMU | landmark | clones]: permute to [IMU | clones | landmark].
   std::vector<int> perm;
   for (int i = 0; i < 15; ++i) perm.push_back(i);
@@ -187,13 +189,14 @@ TEST(SlamLandmarks, DelayedInitializationIsTheLinearGaussianPosterior) {
   for (int i = 0; i < n + 3; ++i)
     for (int j = 0; j < n + 3; ++j) P_got(i, j) = s.covariance()(perm[i], perm[j]);
   EXPECT_LT((P_got - P_expected).cwiseAbs().maxCoeff(), 1e-9 * P_expected.cwiseAbs().maxCoeff());
-  EXPECT_LT((s.landmarks()[0].p_FinG - p_F).norm(), 1e-12);
+  EXPECT_LT(((*added)->value.p_FinG - p_F).norm(), 1e-12);
 }
 
 TEST(SlamLandmarks, InitializationCorrectsTheMeanLikeTheJointUpdate) {
   // With noisy observations the delayed initialization (re-linearized after the MSCKF update, as
   // SlamLandmarks does) gives the joint Gauss-Newton step's landmark to first order.
-  MsckfState s = stateWithClones();
+  MsckfState s;
+  stateWithClones(&s);
   const Eigen::Vector3d p_F = pointInFront(s.clones()[0]);
   const double noise = 3e-3;
   const FeatureTrack track = trackOf(s, p_F, noise);
@@ -212,16 +215,16 @@ TEST(SlamLandmarks, InitializationCorrectsTheMeanLikeTheJointUpdate) {
 
   LandmarkInitSystem sys;
   ASSERT_TRUE(landmarkInitSystem(s, track, ids, p_F, options(false), &sys));
-  std::vector<StateBlock> blocks;
-  for (CloneId id : ids) blocks.push_back(StateBlock::clone(id));
-  ASSERT_TRUE(s.ekfUpdate(blocks, sys.msckf.H_x, sys.msckf.r, sigma2).isOk());
+  ASSERT_TRUE(s.ekfUpdate(s.cloneVariables(ids), sys.msckf.H_x, sys.msckf.r, sigma2).isOk());
   LandmarkInitSystem sys2;  // re-linearized at the updated clones
   ASSERT_TRUE(landmarkInitSystem(s, track, ids, p_F, options(false), &sys2));
   LandmarkState l;
   l.id = track.id;
   l.p_FinG = l.p_FinG_first = p_F;
-  ASSERT_TRUE(s.addLandmark(l, sys2.blocks, sys2.H_x, sys2.H_f, sys2.r, sigma2).isOk());
-  const Eigen::Vector3d df = s.landmarks()[0].p_FinG - p_F;
+  const Expected<LandmarkVariable*> added =
+      initializeLandmark(&s, l, s.cloneVariables(ids), sys2.H_x, sys2.H_f, sys2.r, sigma2);
+  ASSERT_TRUE(added.isOk());
+  const Eigen::Vector3d df = (*added)->value.p_FinG - p_F;
   EXPECT_GT(dx.tail<3>().norm(), 1e-3);
   EXPECT_LT((df - dx.tail<3>()).norm(), 0.05 * dx.tail<3>().norm())
       << df.transpose() << " vs " << dx.tail<3>().transpose();
@@ -231,7 +234,8 @@ TEST(SlamLandmarks, InitializationCorrectsTheMeanLikeTheJointUpdate) {
 }
 
 TEST(SlamLandmarks, RemovalDropsOnlyTheLandmarkBlock) {
-  MsckfState s = stateWithClones();
+  MsckfState s;
+  stateWithClones(&s);
   const Eigen::MatrixXd P0 = s.covariance();
   const Eigen::Vector3d p_F = pointInFront(s.clones()[0]);
   const FeatureTrack track = trackOf(s, p_F, 0.0);
@@ -241,12 +245,14 @@ TEST(SlamLandmarks, RemovalDropsOnlyTheLandmarkBlock) {
   LandmarkState l;
   l.id = track.id;
   l.p_FinG = l.p_FinG_first = p_F;
-  ASSERT_TRUE(s.addLandmark(l, sys.blocks, sys.H_x, sys.H_f, sys.r, 1e-5).isOk());
+  const Expected<LandmarkVariable*> added =
+      initializeLandmark(&s, l, s.cloneVariables(ids), sys.H_x, sys.H_f, sys.r, 1e-5);
+  ASSERT_TRUE(added.isOk());
   // Clone removal keeps the landmark (it depends on no clone).
   ASSERT_TRUE(s.removeClone(1).isOk());
-  EXPECT_NE(s.findLandmark(9), nullptr);
+  EXPECT_EQ((*added)->offset(), 15);
   EXPECT_EQ(s.dim(), 15 + 3 + 12);
-  ASSERT_TRUE(s.removeLandmark(9).isOk());
+  ASSERT_TRUE(s.remove(*added).isOk());
   EXPECT_EQ(s.dim(), 15 + 12);
   // Marginalizing = dropping: what is left is the prior without clone 1 (no update happened).
   Eigen::MatrixXd expected(27, 27);
@@ -256,7 +262,7 @@ TEST(SlamLandmarks, RemovalDropsOnlyTheLandmarkBlock) {
   for (int i = 0; i < 27; ++i)
     for (int j = 0; j < 27; ++j) expected(i, j) = P0(keep[i], keep[j]);
   EXPECT_LT((s.covariance() - expected).cwiseAbs().maxCoeff(), 1e-15);
-  EXPECT_FALSE(s.removeLandmark(9).isOk());
+  EXPECT_EQ(s.addedCount(), 0);
 }
 
 test::SimData shortSim(double seconds, std::uint64_t seed) {

@@ -100,7 +100,7 @@ TEST(MsckfState, EkfUpdateMatchesTheDenseTextbookUpdate) {
   const CloneState c2_before = s.clones()[1];
 
   ASSERT_TRUE(
-      s.ekfUpdate({StateBlock::clone(3), StateBlock::clone(1), StateBlock::imu()}, H, r, R).isOk());
+      s.ekfUpdate({s.cloneVariable(3), s.cloneVariable(1), s.imuVariable()}, H, r, R).isOk());
   EXPECT_MATRIX_NEAR(s.covariance(), P_expected, 1e-12);
   EXPECT_MATRIX_NEAR(s.covariance(), s.covariance().transpose(), 0.0);
   EXPECT_MATRIX_NEAR(s.imu().p_IinG - before.p_IinG, dx.segment<3>(12), 1e-14);
@@ -146,8 +146,7 @@ TEST(MsckfState, IsotropicEkfUpdateMatchesTheDenseTextbookUpdate) {
   const ImuState before = s.imu();
   const CloneState c4_before = s.clones()[3];
   ASSERT_TRUE(
-      s.ekfUpdate({StateBlock::clone(4), StateBlock::clone(2), StateBlock::imu()}, H, r, sigma2)
-          .isOk());
+      s.ekfUpdate({s.cloneVariable(4), s.cloneVariable(2), s.imuVariable()}, H, r, sigma2).isOk());
   EXPECT_MATRIX_NEAR(s.covariance(), P - K * S * K.transpose(), 1e-12);
   EXPECT_MATRIX_NEAR(s.covariance(), s.covariance().transpose(), 0.0);
   EXPECT_MATRIX_NEAR(s.imu().v_IinG - before.v_IinG, dx.segment<3>(6), 1e-14);
@@ -173,7 +172,7 @@ TEST(MsckfState, IsotropicEkfUpdateWithATriangularH) {
       H_full * P * H_full.transpose() + sigma2 * Eigen::MatrixXd::Identity(12, 12);
   const Eigen::MatrixXd K = P * H_full.transpose() * S.inverse();
   const Eigen::Vector3d p_before = s.imu().p_IinG;
-  ASSERT_TRUE(s.ekfUpdate({StateBlock::clone(3), StateBlock::clone(1)}, H, r, sigma2).isOk());
+  ASSERT_TRUE(s.ekfUpdate({s.cloneVariable(3), s.cloneVariable(1)}, H, r, sigma2).isOk());
   EXPECT_MATRIX_NEAR(s.covariance(), P - K * S * K.transpose(), 1e-12);
   EXPECT_MATRIX_NEAR(s.imu().p_IinG - p_before, (K * r).segment<3>(12), 1e-14);
 }
@@ -184,12 +183,12 @@ TEST(MsckfState, EkfUpdateRejectsBadInput) {
   ASSERT_TRUE(s.augmentClone(1, test::eurocT_C0toI()).isOk());
   const Eigen::MatrixXd P = s.covariance();
   const Eigen::MatrixXd H = Eigen::MatrixXd::Ones(2, 6);
-  EXPECT_FALSE(s.ekfUpdate({StateBlock::clone(9)}, H, Eigen::VectorXd::Zero(2), 1.0).isOk());
-  EXPECT_FALSE(s.ekfUpdate({StateBlock::imu()}, H, Eigen::VectorXd::Zero(2), 1.0).isOk());
+  EXPECT_FALSE(s.ekfUpdate({s.cloneVariable(9)}, H, Eigen::VectorXd::Zero(2), 1.0).isOk());
+  EXPECT_FALSE(s.ekfUpdate({s.imuVariable()}, H, Eigen::VectorXd::Zero(2), 1.0).isOk());
   Eigen::VectorXd r_nan = Eigen::VectorXd::Zero(2);
   r_nan(1) = std::nan("");
-  EXPECT_FALSE(s.ekfUpdate({StateBlock::clone(1)}, H, r_nan, 1.0).isOk());
-  EXPECT_FALSE(s.ekfUpdate({StateBlock::clone(1)}, H, Eigen::VectorXd::Zero(2), -1e9).isOk());
+  EXPECT_FALSE(s.ekfUpdate({s.cloneVariable(1)}, H, r_nan, 1.0).isOk());
+  EXPECT_FALSE(s.ekfUpdate({s.cloneVariable(1)}, H, Eigen::VectorXd::Zero(2), -1e9).isOk());
   EXPECT_MATRIX_NEAR(s.covariance(), P, 0.0);
 }
 
@@ -217,7 +216,7 @@ TEST(MsckfState, RemoveCloneDropsItsRowsAndColumns) {
   for (int i = 0; i < 27; ++i)
     for (int j = 0; j < 27; ++j) expected(i, j) = P(keep[i], keep[j]);
   EXPECT_MATRIX_NEAR(s.covariance(), expected, 0.0);
-  EXPECT_MATRIX_NEAR(s.marginalCovariance({StateBlock::clone(12), StateBlock::clone(10)}),
+  EXPECT_MATRIX_NEAR(s.marginalCovariance({s.cloneVariable(12), s.cloneVariable(10)}),
                      (Eigen::MatrixXd(12, 12) << P.block(27, 27, 6, 6), P.block(27, 15, 6, 6),
                       P.block(15, 27, 6, 6), P.block(15, 15, 6, 6))
                          .finished(),

@@ -7,7 +7,7 @@
 // and with the filter at t + dt̂ (ω̂ = ω_m - b̂_g the body rate there):
 //   ∂[δθ_C0; p̃_C0inG]/∂δt       = [R_ItoC0 ω̂;  v̂_IinG + R̂_GtoIᵀ [ω̂]× p_C0inI]
 //   ∂[δθ_C0; p̃_C0inG]/∂δθ_ext   = [I; 0],   ∂/∂p̃_C0inI = [0; R̂_GtoIᵀ]
-//   ∂[δθ_C0; p̃_C0inG]/∂x̃_IMU    = cloneJacobian (msckf_state.hpp).
+//   ∂[δθ_C0; p̃_C0inG]/∂x̃_IMU    = cloneJacobian (state/msckf_state.hpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "core/types.hpp"
-#include "estimator/state/calib_state.hpp"
+#include "estimator/calib/calib_state.hpp"
 #include "estimator/state/msckf_types.hpp"
 
 namespace dsvio::estimator {
@@ -50,11 +50,11 @@ Eigen::Vector3d fitBodyRate(const std::deque<ImuSample>& recent, TimeNs t_ns, do
 // IMU's first estimate mapped through the CURRENT extrinsics (the extrinsics do not move under a
 // global yaw or translation; OpenVINS' FEJ also evaluates clone poses at their first estimate and
 // extrinsics at the current one), so when the extrinsic estimate changes from `before` to
-// `after` each clone's null point is carried along:
+// `after` each clone's null point is carried along (OnlineCalibration does it after each update):
 //   R_GtoC0,null <- R_ItoC0,after R_ItoC0,beforeᵀ R_GtoC0,null,
 //   p_C0inG,null <- p_C0inG,null + R_GtoI,nullᵀ (p_C0inI,after - p_C0inI,before),
 // with R_GtoI,null = R_ItoC0,beforeᵀ R_GtoC0,null (the IMU's first estimate).
-void rebaseCloneNulls(const CalibState& before, const CalibState& after,
-                      std::vector<CloneState>* clones);
+void rebaseCloneNull(const CalibState& before, const CalibState& after, QuatJpl* q_GtoC0_null,
+                     Eigen::Vector3d* p_C0inG_null);
 
 }  // namespace dsvio::estimator

@@ -46,7 +46,7 @@ struct CalibConfig {
   double max_timeshift_correction_s = 0.05;
   // With extrinsics estimated, each clone's first estimate (the OC-EKF null point) follows the
   // extrinsic estimate: the IMU's first estimate composed with the current extrinsics
-  // (calib_jacobians.hpp, rebaseCloneNulls). Off: the camera pose at augmentation, kept.
+  // (calib_jacobians.hpp, rebaseCloneNull). Off: the camera pose at augmentation, kept.
   bool rebase_clone_nulls = true;
   // The body rate in the time column: a line fitted through the gyro samples of this window up to
   // the frame (calib_jacobians.hpp, fitBodyRate). 0: the held sample alone, the default: with

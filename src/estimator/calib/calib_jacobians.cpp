@@ -1,4 +1,4 @@
-#include "estimator/state/calib_jacobians.hpp"
+#include "estimator/calib/calib_jacobians.hpp"
 
 #include "estimator/state/msckf_state.hpp"
 
@@ -43,16 +43,14 @@ Eigen::Vector3d fitBodyRate(const std::deque<ImuSample>& recent, TimeNs t_ns, do
   return (sxx * sy - sx * sxy) / det;
 }
 
-void rebaseCloneNulls(const CalibState& before, const CalibState& after,
-                      std::vector<CloneState>* clones) {
+void rebaseCloneNull(const CalibState& before, const CalibState& after, QuatJpl* q_GtoC0_null,
+                     Eigen::Vector3d* p_C0inG_null) {
   const Eigen::Matrix3d R_ItoC0_before = jplToRot(before.q_ItoC0);
   const Eigen::Matrix3d R_ItoC0_after = jplToRot(after.q_ItoC0);
   const Eigen::Vector3d dp_C0inI = after.p_C0inI - before.p_C0inI;
-  for (CloneState& c : *clones) {
-    const Eigen::Matrix3d R_GtoI_null = R_ItoC0_before.transpose() * jplToRot(c.q_GtoC0_null);
-    c.q_GtoC0_null = rotToJpl(R_ItoC0_after * R_GtoI_null);
-    c.p_C0inG_null += R_GtoI_null.transpose() * dp_C0inI;
-  }
+  const Eigen::Matrix3d R_GtoI_null = R_ItoC0_before.transpose() * jplToRot(*q_GtoC0_null);
+  *q_GtoC0_null = rotToJpl(R_ItoC0_after * R_GtoI_null);
+  *p_C0inG_null += R_GtoI_null.transpose() * dp_C0inI;
 }
 
 }  // namespace dsvio::estimator

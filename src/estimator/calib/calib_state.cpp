@@ -1,4 +1,4 @@
-#include "estimator/state/calib_state.hpp"
+#include "estimator/calib/calib_state.hpp"
 
 #include <cmath>
 

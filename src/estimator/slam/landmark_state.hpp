@@ -13,9 +13,11 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "estimator/state/state_variable.hpp"
+
 namespace dsvio::estimator {
 
-using LandmarkId = std::uint64_t;  // the frontend's feature id
+using LandmarkId = std::uint64_t;  // the frontend's feature id (not a clone id)
 
 struct LandmarkState {
   LandmarkId id = 0;
@@ -27,5 +29,17 @@ struct LandmarkState {
 };
 
 inline constexpr int kLandmarkErrorDim = 3;
+
+class LandmarkVariable final : public StateVariable {
+ public:
+  explicit LandmarkVariable(const LandmarkState& landmark)
+      : StateVariable(kLandmarkErrorDim), value(landmark) {}
+  LandmarkState value;
+
+  void applyCorrection(const Eigen::Ref<const Eigen::VectorXd>& dx) override {
+    value.p_FinG += dx.segment<3>(0);
+  }
+  bool finite() const override { return value.p_FinG.allFinite(); }
+};
 
 }  // namespace dsvio::estimator

@@ -1,7 +1,7 @@
-// Online calibration (calib_state.hpp, calib_jacobians.hpp): the clone Jacobians w.r.t. the IMU
-// state, the cam0 extrinsics and the time shift against finite differences; the augmented
-// covariance; the unobservable directions (the calibration rows of the nullspace are zero and
-// augmentation keeps it); marginalizing the time state.
+// Online calibration (calib_state.hpp, calib_jacobians.hpp, online_calibration.hpp): the clone
+// Jacobians w.r.t. the IMU state, the cam0 extrinsics and the time shift against finite
+// differences; the augmented covariance; the unobservable directions (the calibration rows of the
+// nullspace are zero and augmentation keeps it); marginalizing the time state.
 #include <gtest/gtest.h>
 
 #include <deque>
@@ -9,8 +9,9 @@
 
 #include "common/numeric_jacobian.hpp"
 #include "error_state.hpp"
+#include "estimator/calib/calib_jacobians.hpp"
+#include "estimator/calib/online_calibration.hpp"
 #include "estimator/filter/propagator.hpp"
-#include "estimator/state/calib_jacobians.hpp"
 #include "estimator/state/msckf_state.hpp"
 #include "euroc_rig.hpp"
 #include "sim_world.hpp"
@@ -138,7 +139,8 @@ TEST(CalibState, AugmentationIsTheLinearMapOverImuAndCalibration) {
   const Mat15 P0 = test::randomSpd15(3);
   ASSERT_TRUE(s.initialize(test::sampleImuState(), P0).isOk());
   const CalibState c = sampleCalib();
-  ASSERT_TRUE(s.setCalibration(c, true, true, calibPrior()).isOk());
+  OnlineCalibration calib;
+  ASSERT_TRUE(calib.attach(&s, c, true, true, calibPrior(), true).isOk());
   ASSERT_EQ(s.dim(), 22);
   // The propagation keeps the calibration constant and correlates nothing new with it.
   Mat15 Phi = Mat15::Identity() + 0.01 * test::randomSpd15(4);
@@ -148,7 +150,7 @@ TEST(CalibState, AugmentationIsTheLinearMapOverImuAndCalibration) {
   EXPECT_MATRIX_NEAR(P.block(0, 15, 15, 7), Eigen::MatrixXd::Zero(15, 7), 0.0);
 
   const Eigen::Vector3d w(0.2, 0.1, -0.4);
-  ASSERT_TRUE(s.augmentClone(1, w).isOk());
+  ASSERT_TRUE(calib.augmentClone(&s, 1, w).isOk());
   ASSERT_EQ(s.dim(), 28);
   const CloneJacobians Jc = cloneJacobians(s.imu(), c, w);
   Eigen::MatrixXd J(6, 22);
@@ -160,13 +162,13 @@ TEST(CalibState, AugmentationIsTheLinearMapOverImuAndCalibration) {
   Eigen::Vector3d p;
   cameraPoseFromImu(s.imu(), c.T_C0toI(), &q, &p);
   EXPECT_MATRIX_NEAR(s.clones()[0].p_C0inG, p, 1e-12);
-  // The fixed-extrinsic overload is refused with calibration states.
-  EXPECT_FALSE(s.augmentClone(2, test::eurocT_C0toI()).isOk());
-  // Blocks resolve to their offsets.
-  EXPECT_MATRIX_NEAR(s.marginalCovariance({StateBlock::calibTime()}),
-                     calibPrior().block(0, 0, 1, 1), 0.0);
-  EXPECT_MATRIX_NEAR(s.marginalCovariance({StateBlock::clone(1)}),
-                     s.covariance().block(22, 22, 6, 6), 0.0);
+  // Variables resolve to their places.
+  EXPECT_EQ(calib.timeVariable()->offset(), 15);
+  EXPECT_EQ(calib.extrinsicVariable()->offset(), 16);
+  EXPECT_MATRIX_NEAR(s.marginalCovariance({calib.timeVariable()}), calibPrior().block(0, 0, 1, 1),
+                     0.0);
+  EXPECT_MATRIX_NEAR(s.marginalCovariance({s.cloneVariable(1)}), s.covariance().block(22, 22, 6, 6),
+                     0.0);
 }
 
 TEST(CalibState, AugmentationKeepsTheUnobservableDirections) {
@@ -176,9 +178,10 @@ TEST(CalibState, AugmentationKeepsTheUnobservableDirections) {
   const Eigen::Vector3d g(0, 0, -9.81);
   MsckfState s;
   ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(5)).isOk());
-  ASSERT_TRUE(s.setCalibration(sampleCalib(), true, true, calibPrior()).isOk());
-  ASSERT_TRUE(s.augmentClone(1, Eigen::Vector3d(0.4, -0.3, 0.2)).isOk());
-  const CloneJacobians Jc = cloneJacobians(s.imu(), s.calib(), Eigen::Vector3d(0.4, -0.3, 0.2));
+  OnlineCalibration calib;
+  ASSERT_TRUE(calib.attach(&s, sampleCalib(), true, true, calibPrior(), true).isOk());
+  ASSERT_TRUE(calib.augmentClone(&s, 1, Eigen::Vector3d(0.4, -0.3, 0.2)).isOk());
+  const CloneJacobians Jc = cloneJacobians(s.imu(), calib.mean(), Eigen::Vector3d(0.4, -0.3, 0.2));
   Eigen::MatrixXd J(6, 22);
   J << Jc.imu, Jc.time, Jc.extrinsic;
   Eigen::MatrixXd N = Eigen::MatrixXd::Zero(22, 4);
@@ -199,8 +202,9 @@ TEST(CalibState, UpdateThroughTheClonesCorrectsTheCalibration) {
   // touches only the clone.
   MsckfState s;
   ASSERT_TRUE(s.initialize(test::sampleImuState(), 1e-4 * Mat15::Identity()).isOk());
-  ASSERT_TRUE(s.setCalibration(sampleCalib(), true, true, calibPrior()).isOk());
-  ASSERT_TRUE(s.augmentClone(1, Eigen::Vector3d(0.4, -0.3, 0.2)).isOk());
+  OnlineCalibration calib;
+  ASSERT_TRUE(calib.attach(&s, sampleCalib(), true, true, calibPrior(), true).isOk());
+  ASSERT_TRUE(calib.augmentClone(&s, 1, Eigen::Vector3d(0.4, -0.3, 0.2)).isOk());
   const Eigen::MatrixXd P = s.covariance();
   Eigen::MatrixXd H = Eigen::MatrixXd::Identity(6, 6);
   Eigen::VectorXd r(6);
@@ -210,32 +214,32 @@ TEST(CalibState, UpdateThroughTheClonesCorrectsTheCalibration) {
   const Eigen::MatrixXd S =
       H_full * P * H_full.transpose() + 1e-6 * Eigen::MatrixXd::Identity(6, 6);
   const Eigen::VectorXd dx = P * H_full.transpose() * S.ldlt().solve(r);
-  const CalibState before = s.calib();
-  ASSERT_TRUE(s.ekfUpdate({StateBlock::clone(1)}, H, r, 1e-6).isOk());
-  EXPECT_NEAR(s.calib().dt_s - before.dt_s, dx(15), 1e-12);
+  const CalibState before = calib.mean();
+  ASSERT_TRUE(s.ekfUpdate({s.cloneVariable(1)}, H, r, 1e-6).isOk());
+  EXPECT_NEAR(calib.mean().dt_s - before.dt_s, dx(15), 1e-12);
   EXPECT_GT(std::abs(dx(15)), 1e-6);
-  EXPECT_MATRIX_NEAR(test::quatError(s.calib().q_ItoC0, before.q_ItoC0), dx.segment<3>(16), 1e-8);
-  EXPECT_MATRIX_NEAR(s.calib().p_C0inI - before.p_C0inI, dx.segment<3>(19), 1e-12);
+  EXPECT_MATRIX_NEAR(test::quatError(calib.mean().q_ItoC0, before.q_ItoC0), dx.segment<3>(16),
+                     1e-8);
+  EXPECT_MATRIX_NEAR(calib.mean().p_C0inI - before.p_C0inI, dx.segment<3>(19), 1e-12);
 }
 
 TEST(CalibState, CloneNullPointsFollowTheExtrinsicEstimate) {
   // The OC-EKF null point of a clone is the IMU's first estimate through the current extrinsics
-  // (calib_jacobians.hpp, rebaseCloneNulls): after an update that moves the extrinsics it is the
+  // (calib_jacobians.hpp, rebaseCloneNull): after an update that moves the extrinsics it is the
   // camera pose of the augmentation-time IMU state under the new extrinsics; with rebasing off it
   // stays the augmentation-time camera pose.
   for (const bool rebase : {true, false}) {
     MsckfState s;
     ASSERT_TRUE(s.initialize(test::sampleImuState(), 1e-4 * Mat15::Identity()).isOk());
-    s.setRebaseCloneNulls(rebase);
-    ASSERT_TRUE(s.setCalibration(sampleCalib(), true, true, calibPrior()).isOk());
+    OnlineCalibration calib;
+    ASSERT_TRUE(calib.attach(&s, sampleCalib(), true, true, calibPrior(), rebase).isOk());
     const ImuState imu_at_clone = s.imu();
-    ASSERT_TRUE(s.augmentClone(1, Eigen::Vector3d(0.4, -0.3, 0.2)).isOk());
+    ASSERT_TRUE(calib.augmentClone(&s, 1, Eigen::Vector3d(0.4, -0.3, 0.2)).isOk());
     const CloneState first = s.clones()[0];
     Eigen::VectorXd r(6);
     r << 0.004, -0.003, 0.002, 0.003, -0.002, 0.002;
-    ASSERT_TRUE(
-        s.ekfUpdate({StateBlock::clone(1)}, Eigen::MatrixXd::Identity(6, 6), r, 1e-6).isOk());
-    const CalibState& after = s.calib();
+    ASSERT_TRUE(s.ekfUpdate({s.cloneVariable(1)}, Eigen::MatrixXd::Identity(6, 6), r, 1e-6).isOk());
+    const CalibState after = calib.mean();
     ASSERT_GT(test::quatError(after.q_ItoC0, sampleCalib().q_ItoC0).norm(), 1e-4);
     ASSERT_GT((after.p_C0inI - sampleCalib().p_C0inI).norm(), 1e-5);
     QuatJpl q_expected = first.q_GtoC0_null;
@@ -250,31 +254,37 @@ TEST(CalibState, CloneNullPointsFollowTheExtrinsicEstimate) {
 TEST(CalibState, DropTimeShiftMarginalizesIt) {
   MsckfState s;
   ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(6)).isOk());
-  ASSERT_TRUE(s.setCalibration(sampleCalib(), true, true, calibPrior()).isOk());
-  ASSERT_TRUE(s.augmentClone(1, Eigen::Vector3d(0.4, -0.3, 0.2)).isOk());
+  OnlineCalibration calib;
+  ASSERT_TRUE(calib.attach(&s, sampleCalib(), true, true, calibPrior(), true).isOk());
+  ASSERT_TRUE(calib.augmentClone(&s, 1, Eigen::Vector3d(0.4, -0.3, 0.2)).isOk());
   const Eigen::MatrixXd P = s.covariance();
-  s.dropTimeShift();
-  EXPECT_FALSE(s.estimatesTime());
-  EXPECT_EQ(s.calib().dt_s, 0.0);
+  ASSERT_TRUE(calib.dropTimeShift(&s).isOk());
+  EXPECT_FALSE(calib.estimatesTime());
+  EXPECT_EQ(calib.mean().dt_s, 0.0);
   ASSERT_EQ(s.dim(), 27);
   std::vector<int> keep;
   for (int i = 0; i < 28; ++i)
     if (i != 15) keep.push_back(i);
   for (int i = 0; i < 27; ++i)
     for (int j = 0; j < 27; ++j) EXPECT_EQ(s.covariance()(i, j), P(keep[i], keep[j]));
-  EXPECT_MATRIX_NEAR(s.marginalCovariance({StateBlock::calibExtrinsic()}), P.block(16, 16, 6, 6),
-                     0.0);
+  EXPECT_MATRIX_NEAR(s.marginalCovariance({calib.extrinsicVariable()}), P.block(16, 16, 6, 6), 0.0);
 }
 
-TEST(CalibState, SetCalibrationRejectsBadInput) {
+TEST(CalibState, AttachRejectsBadInput) {
   MsckfState s;
+  OnlineCalibration calib;
+  EXPECT_FALSE(calib.attach(&s, sampleCalib(), true, false, Eigen::MatrixXd::Identity(1, 1), true)
+                   .isOk());  // not initialized
   ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(7)).isOk());
-  EXPECT_FALSE(s.setCalibration(sampleCalib(), true, true, Eigen::MatrixXd::Identity(6, 6)).isOk());
   EXPECT_FALSE(
-      s.setCalibration(sampleCalib(), true, false, -Eigen::MatrixXd::Identity(1, 1)).isOk());
+      calib.attach(&s, sampleCalib(), true, true, Eigen::MatrixXd::Identity(6, 6), true).isOk());
+  EXPECT_FALSE(
+      calib.attach(&s, sampleCalib(), true, false, -Eigen::MatrixXd::Identity(1, 1), true).isOk());
   ASSERT_TRUE(s.augmentClone(1, test::eurocT_C0toI()).isOk());
   EXPECT_FALSE(
-      s.setCalibration(sampleCalib(), true, false, Eigen::MatrixXd::Identity(1, 1)).isOk());
+      calib.attach(&s, sampleCalib(), true, false, Eigen::MatrixXd::Identity(1, 1), true).isOk());
+  EXPECT_FALSE(calib.estimatesAny());
+  EXPECT_EQ(s.dim(), 21);
 }
 
 }  // namespace
