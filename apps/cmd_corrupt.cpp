@@ -1,7 +1,7 @@
 // `dsvio corrupt`: a faulted copy of a EuRoC ASL folder for robustness tests (dropped frames, IMU
-// gaps and bad rows, dark or corrupt images, truncated files). The work is sim::corruptDataset();
-// this file parses options, prints a summary on stdout and, with --json, what was injected and
-// what a reader of the copy should count.
+// gaps and bad rows, dark or corrupt images, truncated files). The work is
+// faults::corruptDataset(); this file parses options, prints a summary on stdout and, with --json,
+// what was injected and what a reader of the copy should count.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -13,7 +13,7 @@
 #include "commands.hpp"
 #include "core/text_file.hpp"
 #include "core/time.hpp"
-#include "sim/faults_filter.hpp"
+#include "faults/faults_filter.hpp"
 
 namespace dsvio::app {
 namespace {
@@ -30,21 +30,21 @@ int fail(const std::string& message) {
   return 1;
 }
 
-nlohmann::ordered_json reportJson(const CorruptArgs& a, const sim::CorruptionReport& r) {
-  nlohmann::ordered_json faults = nlohmann::ordered_json::array();
-  for (const sim::InjectedFault& f : r.faults) {
+nlohmann::ordered_json reportJson(const CorruptArgs& a, const faults::CorruptionReport& r) {
+  nlohmann::ordered_json injected = nlohmann::ordered_json::array();
+  for (const faults::InjectedFault& f : r.faults) {
     nlohmann::ordered_json stamps = nlohmann::ordered_json::array();
     for (TimeNs t : f.stamps_ns) stamps.push_back(t);
-    faults.push_back({{"fault", f.spec.text},
-                      {"kind", sim::toString(f.spec.kind)},
-                      {"start_s", f.spec.start_s},
-                      {"duration_s", f.spec.duration_s ? *f.spec.duration_s : 0.0},
-                      {"value", f.spec.value},
-                      {"count", f.count},
-                      {"unit", f.unit},
-                      {"stamps_ns", stamps}});
+    injected.push_back({{"fault", f.spec.text},
+                        {"kind", faults::toString(f.spec.kind)},
+                        {"start_s", f.spec.start_s},
+                        {"duration_s", f.spec.duration_s ? *f.spec.duration_s : 0.0},
+                        {"value", f.spec.value},
+                        {"count", f.count},
+                        {"unit", f.unit},
+                        {"stamps_ns", stamps}});
   }
-  const sim::ExpectedCounts& e = r.expected;
+  const faults::ExpectedCounts& e = r.expected;
   nlohmann::ordered_json j;
   j["input"] = r.input_mav0.string();
   j["output"] = a.output.string();
@@ -53,7 +53,7 @@ nlohmann::ordered_json reportJson(const CorruptArgs& a, const sim::CorruptionRep
   j["first_frame_ns"] = r.first_frame_ns;
   j["stereo_frames_in"] = r.stereo_frames_in;
   j["imu_rows_in"] = r.imu_rows_in;
-  j["faults"] = faults;
+  j["faults"] = injected;
   j["expected"] = {{"stereo_frames", e.stereo_frames},
                    {"frames_removed", e.frames_removed},
                    {"cam0_only", e.cam0_only},
@@ -75,24 +75,24 @@ nlohmann::ordered_json reportJson(const CorruptArgs& a, const sim::CorruptionRep
 }
 
 int runCorrupt(const CorruptArgs& a) {
-  auto faults = sim::parseFaultSpec(a.faults);
-  if (!faults) return fail(faults.message());
-  sim::CorruptOptions o;
+  auto specs = faults::parseFaultSpec(a.faults);
+  if (!specs) return fail(specs.message());
+  faults::CorruptOptions o;
   o.input = a.dataset;
   o.output = a.output;
-  o.faults = std::move(*faults);
+  o.faults = std::move(*specs);
   o.seed = a.seed;
   o.overwrite = a.overwrite;
-  auto report = sim::corruptDataset(o);
+  auto report = faults::corruptDataset(o);
   if (!report) return fail(report.message());
   if (!a.json.empty()) {
     const Status st = writeFileAtomically(a.json, reportJson(a, *report).dump(2) + "\n");
     if (!st) return fail(st.message());
   }
-  for (const sim::InjectedFault& f : report->faults) {
+  for (const faults::InjectedFault& f : report->faults) {
     std::printf("%-24s %zu %s\n", f.spec.text.c_str(), f.count, f.unit.c_str());
   }
-  const sim::ExpectedCounts& e = report->expected;
+  const faults::ExpectedCounts& e = report->expected;
   std::printf(
       "%s: %zu of %zu stereo frames left, %zu IMU rows (%zu not finite, %zu out of order), %zu "
       "frames with an undecodable PNG%s%s\n",
@@ -110,7 +110,7 @@ void addCorruptCommand(CLI::App& app, CommandAction& action) {
       "corrupt",
       "Copy a EuRoC ASL folder with faults injected (dropped frames, IMU gaps, NaN and "
       "out-of-order IMU rows, dark, saturated or corrupt images, truncated files).");
-  cmd->footer("--faults " + sim::faultSpecHelp() +
+  cmd->footer("--faults " + faults::faultSpecHelp() +
               "Output: OUT.partial while writing, renamed to OUT when complete; untouched files "
               "are hard links to the input. OUT/faults.txt records the SPEC and seed.\n"
               "--json FILE: every fault with the stamps it hit, and the counts a reader of OUT "

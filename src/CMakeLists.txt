@@ -16,7 +16,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(camera)
-foreach(layer io sim frontend estimator pipeline eval suite rosbag)
+foreach(layer io faults sim frontend estimator pipeline eval suite rosbag)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
@@ -25,7 +25,7 @@ endforeach()
 # Umbrella target for apps, tests and benchmarks. The optional rosbag layer is not in it: only the
 # targets that read bags link it (and its ROS shared libraries).
 add_library(dsvio_all INTERFACE)
-foreach(layer core camera io sim frontend estimator pipeline eval suite)
+foreach(layer core camera io faults sim frontend estimator pipeline eval suite)
   if(TARGET dsvio_${layer})
     target_link_libraries(dsvio_all INTERFACE dsvio_${layer})
   endif()

@@ -52,7 +52,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(camera)
-foreach(layer io sim frontend estimator pipeline eval suite apps robustness rosbag)
+foreach(layer io faults sim frontend estimator pipeline eval suite apps robustness rosbag)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -22,9 +22,6 @@ dsvio_layer(sim
     relief.cpp
     calibration_error.cpp
     imu_vibration.cpp
-    faults_spec.cpp
-    faults_filter.cpp
-    faults_work.cpp
   DEPS
     dsvio_io
     dsvio_camera

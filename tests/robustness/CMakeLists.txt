@@ -1,14 +1,6 @@
-# Robustness (issue 7). robustness_test: fault SPEC parsing and the dataset filter (FaultSpec.*,
-# FaultFilter.*; the sim library only). robustness_cli_test: `dsvio corrupt` and `dsvio run` on
-# faulted copies of one rendered sequence (RobustnessRun.*, the slow end-to-end tests;
-# scripts/test_sanitizers.sh leaves them out).
-dsvio_test(robustness_test
-  SOURCES
-    faults_spec_test.cpp
-    faults_filter_test.cpp
-  DEPS
-    dsvio_sim
-    dsvio_io)
+# Robustness: `dsvio corrupt` and `dsvio run` on faulted copies of one rendered sequence
+# (RobustnessRun.*, the slow end-to-end tests; scripts/test_sanitizers.sh leaves them out). The fault
+# SPEC and filter tests are in tests/faults.
 if(TARGET dsvio)
   dsvio_test(robustness_cli_test
     SOURCES

@@ -1,9 +1,9 @@
 // Fault SPEC parsing: every kind with its START/DURATION/VALUE forms, and one-line errors.
 #include <gtest/gtest.h>
 
-#include "sim/faults_spec.hpp"
+#include "faults/faults_spec.hpp"
 
-namespace dsvio::sim {
+namespace dsvio::faults {
 namespace {
 
 TEST(FaultSpec, ParsesKindsStartDurationAndValue) {
@@ -78,4 +78,4 @@ TEST(FaultSpec, HelpListsEveryKind) {
 }
 
 }  // namespace
-}  // namespace dsvio::sim
+}  // namespace dsvio::faults

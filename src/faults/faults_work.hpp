@@ -13,11 +13,11 @@
 
 #include "core/status.hpp"
 #include "core/time.hpp"
+#include "faults/faults_filter.hpp"
+#include "faults/faults_spec.hpp"
 #include "io/euroc_dataset.hpp"
-#include "sim/faults_filter.hpp"
-#include "sim/faults_spec.hpp"
 
-namespace dsvio::sim {
+namespace dsvio::faults {
 
 struct CamRowText {
   TimeNs t_ns = 0;     // as it will be written (jitter moves it)
@@ -75,4 +75,4 @@ class FaultWork {
   std::set<std::filesystem::path> deleted_, damaged_;
 };
 
-}  // namespace dsvio::sim
+}  // namespace dsvio::faults

@@ -1,4 +1,4 @@
-#include "sim/faults_spec.hpp"
+#include "faults/faults_spec.hpp"
 
 #include <array>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "io/csv.hpp"
 
-namespace dsvio::sim {
+namespace dsvio::faults {
 namespace {
 
 struct KindInfo {
@@ -140,14 +140,14 @@ std::string toString(FaultKind kind) { return info(kind).name; }
 
 Expected<std::vector<FaultSpec>> parseFaultSpec(const std::string& spec) {
   if (spec.empty()) return makeError("--faults", "empty fault list");
-  std::vector<FaultSpec> faults;
+  std::vector<FaultSpec> specs;
   for (const std::string& part : splitOn(spec, ',')) {
     if (part.empty()) return makeError("--faults '" + spec + "'", "empty fault (two commas?)");
     auto f = parseOne(part);
     if (!f) return f.error();
-    faults.push_back(std::move(*f));
+    specs.push_back(std::move(*f));
   }
-  return faults;
+  return specs;
 }
 
 std::string faultSpecHelp() {
@@ -166,4 +166,4 @@ std::string faultSpecHelp() {
   return s;
 }
 
-}  // namespace dsvio::sim
+}  // namespace dsvio::faults

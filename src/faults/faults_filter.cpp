@@ -1,4 +1,4 @@
-#include "sim/faults_filter.hpp"
+#include "faults/faults_filter.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,11 +7,11 @@
 #include <set>
 #include <utility>
 
+#include "faults/faults_work.hpp"
 #include "io/csv.hpp"
 #include "io/euroc_dataset.hpp"
-#include "sim/faults_work.hpp"
 
-namespace dsvio::sim {
+namespace dsvio::faults {
 namespace fs = std::filesystem;
 namespace {
 
@@ -234,4 +234,4 @@ Expected<CorruptionReport> corruptDataset(const CorruptOptions& o) {
   return report;
 }
 
-}  // namespace dsvio::sim
+}  // namespace dsvio::faults

@@ -1,4 +1,4 @@
-#include "sim/faults_work.hpp"
+#include "faults/faults_work.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "io/csv.hpp"
 #include "io/png_codec.hpp"
 
-namespace dsvio::sim {
+namespace dsvio::faults {
 namespace fs = std::filesystem;
 namespace {
 
@@ -305,4 +305,4 @@ Status FaultWork::write(const fs::path& input, const fs::path& output, bool over
   return Status::ok();
 }
 
-}  // namespace dsvio::sim
+}  // namespace dsvio::faults

@@ -15,7 +15,7 @@
 
 #include "core/status.hpp"
 
-namespace dsvio::sim {
+namespace dsvio::faults {
 
 enum class FaultKind {
   kDropFrames,    // stereo frames removed (both images, both CSV rows)
@@ -52,4 +52,4 @@ Expected<std::vector<FaultSpec>> parseFaultSpec(const std::string& spec);
 // The SPEC grammar and the kinds, for --help.
 std::string faultSpecHelp();
 
-}  // namespace dsvio::sim
+}  // namespace dsvio::faults

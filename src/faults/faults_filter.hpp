@@ -18,9 +18,9 @@
 
 #include "core/status.hpp"
 #include "core/time.hpp"
-#include "sim/faults_spec.hpp"
+#include "faults/faults_spec.hpp"
 
-namespace dsvio::sim {
+namespace dsvio::faults {
 
 struct CorruptOptions {
   std::filesystem::path input;   // folder holding mav0/ (or mav0/ itself)
@@ -63,4 +63,4 @@ struct CorruptionReport {
 
 Expected<CorruptionReport> corruptDataset(const CorruptOptions& options);
 
-}  // namespace dsvio::sim
+}  // namespace dsvio::faults

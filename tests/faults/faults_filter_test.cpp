@@ -10,11 +10,11 @@
 #include <sstream>
 #include <string>
 
+#include "faults/faults_filter.hpp"
 #include "io/csv.hpp"
 #include "io/euroc_dataset.hpp"
 #include "io/image_file.hpp"
 #include "robustness/robustness_shared.hpp"
-#include "sim/faults_filter.hpp"
 
 namespace dsvio::test {
 namespace {
@@ -43,20 +43,20 @@ class FaultFilter : public ::testing::Test {
   }
 
   // Corrupts the small sequence into a fresh folder and returns the report.
-  sim::CorruptionReport corrupt(const std::string& name, const std::string& spec,
-                                std::uint64_t seed = 0) {
+  faults::CorruptionReport corrupt(const std::string& name, const std::string& spec,
+                                   std::uint64_t seed = 0) {
     out_ = scratchDir("faults_" + name) / "out";
-    auto faults = sim::parseFaultSpec(spec);
-    EXPECT_TRUE(faults.isOk()) << faults.message();
-    sim::CorruptOptions o;
+    auto specs = faults::parseFaultSpec(spec);
+    EXPECT_TRUE(specs.isOk()) << specs.message();
+    faults::CorruptOptions o;
     o.input = input_;
     o.output = out_;
-    o.faults = *faults;
+    o.faults = *specs;
     o.seed = seed;
-    auto r = sim::corruptDataset(o);
+    auto r = faults::corruptDataset(o);
     EXPECT_TRUE(r.isOk()) << r.message();
     EXPECT_FALSE(fs::exists(out_.string() + ".partial"));
-    return r.isOk() ? *r : sim::CorruptionReport{};
+    return r.isOk() ? *r : faults::CorruptionReport{};
   }
 
   io::EurocDataset openOut() {
@@ -246,23 +246,23 @@ TEST_F(FaultFilter, SameSeedSameBytesOtherSeedOtherColumns) {
 
 TEST_F(FaultFilter, ExistingOutputFaultHittingNothingAndOutputInsideInputAreErrors) {
   corrupt("exists", "black@1");
-  sim::CorruptOptions o;
+  faults::CorruptOptions o;
   o.input = input_;
   o.output = out_;
-  o.faults = *sim::parseFaultSpec("black@1");
-  auto r = sim::corruptDataset(o);
+  o.faults = *faults::parseFaultSpec("black@1");
+  auto r = faults::corruptDataset(o);
   ASSERT_FALSE(r.isOk());
   EXPECT_NE(r.message().find("already exists"), std::string::npos) << r.message();
   o.overwrite = true;
-  EXPECT_TRUE(sim::corruptDataset(o).isOk());
-  o.faults = *sim::parseFaultSpec("drop_frames@100");
-  r = sim::corruptDataset(o);
+  EXPECT_TRUE(faults::corruptDataset(o).isOk());
+  o.faults = *faults::parseFaultSpec("drop_frames@100");
+  r = faults::corruptDataset(o);
   ASSERT_FALSE(r.isOk());
   EXPECT_NE(r.message().find("fault 'drop_frames@100': hits no stereo frame"), std::string::npos)
       << r.message();
   o.output = input_ / "nested";
-  o.faults = *sim::parseFaultSpec("black@1");
-  r = sim::corruptDataset(o);
+  o.faults = *faults::parseFaultSpec("black@1");
+  r = faults::corruptDataset(o);
   ASSERT_FALSE(r.isOk());
   EXPECT_NE(r.message().find("inside the input"), std::string::npos) << r.message();
   EXPECT_FALSE(fs::exists(input_ / "nested"));
