@@ -6,7 +6,7 @@
 
 #include "fuzz_input.hpp"
 #include "io/calibration_yaml.hpp"
-#include "io/estimator_config.hpp"
+#include "io/config_schema.hpp"
 #include "pipeline/odometry_config.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,4 +1,4 @@
-#include "io/estimator_config.hpp"
+#include "io/config_schema.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>

@@ -16,7 +16,7 @@
 #include "estimator/msckf_config.hpp"
 #include "estimator/static_initializer.hpp"
 #include "frontend/tracker_config.hpp"
-#include "io/estimator_config.hpp"
+#include "io/config_schema.hpp"
 #include "pipeline/attitude_coupling.hpp"
 #include "pipeline/visual_stillness.hpp"
 

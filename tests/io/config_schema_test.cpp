@@ -1,6 +1,6 @@
 // io::ConfigSchema / readConfig*: keys set, missing keys keep defaults, unknown keys and wrong
 // types refused with file, line and key, and toYaml reads back to the same values.
-#include "io/estimator_config.hpp"
+#include "io/config_schema.hpp"
 
 #include <gtest/gtest.h>
 
@@ -42,7 +42,7 @@ ConfigSchema schemaFor(Settings* s) {
   return schema;
 }
 
-TEST(EstimatorConfig, SetsPresentKeysAndKeepsDefaultsForMissingOnes) {
+TEST(ConfigSchema, SetsPresentKeysAndKeepsDefaultsForMissingOnes) {
   Settings s;
   const auto status = readConfigText(
       "estimator:\n  window: 11\n  triangulation:\n    min_depth_m: 0.25\n"
@@ -62,7 +62,7 @@ TEST(EstimatorConfig, SetsPresentKeysAndKeepsDefaultsForMissingOnes) {
   EXPECT_EQ(s.name, d.name);
 }
 
-TEST(EstimatorConfig, EmptyFileAndNullOptionalKeepDefaults) {
+TEST(ConfigSchema, EmptyFileAndNullOptionalKeepDefaults) {
   Settings s;
   s.override_sigma = 3.0;
   ASSERT_TRUE(readConfigText("", "empty.yaml", schemaFor(&s)).isOk());
@@ -71,7 +71,7 @@ TEST(EstimatorConfig, EmptyFileAndNullOptionalKeepDefaults) {
   EXPECT_FALSE(s.override_sigma.has_value());
 }
 
-TEST(EstimatorConfig, UnknownKeyIsNamedWithLineAndSuggestion) {
+TEST(ConfigSchema, UnknownKeyIsNamedWithLineAndSuggestion) {
   Settings s;
   const auto status =
       readConfigText("estimator:\n  window: 3\n  windw: 4\n", "cfg.yaml", schemaFor(&s));
@@ -88,7 +88,7 @@ TEST(EstimatorConfig, UnknownKeyIsNamedWithLineAndSuggestion) {
   EXPECT_EQ(far.message(), "cfg.yaml:1: unknown key 'zzzzzzzzzz'");
 }
 
-TEST(EstimatorConfig, WrongTypesDuplicatesAndBadChoicesAreRefused) {
+TEST(ConfigSchema, WrongTypesDuplicatesAndBadChoicesAreRefused) {
   Settings s;
   auto expectError = [&](const std::string& text, const std::string& part) {
     const auto status = readConfigText(text, "c.yaml", schemaFor(&s));
@@ -110,7 +110,7 @@ TEST(EstimatorConfig, WrongTypesDuplicatesAndBadChoicesAreRefused) {
   expectError("estimator:\n  window: [3\n", "c.yaml");
 }
 
-TEST(EstimatorConfig, ToYamlReadsBackToTheSameValues) {
+TEST(ConfigSchema, ToYamlReadsBackToTheSameValues) {
   Settings a;
   a.rate = 0.1;  // not exactly representable: the text must round-trip
   a.window = 7;
@@ -137,12 +137,12 @@ TEST(EstimatorConfig, ToYamlReadsBackToTheSameValues) {
   EXPECT_NE(schemaFor(&unset).toYaml().find("sigma: null"), std::string::npos);
 }
 
-TEST(EstimatorConfig, FileErrorsAndBadSchemas) {
+TEST(ConfigSchema, FileErrorsAndBadSchemas) {
   Settings s;
   const auto missing = readConfigFile("/nonexistent/cfg.yaml", schemaFor(&s));
   ASSERT_FALSE(missing.isOk());
   EXPECT_NE(missing.message().find("/nonexistent/cfg.yaml"), std::string::npos);
-  const auto dir = test::scratchDir("estimator_config_file");
+  const auto dir = test::scratchDir("config_schema_file");
   std::ofstream(dir / "c.yaml") << "estimator:\n  window: 9\n";
   ASSERT_TRUE(readConfigFile(dir / "c.yaml", schemaFor(&s)).isOk());
   EXPECT_EQ(s.window, 9);
