@@ -15,10 +15,13 @@
 # 24-42 s runs whose code their siblings run in a fraction of that (the estimator's planted-outlier
 # run, the seed-determinism render, the real mocap spline fit and dead reckoning, the attitude
 # filter's simulated flight). Set DSVIO_ASAN_EXCLUDE to change the list ("" runs everything).
+# A test name list rather than `-LE slow`: several of these are fast in Release and sit in `unit`
+# binaries, and the `slow` binaries hold short tests that do run here.
 #
-# Built: every *_test target except the CLI ones (cli_test, robustness_cli_test: they run the dsvio
-# binary over the same library code, and the dsvio app with its CLI11 units is a quarter of the
-# build time) and the frontend's long rendered/real-data runs (frontend_sim_test,
+# Built: every *_test target except the CLI ones (cli_test, cli_real_data_test, cli_slow_test,
+# robustness_cli_test: they run the dsvio binary over the same library code, and the dsvio app with
+# its CLI11 units is a quarter of the build time), sim_slow_test (its one test is excluded above)
+# and the frontend's long rendered/real-data runs (frontend_sim_test,
 # frontend_real_data_test; frontend_test covers the same code on short inputs), the pipeline's
 # end-to-end initialization and coupling runs (dynamic_init_pipeline_test, attitude_coupling_test,
 # start_kinds_test:
@@ -66,7 +69,7 @@ cmake -S "$root" -B "$build" -G Ninja "${compiler[@]}" -DCMAKE_BUILD_TYPE=None \
   -DDSVIO_BUILD_BENCHMARKS=OFF -DDSVIO_WITH_ROS=OFF -DDSVIO_FUZZ=$fuzz \
   -DDSVIO_TEST_CXX_FLAGS="${DSVIO_ASAN_TEST_FLAGS-$test_flags}" \
   -DDSVIO_INNER_CXX_FLAGS="${DSVIO_ASAN_INNER_FLAGS-$inner_flags}" "${data[@]}" >/dev/null
-skip=" ${DSVIO_ASAN_SKIP_TARGETS-cli_test robustness_cli_test frontend_sim_test frontend_real_data_test dynamic_init_pipeline_test attitude_coupling_test start_kinds_test} "
+skip=" ${DSVIO_ASAN_SKIP_TARGETS-cli_test cli_real_data_test cli_slow_test robustness_cli_test sim_slow_test frontend_sim_test frontend_real_data_test dynamic_init_pipeline_test attitude_coupling_test start_kinds_test} "
 targets=()
 for t in $(ninja -C "$build" -t targets all | grep -v '^cmake_' | sed -n 's/^\([A-Za-z0-9_]*_test\|fuzz_[a-z]*\): phony$/\1/p'); do
   [[ "$skip" == *" $t "* ]] || targets+=("$t")

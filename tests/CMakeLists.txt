@@ -9,7 +9,7 @@ set(DSVIO_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Fol
 set(DSVIO_TEST_EUROC_DIR "${CMAKE_BINARY_DIR}/test_data/euroc" CACHE PATH "Where the tests' unpacked EuRoC subsets go")
 add_test(NAME unpack_euroc_subsets
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/unpack_test_data.sh ${DSVIO_SHARED_DATA_DIR} ${DSVIO_TEST_EUROC_DIR})
-set_tests_properties(unpack_euroc_subsets PROPERTIES FIXTURES_SETUP euroc_data COST 2000)
+set_tests_properties(unpack_euroc_subsets PROPERTIES FIXTURES_SETUP euroc_data COST 2000 LABELS real-data)
 
 add_library(dsvio_test_common INTERFACE)
 target_include_directories(dsvio_test_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -30,11 +30,26 @@ separate_arguments(DSVIO_TEST_CXX_FLAG_LIST UNIX_COMMAND "${DSVIO_TEST_CXX_FLAGS
 # between the test files of one binary. OFF compiles file by file.
 option(DSVIO_TEST_UNITY_BUILD "Compile each test binary's sources in unity batches" ON)
 
-# FIXTURE: the CTest fixture the binary's tests need (one: discovery cannot pass a list), by
-# default the unpacked real data.
+# LABELS: the binary's CTest labels, at least one of
+#   unit       fast (well under 5 s a test) and no real data: `ctest -L unit` is the quick check;
+#   real-data  reads ../shared/data (the unpacked EuRoC subsets, the real sensor streams or the
+#              ground-truth trajectories) and skips where it is absent;
+#   slow       5 s or more a test (end-to-end runs, Monte-Carlo, long renders).
+# Labels are per binary (gtest_discover_tests sets properties per binary), so a binary holds tests
+# of one kind only. FIXTURE: the CTest fixture the binary's tests need (one: discovery cannot pass a
+# list), by default the unpacked real data for a real-data binary and none for the others.
+set(dsvio_test_labels unit real-data slow)
 function(dsvio_test name)
-  cmake_parse_arguments(T "" "FIXTURE" "SOURCES;DEPS" ${ARGN})
-  if(NOT T_FIXTURE)
+  cmake_parse_arguments(T "" "FIXTURE" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT T_LABELS)
+    message(FATAL_ERROR "dsvio_test(${name}): LABELS missing (one or more of ${dsvio_test_labels})")
+  endif()
+  foreach(label IN LISTS T_LABELS)
+    if(NOT label IN_LIST dsvio_test_labels)
+      message(FATAL_ERROR "dsvio_test(${name}): unknown label '${label}' (${dsvio_test_labels})")
+    endif()
+  endforeach()
+  if(NOT T_FIXTURE AND "real-data" IN_LIST T_LABELS)
     set(T_FIXTURE euroc_data)
   endif()
   add_executable(${name} ${T_SOURCES})
@@ -47,7 +62,17 @@ function(dsvio_test name)
     DSVIO_TEST_EUROC_DIR="${DSVIO_TEST_EUROC_DIR}"
     DSVIO_TEST_SHARED_DATA_DIR="${DSVIO_SHARED_DATA_DIR}"
     DSVIO_TEST_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${name} PROPERTIES FIXTURES_REQUIRED ${T_FIXTURE} DISCOVERY_TIMEOUT 60)
+  set(properties DISCOVERY_TIMEOUT 60)
+  if(T_FIXTURE)
+    list(APPEND properties FIXTURES_REQUIRED ${T_FIXTURE})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES ${properties})
+  # The labels are set by a CTest script that runs after the discovered tests' one: a list value
+  # does not survive gtest_discover_tests' PROPERTIES (it is split into separate arguments).
+  set(label_script ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+  file(GENERATE OUTPUT ${label_script} CONTENT
+    "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS [==[${T_LABELS}]==])\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${label_script})
 endfunction()
 
 add_subdirectory(core)

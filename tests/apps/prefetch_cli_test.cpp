@@ -1,5 +1,6 @@
 // `dsvio run --prefetch N` (image decode on a second thread) gives the same TUM bytes as decoding
-// on the frame thread (--prefetch 0), on a simulated sequence and on the real MH_01 clip.
+// on the frame thread (--prefetch 0), on a simulated sequence (the real MH_01 clip:
+// prefetch_cli_real_data_test.cpp).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -39,15 +40,6 @@ TEST(PrefetchCli, SameTrajectoryBytesWithAndWithoutReadAhead) {
   EXPECT_GT(sequential.size(), 1000u);
   EXPECT_EQ(runWithPrefetch(args, 1, dir), sequential);
   EXPECT_EQ(runWithPrefetch(args, 4, dir), sequential);
-}
-
-TEST(PrefetchCli, RealClipSameTrajectoryBytes) {
-  DSVIO_REQUIRE_EUROC(mh, "MH_01_easy_0to10s");
-  const fs::path dir = scratchDir("prefetch_cli_real");
-  const std::string args = "run --dataset '" + mh.string() + "' --mode dsvio";
-  const std::string sequential = runWithPrefetch(args, 0, dir);
-  EXPECT_GT(sequential.size(), 1000u);
-  EXPECT_EQ(runWithPrefetch(args, 2, dir), sequential);
 }
 
 }  // namespace

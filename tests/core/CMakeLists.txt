@@ -1,1 +1,1 @@
-dsvio_test(core_test SOURCES rotation_test.cpp time_test.cpp status_test.cpp DEPS dsvio_core)
+dsvio_test(core_test SOURCES rotation_test.cpp time_test.cpp status_test.cpp DEPS dsvio_core LABELS unit)

@@ -7,4 +7,6 @@ dsvio_test(faults_test
   DEPS
     dsvio_faults
     dsvio_sim
-    dsvio_io)
+    dsvio_io
+  LABELS
+    unit)

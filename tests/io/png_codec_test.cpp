@@ -1,20 +1,16 @@
 // io/png_codec against OpenCV's codec (which io used before): decoding gives OpenCV's pixels for
-// gray images of every bit depth and filter OpenCV writes, and for the real EuRoC images (through
-// the fast path, io/png_gray8); what we
-// encode (gray and BGR) OpenCV reads back unchanged; bad bytes are one-line errors.
+// gray images of every bit depth and filter OpenCV writes; what we encode (gray and BGR) OpenCV
+// reads back unchanged; bad bytes are one-line errors. The real EuRoC images:
+// png_codec_real_data_test.cpp.
 #include "io/png_codec.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-
-#include "common/test_data.hpp"
-#include "io/png_gray8.hpp"
+#include <vector>
 
 namespace dsvio::io {
 namespace {
@@ -94,28 +90,6 @@ TEST(PngCodec, BadBytesAreOneLineErrors) {
   EXPECT_EQ(cut.message().find('\n'), std::string::npos);
   auto junk = decodePngGray({1, 2, 3}, "junk.png");
   EXPECT_FALSE(junk.isOk());
-}
-
-TEST(PngCodec, RealEurocImagesDecodeAsOpenCvDecodesThem) {
-  DSVIO_REQUIRE_EUROC(mh, "MH_01_easy_0to10s");
-  int checked = 0;
-  for (const auto& e : std::filesystem::directory_iterator(mh / "mav0" / "cam1" / "data")) {
-    if (checked++ == 10) break;
-    std::ifstream in(e.path(), std::ios::binary);
-    const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                          std::istreambuf_iterator<char>());
-    auto ours = decodePngGray(bytes, e.path().string());
-    ASSERT_TRUE(ours.isOk()) << ours.message();
-    // Through the fast decoder (io/png_gray8), and libpng agrees.
-    ASSERT_TRUE(decodeGray8Png(bytes.data(), bytes.size()).has_value()) << e.path();
-    const auto libpng = decodePngGrayLibpng(bytes, e.path().string());
-    ASSERT_TRUE(libpng.isOk()) << libpng.message();
-    EXPECT_EQ(libpng->pixels, ours->pixels);
-    const cv::Mat theirs = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
-    ASSERT_EQ(theirs.total(), ours->pixels.size());
-    EXPECT_EQ(0, std::memcmp(theirs.data, ours->pixels.data(), ours->pixels.size())) << e.path();
-  }
-  EXPECT_EQ(checked, 11);
 }
 
 }  // namespace

@@ -9,6 +9,8 @@ if(TARGET dsvio)
       dsvio_sim
       dsvio_io
       nlohmann_json::nlohmann_json
+    LABELS
+      slow
     FIXTURE
       robustness_clean)  # rendered sequences only: no real data needed
   target_compile_definitions(robustness_cli_test PRIVATE DSVIO_EXE="$<TARGET_FILE:dsvio>")
@@ -18,5 +20,5 @@ if(TARGET dsvio)
   add_test(NAME RobustnessRun.CleanSequenceFixture
            COMMAND robustness_cli_test --gtest_filter=RobustnessRun.CleanSequenceRunsCleanly)
   set_tests_properties(RobustnessRun.CleanSequenceFixture PROPERTIES
-                       FIXTURES_SETUP robustness_clean COST 1000)  # started first
+                       FIXTURES_SETUP robustness_clean COST 1000 LABELS slow)  # started first
 endif()

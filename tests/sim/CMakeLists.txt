@@ -20,4 +20,25 @@ dsvio_test(sim_test
   DEPS
     dsvio_sim
     dsvio_io
-    opencv_imgproc)
+    opencv_imgproc
+  LABELS
+    unit)
+
+# The simulator on real trajectories and sensor streams from ../shared/data.
+dsvio_test(sim_real_data_test
+  SOURCES
+    real_data_test.cpp
+  DEPS
+    dsvio_sim
+    dsvio_io
+  LABELS
+    real-data)
+
+# The bias random walk's statistics over long synthesized streams.
+dsvio_test(sim_slow_test
+  SOURCES
+    imu_random_walk_test.cpp
+  DEPS
+    dsvio_sim
+  LABELS
+    slow)

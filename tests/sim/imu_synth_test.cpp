@@ -1,39 +1,29 @@
 // IMU synthesis: closed forms (rest, circle), dead-reckoning the noise-free IMU back onto the
-// ground truth, noise and random-walk statistics, determinism, ground-truth rows, bad input.
+// ground truth, noise statistics, determinism, ground-truth rows, bad input. The bias random walk's
+// statistics: imu_random_walk_test.cpp; dead reckoning along real mocap: real_data_test.cpp.
 #include "sim/imu_synth.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <filesystem>
 
 #include "common/numeric_jacobian.hpp"
-#include "common/test_data.hpp"
-#include "io/trajectory_io.hpp"
 #include "sim/fit_or_die.hpp"
+#include "sim/imu_dead_reckoning.hpp"
 #include "sim/profiles.hpp"
 
 namespace dsvio::sim {
 namespace {
+using dsvio::test::expectDeadReckoningMatches;
 using dsvio::test::fitOrDie;
+using dsvio::test::noiseFree;
+using dsvio::test::synthOrDie;
 
 Trajectory profileTrajectory(const std::string& name, double duration_s, std::uint64_t seed = 1) {
   const Expected<std::vector<StampedPose>> poses = makeProfile(name, duration_s, seed);
   EXPECT_TRUE(poses.isOk()) << (poses.isOk() ? "" : poses.message());
   return fitOrDie(*poses);
-}
-
-SynthesizedImu synthOrDie(const Trajectory& traj, TimeNs t0, TimeNs t1, const ImuSynthConfig& c) {
-  Expected<SynthesizedImu> imu = synthesizeImu(traj, t0, t1, c);
-  EXPECT_TRUE(imu.isOk()) << (imu.isOk() ? "" : imu.message());
-  return std::move(imu).value();
-}
-
-ImuSynthConfig noiseFree() {
-  ImuSynthConfig c;
-  c.noise_scale = 0.0;
-  return c;
 }
 
 TEST(ImuSynth, SamplesOnAnExactNanosecondClock) {
@@ -84,69 +74,6 @@ TEST(ImuSynth, CircleGivesCentripetalForceAndYawRate) {
   }
 }
 
-// Dead reckoning on the samples: RK4 with mid-interval values from a 4-point cubic
-// (Catmull-Rom-like) interpolation of the 200 Hz measurements.
-struct NavState {
-  Eigen::Quaterniond q_ItoG;
-  Eigen::Vector3d v_IinG, p_IinG;
-};
-
-NavState integrate(const SynthesizedImu& imu, const KinematicState& start,
-                   const Eigen::Vector3d& g) {
-  const std::vector<ImuSample>& s = imu.imu;
-  auto mid = [&](size_t k, auto member) -> Eigen::Vector3d {
-    if (k == 0 || k + 2 >= s.size()) return 0.5 * (s[k].*member + s[k + 1].*member);
-    return (9.0 * (s[k].*member + s[k + 1].*member) - (s[k - 1].*member) - (s[k + 2].*member)) /
-           16.0;
-  };
-  struct Deriv {
-    Eigen::Vector4d dq;
-    Eigen::Vector3d dv, dp;
-  };
-  auto f = [&](const Eigen::Vector4d& q, const Eigen::Vector3d& v, const Eigen::Vector3d& w,
-               const Eigen::Vector3d& a) {
-    const Eigen::Quaterniond qq(q(3), q(0), q(1), q(2));
-    const Eigen::Quaterniond dq = qq * Eigen::Quaterniond(0.0, w.x(), w.y(), w.z());
-    Deriv d;
-    d.dq = 0.5 * dq.coeffs();  // xyzw
-    d.dv = qq.normalized().toRotationMatrix() * a + g;
-    d.dp = v;
-    return d;
-  };
-  Eigen::Vector4d q = start.pose.q_ItoG.coeffs();
-  Eigen::Vector3d v = start.v_IinG, p = start.pose.p_IinG;
-  for (size_t k = 0; k + 1 < s.size(); ++k) {
-    const double h = nsToSec(s[k + 1].t_ns - s[k].t_ns);
-    const Eigen::Vector3d wm = mid(k, &ImuSample::w_radps), am = mid(k, &ImuSample::a_mps2);
-    const Deriv k1 = f(q, v, s[k].w_radps, s[k].a_mps2);
-    const Deriv k2 = f(q + 0.5 * h * k1.dq, v + 0.5 * h * k1.dv, wm, am);
-    const Deriv k3 = f(q + 0.5 * h * k2.dq, v + 0.5 * h * k2.dv, wm, am);
-    const Deriv k4 = f(q + h * k3.dq, v + h * k3.dv, s[k + 1].w_radps, s[k + 1].a_mps2);
-    q += h / 6.0 * (k1.dq + 2 * k2.dq + 2 * k3.dq + k4.dq);
-    q.normalize();
-    p += h / 6.0 * (k1.dp + 2 * k2.dp + 2 * k3.dp + k4.dp);
-    v += h / 6.0 * (k1.dv + 2 * k2.dv + 2 * k3.dv + k4.dv);
-  }
-  return {Eigen::Quaterniond(q(3), q(0), q(1), q(2)), v, p};
-}
-
-void expectDeadReckoningMatches(const Trajectory& traj, TimeNs t0, double duration_s) {
-  const TimeNs t1 = t0 + secToNs(duration_s);
-  const ImuSynthConfig c = noiseFree();
-  const SynthesizedImu imu = synthOrDie(traj, t0, t1, c);
-  const NavState end = integrate(imu, traj.evaluate(t0), c.gravity_G);
-  const KinematicState truth = traj.evaluate(imu.imu.back().t_ns);
-  const double p_err = (end.p_IinG - truth.pose.p_IinG).norm();
-  ::testing::Test::RecordProperty("position_error_m", std::to_string(p_err));
-  EXPECT_LT(p_err, 0.01);
-  EXPECT_LT((end.v_IinG - truth.v_IinG).norm(), 2e-3);
-  EXPECT_LT(end.q_ItoG.angularDistance(truth.pose.q_ItoG), 1e-4);
-  // The motion is real: it went somewhere.
-  EXPECT_GT((truth.pose.p_IinG - traj.evaluate(t0).pose.p_IinG).norm() +
-                (truth.v_IinG - traj.evaluate(t0).v_IinG).norm(),
-            0.2);
-}
-
 TEST(ImuSynth, DeadReckoningReproducesGroundTruthMav) {
   const Trajectory traj = profileTrajectory("mav", 25.0, 3);
   expectDeadReckoningMatches(traj, traj.startNs() + secToNs(1.0), 20.0);
@@ -155,15 +82,6 @@ TEST(ImuSynth, DeadReckoningReproducesGroundTruthMav) {
 TEST(ImuSynth, DeadReckoningReproducesGroundTruthAggressive) {
   const Trajectory traj = profileTrajectory("aggressive", 25.0, 3);
   expectDeadReckoningMatches(traj, traj.startNs() + secToNs(1.0), 20.0);
-}
-
-TEST(ImuSynth, DeadReckoningReproducesGroundTruthMH01) {
-  const auto file = test::sharedTrajectory("euroc_MH_01_easy.txt");
-  if (!file) GTEST_SKIP() << "shared trajectories not available";
-  const Expected<std::vector<StampedPose>> poses = io::readTum(*file);
-  ASSERT_TRUE(poses.isOk()) << poses.message();
-  const Trajectory traj = fitOrDie(*poses);
-  expectDeadReckoningMatches(traj, traj.startNs() + secToNs(40.0), 20.0);  // in flight
 }
 
 TEST(ImuSynth, WhiteNoiseMatchesDiscretizedDensity) {
@@ -232,35 +150,6 @@ TEST(ImuSynth, VibrationHasItsRmsAndAveragesOut) {
     EXPECT_NEAR(std::sqrt(gyro_sq(i)), 0.015, 0.003);
   }
   EXPECT_LT(worst_block, 0.15);
-}
-
-TEST(ImuSynth, BiasRandomWalkVarianceGrowsLinearly) {
-  // A still pose over 1000 s (10 Hz poses, 0.5 s knots), white noise off.
-  std::vector<StampedPose> poses(10001);
-  for (size_t k = 0; k < poses.size(); ++k) poses[k].t_ns = static_cast<TimeNs>(k) * 100'000'000;
-  const Trajectory traj = fitOrDie(poses, 0.5);
-  ImuSynthConfig c;
-  c.noise.gyro_noise_density = 0.0;
-  c.noise.accel_noise_density = 0.0;
-  const ImuNoise ref;
-  for (double lag_s : {0.5, 2.0, 8.0}) {
-    const size_t lag = static_cast<size_t>(lag_s * 200.0);
-    double sum_g = 0, sum_a = 0, count = 0;
-    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-      c.seed = seed;
-      const SynthesizedImu imu = synthOrDie(traj, traj.startNs(), traj.endNs(), c);
-      for (size_t k = 0; k + lag < imu.b_g.size(); k += lag) {
-        sum_g += (imu.b_g[k + lag] - imu.b_g[k]).squaredNorm();
-        sum_a += (imu.b_a[k + lag] - imu.b_a[k]).squaredNorm();
-        count += 3;
-      }
-    }
-    // Var[b(t + L) - b(t)] = σ_rw² L per axis.
-    EXPECT_NEAR(sum_g / count / (ref.gyro_random_walk * ref.gyro_random_walk * lag_s), 1.0, 0.15)
-        << "lag " << lag_s;
-    EXPECT_NEAR(sum_a / count / (ref.accel_random_walk * ref.accel_random_walk * lag_s), 1.0, 0.15)
-        << "lag " << lag_s;
-  }
 }
 
 TEST(ImuSynth, SameSeedSameSamplesOtherSeedOther) {

@@ -18,52 +18,22 @@
 #include "common/file_tree.hpp"
 #include "common/test_data.hpp"
 #include "io/trajectory_io.hpp"
+#include "sim/csv_lines.hpp"
 #include "sim/replay.hpp"
 #include "sim/simulate.hpp"
 
 namespace dsvio::sim {
 namespace {
 namespace fs = std::filesystem;
+using dsvio::test::expectedRows;
+using dsvio::test::lines;
+using dsvio::test::readFile;
 using dsvio::test::readTree;
-
-std::string readFile(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using dsvio::test::stampOf;
 
 void writeFile(const fs::path& p, const std::string& s) {
   std::ofstream f(p, std::ios::binary);
   f << s;
-}
-
-// Lines with their line ends.
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::size_t pos = 0;
-  while (pos < text.size()) {
-    const std::size_t eol = text.find('\n', pos);
-    const std::size_t next = eol == std::string::npos ? text.size() : eol + 1;
-    out.push_back(text.substr(pos, next - pos));
-    pos = next;
-  }
-  return out;
-}
-
-long long stampOf(const std::string& line) { return std::stoll(line.substr(0, line.find(','))); }
-
-// Header plus the data lines with stamps in [lo, hi]: the expected replayed file.
-std::string expectedRows(const std::string& text, long long lo, long long hi) {
-  std::string out;
-  for (const std::string& l : lines(text)) {
-    if (l[0] == '#') {
-      out += l;
-    } else if (stampOf(l) >= lo && stampOf(l) <= hi) {
-      out += l;
-    }
-  }
-  return out;
 }
 
 // A small "real" recording: simulated, images removed, tables roughened.
@@ -263,33 +233,6 @@ TEST(Replay, BadRecordingsAreOneLineErrorsNamingTheFile) {
     writeFile(csv, out);
   }
   expectReplayError(d, root / "out5", "cam0/data.csv");
-}
-
-// The real whole-sequence streams: a short replay keeps EuRoC's own IMU rows (CRLF and all).
-TEST(Replay, RealV201RowsAreCopiedUnchanged) {
-  const auto shared = test::sharedDataDir();
-  if (!shared || !fs::exists(*shared / "euroc_sensors/V2_01_easy/mav0/imu0/data.csv")) {
-    GTEST_SKIP() << "../shared/data/euroc_sensors absent";
-  }
-  const fs::path rec = *shared / "euroc_sensors/V2_01_easy";
-  const fs::path root = test::scratchDir("replay_real");
-  SimConfig c;
-  c.replay_dir = rec;
-  c.start_s = 10.0;
-  c.duration_s = 0.5;
-  c.resolution_scale = 0.25;
-  auto r = simulate(c, root / "out");
-  ASSERT_TRUE(r.isOk()) << r.message();
-  const std::string gt_src = readFile(rec / "mav0/state_groundtruth_estimate0/data.csv");
-  const long long lo = stampOf(lines(gt_src)[1]) + 10'000'000'000LL;
-  const long long hi = lo + 500'000'000 - 1;
-  EXPECT_EQ(readFile(root / "out/mav0/imu0/data.csv"),
-            expectedRows(readFile(rec / "mav0/imu0/data.csv"), lo, hi));
-  EXPECT_EQ(readFile(root / "out/mav0/state_groundtruth_estimate0/data.csv"),
-            expectedRows(gt_src, lo, hi));
-  const std::string cams = readFile(root / "out/mav0/cam0/data.csv");
-  EXPECT_EQ(cams, expectedRows(readFile(rec / "mav0/cam0/data.csv"), lo, hi));
-  EXPECT_EQ(r->frames, 10u);
 }
 
 }  // namespace

@@ -1,19 +1,16 @@
 // Trajectory spline: fit accuracy on analytic motion, analytic derivatives against finite
 // differences, C² continuity across knots, the SO(3) residual Jacobian, held stretches, bad input
-// and the smoothing of a real mocap trajectory.
+// (the smoothing of real mocap trajectories: real_data_test.cpp).
 #include "sim/trajectory.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 
 #include "common/numeric_jacobian.hpp"
-#include "common/test_data.hpp"
 #include "core/rotation.hpp"
-#include "io/trajectory_io.hpp"
 #include "sim/fit_or_die.hpp"
 #include "sim/trajectory_fit.hpp"
 
@@ -208,44 +205,6 @@ TEST(Trajectory, BadInputGivesClearErrors) {
   poses = analyticPoses(5.0, 200.0);
   std::swap(poses[60].t_ns, poses[61].t_ns);
   expectFitError(poses, "pose 61");
-}
-
-TEST(Trajectory, SmoothsRealMocapTrajectory) {
-  const auto file = test::sharedTrajectory("euroc_MH_01_easy.txt");
-  if (!file) GTEST_SKIP() << "shared trajectories not available";
-  const Expected<std::vector<StampedPose>> poses = io::readTum(*file);
-  ASSERT_TRUE(poses.isOk()) << poses.message();
-  const Trajectory traj = fitOrDie(*poses);
-  double max_a = 0, max_w = 0, sum_p2 = 0, sum_deg2 = 0;
-  for (TimeNs t = traj.startNs(); t <= traj.endNs(); t += 5'000'000) {
-    const KinematicState s = traj.evaluate(t);
-    max_a = std::max(max_a, s.a_IinG.norm());
-    max_w = std::max(max_w, s.w_IinI.norm());
-  }
-  for (const StampedPose& p : *poses) {
-    const KinematicState s = traj.evaluate(p.t_ns);
-    sum_p2 += (s.pose.p_IinG - p.pose.p_IinG).squaredNorm();
-    sum_deg2 += std::pow(angleDeg(rotOf(s), p.pose.q_ItoG.normalized().toRotationMatrix()), 2);
-  }
-  const double n = static_cast<double>(poses->size());
-  RecordProperty("max_accel_mps2", std::to_string(max_a));
-  RecordProperty("max_rate_radps", std::to_string(max_w));
-  EXPECT_LT(max_a, 15.0);
-  EXPECT_LT(max_w, 3.0);
-  EXPECT_LT(std::sqrt(sum_p2 / n), 0.01);   // still follows the data: RMS < 1 cm
-  EXPECT_LT(std::sqrt(sum_deg2 / n), 0.5);  // and < 0.5°
-}
-
-TEST(Trajectory, FitsTumFileWithExtraColumns) {
-  const auto file = test::sharedTrajectory("udel_gore.txt");
-  if (!file) GTEST_SKIP() << "shared trajectories not available";
-  const Expected<std::vector<StampedPose>> poses = io::readTum(*file);
-  ASSERT_TRUE(poses.isOk()) << poses.message();
-  const Trajectory traj = fitOrDie(*poses);
-  EXPECT_EQ(traj.startNs(), poses->front().t_ns);
-  EXPECT_LE(traj.endNs(), poses->back().t_ns);
-  EXPECT_LT((traj.evaluate(poses->at(100).t_ns).pose.p_IinG - poses->at(100).pose.p_IinG).norm(),
-            0.05);
 }
 
 }  // namespace

@@ -7,4 +7,6 @@ dsvio_test(suite_test
   DEPS
     dsvio_suite
     dsvio_sim
-    dsvio_io)
+    dsvio_io
+  LABELS
+    unit)
