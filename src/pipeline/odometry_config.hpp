@@ -16,7 +16,7 @@
 #include "estimator/init/static_initializer.hpp"
 #include "estimator/msckf/msckf_config.hpp"
 #include "frontend/tracker_config.hpp"
-#include "io/estimator_config.hpp"
+#include "io/config_schema.hpp"
 #include "pipeline/attitude_coupling.hpp"
 #include "pipeline/visual_stillness.hpp"
 

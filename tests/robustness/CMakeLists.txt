@@ -1,14 +1,6 @@
-# Robustness. robustness_test: fault SPEC parsing and the dataset filter (FaultSpec.*,
-# FaultFilter.*; the sim library only). robustness_cli_test: `dsvio corrupt` and `dsvio run` on
-# faulted copies of one rendered sequence (RobustnessRun.*, the slow end-to-end tests;
-# scripts/test_sanitizers.sh leaves them out).
-dsvio_test(robustness_test
-  SOURCES
-    faults_spec_test.cpp
-    faults_filter_test.cpp
-  DEPS
-    dsvio_sim
-    dsvio_io)
+# Robustness: `dsvio corrupt` and `dsvio run` on faulted copies of one rendered sequence
+# (RobustnessRun.*, the slow end-to-end tests; scripts/test_sanitizers.sh leaves them out). The fault
+# SPEC and filter tests are in tests/faults.
 if(TARGET dsvio)
   dsvio_test(robustness_cli_test
     SOURCES
@@ -17,6 +9,8 @@ if(TARGET dsvio)
       dsvio_sim
       dsvio_io
       nlohmann_json::nlohmann_json
+    LABELS
+      slow
     FIXTURE
       robustness_clean)  # rendered sequences only: no real data needed
   target_compile_definitions(robustness_cli_test PRIVATE DSVIO_EXE="$<TARGET_FILE:dsvio>")
@@ -26,5 +20,5 @@ if(TARGET dsvio)
   add_test(NAME RobustnessRun.CleanSequenceFixture
            COMMAND robustness_cli_test --gtest_filter=RobustnessRun.CleanSequenceRunsCleanly)
   set_tests_properties(RobustnessRun.CleanSequenceFixture PROPERTIES
-                       FIXTURES_SETUP robustness_clean COST 1000)  # started first
+                       FIXTURES_SETUP robustness_clean COST 1000 LABELS slow)  # started first
 endif()
