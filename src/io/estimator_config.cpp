@@ -227,7 +227,7 @@ Status checkSchema(const ConfigSchema& schema) {
 }
 
 Status applyMap(const yaml::Doc& doc, const YAML::Node& map, const std::string& prefix,
-                const ConfigSchema& schema) {
+                const ConfigSchema& schema, std::vector<std::string>* keys_set) {
   std::set<std::string> seen;
   for (auto it = map.begin(); it != map.end(); ++it) {
     const std::string name = it->first.IsScalar() ? it->first.Scalar() : std::string();
@@ -238,12 +238,13 @@ Status applyMap(const yaml::Doc& doc, const YAML::Node& map, const std::string& 
     }
     if (const ConfigSchema::Entry* e = schema.find(key)) {
       DSVIO_RETURN_IF_ERROR(std::visit(Setter(doc.where, key, it->second), e->target));
+      if (keys_set) keys_set->push_back(key);
     } else if (schema.hasSection(key)) {
       if (it->second.IsNull()) continue;  // an empty section
       if (!it->second.IsMap()) {
         return makeError(doc.where, "'" + key + "' must be a section of keys", line);
       }
-      DSVIO_RETURN_IF_ERROR(applyMap(doc, it->second, key, schema));
+      DSVIO_RETURN_IF_ERROR(applyMap(doc, it->second, key, schema, keys_set));
     } else {
       return makeError(doc.where, "unknown key '" + key + "'" + suggestion(schema, key), line);
     }
@@ -251,13 +252,13 @@ Status applyMap(const yaml::Doc& doc, const YAML::Node& map, const std::string& 
   return Status::ok();
 }
 
-Status apply(const yaml::Doc& doc, const ConfigSchema& schema) {
+Status apply(const yaml::Doc& doc, const ConfigSchema& schema, std::vector<std::string>* keys_set) {
   DSVIO_RETURN_IF_ERROR(checkSchema(schema));
   if (!doc.root || doc.root.IsNull()) return Status::ok();  // empty file: all defaults
   if (!doc.root.IsMap()) {
     return makeError(doc.where, "the configuration must be a map of sections", lineOf(doc.root));
   }
-  return applyMap(doc, doc.root, "", schema);
+  return applyMap(doc, doc.root, "", schema, keys_set);
 }
 
 }  // namespace
@@ -279,7 +280,8 @@ bool ConfigSchema::hasSection(const std::string& section) const {
                      [&](const Entry& e) { return e.key.compare(0, p.size(), p) == 0; });
 }
 
-std::string ConfigSchema::toYaml() const {
+std::string ConfigSchema::toYaml(
+    const std::function<std::string(const std::string& key)>& note) const {
   std::ostringstream out;
   std::vector<std::string> open;
   for (const auto& e : entries_) {
@@ -296,22 +298,25 @@ std::string ConfigSchema::toYaml() const {
     open = parts;
     out << std::string(2 * parts.size(), ' ') << leaf << ": " << std::visit(ValueText{}, e.target);
     if (!e.comment.empty()) out << "  # " << e.comment;
+    const std::string extra = note ? note(e.key) : std::string();
+    if (!extra.empty()) out << "  # " << extra;
     out << "\n";
   }
   return out.str();
 }
 
-Status readConfigFile(const std::filesystem::path& path, const ConfigSchema& schema) {
+Status readConfigFile(const std::filesystem::path& path, const ConfigSchema& schema,
+                      std::vector<std::string>* keys_set) {
   auto doc = yaml::loadFile(path);
   if (!doc) return doc.error();
-  return apply(*doc, schema);
+  return apply(*doc, schema, keys_set);
 }
 
-Status readConfigText(const std::string& text, const std::string& where,
-                      const ConfigSchema& schema) {
+Status readConfigText(const std::string& text, const std::string& where, const ConfigSchema& schema,
+                      std::vector<std::string>* keys_set) {
   auto doc = yaml::loadText(text, where);
   if (!doc) return doc.error();
-  return apply(*doc, schema);
+  return apply(*doc, schema, keys_set);
 }
 
 }  // namespace dsvio::io

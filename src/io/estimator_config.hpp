@@ -49,8 +49,9 @@ class ConfigSchema {
   // True when some key starts with "<section>.".
   bool hasSection(const std::string& section) const;
 
-  // The current values as nested YAML, in registration order.
-  std::string toYaml() const;
+  // The current values as nested YAML, in registration order. `note` (optional) gives a
+  // trailing comment per key ("" for none), written after the entry's own comment.
+  std::string toYaml(const std::function<std::string(const std::string& key)>& note = {}) const;
 
  private:
   std::vector<Entry> entries_;
@@ -58,8 +59,10 @@ class ConfigSchema {
 
 // Applies a YAML file (or text; `where` names it in messages) to the schema's variables. On error
 // some variables may already be set: callers read into a copy and keep it only on success.
-Status readConfigFile(const std::filesystem::path& path, const ConfigSchema& schema);
-Status readConfigText(const std::string& text, const std::string& where,
-                      const ConfigSchema& schema);
+// `keys_set` (optional) gets the keys the file holds, in file order (where a value came from).
+Status readConfigFile(const std::filesystem::path& path, const ConfigSchema& schema,
+                      std::vector<std::string>* keys_set = nullptr);
+Status readConfigText(const std::string& text, const std::string& where, const ConfigSchema& schema,
+                      std::vector<std::string>* keys_set = nullptr);
 
 }  // namespace dsvio::io

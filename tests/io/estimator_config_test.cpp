@@ -42,6 +42,19 @@ ConfigSchema schemaFor(Settings* s) {
   return schema;
 }
 
+// Which keys a file set (where a value came from), and a note per key in the YAML.
+TEST(EstimatorConfig, ReportsTheKeysSetAndWritesNotes) {
+  Settings s;
+  std::vector<std::string> keys;
+  ASSERT_TRUE(readConfigText("imu:\n  seed: 3\nestimator:\n  window: 11\n  triangulation: {}\n",
+                             "t.yaml", schemaFor(&s), &keys)
+                  .isOk());
+  EXPECT_EQ(keys, (std::vector<std::string>{"imu.seed", "estimator.window"}));
+  const std::string yaml = schemaFor(&s).toYaml(
+      [](const std::string& key) { return key == "estimator.rate" ? "from: x" : ""; });
+  EXPECT_NE(yaml.find("  rate: 1.5  # Hz  # from: x\n  window: 11\n"), std::string::npos) << yaml;
+}
+
 TEST(EstimatorConfig, SetsPresentKeysAndKeepsDefaultsForMissingOnes) {
   Settings s;
   const auto status = readConfigText(
