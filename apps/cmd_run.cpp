@@ -89,7 +89,7 @@ void buildJson(const RunOptions& o, const pipeline::OdometryConfig& config,
   j["calibration"] =
       calibrationJson(dataset.calibrationSource(), config, dataset.calibration(), r->calibration);
   j["config"] = o.config.empty() ? "built-in defaults (config/euroc.yaml)" : o.config.string();
-  j["mode"] = modeName(config);
+  j["mode"] = pipeline::modeName(config);
   j["attitude"] = pipeline::toString(config.attitude.mode);
   j["clone_policy"] = toString(config.msckf.clone_policy);
   j["init"] = pipeline::toString(config.init);

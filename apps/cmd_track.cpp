@@ -23,7 +23,7 @@
 #include "frontend/track_scoring.hpp"
 #include "frontend/track_statistics.hpp"
 #include "io/euroc_dataset.hpp"
-#include "pipeline/odometry_config.hpp"
+#include "pipeline/run_config.hpp"
 
 namespace dsvio::app {
 namespace {

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "core/status.hpp"
-#include "pipeline/odometry_config.hpp"
+#include "pipeline/run_config.hpp"
 
 namespace dsvio::app {
 

@@ -5,7 +5,11 @@
 #
 # IMU noise: Kalibr's continuous-time densities come from the calibration (sensor.yaml or
 # imu.yaml); set a value here to override it, null keeps the calibration's.
-# `dsvio run --print-config` writes this file (the defaults) or a --config file merged over them.
+# `mode` names a preset (smsckf, dsvio, paper; src/pipeline/presets.hpp): it is applied first and
+# the other keys of the file go over it, so a file reads as "this preset, with these changes".
+# `dsvio run --print-config` writes this file (the defaults) or a --config file merged over them,
+# each value not at its default marked with where it came from.
+mode: smsckf  # preset under the keys below (pipeline/presets.hpp)
 imu:
   gravity_mps2: 9.81
   gyroscope_noise_density: null  # null: from the calibration (Kalibr imu.yaml / sensor.yaml)
@@ -58,6 +62,7 @@ health:
   max_position_std_m: 2.0  # largest 1-sigma
   max_frames_without_update: 40  # starvation; 0: off
 init:
+  mode: static  # first state; groundtruth: the dataset's (evaluation only)
   static:
     window_s: 1.0  # shortest still period
     max_window_s: 30.0

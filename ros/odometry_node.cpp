@@ -7,7 +7,7 @@
 
 #include "frontend/stereo_tracker.hpp"
 #include "io/calibration_yaml.hpp"
-#include "pipeline/odometry_config.hpp"
+#include "pipeline/run_config.hpp"
 #include "rosbag/bag_messages.hpp"
 
 namespace dsvio::ros1 {

@@ -102,6 +102,9 @@ void addEstimator(io::ConfigSchema& s, OdometryConfig* c) {
 }
 
 void addInit(io::ConfigSchema& s, OdometryConfig* c) {
+  // Order of the names = enum order (InitMode).
+  s.add("init.mode", enumChoice(&c->init, {"static", "groundtruth", "dynamic", "auto"}),
+        "first state; groundtruth: the dataset's (evaluation only)");
   estimator::StaticInitConfig* st = &c->static_init;
   std::string p = "init.static.";
   s.add(p + "window_s", &st->window_s, "shortest still period");
@@ -179,8 +182,29 @@ Expected<InitMode> parseInitMode(std::string_view name) {
                                  "' (available: static, groundtruth, dynamic, auto)");
 }
 
+std::string toString(Preset preset) {
+  switch (preset) {
+    case Preset::kSmsckf:
+      return "smsckf";
+    case Preset::kDsvio:
+      return "dsvio";
+    case Preset::kPaper:
+      return "paper";
+  }
+  return "smsckf";
+}
+
+Expected<Preset> parsePreset(std::string_view name) {
+  for (Preset p : {Preset::kSmsckf, Preset::kDsvio, Preset::kPaper}) {
+    if (name == toString(p)) return p;
+  }
+  return makeError("--mode", "unknown mode '" + std::string(name) + "' (smsckf, dsvio, paper)");
+}
+
 io::ConfigSchema configSchema(OdometryConfig* c) {
   io::ConfigSchema s;
+  s.add("mode", enumChoice(&c->mode, {"smsckf", "dsvio", "paper"}),
+        "preset under the keys below (pipeline/presets.hpp)");
   s.add("imu.gravity_mps2", &c->msckf.gravity_mps2);
   s.add("imu.gyroscope_noise_density", &c->imu_noise.gyro_noise_density,
         "null: from the calibration (Kalibr imu.yaml / sensor.yaml)");
@@ -216,16 +240,14 @@ io::ConfigSchema configSchema(OdometryConfig* c) {
   return s;
 }
 
-Expected<OdometryConfig> loadOdometryConfig(const std::string& path) {
-  OdometryConfig config;
-  DSVIO_RETURN_IF_ERROR(io::readConfigFile(path, configSchema(&config)));
+Status checkOdometryConfig(const OdometryConfig& config, const std::string& where) {
   if (!(config.feature_sigma_px > 0) || !(config.max_reprojection_px > 0)) {
-    return makeError(path, "estimator.feature_sigma_px and max_reprojection_px must be positive");
+    return makeError(where, "estimator.feature_sigma_px and max_reprojection_px must be positive");
   }
   if (!(config.buffer.max_imu_buffer_s > 0) || config.buffer.max_pending_frames < 1) {
-    return makeError(path, "buffer.max_imu_buffer_s and max_pending_frames must be positive");
+    return makeError(where, "buffer.max_imu_buffer_s and max_pending_frames must be positive");
   }
-  return config;
+  return Status::ok();
 }
 
 double meanFocalPx(const StereoRigCalibration& rig) { return 0.5 * (rig.cam0.fx + rig.cam0.fy); }

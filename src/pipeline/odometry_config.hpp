@@ -32,6 +32,15 @@ enum class InitMode {
 std::string toString(InitMode mode);  // "static", "groundtruth", "dynamic", "auto"
 Expected<InitMode> parseInitMode(std::string_view name);
 
+// The estimator presets (`mode`; what each sets: pipeline/presets.hpp).
+enum class Preset {
+  kSmsckf,  // the S-MSCKF baseline (= the built-in defaults)
+  kDsvio,   // DS-VIO with the settings the ablation found best
+  kPaper,   // DS-VIO as the paper writes it, errata fixed
+};
+std::string toString(Preset preset);  // "smsckf", "dsvio", "paper"
+Expected<Preset> parsePreset(std::string_view name);
+
 struct GroundTruthInitConfig {
   // Without a velocity column, v is the central difference of positions over ±this.
   double velocity_half_window_s = 0.025;
@@ -59,8 +68,11 @@ struct BufferConfig {
 };
 
 struct OdometryConfig {
-  InitMode init = InitMode::kStatic;
-  AttitudeCouplingConfig attitude;  // DS-VIO stage 1 and how it couples to stage 2
+  // The preset the settings start from (key `mode`): loading a file applies it under the file's
+  // other keys (pipeline/run_config.hpp). Settings below may differ from it.
+  Preset mode = Preset::kSmsckf;
+  InitMode init = InitMode::kStatic;  // key init.mode
+  AttitudeCouplingConfig attitude;    // DS-VIO stage 1 and how it couples to stage 2
   frontend::TrackerConfig tracker;
   // imu_noise, T_C0toI, T_C0toC1, feature_sigma and triangulation.max_reprojection are filled by
   // msckfConfigFor from the rig and the fields below.
@@ -79,10 +91,12 @@ struct OdometryConfig {
 };
 
 // The YAML schema over `config`'s fields (keys as in config/euroc.yaml); `config` must outlive it.
+// Reading a file through it sets keys only; loadOdometryConfig (run_config.hpp) also applies the
+// file's `mode` preset and checks the values.
 io::ConfigSchema configSchema(OdometryConfig* config);
 
-// Reads a YAML config file over the defaults. Unknown keys and bad values fail naming the key.
-Expected<OdometryConfig> loadOdometryConfig(const std::string& path);
+// The checks a loaded configuration must pass (positive noise, buffer sizes); `where` names it.
+Status checkOdometryConfig(const OdometryConfig& config, const std::string& where);
 
 // The estimator's configuration for this rig.
 estimator::MsckfConfig msckfConfigFor(const StereoRigCalibration& rig,

@@ -1,6 +1,6 @@
 dsvio_test(pipeline_test
   SOURCES odometry_test.cpp config_test.cpp groundtruth_init_test.cpp visual_stillness_test.cpp
-          refined_calibration_test.cpp
+          refined_calibration_test.cpp presets_test.cpp run_config_test.cpp
           dataset_runner.cpp
           end_to_end_test.cpp cascade_real_test.cpp online_calib_real_test.cpp
   DEPS dsvio_pipeline dsvio_sim dsvio_eval dsvio_io)

@@ -8,6 +8,7 @@
 
 #include "common/test_data.hpp"
 #include "pipeline/odometry_config.hpp"
+#include "pipeline/run_config.hpp"
 #include "sim/simulate.hpp"
 
 namespace dsvio::pipeline {
