@@ -13,7 +13,6 @@
 #include "commands.hpp"
 #include "core/text_file.hpp"
 #include "frontend/stereo_tracker.hpp"
-#include "run_modes.hpp"
 #include "run_report.hpp"
 #include "suite/suite_report.hpp"
 #include "suite/suite_run.hpp"
@@ -82,24 +81,12 @@ std::vector<std::string> splitComma(const std::string& text) {
   return out;
 }
 
-pipeline::OdometryConfig presetConfig(const std::string& mode) {
-  pipeline::OdometryConfig config;
-  EstimatorChoice choice;
-  choice.mode = mode;
-  applyEstimatorChoice(choice, &config);
-  return config;
-}
-
 // --configs: "all", "none", or names; "dsvio" is the --mode dsvio preset's row.
 Expected<std::vector<suite::SuiteConfiguration>> chooseConfigurations(const std::string& list) {
-  const auto all = suite::ablationConfigurations(presetConfig("smsckf"), presetConfig("dsvio"));
+  const auto all = suite::ablationConfigurations();
   if (list == "all") return all;
   if (list == "none") return std::vector<suite::SuiteConfiguration>{};
-  std::vector<std::string> names = splitComma(list);
-  for (std::string& n : names) {
-    if (n == "dsvio") n = suite::gridName(kDsvioPreset.attitude, kDsvioPreset.clone_policy);
-  }
-  return suite::selectConfigurations(all, names);
+  return suite::selectConfigurations(all, splitComma(list));
 }
 
 Expected<std::vector<suite::EstimateSource>> parseEstimates(const std::vector<std::string>& args) {
@@ -225,9 +212,10 @@ int runAblation(const AblationArgs& args) {
     j["timing_note"] =
         "wall time per frame of frontend + estimator, image decode excluded (decoded once for all "
         "configurations); with --jobs > 1 runs share the cores";
-    j["dsvio_preset"] = {{"attitude", pipeline::toString(kDsvioPreset.attitude)},
-                         {"clone_policy", toString(kDsvioPreset.clone_policy)},
-                         {"init", pipeline::toString(kDsvioPreset.init)}};
+    const pipeline::OdometryConfig dsvio = pipeline::presetConfig(pipeline::Preset::kDsvio);
+    j["dsvio_preset"] = {{"attitude", pipeline::toString(dsvio.attitude.mode)},
+                         {"clone_policy", pipeline::toString(dsvio.msckf.clone_policy)},
+                         {"init", pipeline::toString(dsvio.init)}};
     j.update(suite::suiteJson(*result, summary));
     j["markdown"] = md;
     const Status st = writeFileAtomically(args.output_json, j.dump(2) + "\n");

@@ -11,6 +11,7 @@
 #include "core/time.hpp"
 #include "io/euroc_dataset.hpp"
 #include "io/trajectory_io.hpp"
+#include "pipeline/presets.hpp"
 #include "suite/sequence_eval.hpp"
 
 namespace dsvio::suite {
@@ -18,10 +19,6 @@ namespace dsvio::suite {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string clonePolicyName(estimator::ClonePolicyKind kind) {
-  return kind == estimator::ClonePolicyKind::kKeyframe ? "keyframe" : "smsckf";
-}
 
 // The ATE figures of `a` into `cell` (or the reason there are none).
 void scoreInto(const TrajectoryScore& a, Cell* cell) {
@@ -112,7 +109,7 @@ Column runColumn(const SuiteSequence& s, const std::vector<SuiteConfiguration>& 
 }  // namespace
 
 std::string gridName(pipeline::AttitudeMode attitude, estimator::ClonePolicyKind clone_policy) {
-  return "dsvio " + pipeline::toString(attitude) + "/" + clonePolicyName(clone_policy);
+  return "dsvio " + pipeline::toString(attitude) + "/" + pipeline::toString(clone_policy);
 }
 
 std::vector<SuiteConfiguration> ablationConfigurations(const pipeline::OdometryConfig& baseline,
@@ -130,10 +127,21 @@ std::vector<SuiteConfiguration> ablationConfigurations(const pipeline::OdometryC
   return c;
 }
 
+std::vector<SuiteConfiguration> ablationConfigurations() {
+  return ablationConfigurations(pipeline::presetConfig(pipeline::Preset::kSmsckf),
+                                pipeline::presetConfig(pipeline::Preset::kDsvio));
+}
+
+std::string dsvioPresetName() {
+  const pipeline::OdometryConfig dsvio = pipeline::presetConfig(pipeline::Preset::kDsvio);
+  return gridName(dsvio.attitude.mode, dsvio.msckf.clone_policy);
+}
+
 Expected<std::vector<SuiteConfiguration>> selectConfigurations(
     const std::vector<SuiteConfiguration>& all, const std::vector<std::string>& names) {
   std::vector<SuiteConfiguration> out;
-  for (const std::string& n : names) {
+  for (const std::string& name : names) {
+    const std::string n = name == "dsvio" ? dsvioPresetName() : name;
     const auto it = std::find_if(all.begin(), all.end(),
                                  [&](const SuiteConfiguration& c) { return c.name == n; });
     if (it == all.end()) {

@@ -37,10 +37,14 @@ struct SuiteConfiguration {
 // cascade, joint} × clone policy {smsckf, keyframe}, named "dsvio <coupling>/<policy>".
 std::vector<SuiteConfiguration> ablationConfigurations(const pipeline::OdometryConfig& baseline,
                                                        const pipeline::OdometryConfig& dsvio);
+// The grid over the presets (pipeline/presets.hpp): smsckf's as the baseline, dsvio's varied.
+std::vector<SuiteConfiguration> ablationConfigurations();
 std::string gridName(pipeline::AttitudeMode attitude, estimator::ClonePolicyKind clone_policy);
+// The grid row that is the dsvio preset ("dsvio off/keyframe").
+std::string dsvioPresetName();
 
-// The configurations named in `names` (exact names), in that order. Errors: an unknown name
-// (listing the known ones), or a name given twice.
+// The configurations named in `names` (exact names; "dsvio": dsvioPresetName()), in that order.
+// Errors: an unknown name (listing the known ones), or a name given twice.
 Expected<std::vector<SuiteConfiguration>> selectConfigurations(
     const std::vector<SuiteConfiguration>& all, const std::vector<std::string>& names);
 

@@ -116,5 +116,19 @@ TEST(SuiteConfigurations, GridAndSelection) {
   EXPECT_FALSE(selectConfigurations(all, {"smsckf", "smsckf"}).isOk());
 }
 
+// Without arguments the grid is built from pipeline's presets; "dsvio" names the dsvio preset's
+// row.
+TEST(SuiteConfigurations, FromThePresets) {
+  const auto all = ablationConfigurations();
+  ASSERT_EQ(all.size(), 7u);
+  EXPECT_EQ(all[0].config.init, pipeline::InitMode::kStatic);
+  auto picked = selectConfigurations(all, {"dsvio"});
+  ASSERT_TRUE(picked.isOk()) << picked.message();
+  EXPECT_EQ((*picked)[0].name, dsvioPresetName());
+  EXPECT_EQ((*picked)[0].name, "dsvio off/keyframe");
+  EXPECT_EQ((*picked)[0].config.init, pipeline::InitMode::kAuto);
+  EXPECT_TRUE((*picked)[0].config.msckf.noise_from_data.enabled);
+}
+
 }  // namespace
 }  // namespace dsvio::suite
