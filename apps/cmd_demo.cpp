@@ -98,7 +98,7 @@ int runDemo(const DemoArgs& args) {
   RunOptions run;
   run.dataset = sequence;
   run.output = args.output / "trajectory.txt";
-  run.estimator.mode = args.mode;
+  run.estimator.mode = *pipeline::parsePreset(args.mode);  // checked by the flag
   run.estimator.init = pipeline::InitMode::kGroundTruth;
   run.progress_label = "dsvio demo: run";
   std::printf("dsvio demo: running the VIO (--mode %s, --init groundtruth) on %zu frames\n",

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -91,7 +92,7 @@ void buildJson(const RunOptions& o, const pipeline::OdometryConfig& config,
   j["config"] = o.config.empty() ? "built-in defaults (config/euroc.yaml)" : o.config.string();
   j["mode"] = pipeline::modeName(config);
   j["attitude"] = pipeline::toString(config.attitude.mode);
-  j["clone_policy"] = toString(config.msckf.clone_policy);
+  j["clone_policy"] = pipeline::toString(config.msckf.clone_policy);
   j["init"] = pipeline::toString(config.init);
   if (config.init == pipeline::InitMode::kGroundTruth) {
     j["init_note"] = "initial state taken from the dataset's ground truth (evaluation only)";
@@ -168,21 +169,14 @@ Expected<std::unique_ptr<io::StereoSequence>> openInput(const RunOptions& o, boo
       std::make_unique<io::EurocDataset>(std::move(*dataset)));
 }
 
-Expected<pipeline::OdometryConfig> resolveRunConfig(const RunOptions& o) {
-  pipeline::OdometryConfig config;
-  if (!o.config.empty()) {
-    auto loaded = pipeline::loadOdometryConfig(o.config.string());
-    if (!loaded) return loaded.error();
-    config = std::move(*loaded);
-  }
-  applyEstimatorChoice(o.estimator, &config);
-  return config;
+Expected<pipeline::RunConfig> resolveRunConfig(const RunOptions& o) {
+  return pipeline::resolveRunConfig(o.config, o.estimator);
 }
 
 Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
   auto resolved = resolveRunConfig(o);  // first: a bad config fails before any data is read
   if (!resolved) return resolved.error();
-  const pipeline::OdometryConfig config = std::move(*resolved);
+  const pipeline::OdometryConfig config = std::move(resolved->config);
   // Streamed IMU and ground truth, except for --init groundtruth (the odometry holds it all).
   auto input = openInput(o, config.init != pipeline::InitMode::kGroundTruth);
   if (!input) return input.error();
@@ -273,8 +267,9 @@ namespace {
 
 struct RunArgs {
   RunOptions options;
-  // Empty: not given.
-  std::string mode, attitude, clone_policy, init, online_calib, imu_noise, feature_noise;
+  // Estimator choices by flag name without dashes (pipeline::estimatorChoiceNames); empty: not
+  // given.
+  std::map<std::string, std::string> choices;
   std::filesystem::path json;
   bool print_config = false;
 };
@@ -285,11 +280,11 @@ int fail(const std::string& message) {
 }
 
 // The effective configuration (defaults, or --config over them, then --mode and the estimator
-// flags) as YAML on stdout.
+// flags) as YAML on stdout, each value not at its default with where it came from.
 int printConfig(const RunArgs& args) {
   auto config = resolveRunConfig(args.options);
   if (!config) return fail(config.message());
-  std::cout << pipeline::configSchema(&*config).toYaml();
+  std::cout << pipeline::configYamlWithOrigins(*config);
   return 0;
 }
 
@@ -354,12 +349,16 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
       "groundtruth takes the first state from the dataset's ground truth (for evaluation; stated\n"
       "in the outputs).\n"
       "--mode smsckf = --attitude off --clone-policy smsckf --init static; --mode dsvio = the\n"
-      "DS-VIO preset (README 'Ablation'). Precedence: defaults < --config < --mode < the explicit\n"
-      "--attitude/--clone-policy/--init flags. A failing filter (non-finite, covariance\n"
-      "not positive semidefinite, position std too large, starved of features) is reset and\n"
-      "re-initialized the same way; resets are counted.\n"
+      "DS-VIO preset (README 'Ablation'; --print-config --mode dsvio shows what it sets).\n"
+      "Precedence: defaults < the --config file (its 'mode:' preset, then its other keys) <\n"
+      "--mode (which replaces the file's mode) < the explicit "
+      "--attitude/--clone-policy/--init/...\n"
+      "flags.\n"
+      "A failing filter (non-finite, covariance not positive semidefinite, position std too\n"
+      "large, starved of features) is reset and re-initialized the same way; resets are counted.\n"
       "--config: a YAML file in the form of config/euroc.yaml (missing keys take the defaults,\n"
-      "unknown keys are an error). IMU noise comes from the calibration unless set there.\n"
+      "unknown keys are an error; 'mode' and 'init.mode' as --mode and --init). IMU noise comes\n"
+      "from the calibration unless set there.\n"
       "Example: dsvio run --dataset MH_01_easy --output traj.txt --json stats.json");
   cmd->add_option("--dataset,-d", args->options.dataset,
                   "EuRoC ASL folder (holding mav0/); required");
@@ -379,71 +378,69 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
                   "Kalibr imu.yaml for --bag (default: imu.yaml beside --calib)");
   cmd->add_option("--output,-o", args->options.output, "TUM trajectory file to write");
   cmd->add_option("--json", args->json, "Write the run statistics as JSON to FILE");
-  const auto validated = [](auto parse, const char* names) {
-    return CLI::Validator(
-        [parse](std::string& name) {
-          const auto parsed = parse(name);
-          return parsed ? std::string() : parsed.message();
-        },
-        names);
+  // Each estimator choice is parsed by the pipeline (the ROS node's parameters the same way).
+  const auto choice = [&](const char* flag, const std::string& help, const char* names) {
+    const std::string name = std::string(flag).substr(2);
+    return cmd->add_option(flag, args->choices[name], help)
+        ->check(CLI::Validator(
+            [name](std::string& value) {
+              pipeline::EstimatorChoice scratch;
+              const Status st = pipeline::setEstimatorChoice(&scratch, name, value);
+              return st ? std::string() : st.message();
+            },
+            names));
   };
-  cmd->add_option("--mode", args->mode,
-                  "Estimator preset: smsckf (S-MSCKF baseline: attitude off, smsckf clone policy, "
-                  "static init), dsvio (DS-VIO, the settings the ablation found best) or paper "
-                  "(DS-VIO as the paper writes it, errata fixed)")
-      ->check(validated(modePreset, "smsckf|dsvio|paper"));
-  cmd->add_option("--attitude", args->attitude,
-                  "DS-VIO stage-1 coupling: off, cascade or joint (overrides --mode and --config)")
-      ->check(validated(pipeline::parseAttitudeMode, "off|cascade|joint"));
-  cmd->add_option("--clone-policy", args->clone_policy,
-                  "Clone removal: smsckf or keyframe (overrides --mode and --config)")
-      ->check(validated(parseClonePolicy, "smsckf|keyframe"));
-  cmd->add_option("--init", args->init,
-                  "Initialization: static, dynamic, auto or groundtruth (default: the mode's, "
-                  "static without --mode)")
-      ->check(validated(pipeline::parseInitMode, "static|dynamic|auto|groundtruth"));
+  choice("--mode",
+         "Estimator preset: smsckf (S-MSCKF baseline: attitude off, smsckf clone policy, static "
+         "init), dsvio (DS-VIO, the settings the ablation found best) or paper (DS-VIO as the "
+         "paper writes it, errata fixed); overrides --config and its mode",
+         "smsckf|dsvio|paper");
+  choice("--attitude",
+         "DS-VIO stage-1 coupling: off, cascade or joint (overrides --mode and --config)",
+         "off|cascade|joint");
+  choice("--clone-policy", "Clone removal: smsckf or keyframe (overrides --mode and --config)",
+         "smsckf|keyframe");
+  choice("--init",
+         "Initialization: static, dynamic, auto or groundtruth (overrides --mode and --config; "
+         "default: the mode's, static without one)",
+         "static|dynamic|auto|groundtruth");
   cmd->add_option("--prefetch", args->options.prefetch,
                   "Stereo pairs decoded ahead on a second thread (0: decode on the frame thread); "
                   "the output is the same either way")
       ->capture_default_str();
-  cmd->add_option("--online-calib", args->online_calib,
-                  "Estimate the camera-IMU time shift and/or cam0 extrinsics in the filter: none, "
-                  "time, extrinsics or all (overrides --mode and --config; prior uncertainty: "
-                  "estimator.calib.*)")
-      ->check(validated(estimator::parseOnlineCalib, "none|time|extrinsics|all"));
+  choice("--online-calib",
+         "Estimate the camera-IMU time shift and/or cam0 extrinsics in the filter: none, time, "
+         "extrinsics or all (overrides --mode and --config; prior uncertainty: "
+         "estimator.calib.*)",
+         "none|time|extrinsics|all");
   cmd->add_option(
       "--frame-times", args->options.frame_times,
       "Write each frame's frontend and estimator time (CPU and wall, ms) as CSV to FILE "
       "(where a latency tail comes from)");
-  cmd->add_option("--imu-noise", args->imu_noise,
-                  "Propagation noise: measured (from the IMU stream, per axis over "
-                  "imu.noise_window_s, never below the calibration's densities; --mode dsvio's) "
-                  "or datasheet (the calibration's) (overrides --mode and --config)")
-      ->check(CLI::IsMember({"measured", "datasheet"}));
-  cmd->add_option("--feature-noise", args->feature_noise,
-                  "Image noise of the updates: measured (the tracks' scatter about their "
-                  "triangulated points over estimator.feature_noise_window_frames, within 0.25-2x "
-                  "of estimator.feature_sigma_px) or configured (estimator.feature_sigma_px; the "
-                  "default, and --mode dsvio's) (overrides --mode and --config)")
-      ->check(CLI::IsMember({"measured", "configured"}));
+  choice("--imu-noise",
+         "Propagation noise: measured (from the IMU stream, per axis over imu.noise_window_s, "
+         "never below the calibration's densities; --mode dsvio's) or datasheet (the "
+         "calibration's) (overrides --mode and --config)",
+         "measured|datasheet");
+  choice("--feature-noise",
+         "Image noise of the updates: measured (the tracks' scatter about their triangulated "
+         "points over estimator.feature_noise_window_frames, within 0.25-2x of "
+         "estimator.feature_sigma_px) or configured (estimator.feature_sigma_px; the default, and "
+         "--mode dsvio's) (overrides --mode and --config)",
+         "measured|configured");
   cmd->add_option("--calib-log", args->options.calib_log,
                   "Write the online calibration estimates over time as CSV to FILE");
   cmd->add_option("--write-calib", args->options.write_calib,
                   "Write the refined calibration as a Kalibr camchain-imucam.yaml to FILE");
   cmd->add_flag("--print-config", args->print_config,
-                "Print the configuration (defaults, or --config over them) as YAML and exit");
+                "Print the configuration (defaults, --config, --mode and the flags over them) as "
+                "YAML and exit; values not at their default end in '# from: <source>'");
   cmd->callback([args, &action] {
     args->options.bag.camchain = args->options.calib;
     // Values were checked by the validators.
-    EstimatorChoice& c = args->options.estimator;
-    if (!args->mode.empty()) c.mode = args->mode;
-    if (!args->attitude.empty()) c.attitude = *pipeline::parseAttitudeMode(args->attitude);
-    if (!args->clone_policy.empty()) c.clone_policy = *parseClonePolicy(args->clone_policy);
-    if (!args->init.empty()) c.init = *pipeline::parseInitMode(args->init);
-    if (!args->online_calib.empty())
-      c.online_calib = *estimator::parseOnlineCalib(args->online_calib);
-    if (!args->imu_noise.empty()) c.imu_noise_from_data = args->imu_noise == "measured";
-    if (!args->feature_noise.empty()) c.feature_noise_from_data = args->feature_noise == "measured";
+    for (const auto& [name, value] : args->choices) {
+      if (!value.empty()) (void)pipeline::setEstimatorChoice(&args->options.estimator, name, value);
+    }
     action = [args] { return runRun(*args); };
   });
 }

@@ -27,8 +27,8 @@
 #include "eval/evaluate.hpp"
 #include "io/stereo_sequence.hpp"
 #include "pipeline/odometry.hpp"
+#include "pipeline/run_config.hpp"
 #include "pipeline/sequence_feed.hpp"
-#include "run_modes.hpp"
 #include "suite/sequence_eval.hpp"
 
 namespace dsvio::app {
@@ -112,14 +112,14 @@ class ProgressLine {
 };
 
 struct RunOptions {
-  std::filesystem::path dataset;      // EuRoC ASL folder, or
-  BagInputOptions bag;                // a ROS1 bag (bag.bag not empty)
-  std::filesystem::path config;       // empty: built-in defaults (= config/euroc.yaml)
-  std::filesystem::path calib;        // empty: the dataset's sensor.yaml files
-  std::filesystem::path output;       // TUM trajectory; empty: none
-  EstimatorChoice estimator;          // --mode, --attitude, --clone-policy, --init, --online-calib
-  std::filesystem::path calib_log;    // --calib-log CSV; empty: none
-  std::filesystem::path write_calib;  // --write-calib Kalibr camchain; empty: none
+  std::filesystem::path dataset;        // EuRoC ASL folder, or
+  BagInputOptions bag;                  // a ROS1 bag (bag.bag not empty)
+  std::filesystem::path config;         // empty: built-in defaults (= config/euroc.yaml)
+  std::filesystem::path calib;          // empty: the dataset's sensor.yaml files
+  std::filesystem::path output;         // TUM trajectory; empty: none
+  pipeline::EstimatorChoice estimator;  // --mode, --attitude, --clone-policy, --init, ...
+  std::filesystem::path calib_log;      // --calib-log CSV; empty: none
+  std::filesystem::path write_calib;    // --write-calib Kalibr camchain; empty: none
   std::string progress_label = "dsvio run";
   bool evaluate = true;               // ATE against the dataset's ground truth when it has one
   size_t prefetch = 2;                // stereo pairs decoded ahead on a second thread; 0: none
@@ -150,9 +150,9 @@ struct RunResult {
 // calibration.
 Expected<RunResult> runOdometryOnDataset(const RunOptions& options);
 
-// The pipeline configuration of a run: built-in defaults or the --config file, then the mode
-// preset and explicit flags (run_modes.hpp).
-Expected<pipeline::OdometryConfig> resolveRunConfig(const RunOptions& options);
+// The pipeline configuration of a run and where its values came from: built-in defaults, the
+// --config file, the --mode preset and the explicit flags (pipeline/run_config.hpp).
+Expected<pipeline::RunConfig> resolveRunConfig(const RunOptions& options);
 
 // Feeding a sequence (pipeline/sequence_feed.hpp) and scoring a trajectory against its ground
 // truth (suite/sequence_eval.hpp) are the library's; run, demo and ablation share them.

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -28,23 +29,24 @@ TEST(EstimatorFlagsCli, BadValuesAreUsageErrors) {
   EXPECT_TRUE(contains(r.err, "unknown attitude coupling 'dual' (off, cascade, joint)")) << r.err;
 }
 
-// --print-config shows what a run would use: presets, then explicit flags over them.
+// --print-config shows what a run would use: presets, then explicit flags over them (the values;
+// their origins: PrintConfigSaysWhereEachValueCameFrom).
 TEST(EstimatorFlagsCli, ModePresetsAndExplicitFlagsInThePrintedConfig) {
   const auto config = [](const std::string& flags) {
     const CliResult r = runDsvio("run --print-config " + flags, "flags_cfg");
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    return r.out;
+    return withoutOrigins(r.out);
   };
   const std::string defaults = config("");
   EXPECT_TRUE(contains(defaults, "clone_policy: smsckf")) << defaults;
   EXPECT_TRUE(contains(defaults, "attitude:\n  mode: off")) << defaults;
-  EXPECT_EQ(config("--mode smsckf"), defaults);
+  EXPECT_EQ(config("--mode smsckf"), defaults);  // the mode is a key, smsckf its default
   const std::string dsvio = config("--mode dsvio");
   // The preset the ablation chose (README "Ablation"): keyframe clone removal, no attitude
   // coupling.
   EXPECT_TRUE(contains(dsvio, "clone_policy: keyframe")) << dsvio;
   EXPECT_TRUE(contains(dsvio, "attitude:\n  mode: off")) << dsvio;
-  // Issue 13: the IMU noise (imu.noise_from_data) and the image noise measured from the data.
+  // The IMU noise (imu.noise_from_data) and the image noise measured from the data.
   EXPECT_TRUE(contains(dsvio, "\n  noise_from_data: true")) << dsvio;
   EXPECT_TRUE(contains(defaults, "\n  noise_from_data: false")) << defaults;
   EXPECT_TRUE(contains(config("--mode dsvio --imu-noise datasheet"), "\n  noise_from_data: false"));
@@ -61,13 +63,12 @@ TEST(EstimatorFlagsCli, ModePresetsAndExplicitFlagsInThePrintedConfig) {
   EXPECT_TRUE(contains(config("--clone-policy keyframe"), "clone_policy: keyframe"));
 }
 
-// --mode paper: the paper's literal design (apps/run_modes.hpp kPaperPreset), explicit flags over
-// it.
+// --mode paper: the paper's literal design (pipeline/presets.hpp), explicit flags over it.
 TEST(EstimatorFlagsCli, PaperModeIsThePapersDesign) {
   const auto config = [](const std::string& flags) {
     const CliResult r = runDsvio("run --print-config " + flags, "flags_paper");
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    return r.out;
+    return withoutOrigins(r.out);
   };
   const std::string defaults = config("");
   const std::string paper = config("--mode paper");
@@ -88,6 +89,45 @@ TEST(EstimatorFlagsCli, PaperModeIsThePapersDesign) {
   const CliResult bad = runDsvio("run --dataset x --mode papers", "flags_paper_bad");
   EXPECT_EQ(bad.exit_code, 2) << bad.err;
   EXPECT_TRUE(contains(bad.err, "(smsckf, dsvio, paper)")) << bad.err;
+}
+
+// Each value not at its default ends in "# from: <origin>": the file, the file's mode, --mode,
+// a flag; a file's `mode` goes under its own keys, --mode over them.
+TEST(EstimatorFlagsCli, PrintConfigSaysWhereEachValueCameFrom) {
+  const fs::path dir = scratchDir("flags_origin");
+  std::ofstream(dir / "c.yaml")
+      << "mode: dsvio\nestimator:\n  clone_policy: smsckf\n  window: 12\n";
+  const auto config = [&](const std::string& flags) {
+    const CliResult r = runDsvio(
+        "run --print-config --config '" + (dir / "c.yaml").string() + "' " + flags, "flags_origin");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.out;
+  };
+  const std::string file = config("");
+  for (const char* line :
+       {"mode: dsvio  # preset under the keys below (pipeline/presets.hpp)  # from: file\n",
+        "\n  clone_policy: smsckf  # from: file\n",
+        "\n  window: 12  # camera clones N  # from: file\n",
+        "  noise_from_data: true  # propagation noise measured from the IMU stream, the densities "
+        "above its floor  # from: file, mode dsvio\n",
+        "\n  mode: auto  # first state; groundtruth: the dataset's (evaluation only)  # from: "
+        "file, "
+        "mode dsvio\n",
+        "\n  grid_rows: 4\n"}) {
+    EXPECT_TRUE(contains(file, line)) << line << "\n" << file;
+  }
+  const std::string flags = config("--mode paper --init dynamic");
+  for (const char* line :
+       {"mode: paper  # preset under the keys below (pipeline/presets.hpp)  # from: flag "
+        "--mode\n",
+        "\n  clone_policy: keyframe  # from: mode paper\n",
+        "\n  window: 12  # camera clones N  # from: file\n",
+        "\n  mode: dynamic  # first state; groundtruth: the dataset's (evaluation only)  # from: "
+        "flag --init\n",
+        "  noise_from_data: false  # propagation noise measured from the IMU stream, the densities "
+        "above its floor\n"}) {
+    EXPECT_TRUE(contains(flags, line)) << line << "\n" << flags;
+  }
 }
 
 TEST(AblationCli, TinySuiteGivesTableAndJson) {

@@ -47,6 +47,17 @@ inline bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
+// `dsvio run --print-config` output without the "  # from: <origin>" line endings.
+inline std::string withoutOrigins(const std::string& yaml) {
+  std::istringstream in(yaml);
+  std::string out;
+  for (std::string line; std::getline(in, line);) {
+    const size_t from = line.find("  # from: ");
+    out += (from == std::string::npos ? line : line.substr(0, from)) + "\n";
+  }
+  return out;
+}
+
 // A usage or input error as every subcommand reports it: exit 1, one line on stderr
 // ("dsvio: error: ..." naming `part`), nothing on stdout.
 inline void expectOneLineError(const CliResult& r, const std::string& part) {

@@ -178,11 +178,13 @@ TEST(RunCli, PrintConfigReadsBackAndMergesAFile) {
   const CliResult same = runDsvio(
       "run --print-config --config '" + (dir / "all.yaml").string() + "'", "run_printcfg2");
   ASSERT_EQ(same.exit_code, 0) << same.err;
-  EXPECT_EQ(same.out, defaults.out);
+  EXPECT_EQ(withoutOrigins(same.out), defaults.out);
+  EXPECT_TRUE(contains(same.out, "  window: 20  # camera clones N  # from: file\n")) << same.out;
   const CliResult one = runDsvio(
       "run --print-config --config '" + (dir / "one.yaml").string() + "'", "run_printcfg3");
   ASSERT_EQ(one.exit_code, 0) << one.err;
   EXPECT_NE(one.out.find("  window: 12"), std::string::npos);
+  EXPECT_EQ(one.out.find("  grid_rows: 4  # from:"), std::string::npos) << one.out;
 }
 
 TEST(RunCli, RealEurocSubsets) {
