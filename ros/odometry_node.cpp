@@ -3,6 +3,7 @@
 #include <nav_msgs/Path.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include <algorithm>
 #include <utility>
 
 #include "frontend/stereo_tracker.hpp"
@@ -14,13 +15,12 @@ namespace dsvio::ros1 {
 
 Expected<std::unique_ptr<OdometryNode>> OdometryNode::create(ros::NodeHandle& nh,
                                                              ros::NodeHandle& private_nh) {
-  std::string calib, imu_calib, config_file, init = "static";
+  std::string calib, imu_calib, config_file;
   Frames frames;
   int image_queue = 200, imu_queue = 2000, max_unpaired = 20, path_max_poses = 20000;
   private_nh.param<std::string>("calib", calib, "");
   private_nh.param<std::string>("imu_calib", imu_calib, "");
   private_nh.param<std::string>("config", config_file, "");
-  private_nh.param<std::string>("init", init, init);
   private_nh.param<std::string>("world_frame", frames.world, frames.world);
   private_nh.param<std::string>("imu_frame", frames.imu, frames.imu);
   private_nh.param("image_queue", image_queue, image_queue);
@@ -40,18 +40,24 @@ Expected<std::unique_ptr<OdometryNode>> OdometryNode::create(ros::NodeHandle& nh
   files.imu_yaml = imu_calib;
   auto rig = io::loadCalibration(std::filesystem::path(), files);
   if (!rig) return rig.error();
-  pipeline::OdometryConfig config;
-  if (!config_file.empty()) {
-    auto loaded = pipeline::loadOdometryConfig(config_file);
-    if (!loaded) return loaded.error();
-    config = std::move(*loaded);
+  // The estimator choices as `dsvio run`'s flags (mode, init, attitude, clone_policy, ...), over
+  // the config file in the same order (pipeline/run_config.hpp).
+  pipeline::EstimatorChoice choice;
+  for (const std::string& flag : pipeline::estimatorChoiceNames()) {
+    std::string param = flag, value;
+    std::replace(param.begin(), param.end(), '-', '_');
+    if (!private_nh.getParam(param, value) || value.empty()) continue;  // empty: launch default
+    const Status st = pipeline::setEstimatorChoice(&choice, flag, value);
+    if (!st) return makeError(ns + "/" + param, st.message());
   }
-  // As `dsvio run --init`; groundtruth needs a ground truth the node does not have.
-  auto init_mode = pipeline::parseInitMode(init);
-  if (!init_mode || *init_mode == pipeline::InitMode::kGroundTruth) {
-    return makeError(ns + "/init", "'" + init + "' is not static, dynamic or auto");
+  auto resolved = pipeline::resolveRunConfig(config_file, choice);
+  if (!resolved) return resolved.error();
+  const pipeline::OdometryConfig config = std::move(resolved->config);
+  // groundtruth needs a ground truth the node does not have.
+  if (config.init == pipeline::InitMode::kGroundTruth) {
+    return makeError(ns + "/init",
+                     "groundtruth is not available in the node (static, dynamic, auto)");
   }
-  config.init = *init_mode;
   // One OpenCV thread, as `dsvio run`: the same input gives the same trajectory.
   frontend::setOpenCvThreads(1);
   auto odometry = pipeline::Odometry::create(rig->rig, config);

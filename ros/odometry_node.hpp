@@ -8,8 +8,10 @@
 // Every stamp comes from the data (the frame's IMU-clock time), never from the wall clock.
 //
 // Parameters (private): calib (Kalibr camchain-imucam.yaml, required), imu_calib (Kalibr imu.yaml,
-// default beside calib), config (the CLI's YAML config, pipeline::loadOdometryConfig; optional),
-// init (static | dynamic | auto, as `dsvio run --init`; default static), world_frame ("world"),
+// default beside calib), config (the CLI's YAML config; optional), the estimator choices of
+// `dsvio run` with the same values and precedence (pipeline/run_config.hpp): mode (smsckf | dsvio
+// | paper), init (static | dynamic | auto; default: the mode's, static without one), attitude,
+// clone_policy, online_calib, imu_noise, feature_noise; world_frame ("world"),
 // imu_frame ("imu"), image_queue (200), imu_queue (2000), max_unpaired (20: images kept waiting for
 // their partner per camera), path_max_poses (20000: beyond it the oldest tenth of ~path is
 // dropped). Subscribed names (remap them): cam0/image_raw, cam1/image_raw, imu0.
