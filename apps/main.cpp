@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
 #ifdef __GLIBC__
   // Per-frame buffers (image pyramids, the update's matrices) come back from the heap instead of
   // fresh mmap'd pages: until glibc's adaptive threshold has risen, the first frames pay a page
-  // fault per page of each, 2-4x a frame's CPU time (the latency tail, issue 14). Peak RSS is the
+  // fault per page of each, 2-4x a frame's CPU time (the latency tail). Peak RSS is the
   // same (what is freed is reused).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 64 << 20);

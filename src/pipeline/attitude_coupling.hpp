@@ -8,14 +8,13 @@
 //     propagation step integrates velocity and position with stage 1's attitude. After each
 //     frame's visual update stage 2's orientation, gyro bias and their 6×6 covariance are written
 //     back into stage 1 (estimator::writeBackFromStage2).
-//     Why the paper's form left the track on real data (the real MH_01 clip: ATE 0.43 m from the
-//     ground truth, 1.92 m in-motion init, against 0.0054 / 0.0044 m off): its accelerometer
+//     Why the paper's form left the track on real data (docs/paper_method.md): its accelerometer
 //     update takes every sample of a vibrating airframe IMU at datasheet noise. On EuRoC's
-//     ADIS16448 one sample's error is 0.7-1.5 m/s², 25-50x the datasheet's, and the norm gate
+//     ADIS16448 one sample's error is tens of times the datasheet's, and the norm gate
 //     passes errors perpendicular to gravity (gravity_window.hpp has the measurements); 200 such
 //     updates a second pull the tilt by degrees while stage 2's covariance, which never sees
 //     them, claims the visual precision. The same cascade with the single-sample noise set to the
-//     measured 1 m/s² stays on the track (0.0053 m): the noise model, not the structure, was the
+//     measured 1 m/s² stays on the track: the noise model, not the structure, was the
 //     cause. Two fixes, both on by default:
 //       * the measurement (GravityUpdateConfig::window_s > 0, gravity_window.hpp): the
 //         accelerometer averaged over 50 ms, its covariance from the previous 2 s of window
@@ -29,8 +28,8 @@
 //     A third fault showed only with real stamps (cameras off the IMU's 5 ms grid): the
 //     write-back gave stage 1 stage 2's attitude at the frame time, extrapolated up to 4 ms past
 //     the last IMU sample, while stage 1 kept that sample's time, so every frame added ω·4 ms of
-//     rotation (real-IMU V2_01 replay: ATE 0.21 m, against 0.05 m off, with or without the
-//     accelerometer). The write-back now moves stage 1 to stage 2's time (0.049 m).
+//     rotation, with or without the accelerometer. The write-back now moves stage 1 to stage 2's
+//     time.
 //     cascade_consistent = false with window_s = 0 is the paper's mean-only hand-over
 //     (`--mode paper`): stage 2 receives only stage 1's mean (MsckfEstimator::overrideOrientation
 //     leaves its covariance untouched), and is overconfident (measured:

@@ -36,7 +36,7 @@ TEST(RunCli, RealEurocSubsets) {
   EXPECT_EQ(k.at("init").get<std::string>(), "static");
   // The image-stillness veto sees 1.65 px of vibration wobble in the first second (limit 1.5 px):
   // static alone starts at 2.05 s (it started at 1 s only while a renewal of every track's id on
-  // frame 20 hid that frame pair from the veto). `--mode dsvio` (auto) starts at 1 s (issue 13).
+  // frame 20 hid that frame pair from the veto). `--mode dsvio` (auto) starts at 1 s.
   EXPECT_GT(k.at("initialized_at_s").get<double>(), 0.8);
   EXPECT_LT(k.at("initialized_at_s").get<double>(), 2.2);
   EXPECT_EQ(k.at("resets").get<int>(), 0);

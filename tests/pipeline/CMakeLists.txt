@@ -13,13 +13,13 @@ dsvio_test(pipeline_end_to_end_test
   DEPS dsvio_pipeline dsvio_sim dsvio_eval dsvio_io
   LABELS real-data slow)
 
-# Initialization in motion (issue 6): rendered moving/still starts and the real MH_01 subset.
+# Initialization in motion: rendered moving/still starts and the real MH_01 subset.
 dsvio_test(dynamic_init_pipeline_test
   SOURCES dynamic_init_pipeline_test.cpp dataset_runner.cpp
   DEPS dsvio_pipeline dsvio_sim dsvio_eval dsvio_io
   LABELS real-data slow)
 
-# Every kind of start (issue 13): still, hand-held, hover, moving, turning in place.
+# Every kind of start: still, hand-held, hover, moving, turning in place.
 dsvio_test(start_kinds_test
   SOURCES start_kinds_test.cpp dataset_runner.cpp
   DEPS dsvio_pipeline dsvio_sim dsvio_eval dsvio_io

@@ -106,7 +106,7 @@ TEST(DynamicInitPipeline, AutoPicksStaticOnAStillStart) {
   EXPECT_EQ(o->init, InitMode::kStatic) << run->stats.last_init_message;
   // During the still hold (2.5 s): the static initializer needs 1 s of it.
   EXPECT_LT(nsToSec(o->t_ns - *run->stats.first_frame_ns), 2.5);
-  // And `dynamic` alone starts during the still part too (issue 13: it no longer waits for
+  // And `dynamic` alone starts during the still part too (it no longer waits for
   // motion; stereo gives the velocity at rest), within 1 s, at rest.
   const auto dyn = test::runOnDataset(*seq, config(InitMode::kDynamic));
   ASSERT_TRUE(dyn.isOk()) << dyn.message();
@@ -152,7 +152,7 @@ TEST(DynamicInitPipeline, RealMh01StartsInMotion) {
   EXPECT_LE(ev->report.ate_rmse_m, 0.006);
 }
 
-// The real V1_01 clip: the MAV on the ground, motors running. Before issue 13 `auto` picked static
+// The real V1_01 clip: the MAV on the ground, motors running. Once `auto` picked static
 // there, but only after 2.05 s: the image-stillness veto sees 1.65 px of vibration jitter in the
 // first second (limit 1.5 px), and `dynamic` refused a still start. Now `dynamic` starts at rest
 // too, so `auto` starts at 1 s (dynamic, as the images move); `static` alone still starts later.

@@ -84,7 +84,7 @@ TEST(PipelineEndToEnd, RealV101StaticInitStaysAtTheStart) {
   ASSERT_TRUE(run.isOk()) << run.message();
   ASSERT_TRUE(run->stats.initialized_at_ns.has_value()) << run->stats.last_init_message;
   // 2.5 s clip, a still second needed first. The image-stillness veto sees 1.65 px of vibration
-  // wobble in the first second (limit 1.5 px), so static starts at 2.05 s (issue 13: it used to
+  // wobble in the first second (limit 1.5 px), so static starts at 2.05 s (it used to
   // start at 1 s only because every track renewed its id on frame 20, which hid that frame pair
   // from the veto; `auto` starts at 1 s here, dynamic).
   ASSERT_GE(run->poses.size(), 8u);

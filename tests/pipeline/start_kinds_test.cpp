@@ -1,4 +1,4 @@
-// Every kind of start (issue 13, part 3): `--init auto` (what `--mode dsvio` uses) must start
+// Every kind of start: `--init auto` (what `--mode dsvio` uses) must start
 // within 1 s of the first frame whether the rig stands still on the ground, is held still by hand
 // (jitter), hovers (small oscillations, propeller vibration on the IMU), moves, or turns in place
 // fast, with the tilt and velocity of the first state inside the covariance it claims. Rendered

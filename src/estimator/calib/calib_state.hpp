@@ -37,7 +37,7 @@ inline bool estimatesExtrinsics(OnlineCalib m) {
 
 struct CalibConfig {
   OnlineCalib mode = OnlineCalib::kNone;
-  // Prior 1σ (the defaults: 5 ms, 1°, 1 cm).
+  // Prior 1σ: a few ms, a degree, a centimetre (a Kalibr calibration's size, generously).
   double sigma_timeshift_s = 0.005;
   double sigma_rotation_rad = 0.017453292519943295;
   double sigma_translation_m = 0.01;
@@ -50,10 +50,9 @@ struct CalibConfig {
   bool rebase_clone_nulls = true;
   // The body rate in the time column: a line fitted through the gyro samples of this window up to
   // the frame (calib_jacobians.hpp, fitBodyRate). 0: the held sample alone, the default: with
-  // white gyro noise (the simulator's) the fit is what is consistent (Monte-Carlo time NEES 1.6
-  // against 6.0 for 1 dof), but on the real-IMU replays the held sample gives the better ATE and
-  // time shift (faulted V2_01 / V1_03: 0.0141 / 0.0274 m, -0.07 / -0.18 ms held; 0.5 s fit
-  // 0.0183 / 0.0295 m, +0.01 / +0.43 ms).
+  // white gyro noise (the simulator's) the fit is what is consistent (Monte-Carlo time NEES), but
+  // on the real-IMU replays the held sample gives the better trajectory and time shift
+  // (docs/online_calibration.md).
   double rate_fit_window_s = 0.0;
   // Set by the pipeline: the prior shift the frames were moved by (for the report) and the IMU
   // buffer span; a prior (or prior + correction) beyond the span is not estimated either.

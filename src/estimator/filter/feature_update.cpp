@@ -134,7 +134,7 @@ StackedMeasurement stackAndCompress(const std::vector<ProjectedFeature>& feature
     return out;
   }
   // H = Q [R; 0]: the update with (R, Q1ᵀ r) carries the same information. Built feature by
-  // feature (each spans a few clones; issue 14: the dense QR of ~900 × 126 was the heavy frames').
+  // feature (each spans a few clones; a dense QR of the whole stack made the heavy frames').
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> R =
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>::Zero(cols, cols);
   Eigen::VectorXd z = Eigen::VectorXd::Zero(cols);

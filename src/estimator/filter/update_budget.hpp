@@ -1,4 +1,4 @@
-// A bound on the work of one frame's EKF update (issue 14: the latency tail).
+// A bound on the work of one frame's EKF update (the latency tail).
 //
 // Tracks born together (the first frame's, a re-detected region's) reach max_track_length on the
 // same frame, and tracks lost together (a turn, an occlusion) end on the same frame: one update
@@ -9,8 +9,8 @@
 // rest stay in the feature map and are due again on the next frame, ahead of younger ones.
 // Nothing is lost by waiting: a live track keeps its observations, and an ended track that has
 // an observation in a clone leaving the window is used whole with that clone's update (never in
-// part). The budget was set on the real MH_01 clip and the V2_01 / V1_03 replays (ATE within
-// 0.3 % of no budget; README, issue 14).
+// part). The budget was set on the real clip and replays, where it costs no accuracy
+// (docs/cost.md).
 #pragma once
 
 #include <vector>

@@ -1,4 +1,4 @@
-// Initialization in motion (DS-VIO issue 6): from a short window of stereo frames and the IMU
+// Initialization in motion: from a short window of stereo frames and the IMU
 // between them, estimate gravity's direction (roll/pitch), velocity, gyro bias (and, where
 // observable, accelerometer bias) at the newest frame, so the filter can start while the rig moves
 // (S-MSCKF's static initializer cannot). Stereo depth gives metric scale; the frames' relative

@@ -1,4 +1,4 @@
-// The image noise measured from the tracks themselves (issue 13): every visual update weighs its
+// The image noise measured from the tracks themselves: every visual update weighs its
 // rows with one feature σ, by default a guess (1 px). Real EuRoC tracks scatter by about half of
 // that about their triangulated points, rendered ones by less, and the scatter changes with blur
 // and texture. The meter gives the updates the σ the data shows, over a sliding window of frames,
@@ -8,13 +8,13 @@
 // n ~ N(0, σ² I) over its 4M - 3 rows (an orthonormal projection keeps white noise white), so
 //   E[rᵀr] = tr(H P Hᵀ) + (4M - 3) σ²   and   σ_m² = Σ rᵀr / Σ rows  >=  σ²,
 // an upper bound that also holds the clones' own error (as the IMU meter's density holds the
-// motion it cannot cancel). Two choices, each measured (README "Image noise from the data"):
+// motion it cannot cancel). Two choices, each measured (docs/feature_noise.md):
 // - The bound, not the difference Σ (rᵀr - tr(H P Hᵀ)) / Σ rows: that one subtracts the filter's
 //   covariance, which is conservative with the IMU noise measured from the data, and came out at
-//   the lower bound (0.25 px) on the replays, where it made ATE worse (V1_03 +25 %).
+//   the lower bound on the replays, where it made the trajectory worse.
 // - The sample passes a χ² gate at the configured σ, not at the meter's own value: gated by its own
 //   estimate, the meter keeps only the residuals that agree with it and shrinks to its lower bound
-//   (real clip: 0.25 px at the end and ATE 0.0041 -> 0.0065 m; V1_03 replay 0.0202 -> 0.0289 m).
+//   (on the real clip and the replays alike).
 // Deterministic: per-frame sums in a ring, summed afresh at each frame.
 #pragma once
 

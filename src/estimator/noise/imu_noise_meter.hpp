@@ -1,4 +1,4 @@
-// The IMU's effective white-noise densities measured from its own stream (issue 13, lead a): on a
+// The IMU's effective white-noise densities measured from its own stream: on a
 // flying MAV the airframe's vibration makes the real gyro and accelerometer many times noisier at
 // high frequency than the datasheet (Kalibr) densities, so a filter propagating with the datasheet
 // Q trusts the IMU too much between frames. The meter gives the propagation the density the data
@@ -15,13 +15,13 @@
 //
 // The window: a mean of N terms d_k² has a relative spread of √(35/(9 N)) (neighbouring d_k share
 // samples): over 2 s at 200 Hz σ_c is within ±5 % per axis, while the vibration level changes with
-// the motors' state (take-off) within about a second. On the V1_03 real-IMU replay 0.75, 2 and 8 s
-// give the same ATE within 1.5 %, so 2 s. Per axis, because the vibration is not isotropic (V1_03:
-// gyro x/y/z 6/50/20x the datasheet, accelerometer 94/22/50x; the real MH_01 clip 0.9-1.2x): an
-// RMS would inflate the quiet axes. What the white model cannot say: part of this
+// the motors' state (take-off) within about a second; on the real-IMU replays windows from under a
+// second to several give the same trajectory, so 2 s. Per axis, because the vibration is not
+// isotropic (a flying MAV's axes differ several-fold, docs/imu_noise.md): an RMS would inflate the
+// quiet axes. What the white model cannot say: part of this
 // spread sits near the Nyquist rate and cancels over a frame's integration (the gyro against the
-// ground truth's rate reads 2/17/7x at 10-1000 ms), so the measured density bounds the effective
-// one from above; on the replays it still cuts the ATE by 40-46 % (README "IMU noise from data").
+// ground truth's rate reads less), so the measured density bounds the effective one from above;
+// on the replays it is still much the better model (docs/imu_noise.md).
 // Deterministic: plain sums over a ring of the window's terms, recomputed when the ring turns over.
 #pragma once
 

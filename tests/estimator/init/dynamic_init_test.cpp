@@ -244,7 +244,7 @@ TEST(DynamicInitializer, SuggestedCovarianceIsNotOverconfident) {
   EXPECT_LT(nees_v, 4.06);
 }
 
-// At rest too (issue 13: a still or nearly still start must not wait for motion): stereo gives
+// At rest too (a still or nearly still start must not wait for motion): stereo gives
 // the camera positions, so velocity and gravity are observable; tilt and accelerometer bias trade
 // off, which the bias prior bounds and the covariance states. Within 1 s, honest over seeds.
 TEST(DynamicInitializer, StartsAtRestInsideItsCovariance) {

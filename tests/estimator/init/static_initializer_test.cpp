@@ -196,7 +196,7 @@ std::vector<ImuSample> jitterSamples(double seconds, const Eigen::Matrix3d& R0, 
   return out;
 }
 
-// Issue 13: nearly still is not still. A hand-held start passes the IMU stillness test; the
+// Nearly still is not still. A hand-held start passes the IMU stillness test; the
 // zero velocity and the mean-force tilt are then wrong by the jitter, and P0 must say so: the
 // tilt at the newest sample (the wobble turned out by the gyro) and the velocity inside P0 over
 // seeds (mean NEES of the velocity, 3 dof, inside its band; no tilt error beyond 3σ).
@@ -276,7 +276,7 @@ TEST(StaticInitializer, RealEurocStillAndMovingStarts) {
   }
 }
 
-// Issue 13: the real IMU streams of whole EuRoC sequences (../shared/data/euroc_sensors) start
+// The real IMU streams of whole EuRoC sequences (../shared/data/euroc_sensors) start
 // on the ground: V2_01 with the motors running (accelerometer vibration ~0.2 m/s² per sample),
 // V1_03 quiet, then spinning up at ~3 s. The static initializer starts within 1 s of data in both
 // phases, with the ground truth's tilt (it starts 1.3-1.8 s into the IMU; the MAV is still until

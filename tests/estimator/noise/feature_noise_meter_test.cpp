@@ -1,4 +1,4 @@
-// The image-noise meter (issue 13): the closed form on synthetic residuals, its window and bounds,
+// The image-noise meter: the closed form on synthetic residuals, its window and bounds,
 // and in the filter on the simulated world, whose pixel noise is known.
 #include "estimator/noise/feature_noise_meter.hpp"
 
