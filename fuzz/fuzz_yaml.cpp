@@ -1,5 +1,5 @@
 // libFuzzer target: the YAML readers: EuRoC sensor.yaml (camera and IMU), Kalibr camchain and
-// imu.yaml, and the pipeline configuration (config/euroc.yaml schema) on arbitrary bytes.
+// imu.yaml, and the pipeline configuration (config/euroc.yaml schema, its `mode` preset) on arbitrary bytes.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -8,6 +8,7 @@
 #include "io/calibration_yaml.hpp"
 #include "io/config_schema.hpp"
 #include "pipeline/odometry_config.hpp"
+#include "pipeline/run_config.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = dsvio::fuzz::asFile(data, size);
@@ -20,5 +21,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   dsvio::pipeline::OdometryConfig config;
   const ConfigSchema schema = dsvio::pipeline::configSchema(&config);
   (void)readConfigText(std::string(reinterpret_cast<const char*>(data), size), "fuzz", schema);
+  (void)dsvio::pipeline::loadOdometryConfig(path);  // the file's `mode` preset and the checks too
   return 0;
 }

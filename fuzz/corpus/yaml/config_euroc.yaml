@@ -5,18 +5,29 @@
 #
 # IMU noise: Kalibr's continuous-time densities come from the calibration (sensor.yaml or
 # imu.yaml); set a value here to override it, null keeps the calibration's.
-# `dsvio run --print-config` writes this file (the defaults) or a --config file merged over them.
+# `mode` names a preset (smsckf, dsvio, paper; src/pipeline/presets.hpp): it is applied first and
+# the other keys of the file go over it, so a file reads as "this preset, with these changes".
+# `dsvio run --print-config` writes this file (the defaults) or a --config file merged over them,
+# each value not at its default marked with where it came from.
+mode: smsckf  # preset under the keys below (pipeline/presets.hpp)
 imu:
   gravity_mps2: 9.81
   gyroscope_noise_density: null  # null: from the calibration (Kalibr imu.yaml / sensor.yaml)
   gyroscope_random_walk: null
   accelerometer_noise_density: null
   accelerometer_random_walk: null
+  noise_from_data: false  # propagation noise measured from the IMU stream, the densities above its floor
+  noise_window_s: 2.0
+  noise_per_axis: true  # measured densities per IMU axis, else their RMS
 estimator:
   window: 20  # camera clones N
   feature_sigma_px: 1.0  # image noise per coordinate
+  feature_noise_from_data: false  # image noise measured from the tracks, 0.25-2x feature_sigma_px
+  feature_noise_window_frames: 40
   min_track_length: 3
   max_track_length: 20  # live tracks this long are used; 0: off
+  max_update_rows: 500  # row budget of a frame's update; due tracks beyond it wait; 0: none
+  slam_features: 0  # long-lived tracks kept as landmarks in the state, at most; 0: none (pure MSCKF)
   observability_constraint: true  # OC-EKF
   chi2_gating: true
   chi2_probability: 0.95
@@ -39,10 +50,19 @@ estimator:
     max_depth_m: 100.0
     max_reprojection_px: 4.58
     max_iterations: 10
+  online_calib: none  # camera-IMU time shift / cam0 extrinsics estimated in the filter
+  calib:
+    sigma_timeshift_s: 0.005  # prior 1-sigma
+    sigma_rotation_deg: 1.0
+    sigma_translation_m: 0.01
+    max_timeshift_correction_s: 0.05  # beyond: time shift not estimated, prior kept
+    rebase_clone_nulls: true  # with extrinsics: clone first estimates follow the extrinsic estimate
+    rate_fit_window_s: 0.0  # time column's body rate: a line through the gyro samples of this window; 0: last sample
 health:
   max_position_std_m: 2.0  # largest 1-sigma
   max_frames_without_update: 40  # starvation; 0: off
 init:
+  mode: static  # first state; groundtruth: the dataset's (evaluation only)
   static:
     window_s: 1.0  # shortest still period
     max_window_s: 30.0
@@ -66,12 +86,37 @@ init:
     sigma_accel_bias_mps2: 0.02
     sigma_unknown_gyro_bias_radps: 0.05  # biases zero
     sigma_unknown_accel_bias_mps2: 0.1
+  dynamic:
+    window_s: 1.0  # frames spanning at least this
+    max_frame_gap_s: 0.2  # a longer gap restarts the window
+    min_frames: 5
+    min_travel_m: 0.0  # less motion: refuse; 0: none (the covariance gates decide)
+    max_gravity_error_mps2: 1.0  # | |g fit| - g |
+    max_chi2_per_dof: 100.0
+    max_tilt_sigma_rad: 0.035
+    max_velocity_sigma_mps: 0.1
+    sigma_accel_bias_prior_mps2: 0.05
+    sigma_gyro_bias_prior_radps: 0.1
+    sigma_position_m: 0.001
+    sigma_yaw_rad: 0.001
+    covariance_inflation: 1.0
+    seed: 1  # RANSAC
+    min_depth_m: 0.2
+    max_depth_m: 30.0
+    max_stereo_error_px: 2.3
+    inlier_threshold_px: 2.3
+    ransac_iterations: 120
+    min_inliers: 15
 attitude:
   mode: off  # DS-VIO stage-1 coupling
   gate_mps2: 0.5  # skip | |a_m| - g | above
   motion_sigma_mps2: 0.1
   inflation: 1.0  # var += inflation * | |a_m|^2 - g^2 |
   every_n_samples: 1
+  window_s: 0.05  # accelerometer mean over this span, noise from its history; 0: every sample
+  history_s: 2.0
+  correlation_s: 0.5
+  cascade_consistent: true  # cascade: stage 2 conditioned on stage 1's updates
 buffer:
   max_imu_buffer_s: 1.0
   max_pending_frames: 20
