@@ -1,5 +1,6 @@
 // libFuzzer target: the YAML readers: EuRoC sensor.yaml (camera and IMU), Kalibr camchain and
-// imu.yaml, and the pipeline configuration (config/euroc.yaml schema, its `mode` preset) on arbitrary bytes.
+// imu.yaml, and the pipeline configuration (config/euroc.yaml schema, its `mode` preset) on
+// arbitrary bytes.
 #include <cstddef>
 #include <cstdint>
 #include <string>
