@@ -32,12 +32,18 @@ const test::SimData& sim() {
 
 MsckfConfig benchConfig() {
   MsckfConfig c;
-  c.imu_noise = sim().config.imu_noise;
-  c.T_C0toI = sim().T_C0toI;
-  c.T_C0toC1 = sim().T_C0toC1;
-  c.feature_sigma = sim().sigma_normalized();
+  c.feature_sigma_px = sim().config.pixel_sigma_px;
   c.max_clones = 20;
   return c;
+}
+
+RigModel benchRig() {
+  RigModel r;
+  r.imu_noise = sim().config.imu_noise;
+  r.T_C0toI = sim().T_C0toI;
+  r.T_C0toC1 = sim().T_C0toC1;
+  r.focal_px = sim().config.focal_px;
+  return r;
 }
 
 Mat15 initialCovariance() {
@@ -60,7 +66,7 @@ void run(benchmark::State& state, bool time_frames) {
   std::vector<double> ms;
   double features = 0, clones = 0;
   for (auto _ : state) {
-    MsckfEstimator est(benchConfig());
+    MsckfEstimator est(benchConfig(), benchRig());
     const ImuState x = test::truthImuState(s, 0);
     (void)est.initialize(x.t_ns, x.q_GtoI, x.b_g, x.v_IinG, x.b_a, x.p_IinG, initialCovariance());
     size_t f = 0;
@@ -121,7 +127,7 @@ void BM_AttitudeFilterFrame(benchmark::State& state) {
 // An estimator run along the simulation until its window holds 20 clones; *next_imu is the index
 // of the first IMU sample not yet propagated.
 MsckfEstimator fullWindowEstimator(const test::SimData& s, size_t* next_imu) {
-  MsckfEstimator est(benchConfig());
+  MsckfEstimator est(benchConfig(), benchRig());
   const ImuState x0 = test::truthImuState(s, 0);
   (void)est.initialize(x0.t_ns, x0.q_GtoI, x0.b_g, x0.v_IinG, x0.b_a, x0.p_IinG,
                        initialCovariance());

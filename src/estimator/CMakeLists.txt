@@ -42,8 +42,8 @@ dsvio_estimator_part(slam
   SOURCES slam_landmarks.cpp landmark_init.cpp
   DEPS dsvio_estimator_filter)
 dsvio_estimator_part(msckf
-  SOURCES msckf_config.cpp msckf_estimator.cpp msckf_estimator_calib.cpp msckf_estimator_slam.cpp
-    stage_link.cpp
+  SOURCES msckf_config.cpp rig_model.cpp msckf_estimator.cpp msckf_estimator_calib.cpp
+    msckf_estimator_slam.cpp stage_link.cpp
   DEPS dsvio_estimator_attitude dsvio_estimator_calib dsvio_estimator_clones dsvio_estimator_noise
     dsvio_estimator_slam)
 

@@ -16,13 +16,13 @@ constexpr size_t kMaxTrackerImu = 4096;  // gyro samples kept between frames (20
 
 std::string sec(TimeNs t_ns) { return formatNsAsSeconds(t_ns) + " s"; }
 
-estimator::DynamicInitRig dynamicInitRig(const estimator::MsckfConfig& m, double focal_px) {
+estimator::DynamicInitRig dynamicInitRig(const estimator::RigModel& m, double gravity_mps2) {
   estimator::DynamicInitRig r;
   r.T_C0toI = m.T_C0toI;
   r.T_C0toC1 = m.T_C0toC1;
   r.imu_noise = m.imu_noise;
-  r.gravity_mps2 = m.gravity_mps2;
-  r.focal_px = focal_px;
+  r.gravity_mps2 = gravity_mps2;
+  r.focal_px = m.focal_px;
   return r;
 }
 
@@ -32,10 +32,9 @@ Expected<Odometry> Odometry::create(const StereoRigCalibration& rig, const Odome
                                     std::vector<GroundTruthState> ground_truth) {
   auto tracker = frontend::StereoTracker::create(rig, config.tracker);
   if (!tracker) return tracker.error();
-  DSVIO_RETURN_IF_ERROR(msckfConfigFor(rig, config).validate());
-  if (!(config.feature_sigma_px > 0) || !(config.max_reprojection_px > 0)) {
-    return makeError(kWhere, "feature_sigma_px and max_reprojection_px must be positive");
-  }
+  DSVIO_RETURN_IF_ERROR(config.msckf.validate());
+  DSVIO_RETURN_IF_ERROR(rigModelFor(rig, config).validate());
+  DSVIO_RETURN_IF_ERROR(config.attitude.gravity.validate());
   if (!(config.buffer.max_imu_buffer_s > 0) || config.buffer.max_pending_frames < 1) {
     return makeError(kWhere, "buffer.max_imu_buffer_s and max_pending_frames must be positive");
   }
@@ -50,15 +49,16 @@ Odometry::Odometry(const StereoRigCalibration& rig, const OdometryConfig& config
     : rig_(rig),
       config_(config),
       tracker_(std::move(tracker)),
-      estimator_(msckfConfigFor(rig, config)),
+      estimator_(config.msckf, rigModelFor(rig, config)),
       static_init_([&] {
         estimator::StaticInitConfig c = config.static_init;
         c.gravity_mps2 = config.msckf.gravity_mps2;
         return c;
       }()),
       visual_still_(config.static_init_images, meanFocalPx(rig)),
-      dynamic_init_(config.dynamic_init, dynamicInitRig(estimator_.config(), meanFocalPx(rig))),
-      attitude_(config.attitude, estimator_.config().imu_noise, config.msckf.gravity_mps2),
+      dynamic_init_(config.dynamic_init,
+                    dynamicInitRig(estimator_.rig(), config.msckf.gravity_mps2)),
+      attitude_(config.attitude, estimator_.rig().imu_noise, config.msckf.gravity_mps2),
       ground_truth_(std::move(ground_truth)) {}
 
 bool Odometry::usesStaticInit() const {

@@ -51,11 +51,10 @@ void addTracker(io::ConfigSchema& s, frontend::TrackerConfig* t) {
   s.add(p + "max_track_length", &t->max_track_length, "frames; 0: no limit");
 }
 
-void addEstimator(io::ConfigSchema& s, OdometryConfig* c) {
-  estimator::MsckfConfig* m = &c->msckf;
+void addEstimator(io::ConfigSchema& s, estimator::MsckfConfig* m) {
   const std::string p = "estimator.";
   s.add(p + "window", &m->max_clones, "camera clones N");
-  s.add(p + "feature_sigma_px", &c->feature_sigma_px, "image noise per coordinate");
+  s.add(p + "feature_sigma_px", &m->feature_sigma_px, "image noise per coordinate");
   s.add(p + "feature_noise_from_data", &m->feature_noise_from_data.enabled,
         "image noise measured from the tracks, 0.25-2x feature_sigma_px");
   s.add(p + "feature_noise_window_frames", &m->feature_noise_from_data.window_frames);
@@ -75,7 +74,7 @@ void addEstimator(io::ConfigSchema& s, OdometryConfig* c) {
   s.add(p + "smsckf.translation_threshold_m", &m->smsckf.translation_threshold_m);
   s.add(p + "smsckf.tracking_rate_threshold", &m->smsckf.tracking_rate_threshold);
   estimator::KeyframePolicyConfig* k = &m->keyframe;
-  s.add(p + "keyframe.min_parallax_px", &c->keyframe_min_parallax_px,
+  s.add(p + "keyframe.min_parallax_px", &k->min_parallax_px,
         "mean parallax to the last keyframe (VINS-Mono: 10 px at focal 460)");
   s.add(p + "keyframe.min_tracked_features", &k->min_tracked_features);
   s.add(p + "keyframe.compensate_rotation", &k->compensate_rotation);
@@ -85,13 +84,13 @@ void addEstimator(io::ConfigSchema& s, OdometryConfig* c) {
   s.add(p + "triangulation.min_parallax_rad", &t->min_parallax_rad);
   s.add(p + "triangulation.min_depth_m", &t->min_depth_m);
   s.add(p + "triangulation.max_depth_m", &t->max_depth_m);
-  s.add(p + "triangulation.max_reprojection_px", &c->max_reprojection_px);
+  s.add(p + "triangulation.max_reprojection_px", &t->max_reprojection_px);
   s.add(p + "triangulation.max_iterations", &t->max_iterations);
   estimator::CalibConfig* k2 = &m->calib;
   s.add(p + "online_calib", enumChoice(&k2->mode, {"none", "time", "extrinsics", "all"}),
         "camera-IMU time shift / cam0 extrinsics estimated in the filter");
   s.add(p + "calib.sigma_timeshift_s", &k2->sigma_timeshift_s, "prior 1-sigma");
-  s.add(p + "calib.sigma_rotation_deg", &c->calib_sigma_rotation_deg);
+  s.add(p + "calib.sigma_rotation_deg", &k2->sigma_rotation_deg);
   s.add(p + "calib.sigma_translation_m", &k2->sigma_translation_m);
   s.add(p + "calib.max_timeshift_correction_s", &k2->max_timeshift_correction_s,
         "beyond: time shift not estimated, prior kept");
@@ -216,7 +215,7 @@ io::ConfigSchema configSchema(OdometryConfig* c) {
   s.add("imu.noise_window_s", &c->msckf.noise_from_data.window_s);
   s.add("imu.noise_per_axis", &c->msckf.noise_from_data.per_axis,
         "measured densities per IMU axis, else their RMS");
-  addEstimator(s, c);
+  addEstimator(s, &c->msckf);
   s.add("health.max_position_std_m", &c->health.max_position_std_m, "largest 1-sigma");
   s.add("health.max_frames_without_update", &c->health.max_frames_without_update,
         "starvation; 0: off");
@@ -241,7 +240,8 @@ io::ConfigSchema configSchema(OdometryConfig* c) {
 }
 
 Status checkOdometryConfig(const OdometryConfig& config, const std::string& where) {
-  if (!(config.feature_sigma_px > 0) || !(config.max_reprojection_px > 0)) {
+  if (!(config.msckf.feature_sigma_px > 0) ||
+      !(config.msckf.triangulation.max_reprojection_px > 0)) {
     return makeError(where, "estimator.feature_sigma_px and max_reprojection_px must be positive");
   }
   if (!(config.buffer.max_imu_buffer_s > 0) || config.buffer.max_pending_frames < 1) {
@@ -252,25 +252,23 @@ Status checkOdometryConfig(const OdometryConfig& config, const std::string& wher
 
 double meanFocalPx(const StereoRigCalibration& rig) { return 0.5 * (rig.cam0.fx + rig.cam0.fy); }
 
-estimator::MsckfConfig msckfConfigFor(const StereoRigCalibration& rig,
-                                      const OdometryConfig& config) {
-  estimator::MsckfConfig m = config.msckf;
-  m.imu_noise = rig.imu_noise;
-  const ImuNoiseOverride& o = config.imu_noise;
-  if (o.gyro_noise_density) m.imu_noise.gyro_noise_density = *o.gyro_noise_density;
-  if (o.gyro_random_walk) m.imu_noise.gyro_random_walk = *o.gyro_random_walk;
-  if (o.accel_noise_density) m.imu_noise.accel_noise_density = *o.accel_noise_density;
-  if (o.accel_random_walk) m.imu_noise.accel_random_walk = *o.accel_random_walk;
+ImuNoise imuNoiseFor(const ImuNoise& calibrated, const ImuNoiseOverride& override) {
+  ImuNoise n = calibrated;
+  if (override.gyro_noise_density) n.gyro_noise_density = *override.gyro_noise_density;
+  if (override.gyro_random_walk) n.gyro_random_walk = *override.gyro_random_walk;
+  if (override.accel_noise_density) n.accel_noise_density = *override.accel_noise_density;
+  if (override.accel_random_walk) n.accel_random_walk = *override.accel_random_walk;
+  return n;
+}
+
+estimator::RigModel rigModelFor(const StereoRigCalibration& rig, const OdometryConfig& config) {
+  estimator::RigModel m;
+  m.imu_noise = imuNoiseFor(rig.imu_noise, config.imu_noise);
   m.T_C0toI = rig.T_C0toI;
   m.T_C0toC1 = rig.T_C0toC1();
-  const double f = meanFocalPx(rig);
-  m.feature_sigma = config.feature_sigma_px / f;
-  m.triangulation.max_reprojection = config.max_reprojection_px / f;
-  m.keyframe.min_parallax_normalized = config.keyframe_min_parallax_px / f;
-  m.gravity_update = config.attitude.gravity;
-  m.calib.sigma_rotation_rad = config.calib_sigma_rotation_deg * 0.017453292519943295;
-  m.calib.prior_timeshift_s = nsToSec(rig.timeshift_cam_imu_ns);
-  m.calib.max_abs_timeshift_s = config.buffer.max_imu_buffer_s;
+  m.focal_px = meanFocalPx(rig);
+  m.prior_timeshift_s = nsToSec(rig.timeshift_cam_imu_ns);
+  m.max_abs_timeshift_s = config.buffer.max_imu_buffer_s;
   return m;
 }
 

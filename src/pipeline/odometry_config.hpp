@@ -1,8 +1,9 @@
 // Settings of the whole odometry pipeline (frontend tracker, stage-2 estimator, initialization,
 // health checks, input buffering) and their YAML schema (config/euroc.yaml is that schema's
-// defaults written out). The estimator's IMU noise comes from the rig calibration (Kalibr's
-// densities) unless the config overrides it; image noise and reprojection limits are in pixels and
-// converted with cam0's focal length.
+// defaults written out). The estimator takes its settings (msckf) and, apart from them, what the
+// rig is (rigModelFor): the calibration's IMU noise (Kalibr's densities) unless the config
+// overrides it, the extrinsics, the time shift and cam0's focal length, with which the estimator
+// converts its pixel settings.
 #pragma once
 
 #include <optional>
@@ -15,6 +16,7 @@
 #include "estimator/init/dynamic_initializer.hpp"
 #include "estimator/init/static_initializer.hpp"
 #include "estimator/msckf/msckf_config.hpp"
+#include "estimator/msckf/rig_model.hpp"
 #include "frontend/tracker_config.hpp"
 #include "io/config_schema.hpp"
 #include "pipeline/attitude_coupling.hpp"
@@ -74,14 +76,8 @@ struct OdometryConfig {
   InitMode init = InitMode::kStatic;  // key init.mode
   AttitudeCouplingConfig attitude;    // DS-VIO stage 1 and how it couples to stage 2
   frontend::TrackerConfig tracker;
-  // imu_noise, T_C0toI, T_C0toC1, feature_sigma and triangulation.max_reprojection are filled by
-  // msckfConfigFor from the rig and the fields below.
-  estimator::MsckfConfig msckf;
-  ImuNoiseOverride imu_noise;
-  double feature_sigma_px = 1.0;
-  double max_reprojection_px = 4.58;
-  double keyframe_min_parallax_px = 10.0;  // keyframe policy, at cam0's focal length
-  double calib_sigma_rotation_deg = 1.0;   // online calibration prior (msckf.calib)
+  estimator::MsckfConfig msckf;  // the estimator's settings; its rig model: rigModelFor
+  ImuNoiseOverride imu_noise;    // replaces the calibration's densities in rigModelFor
   estimator::HealthConfig health;
   estimator::StaticInitConfig static_init;   // gravity_mps2 follows msckf.gravity_mps2
   VisualStillnessConfig static_init_images;  // the images must agree that the rig is still
@@ -98,9 +94,13 @@ io::ConfigSchema configSchema(OdometryConfig* config);
 // The checks a loaded configuration must pass (positive noise, buffer sizes); `where` names it.
 Status checkOdometryConfig(const OdometryConfig& config, const std::string& where);
 
-// The estimator's configuration for this rig.
-estimator::MsckfConfig msckfConfigFor(const StereoRigCalibration& rig,
-                                      const OdometryConfig& config);
+// The calibration's IMU noise densities with the set overrides in their place.
+ImuNoise imuNoiseFor(const ImuNoise& calibrated, const ImuNoiseOverride& override);
+
+// What the estimator is told of this rig: its IMU noise (imuNoiseFor with config.imu_noise), the
+// extrinsics, cam0's mean focal length, the time-shift prior, and as the largest time shift the IMU
+// buffer's span (config.buffer.max_imu_buffer_s). The estimator's settings stay config.msckf.
+estimator::RigModel rigModelFor(const StereoRigCalibration& rig, const OdometryConfig& config);
 
 // Mean focal length of cam0 [px] (pixel <-> normalized conversions).
 double meanFocalPx(const StereoRigCalibration& rig);

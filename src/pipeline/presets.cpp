@@ -69,7 +69,7 @@ std::vector<PresetSetting> paperSettings() {
   const std::vector<PresetSetting> paper = {
       {"estimator.min_track_length", [](OdometryConfig* c) { c->msckf.min_track_length = 3; }},
       {"estimator.keyframe.min_parallax_px",
-       [](OdometryConfig* c) { c->keyframe_min_parallax_px = 10.0; }},
+       [](OdometryConfig* c) { c->msckf.keyframe.min_parallax_px = 10.0; }},
       {"estimator.keyframe.min_tracked_features",
        [](OdometryConfig* c) { c->msckf.keyframe.min_tracked_features = 20; }},
       {"estimator.keyframe.compensate_rotation",

@@ -47,13 +47,19 @@ void calibError(const SimData& sim, const MsckfEstimator& est, FrameError* e) {
 
 }  // namespace
 
+RigModel rigFor(const SimData& sim) {
+  RigModel r;
+  r.imu_noise = sim.config.imu_noise;
+  r.T_C0toI = sim.T_C0toI;
+  r.T_C0toC1 = sim.T_C0toC1;
+  r.focal_px = sim.config.focal_px;
+  return r;
+}
+
 MsckfConfig configFor(const SimData& sim) {
   MsckfConfig c;
-  c.imu_noise = sim.config.imu_noise;
   c.gravity_mps2 = sim.config.gravity_mps2;
-  c.T_C0toI = sim.T_C0toI;
-  c.T_C0toC1 = sim.T_C0toC1;
-  c.feature_sigma = sim.sigma_normalized();
+  c.feature_sigma_px = sim.config.pixel_sigma_px;
   return c;
 }
 
@@ -63,10 +69,10 @@ Mat15 smallInitialCovariance() {
   return s.cwiseProduct(s).asDiagonal();
 }
 
-RunResult runOnSim(const SimData& sim, const MsckfConfig& config, const Mat15& P0,
-                   std::uint64_t init_seed) {
+RunResult runOnSim(const SimData& sim, const MsckfConfig& config, const RigModel& rig,
+                   const Mat15& P0, std::uint64_t init_seed) {
   RunResult out;
-  MsckfEstimator est(config);
+  MsckfEstimator est(config, rig);
   ImuState x0 = truthImuState(sim, 0);
   if (init_seed != 0) {
     std::mt19937_64 rng(init_seed);

@@ -40,12 +40,21 @@ struct RunResult {
   double final_position_error_m = 0.0;
 };
 
+// The simulated rig: its IMU noise, extrinsics (the prior, with calibration errors simulated) and
+// focal length.
+RigModel rigFor(const SimData& sim);
+// The default settings with the simulation's gravity and image noise.
 MsckfConfig configFor(const SimData& sim);
 // A small initial covariance (1 mrad, 1e-3 rad/s, 2 cm/s, 0.02 m/s², 1 cm; 1σ).
 Mat15 smallInitialCovariance();
 
 // init_seed != 0 draws the initial error from P0 (the filter then starts at truth ⊞ error).
-RunResult runOnSim(const SimData& sim, const MsckfConfig& config, const Mat15& P0,
-                   std::uint64_t init_seed);
+RunResult runOnSim(const SimData& sim, const MsckfConfig& config, const RigModel& rig,
+                   const Mat15& P0, std::uint64_t init_seed);
+// On the simulated rig (rigFor(sim)).
+inline RunResult runOnSim(const SimData& sim, const MsckfConfig& config, const Mat15& P0,
+                          std::uint64_t init_seed) {
+  return runOnSim(sim, config, rigFor(sim), P0, init_seed);
+}
 
 }  // namespace dsvio::estimator::test

@@ -41,8 +41,9 @@ CoupledRun runCoupled(const et::SimData& sim, const AttitudeCouplingConfig& cc,
                       std::uint64_t init_seed) {
   CoupledRun out;
   const estimator::MsckfConfig cfg = et::configFor(sim);
-  estimator::MsckfEstimator est(cfg);
-  AttitudeCoupling coupling(cc, cfg.imu_noise, cfg.gravity_mps2);
+  const estimator::RigModel rig = et::rigFor(sim);
+  estimator::MsckfEstimator est(cfg, rig);
+  AttitudeCoupling coupling(cc, rig.imu_noise, cfg.gravity_mps2);
   const estimator::Mat15 P0 = et::smallInitialCovariance();
   estimator::ImuState x0 = et::truthImuState(sim, 0);
   std::mt19937_64 rng(init_seed);
@@ -159,9 +160,10 @@ TEST(AttitudeCoupling, CascadeWritesBackAndDrivesStageTwo) {
   sc.duration_s = 2.0;
   const et::SimData sim = et::simulate(sc);
   const estimator::MsckfConfig cfg = et::configFor(sim);
-  estimator::MsckfEstimator est(cfg);
+  const estimator::RigModel rig = et::rigFor(sim);
+  estimator::MsckfEstimator est(cfg, rig);
   const AttitudeCouplingConfig cc = couplingConfig(AttitudeMode::kCascade, true);
-  AttitudeCoupling coupling(cc, cfg.imu_noise, cfg.gravity_mps2);
+  AttitudeCoupling coupling(cc, rig.imu_noise, cfg.gravity_mps2);
   const estimator::ImuState x0 = et::truthImuState(sim, 0);
   const estimator::Mat15 P0 = et::smallInitialCovariance();
   ASSERT_TRUE(est.initialize(x0.t_ns, x0.q_GtoI, x0.b_g, x0.v_IinG, x0.b_a, x0.p_IinG, P0).isOk());
@@ -199,9 +201,10 @@ TEST(AttitudeCoupling, ConsistentCascadeConditionsStageTwo) {
   sc.duration_s = 4.0;
   const et::SimData sim = et::simulate(sc);
   const estimator::MsckfConfig cfg = et::configFor(sim);
-  estimator::MsckfEstimator est(cfg);
+  const estimator::RigModel rig = et::rigFor(sim);
+  estimator::MsckfEstimator est(cfg, rig);
   const AttitudeCouplingConfig cc = couplingConfig(AttitudeMode::kCascade, false);
-  AttitudeCoupling coupling(cc, cfg.imu_noise, cfg.gravity_mps2);
+  AttitudeCoupling coupling(cc, rig.imu_noise, cfg.gravity_mps2);
   const estimator::ImuState x0 = et::truthImuState(sim, 0);
   ASSERT_TRUE(est.initialize(x0.t_ns, x0.q_GtoI, x0.b_g, x0.v_IinG, x0.b_a, x0.p_IinG,
                              et::smallInitialCovariance())

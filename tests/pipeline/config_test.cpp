@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/test_data.hpp"
+#include "pipeline/odometry.hpp"
 #include "pipeline/odometry_config.hpp"
 #include "pipeline/run_config.hpp"
 #include "sim/simulate.hpp"
@@ -100,23 +101,45 @@ TEST(PipelineConfig, UnknownKeysAndBadValuesFailByName) {
   EXPECT_EQ(partial->tracker.grid_cols, frontend::TrackerConfig().grid_cols);
 }
 
-TEST(PipelineConfig, EstimatorConfigComesFromTheRigUnlessOverridden) {
+TEST(PipelineConfig, RigModelComesFromTheRigUnlessOverridden) {
   StereoRigCalibration rig = sim::eurocDefaultRig();
   rig.imu_noise.gyro_noise_density = 1e-3;
+  rig.timeshift_cam_imu_ns = 2'500'000;
   OdometryConfig c;
-  c.feature_sigma_px = 2.0;
-  c.max_reprojection_px = 6.0;
   c.imu_noise.accel_random_walk = 0.5;
-  const estimator::MsckfConfig m = msckfConfigFor(rig, c);
+  c.buffer.max_imu_buffer_s = 0.7;
+  const estimator::RigModel m = rigModelFor(rig, c);
   EXPECT_EQ(m.imu_noise.gyro_noise_density, 1e-3);
   EXPECT_EQ(m.imu_noise.gyro_random_walk, rig.imu_noise.gyro_random_walk);
+  EXPECT_EQ(m.imu_noise.accel_noise_density, rig.imu_noise.accel_noise_density);
   EXPECT_EQ(m.imu_noise.accel_random_walk, 0.5);
-  const double f = 0.5 * (rig.cam0.fx + rig.cam0.fy);
-  EXPECT_DOUBLE_EQ(m.feature_sigma, 2.0 / f);
-  EXPECT_DOUBLE_EQ(m.triangulation.max_reprojection, 6.0 / f);
+  EXPECT_EQ(m.focal_px, 0.5 * (rig.cam0.fx + rig.cam0.fy));
   EXPECT_TRUE(m.T_C0toI.isApprox(rig.T_C0toI));
   EXPECT_TRUE(m.T_C0toC1.isApprox(rig.T_C1toI.inverse() * rig.T_C0toI));
+  EXPECT_EQ(m.prior_timeshift_s, 0.0025);
+  EXPECT_EQ(m.max_abs_timeshift_s, 0.7);
   EXPECT_TRUE(m.validate().isOk());
+}
+
+// The estimator's settings are config.msckf's alone: a library user who sets one there gets it (the
+// rig no longer overwrites them), and the pixel settings are converted with the rig's focal length.
+TEST(PipelineConfig, SettingsInConfigMsckfReachTheEstimator) {
+  const StereoRigCalibration rig = sim::eurocDefaultRig();
+  OdometryConfig c;
+  c.msckf.calib.mode = estimator::OnlineCalib::kAll;
+  c.msckf.calib.sigma_rotation_deg = 0.5;
+  c.msckf.feature_sigma_px = 2.0;
+  auto odometry = Odometry::create(rig, c);
+  ASSERT_TRUE(odometry.isOk()) << odometry.message();
+  // Before initialization the calibration report is the prior: the setting and the rig.
+  const estimator::CalibEstimate prior = odometry->calibration();
+  EXPECT_EQ(prior.sigma_rotation_rad.x(), 0.5 * 0.017453292519943295);
+  EXPECT_EQ(prior.sigma_dt_s, c.msckf.calib.sigma_timeshift_s);
+  EXPECT_TRUE(prior.T_C0toI.isApprox(rig.T_C0toI, 1e-12));
+  EXPECT_EQ(prior.timeshift_cam_imu_s, nsToSec(rig.timeshift_cam_imu_ns));
+
+  c.msckf.feature_sigma_px = -1.0;  // checked where it is used
+  EXPECT_FALSE(Odometry::create(rig, c).isOk());
 }
 
 }  // namespace

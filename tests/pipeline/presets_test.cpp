@@ -33,7 +33,7 @@ TEST(Presets, EachSettingChangesOnlyTheKeyItNames) {
   perturbed.init = InitMode::kDynamic;
   perturbed.msckf.noise_from_data.enabled = false;
   perturbed.msckf.min_track_length = 7;
-  perturbed.keyframe_min_parallax_px = 3.0;
+  perturbed.msckf.keyframe.min_parallax_px = 3.0;
   perturbed.msckf.keyframe.min_tracked_features = 3;
   perturbed.msckf.keyframe.compensate_rotation = true;
   perturbed.attitude.gravity.motion_sigma_mps2 = 0.3;
@@ -89,7 +89,7 @@ TEST(Presets, DsvioAndPaperHoldTheirChoices) {
   EXPECT_EQ(paper.attitude.gravity.motion_sigma_mps2, 0.0);
   EXPECT_FALSE(paper.attitude.cascade_consistent);
   EXPECT_EQ(paper.msckf.min_track_length, 3);
-  EXPECT_EQ(paper.keyframe_min_parallax_px, 10.0);
+  EXPECT_EQ(paper.msckf.keyframe.min_parallax_px, 10.0);
   EXPECT_FALSE(paper.msckf.keyframe.compensate_rotation);
   EXPECT_EQ(paper.msckf.keyframe.min_tracked_features, 20);
   EXPECT_FALSE(paper.msckf.noise_from_data.enabled);

@@ -63,13 +63,16 @@ TEST(RefinedCalibration, ConfigKeysSetThePrior) {
       "    sigma_rotation_deg: 0.5\n    sigma_translation_m: 0.02\n",
       "test", configSchema(&c));
   ASSERT_TRUE(st.isOk()) << st.message();
-  const estimator::MsckfConfig m = msckfConfigFor(sampleRig(), c);
-  EXPECT_EQ(m.calib.mode, estimator::OnlineCalib::kAll);
-  EXPECT_EQ(m.calib.sigma_timeshift_s, 0.002);
-  EXPECT_NEAR(m.calib.sigma_rotation_rad, 0.5 * M_PI / 180.0, 1e-15);
-  EXPECT_EQ(m.calib.sigma_translation_m, 0.02);
-  EXPECT_EQ(m.calib.prior_timeshift_s, 0.001);
-  EXPECT_EQ(m.calib.max_abs_timeshift_s, c.buffer.max_imu_buffer_s);
+  const estimator::CalibConfig& m = c.msckf.calib;
+  EXPECT_EQ(m.mode, estimator::OnlineCalib::kAll);
+  EXPECT_EQ(m.sigma_timeshift_s, 0.002);
+  EXPECT_EQ(m.sigma_rotation_deg, 0.5);
+  EXPECT_NEAR(m.sigmaRotationRad(), 0.5 * M_PI / 180.0, 1e-15);
+  EXPECT_EQ(m.sigma_translation_m, 0.02);
+  // The prior shift and its bound come with the rig, not the settings.
+  const estimator::RigModel rig = rigModelFor(sampleRig(), c);
+  EXPECT_EQ(rig.prior_timeshift_s, 0.001);
+  EXPECT_EQ(rig.max_abs_timeshift_s, c.buffer.max_imu_buffer_s);
   EXPECT_FALSE(
       io::readConfigText("estimator:\n  online_calib: sometimes\n", "test", configSchema(&c))
           .isOk());

@@ -28,8 +28,8 @@ Expected<OnlineCalib> parseOnlineCalib(std::string_view name) {
 }
 
 Status CalibConfig::validate() const {
-  if (!(sigma_timeshift_s > 0) || !(sigma_rotation_rad > 0) || !(sigma_translation_m > 0) ||
-      !std::isfinite(sigma_timeshift_s) || !std::isfinite(sigma_rotation_rad) ||
+  if (!(sigma_timeshift_s > 0) || !(sigma_rotation_deg > 0) || !(sigma_translation_m > 0) ||
+      !std::isfinite(sigma_timeshift_s) || !std::isfinite(sigma_rotation_deg) ||
       !std::isfinite(sigma_translation_m)) {
     return makeError("estimator config", "calibration prior sigmas must be positive and finite");
   }

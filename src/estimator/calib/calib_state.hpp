@@ -39,7 +39,7 @@ struct CalibConfig {
   OnlineCalib mode = OnlineCalib::kNone;
   // Prior 1σ (the defaults: 5 ms, 1°, 1 cm).
   double sigma_timeshift_s = 0.005;
-  double sigma_rotation_rad = 0.017453292519943295;
+  double sigma_rotation_deg = 1.0;
   double sigma_translation_m = 0.01;
   // A time-shift correction beyond this is not believed (no IMU to support it, or divergence):
   // the time state is dropped and reported at its prior with its prior uncertainty.
@@ -55,10 +55,8 @@ struct CalibConfig {
   // time shift (faulted V2_01 / V1_03: 0.0141 / 0.0274 m, -0.07 / -0.18 ms held; 0.5 s fit
   // 0.0183 / 0.0295 m, +0.01 / +0.43 ms).
   double rate_fit_window_s = 0.0;
-  // Set by the pipeline: the prior shift the frames were moved by (for the report) and the IMU
-  // buffer span; a prior (or prior + correction) beyond the span is not estimated either.
-  double prior_timeshift_s = 0.0;
-  double max_abs_timeshift_s = 1.0;
+  // The prior time shift and the span the input supports are the rig's (msckf/rig_model.hpp).
+  double sigmaRotationRad() const { return sigma_rotation_deg * 0.017453292519943295; }
   Status validate() const;
 };
 

@@ -6,12 +6,13 @@
 namespace dsvio::estimator {
 
 std::unique_ptr<ClonePolicy> makeClonePolicy(ClonePolicyKind kind, const SmsckfPolicyConfig& smsckf,
-                                             const KeyframePolicyConfig& keyframe) {
+                                             const KeyframePolicyConfig& keyframe,
+                                             double focal_px) {
   switch (kind) {
     case ClonePolicyKind::kSmsckf:
       return std::make_unique<SmsckfClonePolicy>(smsckf);
     case ClonePolicyKind::kKeyframe:
-      return std::make_unique<KeyframeClonePolicy>(keyframe);
+      return std::make_unique<KeyframeClonePolicy>(keyframe, focal_px);
   }
   return std::make_unique<SmsckfClonePolicy>(smsckf);
 }

@@ -42,13 +42,14 @@ struct SmsckfPolicyConfig {
 
 // DS-VIO's keyframe policy (keyframe_clone_policy.hpp).
 struct KeyframePolicyConfig {
-  double min_parallax_normalized = 10.0 / 460.0;  // VINS-Mono: 10 px at focal 460
+  double min_parallax_px = 10.0;  // at cam0's focal length (VINS-Mono: 10 px at focal 460)
   int min_tracked_features = 50;  // fewer features continued from the previous frame: keyframe
   bool compensate_rotation = true;
   int clones_per_removal = 2;
 };
 
+// focal_px: cam0 pixels per normalized unit (the keyframe policy's parallax is in pixels).
 std::unique_ptr<ClonePolicy> makeClonePolicy(ClonePolicyKind kind, const SmsckfPolicyConfig& smsckf,
-                                             const KeyframePolicyConfig& keyframe = {});
+                                             const KeyframePolicyConfig& keyframe, double focal_px);
 
 }  // namespace dsvio::estimator

@@ -49,7 +49,7 @@ void KeyframeClonePolicy::onFrameAdded(const CloneWindowView& window) {
   last_parallax_ = parallax_count > 0 ? parallax_sum / parallax_count : -1.0;
   const bool keyframe = key == nullptr || parallax_count == 0 ||
                         tracked < config_.min_tracked_features ||
-                        last_parallax_ >= config_.min_parallax_normalized;
+                        last_parallax_ >= min_parallax_normalized_;
   if (keyframe) {
     keyframes_.insert(newest.id);
     last_keyframe_ = newest.id;

@@ -1,7 +1,7 @@
 // DS-VIO's keyframe-based clone removal (paper §V, VINS-Mono's two keyframe criteria). Each new
 // clone is classified when it arrives: it is a keyframe when
 //   - the mean parallax of the features it shares with the last keyframe exceeds
-//     min_parallax_normalized (VINS-Mono: 10 px at focal 460 → 10/460 in normalized units), or
+//     min_parallax_px (VINS-Mono: 10 px at focal 460), divided by cam0's focal length, or
 //   - fewer than min_tracked_features of its features continue a track from the previous clone
 //     (tracking quality), or it shares no feature with the last keyframe, or it is the first clone.
 // Parallax is measured in the left camera's normalized image plane. With compensate_rotation the
@@ -22,7 +22,9 @@ namespace dsvio::estimator {
 
 class KeyframeClonePolicy : public ClonePolicy {
  public:
-  explicit KeyframeClonePolicy(const KeyframePolicyConfig& config) : config_(config) {}
+  // focal_px: cam0 pixels per normalized unit.
+  KeyframeClonePolicy(const KeyframePolicyConfig& config, double focal_px)
+      : config_(config), min_parallax_normalized_(config.min_parallax_px / focal_px) {}
   const char* name() const override { return "keyframe"; }
   void onFrameAdded(const CloneWindowView& window) override;
   std::vector<CloneId> selectClonesToRemove(const CloneWindowView& window) override;
@@ -33,6 +35,7 @@ class KeyframeClonePolicy : public ClonePolicy {
 
  private:
   KeyframePolicyConfig config_;
+  double min_parallax_normalized_;
   std::set<CloneId> keyframes_;  // of the clones still in the window
   CloneId last_keyframe_ = 0;
   bool have_keyframe_ = false;

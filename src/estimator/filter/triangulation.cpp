@@ -124,7 +124,7 @@ const char* toString(TriangulationStatus status) {
 
 TriangulationResult triangulateTrack(const std::vector<TrackObservation>& obs,
                                      const Eigen::Isometry3d& T_C0toC1,
-                                     const TriangulationConfig& config,
+                                     const TriangulationConfig& config, double focal_px,
                                      const Eigen::Vector3d* initial_guess_FinG) {
   TriangulationResult res;
   if (static_cast<int>(obs.size()) < std::max(1, config.min_observations)) {
@@ -212,7 +212,7 @@ TriangulationResult triangulateTrack(const std::vector<TrackObservation>& obs,
     res.status = TriangulationStatus::kTooFar;
     return res;
   }
-  if (!(max_err <= config.max_reprojection)) {
+  if (!(max_err <= config.max_reprojection_px / focal_px)) {
     res.status = TriangulationStatus::kLargeReprojectionError;
     return res;
   }

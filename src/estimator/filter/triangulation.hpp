@@ -25,11 +25,11 @@ struct TrackObservation {
 };
 
 struct TriangulationConfig {
-  int min_observations = 2;        // clones (each gives a stereo pair)
-  double min_parallax_rad = 0.01;  // largest angle between any two rays
-  double min_depth_m = 0.1;        // in every camera
-  double max_depth_m = 100.0;      // in the anchor camera
-  double max_reprojection = 0.01;  // largest |residual| in normalized units (≈ 4.6 px at f 458)
+  int min_observations = 2;           // clones (each gives a stereo pair)
+  double min_parallax_rad = 0.01;     // largest angle between any two rays
+  double min_depth_m = 0.1;           // in every camera
+  double max_depth_m = 100.0;         // in the anchor camera
+  double max_reprojection_px = 4.58;  // largest |residual| [cam0 px]
   int max_iterations = 10;
 };
 
@@ -53,10 +53,12 @@ struct TriangulationResult {
   bool ok() const { return status == TriangulationStatus::kOk; }
 };
 
-// initial_guess_FinG: e.g. the previous estimate of the same track (skips the linear step).
+// focal_px: cam0 pixels per normalized unit (the observations are normalized, the reprojection
+// limit is in pixels). initial_guess_FinG: e.g. the previous estimate of the same track (skips the
+// linear step).
 TriangulationResult triangulateTrack(const std::vector<TrackObservation>& obs,
                                      const Eigen::Isometry3d& T_C0toC1,
-                                     const TriangulationConfig& config,
+                                     const TriangulationConfig& config, double focal_px,
                                      const Eigen::Vector3d* initial_guess_FinG = nullptr);
 
 }  // namespace dsvio::estimator

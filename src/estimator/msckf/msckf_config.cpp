@@ -3,32 +3,18 @@
 #include <cmath>
 
 namespace dsvio::estimator {
-namespace {
-
-bool isRigid(const Eigen::Isometry3d& T) {
-  return T.matrix().allFinite() &&
-         (T.linear().transpose() * T.linear() - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
-         std::abs(T.linear().determinant() - 1.0) < 1e-6;
-}
-
-}  // namespace
 
 Status MsckfConfig::validate() const {
   const char* where = "estimator config";
-  const ImuNoise& n = imu_noise;
-  if (!(n.gyro_noise_density > 0 && n.gyro_random_walk > 0 && n.accel_noise_density > 0 &&
-        n.accel_random_walk > 0)) {
-    return makeError(where, "IMU noise densities must be positive");
-  }
   if (!(gravity_mps2 > 0)) return makeError(where, "gravity must be positive");
   if (!(noise_from_data.window_s > 0) || !(noise_from_data.min_span_s >= 0) ||
       noise_from_data.min_span_s > noise_from_data.window_s) {
     return makeError(where, "noise_from_data: window_s must be positive and >= min_span_s >= 0");
   }
-  if (!isRigid(T_C0toI) || !isRigid(T_C0toC1)) {
-    return makeError(where, "T_C0toI and T_C0toC1 must be finite rigid transforms");
+  if (!(feature_sigma_px > 0)) return makeError(where, "feature_sigma_px must be positive");
+  if (!(triangulation.max_reprojection_px > 0)) {
+    return makeError(where, "triangulation.max_reprojection_px must be positive");
   }
-  if (!(feature_sigma > 0)) return makeError(where, "feature_sigma must be positive");
   const FeatureNoiseMeterConfig& fn = feature_noise_from_data;
   if (fn.window_frames < 1 || fn.min_rows < 0 || !(fn.min_ratio > 0) || !(fn.min_ratio <= 1) ||
       !(fn.max_ratio >= 1) || !std::isfinite(fn.max_ratio)) {
@@ -47,13 +33,12 @@ Status MsckfConfig::validate() const {
     return makeError(where, "chi2_probability must be in (0, 1)");
   }
   const KeyframePolicyConfig& k = keyframe;
-  if (!(k.min_parallax_normalized > 0) || k.min_tracked_features < 0 || k.clones_per_removal < 1 ||
+  if (!(k.min_parallax_px > 0) || k.min_tracked_features < 0 || k.clones_per_removal < 1 ||
       k.clones_per_removal >= max_clones) {
     return makeError(where,
                      "keyframe policy: min_parallax must be positive, min_tracked_features >= 0, "
                      "clones_per_removal in [1, max_clones)");
   }
-  DSVIO_RETURN_IF_ERROR(gravity_update.validate());
   DSVIO_RETURN_IF_ERROR(calib.validate());
   if (!(max_frame_extrapolation_s >= 0) || !(max_imu_gap_s > 0)) {
     return makeError(where, "time tolerances must be positive");

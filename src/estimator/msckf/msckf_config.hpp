@@ -1,13 +1,11 @@
-// Configuration of the stage-2 MSCKF (S-MSCKF baseline with OC-EKF). Noise densities are Kalibr's
-// continuous-time values; the image noise is in normalized units (σ_px / focal_px); calibration
-// enters only as the stereo extrinsics.
+// Settings of the stage-2 MSCKF (S-MSCKF baseline with OC-EKF): what a user chooses, each in one
+// field. What comes from the sensors (IMU noise, extrinsics, focal length, time-shift prior) is the
+// estimator's RigModel (rig_model.hpp); the settings in pixels here become normalized image units
+// with its focal_px.
 #pragma once
-
-#include <Eigen/Geometry>
 
 #include "core/status.hpp"
 #include "core/types.hpp"
-#include "estimator/attitude/gravity_update.hpp"
 #include "estimator/calib/calib_state.hpp"
 #include "estimator/clones/clone_policy.hpp"
 #include "estimator/filter/triangulation.hpp"
@@ -17,16 +15,13 @@
 namespace dsvio::estimator {
 
 struct MsckfConfig {
-  ImuNoise imu_noise;
   // The propagation's white-noise densities measured from the IMU stream (imu_noise_meter.hpp),
-  // imu_noise's being the floor.
+  // the rig's densities (RigModel::imu_noise) being the floor.
   ImuNoiseMeterConfig noise_from_data;
   double gravity_mps2 = kDefaultGravity_mps2;  // g_G = (0, 0, -gravity)
-  Eigen::Isometry3d T_C0toI = Eigen::Isometry3d::Identity();
-  Eigen::Isometry3d T_C0toC1 = Eigen::Isometry3d::Identity();
-  double feature_sigma = 1.0 / 458.0;  // image noise per coordinate, normalized units
+  double feature_sigma_px = 1.0;               // image noise per coordinate [cam0 px]
   // The image noise measured from the updates' innovations (feature_noise_meter.hpp), bounded
-  // around feature_sigma.
+  // around feature_sigma_px.
   FeatureNoiseMeterConfig feature_noise_from_data;
 
   int max_clones = 20;       // window size N (S-MSCKF's EuRoC setting)
@@ -46,10 +41,8 @@ struct MsckfConfig {
   ClonePolicyKind clone_policy = ClonePolicyKind::kSmsckf;
   SmsckfPolicyConfig smsckf;
   KeyframePolicyConfig keyframe;
-  // Accelerometer-gravity measurement (stage 1, and inside stage 2 in `joint` coupling).
-  GravityUpdateConfig gravity_update;
-  // Online calibration of the camera-IMU time shift and cam0 extrinsics (calib_state.hpp); T_C0toI
-  // is then the prior.
+  // Online calibration of the camera-IMU time shift and cam0 extrinsics (calib_state.hpp); the
+  // rig's T_C0toI and time shift are then the prior.
   CalibConfig calib;
 
   // Input handling.

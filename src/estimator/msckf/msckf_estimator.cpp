@@ -28,15 +28,22 @@ ImuSample inputAt(const ImuSample& a, const ImuSample& b, TimeNs t_ns) {
   return out;
 }
 
+Status checked(const MsckfConfig& config, const RigModel& rig) {
+  DSVIO_RETURN_IF_ERROR(config.validate());
+  return rig.validate();
+}
+
 }  // namespace
 
-MsckfEstimator::MsckfEstimator(const MsckfConfig& config)
+MsckfEstimator::MsckfEstimator(const MsckfConfig& config, const RigModel& rig)
     : config_(config),
-      config_status_(config.validate()),
-      propagator_(config.imu_noise, config.gravity_mps2),
+      rig_(rig),
+      config_status_(checked(config, rig)),
+      feature_sigma_(rig.normalized(config.feature_sigma_px)),
+      propagator_(rig.imu_noise, config.gravity_mps2),
       noise_meter_(config.noise_from_data),
-      feature_noise_(config.feature_noise_from_data, config.feature_sigma),
-      policy_(makeClonePolicy(config.clone_policy, config.smsckf, config.keyframe)),
+      feature_noise_(config.feature_noise_from_data, feature_sigma_),
+      policy_(makeClonePolicy(config.clone_policy, config.smsckf, config.keyframe, rig.focal_px)),
       slam_(config.slam_features),
       chi2_(config.chi2_probability) {}
 
@@ -58,7 +65,7 @@ Status MsckfEstimator::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eige
   features_.clear();
   have_last_sample_ = false;
   recent_imu_.clear();
-  policy_ = makeClonePolicy(config_.clone_policy, config_.smsckf, config_.keyframe);
+  policy_ = makeClonePolicy(config_.clone_policy, config_.smsckf, config_.keyframe, rig_.focal_px);
   stats_.frames_without_update = 0;
   return Status::ok();
 }
@@ -115,10 +122,10 @@ void MsckfEstimator::observeImu(const ImuSample& sample) {
   noise_meter_.add(sample);
   if (config_.noise_from_data.per_axis) {
     Eigen::Vector3d gyro, accel;
-    noise_meter_.effectivePerAxis(config_.imu_noise, &gyro, &accel);
+    noise_meter_.effectivePerAxis(rig_.imu_noise, &gyro, &accel);
     propagator_.setAxisDensities(gyro, accel);
   } else {
-    propagator_.setNoise(noise_meter_.effective(config_.imu_noise));
+    propagator_.setNoise(noise_meter_.effective(rig_.imu_noise));
   }
 }
 
@@ -292,7 +299,7 @@ bool MsckfEstimator::triangulate(FeatureTrack* track) const {
   }
   const Eigen::Vector3d* guess = track->p_FinG ? &*track->p_FinG : nullptr;
   const TriangulationResult tri =
-      triangulateTrack(obs, config_.T_C0toC1, config_.triangulation, guess);
+      triangulateTrack(obs, rig_.T_C0toC1, config_.triangulation, rig_.focal_px, guess);
   if (!tri.ok()) return false;
   track->p_FinG = tri.p_FinG;
   return true;
@@ -310,7 +317,7 @@ bool MsckfEstimator::passesGate(const ProjectedFeature& f) {
   // The meter's sample passes a gate at the configured σ, not at its own estimate: gated by its
   // own estimate, it keeps only the residuals that agree with it and shrinks (feature_noise_meter).
   if (measure) {
-    const double configured2 = config_.feature_sigma * config_.feature_sigma;
+    const double configured2 = feature_sigma_ * feature_sigma_;
     if (mahalanobisDistance(HPHt, f.r, configured2) <= quantile) {
       feature_noise_.addFeature(f.r.squaredNorm(), rows);
     }
@@ -335,7 +342,7 @@ void MsckfEstimator::useTrack(FeatureTrack* track, const std::vector<CloneId>& u
 
 FeatureJacobianOptions MsckfEstimator::jacobianOptions() const {
   FeatureJacobianOptions opt;
-  opt.T_C0toC1 = config_.T_C0toC1;
+  opt.T_C0toC1 = rig_.T_C0toC1;
   opt.observability_constraint = config_.observability_constraint;
   opt.g_G = propagator_.gravity();
   return opt;

@@ -30,6 +30,7 @@
 #include "estimator/filter/feature_update.hpp"
 #include "estimator/filter/propagator.hpp"
 #include "estimator/msckf/msckf_config.hpp"
+#include "estimator/msckf/rig_model.hpp"
 #include "estimator/slam/slam_landmarks.hpp"
 #include "estimator/state/msckf_state.hpp"
 
@@ -64,7 +65,9 @@ struct EstimatorStats {
 
 class MsckfEstimator {
  public:
-  explicit MsckfEstimator(const MsckfConfig& config);
+  // `config`: the user's settings; `rig`: what the sensors are (rig_model.hpp). Both are checked
+  // here; initialize refuses when either is invalid.
+  MsckfEstimator(const MsckfConfig& config, const RigModel& rig);
 
   // Starts (or restarts) the filter at t_ns with the given IMU state and its 15×15 covariance in
   // the error-state order [δθ, b̃_g, ṽ, b̃_a, p̃]. Clears clones and tracks.
@@ -115,6 +118,7 @@ class MsckfEstimator {
   CalibEstimate calibration() const;
 
   const MsckfConfig& config() const { return config_; }
+  const RigModel& rig() const { return rig_; }
   const Status& configStatus() const { return config_status_; }
 
  private:
@@ -139,7 +143,9 @@ class MsckfEstimator {
   FeatureJacobianOptions jacobianOptions() const;
 
   MsckfConfig config_;
+  RigModel rig_;
   Status config_status_;
+  double feature_sigma_;  // config_.feature_sigma_px in normalized units
   ImuPropagator propagator_;
   ImuNoiseMeter noise_meter_;
   FeatureNoiseMeter feature_noise_;

@@ -17,9 +17,9 @@ Status MsckfEstimator::initializeCalibration() {
   calib_note_.clear();
   bool time = estimatesTime(c.mode);
   const bool extrinsics = estimatesExtrinsics(c.mode);
-  if (time && std::abs(c.prior_timeshift_s) > c.max_abs_timeshift_s) {
-    calib_note_ = "prior time shift " + std::to_string(c.prior_timeshift_s) +
-                  " s exceeds the IMU buffer (" + std::to_string(c.max_abs_timeshift_s) +
+  if (time && std::abs(rig_.prior_timeshift_s) > rig_.max_abs_timeshift_s) {
+    calib_note_ = "prior time shift " + std::to_string(rig_.prior_timeshift_s) +
+                  " s exceeds the IMU buffer (" + std::to_string(rig_.max_abs_timeshift_s) +
                   " s): not estimated, prior kept";
     logger()->warn("estimator: {}", calib_note_);
     time = false;
@@ -29,17 +29,17 @@ Status MsckfEstimator::initializeCalibration() {
   int i = 0;
   if (time) sigma(i++) = c.sigma_timeshift_s;
   if (extrinsics) {
-    sigma.segment<3>(i).setConstant(c.sigma_rotation_rad);
+    sigma.segment<3>(i).setConstant(c.sigmaRotationRad());
     sigma.segment<3>(i + 3).setConstant(c.sigma_translation_m);
   }
   const Eigen::MatrixXd P = sigma.cwiseProduct(sigma).asDiagonal();
-  return calib_.attach(&state_, CalibState::fromExtrinsic(config_.T_C0toI), time, extrinsics, P,
+  return calib_.attach(&state_, CalibState::fromExtrinsic(rig_.T_C0toI), time, extrinsics, P,
                        c.rebase_clone_nulls);
 }
 
 Status MsckfEstimator::augmentCurrentClone(CloneId id) {
   // Without online calibration: the fixed-extrinsic path exactly as before (bit-identical runs).
-  if (!calib_.estimatesAny()) return state_.augmentClone(id, config_.T_C0toI);
+  if (!calib_.estimatesAny()) return state_.augmentClone(id, rig_.T_C0toI);
   // The body rate at the clone, minus the bias estimate: the held gyro sample (default), or with
   // calib.rate_fit_window_s a line through the recent samples at the clone's time (calib_state.hpp
   // says when each is right). Its white noise (σ_c / √dt per sample, less after a fit) would make
@@ -55,7 +55,7 @@ Status MsckfEstimator::augmentCurrentClone(CloneId id) {
     w_IinI = w_m - state_.imu().b_g;
   }
   const double sigma_w =
-      config_.imu_noise.gyro_noise_density / std::sqrt(kNominalImuPeriod_s) * std::sqrt(var_factor);
+      rig_.imu_noise.gyro_noise_density / std::sqrt(kNominalImuPeriod_s) * std::sqrt(var_factor);
   if (w_IinI.norm() < 3.0 * std::sqrt(3.0) * sigma_w) w_IinI.setZero();
   return calib_.augmentClone(&state_, id, w_IinI);
 }
@@ -73,7 +73,7 @@ void MsckfEstimator::checkTimeShiftBound() {
   const CalibConfig& c = config_.calib;
   const double dt = calib_.mean().dt_s;
   if (std::abs(dt) <= c.max_timeshift_correction_s &&
-      std::abs(c.prior_timeshift_s + dt) <= c.max_abs_timeshift_s) {
+      std::abs(rig_.prior_timeshift_s + dt) <= rig_.max_abs_timeshift_s) {
     return;
   }
   calib_note_ = "time-shift correction " + std::to_string(dt) + " s beyond " +
@@ -94,15 +94,16 @@ CalibEstimate MsckfEstimator::calibration() const {
   CalibEstimate e;
   e.note = calib_note_;
   const bool on = state_.initialized() && calib_.estimatesAny();
-  const CalibState x = on ? calib_.mean() : CalibState::fromExtrinsic(config_.T_C0toI);
+  const CalibState x = on ? calib_.mean() : CalibState::fromExtrinsic(rig_.T_C0toI);
   e.dt_s = x.dt_s;
-  e.timeshift_cam_imu_s = c.prior_timeshift_s + x.dt_s;
+  e.timeshift_cam_imu_s = rig_.prior_timeshift_s + x.dt_s;
   e.T_C0toI = x.T_C0toI();
   e.sigma_dt_s = estimatesTime(c.mode) ? c.sigma_timeshift_s : 0.0;
   if (estimatesExtrinsics(c.mode)) {
-    e.sigma_rotation_rad.setConstant(c.sigma_rotation_rad);
+    const double sigma_rotation_rad = c.sigmaRotationRad();
+    e.sigma_rotation_rad.setConstant(sigma_rotation_rad);
     Eigen::Matrix<double, 6, 6> P = Eigen::Matrix<double, 6, 6>::Zero();
-    P.topLeftCorner<3, 3>().diagonal().setConstant(c.sigma_rotation_rad * c.sigma_rotation_rad);
+    P.topLeftCorner<3, 3>().diagonal().setConstant(sigma_rotation_rad * sigma_rotation_rad);
     P.bottomRightCorner<3, 3>().diagonal().setConstant(c.sigma_translation_m *
                                                        c.sigma_translation_m);
     const Eigen::Matrix<double, 3, 6> J = kalibrTranslationJacobian(x);

@@ -271,7 +271,7 @@ TEST(AttitudeFilter, StaysBoundedInSimulatedFlight) {
 }
 
 TEST(AttitudeFilter, CascadeWriteBackCopiesOrientationBiasAndCovariance) {
-  MsckfEstimator stage2(MsckfConfig{});
+  MsckfEstimator stage2(MsckfConfig{}, RigModel{});
   AttitudeFilter stage1(AttitudeFilterConfig{});
   ASSERT_TRUE(
       stage1.initialize(100, jplIdentity(), Eigen::Vector3d::Zero(), Mat6::Identity()).isOk());
@@ -315,7 +315,7 @@ TEST(AttitudeFilter, WriteBackAtAnExtrapolatedFrameTimeIntegratesOnce) {
   s.t_ns = t_imu;
   s.w_radps = w;
   ASSERT_TRUE(stage1.propagate(s).isOk());
-  MsckfEstimator stage2(MsckfConfig{});
+  MsckfEstimator stage2(MsckfConfig{}, RigModel{});
   ASSERT_TRUE(stage2
                   .initialize(t_frame, rotToJpl(truth(t_frame)), Eigen::Vector3d::Zero(),
                               Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),

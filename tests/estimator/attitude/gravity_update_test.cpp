@@ -80,7 +80,7 @@ TEST(JointGravityUpdate, GateAndNoiseInflation) {
 }
 
 TEST(JointGravityUpdate, RefusesAStateAtAnotherTime) {
-  MsckfEstimator est(MsckfConfig{});
+  MsckfEstimator est(MsckfConfig{}, RigModel{});
   ImuSample s;
   s.t_ns = 10;
   s.a_mps2 = Eigen::Vector3d(0, 0, kG_mps2);
@@ -105,8 +105,8 @@ struct JointRun {
 // runOnSim's loop with the joint gravity update after every propagated IMU sample.
 JointRun runJoint(const test::SimData& sim, std::uint64_t init_seed, bool gravity) {
   JointRun out;
-  const MsckfConfig cfg = test::configFor(sim);
-  MsckfEstimator est(cfg);
+  const RigModel rig = test::rigFor(sim);
+  MsckfEstimator est(test::configFor(sim), rig);
   const Mat15 P0 = test::smallInitialCovariance();
   std::mt19937_64 rng(init_seed);
   std::normal_distribution<double> n(0.0, 1.0);
@@ -114,7 +114,7 @@ JointRun runJoint(const test::SimData& sim, std::uint64_t init_seed, bool gravit
   for (int i = 0; i < 15; ++i) z(i) = n(rng);
   const ImuState x0 = test::boxplus(test::truthImuState(sim, 0), P0.llt().matrixL() * z);
   EXPECT_TRUE(est.initialize(x0.t_ns, x0.q_GtoI, x0.b_g, x0.v_IinG, x0.b_a, x0.p_IinG, P0).isOk());
-  const double s2 = sensorVarianceFor(cfg.imu_noise, sim.config.imu_rate_hz);
+  const double s2 = sensorVarianceFor(rig.imu_noise, sim.config.imu_rate_hz);
   size_t f = 0;
   double se = 0;
   for (size_t k = 0; k < sim.imu.size(); ++k) {
@@ -122,7 +122,7 @@ JointRun runJoint(const test::SimData& sim, std::uint64_t init_seed, bool gravit
       EXPECT_TRUE(est.propagate(sim.imu[k]).isOk());
     }
     if (gravity) {
-      const Expected<bool> a = applyJointGravityUpdate(est, sim.imu[k], s2, cfg.gravity_update);
+      const Expected<bool> a = applyJointGravityUpdate(est, sim.imu[k], s2, GravityUpdateConfig{});
       EXPECT_TRUE(a.isOk());
       if (a.isOk()) {
         ++(*a ? out.applied : out.gated);

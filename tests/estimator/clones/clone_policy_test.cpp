@@ -21,7 +21,7 @@ std::vector<CloneState> window(int n, double step_m, double yaw_step_rad) {
 }
 
 TEST(SmsckfClonePolicy, KeepsTheWindowWhileItFits) {
-  auto policy = makeClonePolicy(ClonePolicyKind::kSmsckf, {});
+  auto policy = makeClonePolicy(ClonePolicyKind::kSmsckf, {}, {}, 458.0);
   EXPECT_STREQ(policy->name(), "smsckf");
   const FeatureMap features;
   const auto clones = window(20, 0.01, 0.0);

@@ -14,11 +14,14 @@
 namespace dsvio::estimator {
 namespace {
 
+// The tests' image is VINS-Mono's: the default 10 px parallax at focal 460.
+constexpr double kFocal_px = 460.0;
+
 // A window driven like MsckfEstimator::processFrame does: add clone + observations, tell the
 // policy, ask it what to remove, remove it.
 struct Harness {
   explicit Harness(const KeyframePolicyConfig& c, int max_clones = 10)
-      : policy(c), max(max_clones) {}
+      : policy(c, kFocal_px), max(max_clones) {}
 
   // The camera sits at rotation R_GtoC0 (identity by default); feature i (ids first_id .. +n)
   // is seen at base_i + shift, or at the rotated base when rotate is set.
@@ -158,16 +161,13 @@ TEST(KeyframeClonePolicy, OldestGoesWhenAllAreKeyframes) {
 }
 
 TEST(KeyframeClonePolicy, FactoryAndConfig) {
-  auto p = makeClonePolicy(ClonePolicyKind::kKeyframe, {}, {});
+  auto p = makeClonePolicy(ClonePolicyKind::kKeyframe, {}, {}, kFocal_px);
   EXPECT_STREQ(p->name(), "keyframe");
   MsckfConfig cfg;
-  cfg.keyframe.min_parallax_normalized = 0;
+  cfg.keyframe.min_parallax_px = 0;
   EXPECT_FALSE(cfg.validate().isOk());
   cfg = MsckfConfig{};
   cfg.keyframe.clones_per_removal = cfg.max_clones;
-  EXPECT_FALSE(cfg.validate().isOk());
-  cfg = MsckfConfig{};
-  cfg.gravity_update.gate_mps2 = -1;
   EXPECT_FALSE(cfg.validate().isOk());
   EXPECT_TRUE(MsckfConfig{}.validate().isOk());
 }

@@ -10,6 +10,8 @@
 namespace dsvio::estimator {
 namespace {
 
+constexpr double kFocal_px = 458.0;  // EuRoC's cam0: the default 4.58 px limit is 0.01 normalized
+
 // Left-camera poses moving sideways (x of the camera) while looking along +z of G... with a small
 // rotation each step.
 std::vector<CloneState> cameraPath(int n, double step_m) {
@@ -51,7 +53,7 @@ TEST(Triangulation, ExactWithoutNoise) {
   const auto clones = cameraPath(6, 0.1);
   const Eigen::Vector3d p_F(6.0, 0.5, 2.2);
   const auto obs = observe(clones, p_F, 0.0, &rng);
-  const TriangulationResult r = triangulateTrack(obs, test::eurocT_C0toC1(), {});
+  const TriangulationResult r = triangulateTrack(obs, test::eurocT_C0toC1(), {}, kFocal_px);
   ASSERT_TRUE(r.ok()) << toString(r.status);
   EXPECT_LT((r.p_FinG - p_F).norm(), 1e-9);
   EXPECT_LT(r.max_reprojection, 1e-12);
@@ -69,7 +71,7 @@ TEST(Triangulation, ErrorsAreConsistentWithTheMeasurementNoise) {
   for (int t = 0; t < trials; ++t) {
     const Eigen::Vector3d p_F(4.0 + 3.0 * (u(rng) + 1.0), 1.5 * u(rng), 1.5 + 1.0 * u(rng));
     const auto obs = observe(clones, p_F, sigma, &rng);
-    const TriangulationResult r = triangulateTrack(obs, test::eurocT_C0toC1(), {});
+    const TriangulationResult r = triangulateTrack(obs, test::eurocT_C0toC1(), {}, kFocal_px);
     ASSERT_TRUE(r.ok()) << toString(r.status);
     Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
     for (const CloneState& c : clones) {
@@ -93,7 +95,7 @@ TEST(Triangulation, RejectsLowParallax) {
   auto clones = cameraPath(3, 0.002);
   for (CloneState& c : clones) c.q_GtoC0 = clones[0].q_GtoC0;
   const auto obs = observe(clones, Eigen::Vector3d(90.0, 1.0, 3.0), 0.0, &rng);
-  const TriangulationResult r = triangulateTrack(obs, test::eurocT_C0toC1(), {});
+  const TriangulationResult r = triangulateTrack(obs, test::eurocT_C0toC1(), {}, kFocal_px);
   EXPECT_EQ(r.status, TriangulationStatus::kLowParallax);
   EXPECT_LT(r.parallax_rad, 0.01);
 }
@@ -115,7 +117,7 @@ TEST(Triangulation, RejectsPointsBehindTheCameras) {
     o.xy1 = p1.head<2>() / p1.z();
     obs.push_back(o);
   }
-  const TriangulationResult r = triangulateTrack(obs, test::eurocT_C0toC1(), {});
+  const TriangulationResult r = triangulateTrack(obs, test::eurocT_C0toC1(), {}, kFocal_px);
   EXPECT_EQ(r.status, TriangulationStatus::kBehindCamera);
 }
 
@@ -125,14 +127,14 @@ TEST(Triangulation, RejectsOutliersAndShortTracks) {
   auto obs = observe(clones, Eigen::Vector3d(5.0, 0.2, 1.0), 0.0, &rng);
   auto bad = obs;
   bad[2].xy0.x() += 20.0 / test::kEurocFocalPx;
-  EXPECT_EQ(triangulateTrack(bad, test::eurocT_C0toC1(), {}).status,
+  EXPECT_EQ(triangulateTrack(bad, test::eurocT_C0toC1(), {}, kFocal_px).status,
             TriangulationStatus::kLargeReprojectionError);
   const std::vector<TrackObservation> one(obs.begin(), obs.begin() + 1);
-  EXPECT_EQ(triangulateTrack(one, test::eurocT_C0toC1(), {}).status,
+  EXPECT_EQ(triangulateTrack(one, test::eurocT_C0toC1(), {}, kFocal_px).status,
             TriangulationStatus::kTooFewObservations);
   TriangulationConfig near;
   near.max_depth_m = 3.0;
-  EXPECT_EQ(triangulateTrack(obs, test::eurocT_C0toC1(), near).status,
+  EXPECT_EQ(triangulateTrack(obs, test::eurocT_C0toC1(), near, kFocal_px).status,
             TriangulationStatus::kTooFar);
 }
 
@@ -142,7 +144,7 @@ TEST(Triangulation, UsesAnInitialGuess) {
   const Eigen::Vector3d p_F(7.0, -0.4, 2.0);
   const auto obs = observe(clones, p_F, 0.0, &rng);
   const Eigen::Vector3d guess = p_F + Eigen::Vector3d(0.5, -0.2, 0.1);
-  const TriangulationResult r = triangulateTrack(obs, test::eurocT_C0toC1(), {}, &guess);
+  const TriangulationResult r = triangulateTrack(obs, test::eurocT_C0toC1(), {}, kFocal_px, &guess);
   ASSERT_TRUE(r.ok());
   EXPECT_LT((r.p_FinG - p_F).norm(), 1e-9);
 }

@@ -76,7 +76,7 @@ struct BudgetRun {
 BudgetRun runWithBudget(const test::SimData& sim, int max_update_rows, int empty_frames) {
   MsckfConfig cfg = test::configFor(sim);
   cfg.max_update_rows = max_update_rows;
-  MsckfEstimator est(cfg);
+  MsckfEstimator est(cfg, test::rigFor(sim));
   const ImuState x = test::truthImuState(sim, 0);
   EXPECT_TRUE(est.initialize(x.t_ns, x.q_GtoI, x.b_g, x.v_IinG, x.b_a, x.p_IinG,
                              test::smallInitialCovariance())

@@ -63,7 +63,7 @@ FilterRun runFromDynamicInit(const test::SimData& sim) {
     return x;
   };
 
-  MsckfEstimator est(test::configFor(sim));
+  MsckfEstimator est(test::configFor(sim), test::rigFor(sim));
   EXPECT_TRUE(
       est.initialize(r->t_ns, r->q_GtoI, r->b_g, r->v_IinG, r->b_a, r->p_IinG, r->P0).isOk());
   size_t f = first_frame;

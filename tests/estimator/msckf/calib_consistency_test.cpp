@@ -54,7 +54,7 @@ TEST(CalibConsistency, MonteCarloNeesInsideTheBandWithCalibrationStates) {
     sc.duration_s = seconds;
     sc.seed = 200 + i;
     sc.timeshift_s = prior.sigma_timeshift_s * n(rng);
-    for (int k = 0; k < 3; ++k) sc.extrinsic_dtheta(k) = prior.sigma_rotation_rad * n(rng);
+    for (int k = 0; k < 3; ++k) sc.extrinsic_dtheta(k) = prior.sigmaRotationRad() * n(rng);
     for (int k = 0; k < 3; ++k) sc.extrinsic_dp(k) = prior.sigma_translation_m * n(rng);
     const test::SimData sim = test::simulate(sc);
     MsckfConfig cfg = test::configFor(sim);
@@ -134,7 +134,7 @@ TEST(CalibConsistency, NoMotionLeavesTheCalibrationAtItsPrior) {
   const test::SimData sim = test::simulate(sc);
   MsckfConfig cfg = test::configFor(sim);
   cfg.calib = calibAll();
-  MsckfEstimator est(cfg);
+  MsckfEstimator est(cfg, test::rigFor(sim));
   const CalibEstimate before = est.calibration();
   const test::RunResult r = test::runOnSim(sim, cfg, test::smallInitialCovariance(), 0);
   EXPECT_EQ(r.failed_frames, 0);
@@ -150,12 +150,12 @@ TEST(CalibConsistency, NoMotionLeavesTheCalibrationAtItsPrior) {
   // information at rest: σ 0.84 of the prior after 10 s (0.55 with the null points left at their
   // augmentation-time poses, calib.rebase_clone_nulls off); time and translation keep their prior.
   EXPECT_GT(sigma(0), 0.9 * c.sigma_timeshift_s);
-  for (int k = 1; k < 4; ++k) EXPECT_GT(sigma(k), 0.75 * c.sigma_rotation_rad);
+  for (int k = 1; k < 4; ++k) EXPECT_GT(sigma(k), 0.75 * c.sigmaRotationRad());
   for (int k = 4; k < 7; ++k) EXPECT_GT(sigma(k), 0.9 * c.sigma_translation_m);
   // The time shift wanders inside its kept prior through its correlation with that rotation axis;
   // how far depends on how updates are batched (0.41 σ with the 500-row update budget).
   EXPECT_LT(std::abs(last.calib_error(0)), 0.5 * c.sigma_timeshift_s);
-  EXPECT_LT(last.calib_error.segment<3>(1).norm(), 1.0 * c.sigma_rotation_rad);
+  EXPECT_LT(last.calib_error.segment<3>(1).norm(), 1.0 * c.sigmaRotationRad());
   EXPECT_LT(last.calib_error.segment<3>(4).norm(), 0.1 * c.sigma_translation_m);
   EXPECT_TRUE(before.T_C0toI.isApprox(sim.T_C0toI));
   EXPECT_EQ(before.sigma_dt_s, c.sigma_timeshift_s);
@@ -199,9 +199,10 @@ TEST(CalibConsistency, PriorTimeShiftBeyondTheImuBufferIsNotEstimated) {
   const test::SimData sim = test::simulate(sc);
   MsckfConfig cfg = test::configFor(sim);
   cfg.calib = calibAll();
-  cfg.calib.prior_timeshift_s = 2.5;  // what the calibration file said
-  cfg.calib.max_abs_timeshift_s = 1.0;
-  const test::RunResult r = test::runOnSim(sim, cfg, test::smallInitialCovariance(), 0);
+  RigModel rig = test::rigFor(sim);
+  rig.prior_timeshift_s = 2.5;  // what the calibration file said
+  rig.max_abs_timeshift_s = 1.0;
+  const test::RunResult r = test::runOnSim(sim, cfg, rig, test::smallInitialCovariance(), 0);
   EXPECT_EQ(r.failed_frames, 0);
   EXPECT_FALSE(r.calib.time_estimated);
   EXPECT_TRUE(r.calib.extrinsics_estimated);

@@ -17,13 +17,18 @@ test::SimData shortSim(double seconds, std::uint64_t seed) {
   return test::simulate(sc);
 }
 
-MsckfEstimator initializedAtTruth(const test::SimData& sim) {
-  MsckfEstimator est(test::configFor(sim));
+MsckfEstimator initializedAtTruth(const test::SimData& sim, const MsckfConfig& config,
+                                  const RigModel& rig) {
+  MsckfEstimator est(config, rig);
   const ImuState x = test::truthImuState(sim, 0);
   EXPECT_TRUE(est.initialize(x.t_ns, x.q_GtoI, x.b_g, x.v_IinG, x.b_a, x.p_IinG,
                              test::smallInitialCovariance())
                   .isOk());
   return est;
+}
+
+MsckfEstimator initializedAtTruth(const test::SimData& sim) {
+  return initializedAtTruth(sim, test::configFor(sim), test::rigFor(sim));
 }
 
 bool finiteState(const MsckfEstimator& est) {
@@ -104,7 +109,8 @@ TEST(MsckfEstimator, GatingRejectsPlantedOutliersAndKeepsGoodTracks) {
   const int planted = plantOutliers(&dirty, 30);
   ASSERT_EQ(planted, 30);
   MsckfConfig cfg = test::configFor(clean);
-  cfg.triangulation.max_reprojection = 1.0;  // let only the χ² gate catch the outliers
+  // Let only the χ² gate catch the outliers: a limit of one normalized unit.
+  cfg.triangulation.max_reprojection_px = clean.config.focal_px;
   const test::RunResult a = test::runOnSim(clean, cfg, test::smallInitialCovariance(), 0);
   const test::RunResult b = test::runOnSim(dirty, cfg, test::smallInitialCovariance(), 0);
   const double extra_rejected = static_cast<double>(b.stats.features_rejected_gating) -
@@ -116,7 +122,7 @@ TEST(MsckfEstimator, GatingRejectsPlantedOutliersAndKeepsGoodTracks) {
 
 TEST(MsckfEstimator, RefusesBadInputWithoutCorruptingTheState) {
   const test::SimData sim = shortSim(3.0, 31);
-  MsckfEstimator fresh(test::configFor(sim));
+  MsckfEstimator fresh(test::configFor(sim), test::rigFor(sim));
   EXPECT_FALSE(fresh.propagate(sim.imu[0]).isOk());
   EXPECT_FALSE(fresh.processFrame(sim.frames[0]).isOk());
 
@@ -160,20 +166,43 @@ TEST(MsckfEstimator, RefusesBadInputWithoutCorruptingTheState) {
 TEST(MsckfEstimator, RejectsInvalidConfigAndInitialState) {
   const test::SimData sim = shortSim(1.0, 41);
   MsckfConfig bad = test::configFor(sim);
-  bad.feature_sigma = -1.0;
-  MsckfEstimator est(bad);
+  bad.feature_sigma_px = -1.0;
+  MsckfEstimator est(bad, test::rigFor(sim));
   EXPECT_FALSE(est.configStatus().isOk());
   const ImuState x = test::truthImuState(sim, 0);
   EXPECT_FALSE(est.initialize(x.t_ns, x.q_GtoI, x.b_g, x.v_IinG, x.b_a, x.p_IinG,
                               test::smallInitialCovariance())
                    .isOk());
-  MsckfEstimator good(test::configFor(sim));
+  RigModel bad_rig = test::rigFor(sim);
+  bad_rig.focal_px = 0.0;
+  EXPECT_FALSE(MsckfEstimator(test::configFor(sim), bad_rig).configStatus().isOk());
+  bad_rig = test::rigFor(sim);
+  bad_rig.imu_noise.gyro_noise_density = 0.0;
+  EXPECT_FALSE(MsckfEstimator(test::configFor(sim), bad_rig).configStatus().isOk());
+  MsckfEstimator good(test::configFor(sim), test::rigFor(sim));
   Eigen::Vector3d p_nan = x.p_IinG;
   p_nan.x() = std::nan("");
   EXPECT_FALSE(good.initialize(x.t_ns, x.q_GtoI, x.b_g, x.v_IinG, x.b_a, p_nan,
                                test::smallInitialCovariance())
                    .isOk());
   EXPECT_FALSE(good.initialized());
+}
+
+// The settings are kept as given; the image noise in pixels becomes normalized units with the
+// rig's focal length (not the simulation's: the two differ here on purpose).
+TEST(MsckfEstimator, PixelSettingsAreConvertedWithTheRigsFocalLength) {
+  const test::SimData sim = shortSim(1.0, 51);
+  MsckfConfig cfg = test::configFor(sim);
+  cfg.feature_sigma_px = 2.0;
+  RigModel rig = test::rigFor(sim);
+  rig.focal_px = 400.0;
+  MsckfEstimator est = initializedAtTruth(sim, cfg, rig);
+  for (size_t k = 0; k <= 20; ++k) ASSERT_TRUE(est.propagate(sim.imu[k]).isOk());
+  ASSERT_EQ(sim.frames[2].t_ns, sim.imu[20].t_ns);
+  ASSERT_TRUE(est.processFrame(sim.frames[2]).isOk());
+  EXPECT_EQ(est.stats().feature_sigma, 2.0 / 400.0);
+  EXPECT_EQ(est.config().feature_sigma_px, 2.0);
+  EXPECT_EQ(est.rig().focal_px, 400.0);
 }
 
 }  // namespace

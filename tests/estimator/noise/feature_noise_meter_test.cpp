@@ -115,7 +115,7 @@ TEST(FeatureNoiseMeter, FindsTheSimulatedPixelNoiseInTheFilter) {
   sc.seed = 11;
   const test::SimData sim = test::simulate(sc);
   MsckfConfig wrong = test::configFor(sim);
-  wrong.feature_sigma = 1.0 / sc.focal_px;
+  wrong.feature_sigma_px = 1.0;
   MsckfConfig measured = wrong;
   measured.feature_noise_from_data.enabled = true;
   const test::RunResult a = test::runOnSim(sim, wrong, test::smallInitialCovariance(), 0);

@@ -175,7 +175,8 @@ TEST(ImuNoiseMeter, PropagatorUsesPerAxisDensities) {
 TEST(ImuNoiseMeter, TheEstimatorPropagatesWithTheMeasuredDensities) {
   MsckfConfig config;
   config.noise_from_data = enabledConfig(2.0);
-  MsckfEstimator estimator(config);
+  const RigModel rig;
+  MsckfEstimator estimator(config, rig);
   ImuNoiseMeter reference(config.noise_from_data);
   Stream stream(3e-3, 0.05, 9);
   for (int k = 0; k < 600; ++k) {
@@ -184,8 +185,8 @@ TEST(ImuNoiseMeter, TheEstimatorPropagatesWithTheMeasuredDensities) {
     reference.add(s);
   }
   Eigen::Vector3d g, a;
-  reference.effectivePerAxis(config.imu_noise, &g, &a);
-  EXPECT_GT(g.minCoeff(), 5.0 * config.imu_noise.gyro_noise_density);
+  reference.effectivePerAxis(rig.imu_noise, &g, &a);
+  EXPECT_GT(g.minCoeff(), 5.0 * rig.imu_noise.gyro_noise_density);
   const Mat15 D = estimator.propagationNoise(Eigen::Matrix3d::Identity());
   for (int i = 0; i < 3; ++i) {
     EXPECT_EQ(D(kOffTheta + i, kOffTheta + i), g[i] * g[i]);
