@@ -50,11 +50,7 @@ Odometry::Odometry(const StereoRigCalibration& rig, const OdometryConfig& config
       config_(config),
       tracker_(std::move(tracker)),
       estimator_(config.msckf, rigModelFor(rig, config)),
-      static_init_([&] {
-        estimator::StaticInitConfig c = config.static_init;
-        c.gravity_mps2 = config.msckf.gravity_mps2;
-        return c;
-      }()),
+      static_init_(config.static_init, config.msckf.gravity_mps2),
       visual_still_(config.static_init_images, meanFocalPx(rig)),
       dynamic_init_(config.dynamic_init,
                     dynamicInitRig(estimator_.rig(), config.msckf.gravity_mps2)),

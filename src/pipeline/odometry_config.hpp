@@ -79,7 +79,7 @@ struct OdometryConfig {
   estimator::MsckfConfig msckf;  // the estimator's settings; its rig model: rigModelFor
   ImuNoiseOverride imu_noise;    // replaces the calibration's densities in rigModelFor
   estimator::HealthConfig health;
-  estimator::StaticInitConfig static_init;   // gravity_mps2 follows msckf.gravity_mps2
+  estimator::StaticInitConfig static_init;
   VisualStillnessConfig static_init_images;  // the images must agree that the rig is still
   GroundTruthInitConfig groundtruth_init;
   estimator::DynamicInitConfig dynamic_init;

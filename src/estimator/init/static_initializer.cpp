@@ -21,7 +21,8 @@ struct Stillness {
 
 // Samples [begin, end) of `s`, in blocks of block_s.
 template <typename Container>
-Stillness stillness(const Container& s, size_t begin, size_t end, const StaticInitConfig& cfg) {
+Stillness stillness(const Container& s, size_t begin, size_t end, const StaticInitConfig& cfg,
+                    double gravity_mps2) {
   Stillness out;
   std::vector<Eigen::Vector3d> gyro_means;
   std::vector<double> norm_means;
@@ -60,7 +61,7 @@ Stillness stillness(const Container& s, size_t begin, size_t end, const StaticIn
   out.accel_norm_mean = am;
   out.still = out.gyro_std <= cfg.max_gyro_std_radps &&
               out.accel_norm_std <= cfg.max_accel_norm_std_mps2 &&
-              std::abs(am - cfg.gravity_mps2) <= cfg.max_gravity_error_mps2;
+              std::abs(am - gravity_mps2) <= cfg.max_gravity_error_mps2;
   return out;
 }
 
@@ -80,7 +81,8 @@ size_t firstAtOrAfter(const Container& s, TimeNs t) {
 }
 
 template <typename Container>
-Expected<StaticInitResult> initializeFrom(const Container& s, const StaticInitConfig& cfg) {
+Expected<StaticInitResult> initializeFrom(const Container& s, const StaticInitConfig& cfg,
+                                          double gravity_mps2) {
   if (s.size() < 2) return makeError(kWhere, "not enough IMU data");
   const TimeNs t_end = s.back().t_ns;
   const TimeNs win_ns = static_cast<TimeNs>(std::llround(cfg.window_s * 1e9));
@@ -89,7 +91,7 @@ Expected<StaticInitResult> initializeFrom(const Container& s, const StaticInitCo
                                          nsToSec(t_end - s.front().t_ns)));
   }
   size_t begin = firstAtOrAfter(s, t_end - win_ns);
-  const Stillness newest = stillness(s, begin, s.size(), cfg);
+  const Stillness newest = stillness(s, begin, s.size(), cfg, gravity_mps2);
   if (!newest.still) {
     return makeError(kWhere, fmt::format("not still over the last {:.2f} s: gyro std {:.4f} rad/s "
                                          "(max {:.4f}), accel-norm std {:.3f} m/s² (max {:.3f}), "
@@ -104,7 +106,7 @@ Expected<StaticInitResult> initializeFrom(const Container& s, const StaticInitCo
     const TimeNs t_from = std::max(s.front().t_ns, s[begin].t_ns - win_ns);
     if (t_end - t_from > max_ns) break;
     const size_t prev = firstAtOrAfter(s, t_from);
-    if (!stillness(s, prev, begin, cfg).still) break;
+    if (!stillness(s, prev, begin, cfg, gravity_mps2).still) break;
     begin = prev;
   }
 
@@ -164,8 +166,7 @@ Expected<StaticInitResult> initializeFrom(const Container& s, const StaticInitCo
   // best); gyro bias: white noise averaged over the stretch plus its walk; velocity: the prior plus
   // the jitter measured in I (turned into G below).
   const double tilt =
-      std::sqrt(std::pow(cfg.sigma_accel_bias_mps2, 2) + a_var.maxCoeff() / blocks) /
-      cfg.gravity_mps2;
+      std::sqrt(std::pow(cfg.sigma_accel_bias_mps2, 2) + a_var.maxCoeff() / blocks) / gravity_mps2;
   const double dur = std::max(r.still_s, 1e-3);
   const double bg = 3.0 * newest.gyro_std * std::sqrt(cfg.block_s / dur) + 1e-4;
   Vec15 sd;
@@ -185,14 +186,14 @@ Expected<StaticInitResult> initializeFrom(const Container& s, const StaticInitCo
 }  // namespace
 
 Expected<StaticInitResult> staticInitialize(const std::vector<ImuSample>& samples,
-                                            const StaticInitConfig& config) {
+                                            const StaticInitConfig& config, double gravity_mps2) {
   for (size_t i = 0; i < samples.size(); ++i) {
     if (!samples[i].w_radps.allFinite() || !samples[i].a_mps2.allFinite() ||
         (i > 0 && samples[i].t_ns <= samples[i - 1].t_ns)) {
       return makeError(kWhere, "sample " + std::to_string(i) + " is non-finite or out of order");
     }
   }
-  return initializeFrom(samples, config);
+  return initializeFrom(samples, config, gravity_mps2);
 }
 
 Status StaticInitializer::addImu(const ImuSample& sample) {
@@ -210,7 +211,7 @@ Status StaticInitializer::addImu(const ImuSample& sample) {
 }
 
 Expected<StaticInitResult> StaticInitializer::tryInitialize() const {
-  return initializeFrom(buffer_, config_);
+  return initializeFrom(buffer_, config_, gravity_mps2_);
 }
 
 }  // namespace dsvio::estimator

@@ -34,8 +34,7 @@ struct StaticInitConfig {
   double block_s = 0.05;       // averaging block against vibration
   double max_gyro_std_radps = 0.02;
   double max_accel_norm_std_mps2 = 0.1;
-  double max_gravity_error_mps2 = 0.5;
-  double gravity_mps2 = kDefaultGravity_mps2;
+  double max_gravity_error_mps2 = 0.5;  // | |a| - gravity | of a still window
   // Suggested initial 1σ uncertainties.
   double sigma_accel_bias_mps2 = 0.1;
   double sigma_velocity_mps = 0.01;
@@ -58,13 +57,17 @@ struct StaticInitResult {
 };
 
 // Estimate from samples that are all taken as one still stretch (checked window by window).
+// gravity_mps2 is the site's |g| (the filter's, not a setting of the initializer's own).
 Expected<StaticInitResult> staticInitialize(const std::vector<ImuSample>& samples,
-                                            const StaticInitConfig& config);
+                                            const StaticInitConfig& config,
+                                            double gravity_mps2 = kDefaultGravity_mps2);
 
 // Buffers IMU samples and initializes once the newest window is still.
 class StaticInitializer {
  public:
-  explicit StaticInitializer(const StaticInitConfig& config) : config_(config) {}
+  explicit StaticInitializer(const StaticInitConfig& config,
+                             double gravity_mps2 = kDefaultGravity_mps2)
+      : config_(config), gravity_mps2_(gravity_mps2) {}
   // Rejects non-finite samples and times not after the previous sample.
   Status addImu(const ImuSample& sample);
   // The estimate, or an error saying why not yet (too little data, moving: with the statistics).
@@ -74,6 +77,7 @@ class StaticInitializer {
 
  private:
   StaticInitConfig config_;
+  double gravity_mps2_;
   std::deque<ImuSample> buffer_;
 };
 
