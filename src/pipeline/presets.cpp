@@ -24,7 +24,7 @@ std::vector<PresetSetting> smsckfSettings() {
                    OnlineCalib::kNone);
 }
 
-// Chosen from the ablation (`dsvio ablation`, README "Ablation"), with the reasons:
+// Chosen from the ablation (`dsvio ablation`, docs/ablation.md), with the reasons:
 // - Keyframe clone removal is what pays on the rendered suite; it stays on whole real-IMU replays
 //   too (it pays on slow motion and costs little on the short real clip).
 // - No attitude coupling: the joint coupling alone gives nothing and costs stage-2 updates; the
@@ -61,7 +61,7 @@ std::vector<PresetSetting> dsvioSettings() {
 // 20 tracked features), features used once tracked in 3 images. Errata fixed (DESIGN.md
 // §4): Φ_q with h = t_{k+1} - t_k, Φ_b = I, Q₁'s block sizes, our sign of ẑ and H_g, the norm gate
 // with its noise inflation, stage 2's F rows, u = X/Z, the χ² gate. What we changed and why:
-// README "Estimator modes" (on real data this preset loses track: the single-sample update
+// docs/paper_method.md (on real data this preset loses track: the single-sample update
 // trusts a vibrating IMU at datasheet noise, gravity_window.hpp).
 std::vector<PresetSetting> paperSettings() {
   std::vector<PresetSetting> s = structure(AttitudeMode::kCascade, ClonePolicyKind::kKeyframe,

@@ -3,7 +3,7 @@
 // (config/euroc.yaml's names), so `dsvio run --print-config --mode X` shows exactly what it sets:
 //   - smsckf: the S-MSCKF baseline: no attitude coupling, S-MSCKF clone removal, static init; it
 //     is what the built-in defaults hold;
-//   - dsvio: DS-VIO with the settings the ablation found best (README "Ablation"): keyframe clone
+//   - dsvio: DS-VIO with the settings the ablation found best (docs/ablation.md): keyframe clone
 //     removal, no attitude coupling, auto init, IMU noise measured from the data;
 //   - paper: DS-VIO as ds-vio.tex writes it, for reproducing the paper's method, with DESIGN.md
 //     §4's errata fixed (they are bugs).

@@ -78,7 +78,7 @@ TEST(EstimatorFlagsCli, PaperModeIsThePapersDesign) {
         "    min_tracked_features: 20\n"}) {
     EXPECT_TRUE(contains(paper, part)) << part << "\n" << paper;
   }
-  // What we changed is what the defaults hold (README "Estimator modes").
+  // What we changed is what the defaults hold (README, "Estimator modes").
   EXPECT_TRUE(contains(defaults, "  window_s: 0.05  # accelerometer")) << defaults;
   EXPECT_TRUE(contains(defaults, "  cascade_consistent: true")) << defaults;
   const std::string mixed = config("--mode paper --attitude joint --clone-policy smsckf");
