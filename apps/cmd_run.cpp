@@ -54,6 +54,17 @@ nlohmann::ordered_json odometryJson(const pipeline::OdometryStats& s) {
   for (const auto& e : s.reset_events) {
     resets.push_back({{"t", formatNsAsSeconds(e.t_ns)}, {"reason", e.reason}});
   }
+  nlohmann::ordered_json spans = nlohmann::ordered_json::array();
+  for (const pipeline::InertialSpan& span : s.modes.inertialSpans()) {
+    spans.push_back({{"start", formatNsAsSeconds(span.start_ns)},
+                     {"end", formatNsAsSeconds(span.end_ns)},
+                     {"duration_s", nsToSec(span.end_ns - span.start_ns)},
+                     {"frames", span.frames}});
+  }
+  using pipeline::FrameMode;
+  nlohmann::ordered_json modes = {{"visual", s.modes.frames(FrameMode::kVisual)},
+                                  {"inertial", s.modes.frames(FrameMode::kInertial)},
+                                  {"no_state", s.modes.frames(FrameMode::kNoState)}};
   return {{"imu_pushed", s.imu_pushed},
           {"imu_rejected_non_finite", s.imu_rejected_non_finite},
           {"imu_rejected_out_of_order", s.imu_rejected_out_of_order},
@@ -65,7 +76,15 @@ nlohmann::ordered_json odometryJson(const pipeline::OdometryStats& s) {
           {"frames_late", s.frames_late},
           {"frames_failed", s.frames_failed},
           {"initializations", s.initializations},
-          {"reset_events", resets}};
+          {"reset_events", resets},
+          {"frames_per_mode", modes},
+          {"inertial_spans_note",
+           "runs of at least " + std::to_string(pipeline::kMinListedInertialFrames) +
+               " frames without a visual update, pose propagated on the IMU; the first " +
+               std::to_string(pipeline::kMaxListedInertialSpans) + " listed"},
+          {"inertial_span_count", s.modes.inertialSpanCount()},
+          {"longest_inertial_frames", s.modes.longestInertialFrames()},
+          {"inertial_spans", spans}};
 }
 
 // Frames and samples the run could not use, by cause (the fault-injection tests compare these).
@@ -354,8 +373,10 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
       "--mode (which replaces the file's mode) < the explicit "
       "--attitude/--clone-policy/--init/...\n"
       "flags.\n"
-      "A failing filter (non-finite, covariance not positive semidefinite, position std too\n"
-      "large, starved of features) is reset and re-initialized the same way; resets are counted.\n"
+      "Frames without a visual update (black or missing images) get the IMU-propagated pose;\n"
+      "the JSON lists these inertial-only spans and the frames per mode. A failing filter\n"
+      "(non-finite, covariance not positive semidefinite, position std above\n"
+      "health.max_position_std_m) is reset and re-initialized; resets are counted.\n"
       "--config: a YAML file in the form of config/euroc.yaml (missing keys take the defaults,\n"
       "unknown keys are an error; 'mode' and 'init.mode' as --mode and --init). IMU noise comes\n"
       "from the calibration unless set there.\n"

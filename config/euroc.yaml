@@ -60,7 +60,7 @@ estimator:
     rate_fit_window_s: 0.0  # time column's body rate: a line through the gyro samples of this window; 0: last sample
 health:
   max_position_std_m: 2.0  # largest 1-sigma
-  max_frames_without_update: 40  # starvation; 0: off
+  max_frames_without_update: 0  # starvation reset; 0: off (outages run on the IMU)
 init:
   mode: static  # first state; groundtruth: the dataset's (evaluation only)
   static:

@@ -241,7 +241,12 @@ void Odometry::processFrame(PendingFrame frame) {
     // checkHealth has passed, so this holds; kept as the last guard against a NaN pose.
     out.initialized = out.pose.p_IinG.allFinite() && out.pose.q_ItoG.coeffs().allFinite();
   }
-  if (out.initialized) ++stats_.frames_output;
+  if (out.initialized) {
+    ++stats_.frames_output;
+    out.mode =
+        estimator_.stats().frames_without_update == 0 ? FrameMode::kVisual : FrameMode::kInertial;
+  }
+  stats_.modes.add(t, out.mode);
   logger()->debug(
       "odometry: frame {}: frontend {:.2f} ms, estimator {:.2f} ms, features {} used {}{}", sec(t),
       out.frontend_ms, out.estimator_ms, out.features_tracked, out.features_used,

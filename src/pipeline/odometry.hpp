@@ -20,11 +20,15 @@
 // DS-VIO stage 1 (OdometryConfig::attitude, AttitudeCoupling) sees every IMU sample and frame
 // once the filter is initialized.
 //
+// Outages: a frame without a visual update (black, featureless or missing images) still gets the
+// IMU-propagated pose, its covariance growing; when images return, new tracks give updates again.
+// Such frames are `inertial` (pipeline/frame_modes.hpp; the stats list the spans).
+//
 // Health (estimator::checkHealth after every frame: non-finite state, covariance not positive
-// semidefinite, position std above health.max_position_std_m, health.max_frames_without_update
-// frames without a visual update): a failing filter is reset and re-initialized the same way as
-// at the start; resets are counted. Outputs never hold a non-finite pose: a frame without a valid
-// state has initialized = false.
+// semidefinite, position std above health.max_position_std_m; the lack of updates only when
+// health.max_frames_without_update > 0, off by default): a failing filter is reset and
+// re-initialized the same way as at the start; resets are counted. Outputs never hold a
+// non-finite pose: a frame without a valid state has initialized = false.
 //
 // Bad input, documented behaviour (never a crash):
 //   - IMU sample not finite, or not after the previous one (out of order, duplicate): refused with
@@ -53,16 +57,18 @@
 #include "estimator/msckf/msckf_estimator.hpp"
 #include "frontend/stereo_tracker.hpp"
 #include "pipeline/attitude_coupling.hpp"
+#include "pipeline/frame_modes.hpp"
 #include "pipeline/odometry_config.hpp"
 #include "pipeline/visual_stillness.hpp"
 
 namespace dsvio::pipeline {
 
 struct OdometryOutput {
-  TimeNs t_ns = 0;                    // frame time on the IMU clock
-  bool initialized = false;           // false: no valid state (pose fields are not meaningful)
-  InitMode init = InitMode::kStatic;  // how the current state was initialized (never kAuto)
-  Pose pose;                          // q_ItoG (Hamilton), p_IinG
+  TimeNs t_ns = 0;                       // frame time on the IMU clock
+  bool initialized = false;              // false: no valid state (pose fields are not meaningful)
+  FrameMode mode = FrameMode::kNoState;  // visual update, IMU only, or no state
+  InitMode init = InitMode::kStatic;     // how the current state was initialized (never kAuto)
+  Pose pose;                             // q_ItoG (Hamilton), p_IinG
   Eigen::Vector3d v_IinG = Eigen::Vector3d::Zero();
   Eigen::Matrix<double, 6, 6> pose_covariance = Eigen::Matrix<double, 6, 6>::Zero();  // [δθ, p]
   double frontend_ms = 0.0;      // StereoTracker::track (wall time; diagnostics only)
@@ -97,6 +103,7 @@ struct OdometryStats {
   std::optional<InitMode> first_init_method;  // how it was done (auto: static or dynamic)
   std::optional<TimeNs> first_frame_ns;       // first frame pushed (IMU clock)
   std::vector<ResetEvent> reset_events;       // the first 100
+  FrameModeLog modes;                         // frames per mode, inertial-only spans
   std::string last_init_message;              // why static initialization is still waiting, etc.
 };
 

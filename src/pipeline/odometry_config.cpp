@@ -219,7 +219,7 @@ io::ConfigSchema configSchema(OdometryConfig* c) {
   addEstimator(s, c);
   s.add("health.max_position_std_m", &c->health.max_position_std_m, "largest 1-sigma");
   s.add("health.max_frames_without_update", &c->health.max_frames_without_update,
-        "starvation; 0: off");
+        "starvation reset; 0: off (outages run on the IMU)");
   addInit(s, c);
   s.add("attitude.mode", enumChoice(&c->attitude.mode, {"off", "cascade", "joint"}),
         "DS-VIO stage-1 coupling");

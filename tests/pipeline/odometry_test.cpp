@@ -255,6 +255,60 @@ TEST(Odometry, StarvationResetsAndReinitializesFromGroundTruth) {
   }
 }
 
+TEST(Odometry, OutageRunsOnTheImuWithAPosePerFrameAndNoReset) {
+  // Blank images give no visual update; with the default health limits (no starvation reset) the
+  // filter propagates on the IMU through 5 s: a pose for every frame, exact for this motion, the
+  // covariance growing, one inertial-only span.
+  const Motion m;
+  OdometryConfig config = groundTruthConfig();
+  config.health = estimator::HealthConfig{};
+  Odometry odo = makeOdometry(config, m, kT0 + 6 * kNsPerSec);
+  const int frames = 101;
+  for (TimeNs t = kT0; t <= kT0 + (frames - 1) * kFrameDt + kImuDt; t += kImuDt) {
+    ASSERT_TRUE(odo.pushImu(m.imu(t)).isOk());
+    if ((t - kT0) % kFrameDt == 0) ASSERT_TRUE(odo.pushFrame(blankFrame(smallRig(), t)).isOk());
+  }
+  odo.finish();
+  const auto out = odo.takeOutputs();
+  ASSERT_EQ(out.size(), static_cast<size_t>(frames));
+  EXPECT_EQ(odo.stats().resets, 0u);
+  double previous_var = 0.0;
+  for (const auto& o : out) {
+    ASSERT_TRUE(o.initialized);
+    EXPECT_EQ(o.mode, FrameMode::kInertial);
+    EXPECT_LT((o.pose.p_IinG - m.position(o.t_ns)).norm(), 1e-6);
+    const double var = o.pose_covariance.bottomRightCorner<3, 3>().trace();
+    EXPECT_GT(var, previous_var);
+    previous_var = var;
+  }
+  const FrameModeLog& modes = odo.stats().modes;
+  EXPECT_EQ(modes.frames(FrameMode::kInertial), static_cast<std::uint64_t>(frames));
+  EXPECT_EQ(modes.frames(FrameMode::kVisual), 0u);
+  ASSERT_EQ(modes.inertialSpans().size(), 1u);
+  EXPECT_EQ(modes.inertialSpanCount(), 1u);
+  EXPECT_EQ(modes.inertialSpans()[0].start_ns, kT0);
+  EXPECT_EQ(modes.inertialSpans()[0].end_ns, kT0 + (frames - 1) * kFrameDt);
+  EXPECT_EQ(modes.inertialSpans()[0].frames, static_cast<std::uint64_t>(frames));
+}
+
+TEST(FrameModeLog, ListsRunsOfInertialFramesFromTheMinimumLength) {
+  FrameModeLog log;
+  const FrameMode pattern[] = {FrameMode::kNoState,  FrameMode::kVisual,   FrameMode::kInertial,
+                               FrameMode::kInertial, FrameMode::kVisual,   FrameMode::kInertial,
+                               FrameMode::kInertial, FrameMode::kInertial, FrameMode::kInertial,
+                               FrameMode::kVisual};
+  TimeNs t = 0;
+  for (FrameMode mode : pattern) log.add(t += kFrameDt, mode);
+  EXPECT_EQ(log.frames(FrameMode::kNoState), 1u);
+  EXPECT_EQ(log.frames(FrameMode::kVisual), 3u);
+  EXPECT_EQ(log.frames(FrameMode::kInertial), 6u);
+  ASSERT_EQ(log.inertialSpans().size(), 1u);  // the run of 2 is below the minimum of 3
+  EXPECT_EQ(log.inertialSpans()[0].start_ns, 6 * kFrameDt);
+  EXPECT_EQ(log.inertialSpans()[0].end_ns, 9 * kFrameDt);
+  EXPECT_EQ(log.inertialSpans()[0].frames, 4u);
+  EXPECT_EQ(log.longestInertialFrames(), 4u);
+}
+
 TEST(Odometry, PositionUncertaintyAboveTheThresholdResets) {
   const Motion m;
   OdometryConfig config = groundTruthConfig();

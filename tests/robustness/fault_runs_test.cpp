@@ -70,8 +70,10 @@ void recordRow(const std::string& name, const std::string& spec, const FaultRun&
   std::printf("FAULT-TABLE %s", line);
 }
 
-// The run went through and the trajectory is sound and accurate.
-void expectRecovered(const std::string& name, const std::string& spec, const FaultRun& fr) {
+// The run went through and the trajectory is sound and accurate. `drift_allowance_m`: what the
+// fault itself costs in position on top of that (e.g. an outage run on the IMU alone).
+void expectRecovered(const std::string& name, const std::string& spec, const FaultRun& fr,
+                     double drift_allowance_m = 0.0) {
   ASSERT_EQ(fr.run.cli.exit_code, 0) << fr.run.cli.err;
   ASSERT_TRUE(fr.run.tum_problem.empty()) << fr.run.tum_problem;
   ASSERT_FALSE(fr.run.poses.empty());
@@ -79,7 +81,7 @@ void expectRecovered(const std::string& name, const std::string& spec, const Fau
   EXPECT_EQ(fr.run.json.at("poses_written").get<std::size_t>(), fr.run.poses.size());
   const double clean = ateSe3(fr.clean.json), faulted = ateSe3(fr.run.json);
   ASSERT_TRUE(std::isfinite(clean) && std::isfinite(faulted)) << fr.run.json.dump();
-  EXPECT_LE(faulted, 2.0 * clean + kAteFloor_m) << "clean " << clean;
+  EXPECT_LE(faulted, 2.0 * clean + kAteFloor_m + drift_allowance_m) << "clean " << clean;
   recordRow(name, spec, fr);
 }
 
@@ -192,15 +194,21 @@ TEST(RobustnessRun, BlackFramesHalfSecond) {
   EXPECT_EQ(skippedCount(fr.run.json, "frames_refused"), 0);
 }
 
-TEST(RobustnessRun, LensCapThreeSecondsResetsAndRecovers) {
-  // 60 black frames: longer than health.max_frames_without_update (40), so the filter is reset
-  // and re-initialized, and carries on after.
+TEST(RobustnessRun, LensCapThreeSecondsRunsOnTheImuAndRecovers) {
+  // 60 black frames: the filter propagates on the IMU through them (a pose per frame, no reset)
+  // and visual updates resume after.
   const std::string spec = "black@5:3";
   const FaultRun fr = runFault("black_3s", spec);
   ASSERT_FALSE(fr.injected.is_null());
   EXPECT_EQ(expected(fr, "frames_black"), 60);
-  expectRecovered("black_3s", spec, fr);
-  EXPECT_GE(fr.run.json.at("resets").get<int>(), 1);
+  // Position is unobservable, so the outage's drift stays: 3 s on the accelerometer with a bias
+  // error of 0.05 m/s² drift 0.5 * 0.05 * 3² = 0.225 m.
+  expectRecovered("black_3s", spec, fr, 0.5 * 0.05 * 3.0 * 3.0);
+  EXPECT_EQ(fr.run.json.at("resets").get<int>(), 0);
+  EXPECT_EQ(fr.run.json.at("poses_written"), fr.clean.json.at("poses_written"));
+  const auto& odometry = fr.run.json.at("odometry");
+  EXPECT_GE(odometry.at("longest_inertial_frames").get<int>(), 60);
+  EXPECT_GT(odometry.at("frames_per_mode").at("visual").get<int>(), 0);
   const TimeNs t_end = fr.injected.at("first_frame_ns").get<TimeNs>() + 15'000'000'000;
   EXPECT_GT(fr.run.poses.back().t_ns, t_end) << "no poses after the blackout";
 }

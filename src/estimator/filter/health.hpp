@@ -1,7 +1,9 @@
 // Filter health: is the estimate still usable? Reports non-finite state or covariance, a
 // covariance that lost positive definiteness (or symmetry), an exploding position uncertainty,
-// and starvation (too many frames without a visual update). The caller (the pipeline) decides to
-// reset and re-initialize; the estimator itself never emits a NaN pose.
+// and, only when asked for, starvation (too many frames without a visual update: off by default,
+// since a filter coasting on the IMU through a vision outage is healthy while its covariance says
+// so). The caller (the pipeline) decides to reset and re-initialize; the estimator itself never
+// emits a NaN pose.
 #pragma once
 
 #include <string>
@@ -11,8 +13,8 @@
 namespace dsvio::estimator {
 
 struct HealthConfig {
-  double max_position_std_m = 2.0;     // largest 1σ of the position (largest eigenvalue)
-  int max_frames_without_update = 40;  // 2 s at 20 Hz
+  double max_position_std_m = 2.0;    // largest 1σ of the position (largest eigenvalue)
+  int max_frames_without_update = 0;  // starvation check; 0: off
 };
 
 enum class HealthIssue {

@@ -97,6 +97,10 @@ TEST(Health, DetectsLargePositionUncertaintyAndStarvation) {
   HealthConfig loose;
   loose.max_position_std_m = 10.0;
   EXPECT_TRUE(checkHealth(s, loose, 10).healthy());
+  // Frames without an update are not a failure unless the starvation limit is set.
+  EXPECT_TRUE(checkHealth(s, loose, 100000).healthy());
+  loose.max_frames_without_update = 40;
+  EXPECT_TRUE(checkHealth(s, loose, 40).healthy());
   EXPECT_EQ(checkHealth(s, loose, 41).issue, HealthIssue::kStarved);
 }
 
