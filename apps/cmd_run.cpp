@@ -4,6 +4,7 @@
 // statistics; with ground truth in the dataset the ATE (se3 and posyaw alignment) is printed at the
 // end.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -49,10 +50,33 @@ nlohmann::ordered_json estimatorJson(const estimator::EstimatorStats& s, double 
             {"landmarks", s.slam.landmarks}}}};
 }
 
+// The re-initialized state after a reset: when, from which trusted pose, its pose covariance.
+nlohmann::ordered_json handoverJson(const pipeline::ResetHandover& h) {
+  const auto& P = h.pose_covariance;
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (int i = 0; i < 6; ++i) {
+    rows.push_back(nlohmann::ordered_json::array());
+    for (int k = 0; k < 6; ++k) rows.back().push_back(P(i, k));
+  }
+  nlohmann::ordered_json j = {{"t", formatNsAsSeconds(h.t_ns)}, {"anchored", h.anchored}};
+  if (h.anchored) {
+    j["anchor_t"] = formatNsAsSeconds(h.anchor_t_ns);
+    j["gap_s"] = nsToSec(h.t_ns - h.anchor_t_ns);
+  }
+  j["position_std_m"] = {std::sqrt(P(3, 3)), std::sqrt(P(4, 4)), std::sqrt(P(5, 5))};
+  j["orientation_std_deg"] = {std::sqrt(P(0, 0)) * 180.0 / M_PI, std::sqrt(P(1, 1)) * 180.0 / M_PI,
+                              std::sqrt(P(2, 2)) * 180.0 / M_PI};
+  j["pose_covariance"] = rows;
+  j["pose_covariance_note"] = "[rotation error in I (rad), position in G (m)]";
+  return j;
+}
+
 nlohmann::ordered_json odometryJson(const pipeline::OdometryStats& s) {
   nlohmann::ordered_json resets = nlohmann::ordered_json::array();
   for (const auto& e : s.reset_events) {
-    resets.push_back({{"t", formatNsAsSeconds(e.t_ns)}, {"reason", e.reason}});
+    nlohmann::ordered_json event = {{"t", formatNsAsSeconds(e.t_ns)}, {"reason", e.reason}};
+    if (e.handover) event["handover"] = handoverJson(*e.handover);
+    resets.push_back(event);
   }
   nlohmann::ordered_json spans = nlohmann::ordered_json::array();
   for (const pipeline::InertialSpan& span : s.modes.inertialSpans()) {

@@ -319,7 +319,7 @@ Status Odometry::initializeStatic(TimeNs t_ns, TimeNs* t_state) {
   }
   *t_state = r->t_ns;
   const Status st =
-      estimator_.initialize(r->t_ns, r->q_GtoI, r->b_g, r->v_IinG, r->b_a, r->p_IinG, r->P0);
+      startFilter({r->t_ns, r->q_GtoI, r->b_g, r->v_IinG, r->b_a, r->p_IinG, r->P0}, true);
   stats_.last_init_message =
       st ? fmt::format("static: {:.2f} s still, {}", r->still_s, images.message()) : st.message();
   if (!st) logger()->warn("odometry: initialization failed: {}", st.message());
@@ -335,7 +335,7 @@ Status Odometry::initializeDynamic(TimeNs t_ns, TimeNs* t_state) {
   }
   *t_state = r->t_ns;
   const Status st =
-      estimator_.initialize(r->t_ns, r->q_GtoI, r->b_g, r->v_IinG, r->b_a, r->p_IinG, r->P0);
+      startFilter({r->t_ns, r->q_GtoI, r->b_g, r->v_IinG, r->b_a, r->p_IinG, r->P0}, true);
   stats_.last_init_message = st ? "dynamic: " + r->summary : st.message();
   if (!st) logger()->warn("odometry: initialization failed: {}", st.message());
   return st;
@@ -348,8 +348,9 @@ Status Odometry::initializeFromGroundTruth(TimeNs t_ns, TimeNs* t_state) {
     return x.error();
   }
   *t_state = t_ns;
+  // The ground truth's frame is the trajectory's already.
   const Status st =
-      estimator_.initialize(t_ns, x->q_GtoI, x->b_g, x->v_IinG, x->b_a, x->p_IinG, x->P0);
+      startFilter({t_ns, x->q_GtoI, x->b_g, x->v_IinG, x->b_a, x->p_IinG, x->P0}, false);
   stats_.last_init_message =
       st ? std::string("groundtruth: pose") +
                (x->velocity_from_positions ? ", velocity from positions" : ", velocity") +
@@ -363,17 +364,46 @@ void Odometry::checkHealthAndReset(TimeNs t_ns) {
   if (!estimator_.initialized()) return;
   const estimator::HealthReport report = estimator::checkHealth(
       estimator_.state(), config_.health, estimator_.stats().frames_without_update);
-  if (!report.healthy()) resetFilter(t_ns, report.message);
+  if (!report.healthy()) {
+    resetFilter(t_ns, report.message);
+    return;
+  }
+  const estimator::ImuState& x = estimator_.imuState();
+  trusted_ = TrustedPose{x.t_ns, x.q_GtoI, x.p_IinG, estimator_.poseCovariance()};
+}
+
+Status Odometry::startFilter(FilterStart fresh, bool may_anchor) {
+  const bool anchored = may_anchor && anchor_.has_value();
+  if (anchored) fresh = anchorAtTrustedPose(fresh, *anchor_);
+  DSVIO_RETURN_IF_ERROR(estimator_.initialize(fresh.t_ns, fresh.q_GtoI, fresh.b_g, fresh.v_IinG,
+                                              fresh.b_a, fresh.p_IinG, fresh.P0));
+  if (!stats_.reset_events.empty() && !stats_.reset_events.back().handover) {
+    ResetHandover h;
+    h.t_ns = fresh.t_ns;
+    h.anchored = anchored;
+    if (anchored) h.anchor_t_ns = anchor_->t_ns;
+    h.pose_covariance = estimator_.poseCovariance();
+    stats_.reset_events.back().handover = h;
+  }
+  if (anchored) {
+    logger()->info("odometry: re-initialized at {} in the trajectory's frame, from the pose at {}",
+                   sec(fresh.t_ns), sec(anchor_->t_ns));
+  }
+  anchor_.reset();
+  return Status::ok();
 }
 
 void Odometry::resetFilter(TimeNs t_ns, const std::string& reason) {
   estimator_.reset();
+  if (trusted_) anchor_ = trusted_;  // else (failed at its first frame) the older anchor, if any
+  trusted_.reset();
   static_init_.clear();
   visual_still_.clear();
   dynamic_init_.clear();
   attitude_.onReset();
   ++stats_.resets;
-  if (stats_.reset_events.size() < kMaxResetEvents) stats_.reset_events.push_back({t_ns, reason});
+  if (stats_.reset_events.size() < kMaxResetEvents)
+    stats_.reset_events.push_back({t_ns, reason, std::nullopt});
   logger()->warn("odometry: reset at {}: {}; re-initializing ({})", sec(t_ns), reason,
                  toString(config_.init));
 }

@@ -27,8 +27,11 @@
 // Health (estimator::checkHealth after every frame: non-finite state, covariance not positive
 // semidefinite, position std above health.max_position_std_m; the lack of updates only when
 // health.max_frames_without_update > 0, off by default): a failing filter is reset and
-// re-initialized the same way as at the start; resets are counted. Outputs never hold a
-// non-finite pose: a frame without a valid state has initialized = false.
+// re-initialized the same way as at the start, anchored at the last pose that passed the check:
+// position and yaw continue from it, the rest is the initializer's, so the outputs stay one
+// trajectory in one frame (pipeline/reset_anchor.hpp); resets and their hand-over covariance are
+// in the stats. Outputs never hold a non-finite pose: a frame without a valid state has
+// initialized = false.
 //
 // Bad input, documented behaviour (never a crash):
 //   - IMU sample not finite, or not after the previous one (out of order, duplicate): refused with
@@ -59,6 +62,7 @@
 #include "pipeline/attitude_coupling.hpp"
 #include "pipeline/frame_modes.hpp"
 #include "pipeline/odometry_config.hpp"
+#include "pipeline/reset_anchor.hpp"
 #include "pipeline/visual_stillness.hpp"
 
 namespace dsvio::pipeline {
@@ -81,9 +85,18 @@ struct OdometryOutput {
   std::optional<estimator::CalibEstimate> calib;
 };
 
+// Where the filter restarted after a reset (pipeline/reset_anchor.hpp).
+struct ResetHandover {
+  TimeNs t_ns = 0;         // the re-initialized state's time
+  TimeNs anchor_t_ns = 0;  // the trusted pose it continues from
+  bool anchored = false;   // false: no trusted pose (or ground truth), the initializer's frame
+  Eigen::Matrix<double, 6, 6> pose_covariance = Eigen::Matrix<double, 6, 6>::Zero();  // [δθ, p]
+};
+
 struct ResetEvent {
   TimeNs t_ns = 0;
   std::string reason;
+  std::optional<ResetHandover> handover;  // once re-initialized
 };
 
 struct OdometryStats {
@@ -151,6 +164,8 @@ class Odometry {
   bool usesDynamicInit() const;
   void checkHealthAndReset(TimeNs t_ns);
   void resetFilter(TimeNs t_ns, const std::string& reason);
+  // estimator_.initialize with an initializer's state, anchored at anchor_ when there is one.
+  Status startFilter(FilterStart fresh, bool may_anchor);
 
   StereoRigCalibration rig_;
   OdometryConfig config_;
@@ -162,6 +177,8 @@ class Odometry {
   AttitudeCoupling attitude_;
   std::vector<GroundTruthState> ground_truth_;
   InitMode current_init_ = InitMode::kStatic;  // the method that gave the current state
+  std::optional<TrustedPose> trusted_;         // the last frame that passed the health check
+  std::optional<TrustedPose> anchor_;          // after a reset: where the next start continues
 
   std::deque<ImuSample> imu_;  // pushed, not yet consumed
   std::deque<PendingFrame> frames_;
