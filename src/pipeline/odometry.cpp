@@ -59,7 +59,8 @@ Odometry::Odometry(const StereoRigCalibration& rig, const OdometryConfig& config
       visual_still_(config.static_init_images, meanFocalPx(rig)),
       dynamic_init_(config.dynamic_init, dynamicInitRig(estimator_.config(), meanFocalPx(rig))),
       attitude_(config.attitude, estimator_.config().imu_noise, config.msckf.gravity_mps2),
-      ground_truth_(std::move(ground_truth)) {}
+      ground_truth_(std::move(ground_truth)),
+      predictor_(config.msckf.gravity_mps2) {}
 
 bool Odometry::usesStaticInit() const {
   return config_.init == InitMode::kStatic || config_.init == InitMode::kAuto;
@@ -83,7 +84,23 @@ Status Odometry::pushImu(const ImuSample& sample) {
   imu_.push_back(sample);
   newest_imu_ns_ = sample.t_ns;
   drain(false);
+  if (imu_rate_on_ && predictor_.active()) {
+    // Through the samples since the last frame not yet in the copy (normally this one alone).
+    for (const ImuSample& s : imu_) (void)predictor_.advance(s);
+    if (predictor_.timeNs() == sample.t_ns) imu_rate_poses_.push_back(predictor_.pose());
+  }
   return Status::ok();
+}
+
+void Odometry::enableImuRatePoses(bool on) {
+  imu_rate_on_ = on;
+  if (!on) predictor_.stop();
+}
+
+std::vector<ImuRatePose> Odometry::takeImuRatePoses() {
+  std::vector<ImuRatePose> out;
+  out.swap(imu_rate_poses_);
+  return out;
 }
 
 Status Odometry::pushFrame(StereoImages images) {
@@ -162,6 +179,7 @@ void Odometry::consumeImu(const ImuSample& sample) {
     }
   }
   pending_estimator_ += timer.elapsed();
+  if (imu_rate_on_) (void)predictor_.advance(sample);  // IMU consumed without a frame
   if (tracker_imu_.size() >= kMaxTrackerImu) {
     tracker_imu_.erase(tracker_imu_.begin(), tracker_imu_.begin() + kMaxTrackerImu / 2);
   }
@@ -240,6 +258,13 @@ void Odometry::processFrame(PendingFrame frame) {
     }
     // checkHealth has passed, so this holds; kept as the last guard against a NaN pose.
     out.initialized = out.pose.p_IinG.allFinite() && out.pose.q_ItoG.coeffs().allFinite();
+  }
+  if (imu_rate_on_) {
+    if (out.initialized && last_consumed_) {
+      predictor_.restart(estimator_.imuState(), *last_consumed_);
+    } else {
+      predictor_.stop();
+    }
   }
   if (out.initialized) {
     ++stats_.frames_output;

@@ -61,6 +61,7 @@
 #include "frontend/stereo_tracker.hpp"
 #include "pipeline/attitude_coupling.hpp"
 #include "pipeline/frame_modes.hpp"
+#include "pipeline/imu_rate_pose.hpp"
 #include "pipeline/odometry_config.hpp"
 #include "pipeline/reset_anchor.hpp"
 #include "pipeline/visual_stillness.hpp"
@@ -134,6 +135,12 @@ class Odometry {
   // Outputs produced since the last call, in time order.
   std::vector<OdometryOutput> takeOutputs();
 
+  // Poses at IMU rate (pipeline/imu_rate_pose.hpp): with this on, each pushed IMU sample gives
+  // the pose at its time while the filter has a state, predicted from the last processed frame.
+  // Off by default (no cost).
+  void enableImuRatePoses(bool on);
+  std::vector<ImuRatePose> takeImuRatePoses();
+
   bool initialized() const { return estimator_.initialized(); }
   const OdometryStats& stats() const { return stats_; }
   const estimator::EstimatorStats& estimatorStats() const { return estimator_.stats(); }
@@ -188,6 +195,9 @@ class Odometry {
   std::vector<ImuSample> tracker_imu_;  // consumed since the last frame, for the gyro prediction
   StageTime pending_estimator_;         // propagation time since the last frame
   std::vector<OdometryOutput> outputs_;
+  bool imu_rate_on_ = false;
+  ImuRatePredictor predictor_;
+  std::vector<ImuRatePose> imu_rate_poses_;
   OdometryStats stats_;
 };
 

@@ -291,6 +291,49 @@ TEST(Odometry, OutageRunsOnTheImuWithAPosePerFrameAndNoReset) {
   EXPECT_EQ(modes.inertialSpans()[0].frames, static_cast<std::uint64_t>(frames));
 }
 
+TEST(Odometry, ImuRatePosesFollowTheMotionAndLeaveTheFrameOutputsAlone) {
+  const Motion m;
+  const auto run = [&](bool imu_rate, std::vector<ImuRatePose>* fast) {
+    Odometry odo = makeOdometry(groundTruthConfig(), m, kT0 + 2 * kNsPerSec);
+    odo.enableImuRatePoses(imu_rate);
+    for (TimeNs t = kT0 - 4 * kImuDt; t <= kT0 + kNsPerSec; t += kImuDt) {
+      if (t >= kT0 && (t - kT0) % kFrameDt == 0) {
+        EXPECT_TRUE(odo.pushFrame(blankFrame(smallRig(), t)).isOk());
+      }
+      EXPECT_TRUE(odo.pushImu(m.imu(t)).isOk());
+      if (fast) {
+        for (const ImuRatePose& p : odo.takeImuRatePoses()) fast->push_back(p);
+      }
+    }
+    odo.finish();
+    return odo.takeOutputs();
+  };
+  std::vector<ImuRatePose> fast;
+  const auto with = run(true, &fast);
+  const auto without = run(false, nullptr);
+  ASSERT_EQ(with.size(), without.size());
+  for (size_t i = 0; i < with.size(); ++i) {
+    EXPECT_EQ(with[i].pose.p_IinG, without[i].pose.p_IinG);
+    EXPECT_EQ(with[i].pose.q_ItoG.coeffs(), without[i].pose.q_ItoG.coeffs());
+  }
+  // One pose per sample from the first frame on (the filter starts there), on the motion.
+  ASSERT_EQ(fast.size(), static_cast<size_t>(kNsPerSec / kImuDt + 1));
+  EXPECT_EQ(fast.front().t_ns, kT0);
+  for (size_t i = 0; i < fast.size(); ++i) {
+    EXPECT_EQ(fast[i].t_ns, kT0 + static_cast<TimeNs>(i) * kImuDt);
+    EXPECT_LT((fast[i].pose.p_IinG - m.position(fast[i].t_ns)).norm(), 1e-6);
+    EXPECT_LT((fast[i].v_IinG - m.v).norm(), 1e-6);
+    EXPECT_LT(fast[i].pose.q_ItoG.angularDistance(m.q_ItoG), 1e-6);
+    EXPECT_LT(fast[i].w_IinI.norm(), 1e-9);  // the gyro bias removed
+  }
+  // At a frame's time the prediction is the filter's state after the frame.
+  for (const auto& o : with) {
+    const size_t i = static_cast<size_t>((o.t_ns - kT0) / kImuDt);
+    ASSERT_LT(i, fast.size());
+    EXPECT_EQ(fast[i].pose.p_IinG, o.pose.p_IinG);
+  }
+}
+
 TEST(FrameModeLog, ListsRunsOfInertialFramesFromTheMinimumLength) {
   FrameModeLog log;
   const FrameMode pattern[] = {FrameMode::kNoState,  FrameMode::kVisual,   FrameMode::kInertial,

@@ -147,6 +147,29 @@ PropagationResult ImuPropagator::propagate(const ImuState& x, const ImuSample& u
   return out;
 }
 
+ImuState propagateMean(const ImuState& x, const ImuSample& u0, const ImuSample& u1,
+                       const Eigen::Vector3d& g_G) {
+  const double h = nsToSec(u1.t_ns - u0.t_ns);
+  const Eigen::Vector3d w0 = u0.w_radps - x.b_g, w1 = u1.w_radps - x.b_g;
+  const Eigen::Vector3d a0 = u0.a_mps2 - x.b_a, a1 = u1.a_mps2 - x.b_a;
+  const Eigen::Vector3d wm = 0.5 * (w0 + w1), am = 0.5 * (a0 + a1);
+  Eigen::Matrix3d R;  // stage rotations, unused here
+  const Point y0{x.q_GtoI, x.v_IinG, x.p_IinG};
+  const Derivative k1 = derivative(y0, w0, a0, g_G, &R);
+  const Point y2 = advance(y0, k1, 0.5 * h);
+  const Derivative k2 = derivative(y2, wm, am, g_G, &R);
+  const Point y3 = advance(y0, k2, 0.5 * h);
+  const Derivative k3 = derivative(y3, wm, am, g_G, &R);
+  const Point y4 = advance(y0, k3, h);
+  const Derivative k4 = derivative(y4, w1, a1, g_G, &R);
+  ImuState out = x;
+  out.t_ns = u1.t_ns;
+  out.q_GtoI = jplNormalize(x.q_GtoI + h / 6.0 * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq));
+  out.v_IinG = x.v_IinG + h / 6.0 * (k1.dv + 2.0 * k2.dv + 2.0 * k3.dv + k4.dv);
+  out.p_IinG = x.p_IinG + h / 6.0 * (k1.dp + 2.0 * k2.dp + 2.0 * k3.dp + k4.dp);
+  return out;
+}
+
 void applyObservabilityConstraint(const ImuNullState& null_k, const ImuState& x_k1, double dt_s,
                                   const Eigen::Vector3d& g_G, Mat15* Phi) {
   const Eigen::Matrix3d R_null = jplToRot(null_k.q_GtoI);

@@ -65,6 +65,11 @@ class ImuPropagator {
   Eigen::Vector3d g_G_;
 };
 
+// The mean of ImuPropagator::propagate alone (the same RK4, bit for bit), without Φ and Q_d: for
+// predictions that need no covariance (a pose at IMU rate). g_G = (0, 0, -g).
+ImuState propagateMean(const ImuState& x, const ImuSample& u0, const ImuSample& u1,
+                       const Eigen::Vector3d& g_G);
+
 // OC-EKF (Hesch et al. 2014; the form of msckf_vio's processModel): modify Φ so that it maps the
 // unobservable yaw direction evaluated at the previous null point `null_k` to the one at the new
 // estimate x_k1:  Φ11 = R_{k+1} R_null,kᵀ, and Φ31, Φ51 replaced by their closest matrices (in the
