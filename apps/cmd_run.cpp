@@ -183,6 +183,10 @@ void buildJson(const RunOptions& o, const pipeline::OdometryConfig& config,
     j["ate_note"] = r->eval_problem;
   }
   if (!o.output.empty()) j["trajectory"] = o.output.string();
+  if (!o.imu_rate_output.empty()) {
+    j["imu_rate_output"] = o.imu_rate_output.string();
+    j["imu_rate_poses"] = r->imu_rate_poses;
+  }
 }
 
 }  // namespace
@@ -247,10 +251,23 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
     if (!w) return w.error();
     writer = std::move(*w);
   }
+  io::TumWriter imu_rate_writer;  // atomic: appears complete or not at all
+  if (!o.imu_rate_output.empty()) {
+    auto w = io::TumWriter::openAtomic(o.imu_rate_output);
+    if (!w) return w.error();
+    imu_rate_writer = std::move(*w);
+    odometry->enableImuRatePoses(true);
+  }
   OdometryRun run(std::move(*odometry));
   if (writer.isOpen()) run.on_pose = [&writer](const StampedPose& p) { return writer.append(p); };
-
   RunResult r;
+  if (imu_rate_writer.isOpen()) {
+    run.on_imu_pose = [&](const pipeline::ImuRatePose& p) {
+      ++r.imu_rate_poses;
+      return imu_rate_writer.append({p.t_ns, p.pose});
+    };
+  }
+
   r.dataset_frames = dataset->size();
   ProgressLine progress(o.progress_label);
   auto fed = pipeline::feedSequence(
@@ -258,6 +275,7 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
       o.prefetch);
   if (!fed) return fed.error();
   if (writer.isOpen()) DSVIO_RETURN_IF_ERROR(writer.close());
+  if (imu_rate_writer.isOpen()) DSVIO_RETURN_IF_ERROR(imu_rate_writer.close());
 
   if (!o.frame_times.empty()) {
     std::string csv =
@@ -423,6 +441,9 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
                   "Kalibr imu.yaml for --bag (default: imu.yaml beside --calib)");
   cmd->add_option("--output,-o", args->options.output, "TUM trajectory file to write");
   cmd->add_option("--json", args->json, "Write the run statistics as JSON to FILE");
+  cmd->add_option("--imu-rate-output", args->options.imu_rate_output,
+                  "Also write the pose at every IMU sample as TUM to FILE: the filter's mean "
+                  "propagated from the last frame (for control loops); written atomically");
   // Each estimator choice is parsed by the pipeline (the ROS node's parameters the same way).
   const auto choice = [&](const char* flag, const std::string& help, const char* names) {
     const std::string name = std::string(flag).substr(2);

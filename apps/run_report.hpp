@@ -121,9 +121,10 @@ struct RunOptions {
   std::filesystem::path calib_log;      // --calib-log CSV; empty: none
   std::filesystem::path write_calib;    // --write-calib Kalibr camchain; empty: none
   std::string progress_label = "dsvio run";
-  bool evaluate = true;               // ATE against the dataset's ground truth when it has one
-  size_t prefetch = 2;                // stereo pairs decoded ahead on a second thread; 0: none
-  std::filesystem::path frame_times;  // --frame-times CSV (per-frame stage times); empty: none
+  bool evaluate = true;                   // ATE against the dataset's ground truth when it has one
+  size_t prefetch = 2;                    // stereo pairs decoded ahead on a second thread; 0: none
+  std::filesystem::path frame_times;      // --frame-times CSV (per-frame stage times); empty: none
+  std::filesystem::path imu_rate_output;  // --imu-rate-output TUM (poses at IMU rate); empty: none
 };
 
 struct RunResult {
@@ -140,6 +141,7 @@ struct RunResult {
   double peak_rss_after_open_mb = 0;     // VmHWM once the dataset is opened (before processing)
   double rss_end_mb = 0;                 // VmRSS at the end
   std::vector<StampedPose> trajectory;   // every pose written
+  size_t imu_rate_poses = 0;             // written to --imu-rate-output
   estimator::CalibEstimate calibration;  // the final online-calibration estimate (or the prior)
   std::optional<eval::EvalResult> ate_se3, ate_posyaw;
   std::string eval_problem;     // why there is no ATE

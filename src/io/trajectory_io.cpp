@@ -75,18 +75,42 @@ Status writeTum(const std::filesystem::path& path, const std::vector<StampedPose
   return writeFileAtomically(path, text);
 }
 
-TumWriter::~TumWriter() { (void)close(); }
+TumWriter::~TumWriter() {
+  if (file_ != nullptr && !final_path_.empty()) {  // atomic and never closed: abandon
+    std::fclose(file_);
+    std::error_code ec;
+    std::filesystem::remove(final_path_.string() + ".tmp", ec);
+    return;
+  }
+  (void)close();
+}
 
 TumWriter::TumWriter(TumWriter&& other) noexcept
-    : file_(std::exchange(other.file_, nullptr)), where_(std::move(other.where_)) {}
+    : file_(std::exchange(other.file_, nullptr)),
+      where_(std::move(other.where_)),
+      final_path_(std::move(other.final_path_)) {}
 
 TumWriter& TumWriter::operator=(TumWriter&& other) noexcept {
   if (this != &other) {
     (void)close();
     file_ = std::exchange(other.file_, nullptr);
     where_ = std::move(other.where_);
+    final_path_ = std::move(other.final_path_);
   }
   return *this;
+}
+
+Expected<TumWriter> TumWriter::openAtomic(const std::filesystem::path& path) {
+  TumWriter w;
+  w.where_ = path.string();
+  const std::string tmp = path.string() + ".tmp";
+  w.file_ = std::fopen(tmp.c_str(), "wb");
+  if (w.file_ == nullptr) return makeError(tmp, "cannot create file");
+  w.final_path_ = path;
+  if (std::fputs("# timestamp tx ty tz qx qy qz qw\n", w.file_) < 0) {
+    return makeError(w.where_, "write failed");
+  }
+  return w;
 }
 
 Expected<TumWriter> TumWriter::open(const std::filesystem::path& path) {
@@ -102,7 +126,8 @@ Expected<TumWriter> TumWriter::open(const std::filesystem::path& path) {
 
 Status TumWriter::append(const StampedPose& pose) {
   if (file_ == nullptr) return makeError(where_.empty() ? "TUM writer" : where_, "not open");
-  if (std::fprintf(file_, "%s\n", formatTumLine(pose).c_str()) <= 0 || std::fflush(file_) != 0) {
+  if (std::fprintf(file_, "%s\n", formatTumLine(pose).c_str()) <= 0 ||
+      (final_path_.empty() && std::fflush(file_) != 0)) {
     return makeError(where_, "write failed");
   }
   return Status::ok();
@@ -112,7 +137,15 @@ Status TumWriter::close() {
   if (file_ == nullptr) return Status::ok();
   const bool ok = std::fclose(file_) == 0;
   file_ = nullptr;
-  return ok ? Status::ok() : Status(makeError(where_, "close failed"));
+  if (final_path_.empty()) return ok ? Status::ok() : Status(makeError(where_, "close failed"));
+  const std::filesystem::path tmp = final_path_.string() + ".tmp";
+  std::error_code ec;
+  if (ok) std::filesystem::rename(tmp, final_path_, ec);
+  if (!ok || ec) {
+    std::filesystem::remove(tmp, ec);
+    return makeError(where_, "close failed");
+  }
+  return Status::ok();
 }
 
 std::string toString(GroundTruthForm form) {

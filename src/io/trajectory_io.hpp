@@ -36,6 +36,10 @@ class TumWriter {
   TumWriter& operator=(const TumWriter&) = delete;
 
   static Expected<TumWriter> open(const std::filesystem::path& path);
+  // Atomic variant for high-rate streams: buffered writes into "<path>.tmp", renamed to path by
+  // close(); destroyed without close() (a failed run) it removes the temporary file, so a
+  // half-written file never looks complete.
+  static Expected<TumWriter> openAtomic(const std::filesystem::path& path);
   Status append(const StampedPose& pose);
   Status close();
   bool isOpen() const { return file_ != nullptr; }
@@ -43,6 +47,7 @@ class TumWriter {
  private:
   std::FILE* file_ = nullptr;
   std::string where_;
+  std::filesystem::path final_path_;  // atomic: renamed to this on close; empty: streaming
 };
 
 // One TUM line without the newline (shared by writeTum and TumWriter).

@@ -14,6 +14,11 @@ Expected<FeedResult> feedSequence(const io::StereoSequence& dataset,
   Status write_status;
   const auto collect = [&] {
     for (OdometryRun* run : runs) {
+      if (run->on_imu_pose) {
+        for (const ImuRatePose& p : run->odometry.takeImuRatePoses()) {
+          if (write_status) write_status = run->on_imu_pose(p);
+        }
+      }
       for (const OdometryOutput& out : run->odometry.takeOutputs()) {
         run->frontend_ms.push_back(out.frontend_ms);
         run->estimator_ms.push_back(out.estimator_ms);
