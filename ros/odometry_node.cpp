@@ -27,6 +27,8 @@ Expected<std::unique_ptr<OdometryNode>> OdometryNode::create(ros::NodeHandle& nh
   private_nh.param("imu_queue", imu_queue, imu_queue);
   private_nh.param("max_unpaired", max_unpaired, max_unpaired);
   private_nh.param("path_max_poses", path_max_poses, path_max_poses);
+  bool imu_rate = true;
+  private_nh.param("imu_rate", imu_rate, imu_rate);
   const std::string ns = private_nh.getNamespace();
   if (calib.empty()) {
     return makeError(ns + "/calib", "parameter missing: a Kalibr camchain-imucam.yaml is required");
@@ -68,6 +70,11 @@ Expected<std::unique_ptr<OdometryNode>> OdometryNode::create(ros::NodeHandle& nh
   node->path_max_poses_ = static_cast<std::size_t>(path_max_poses);
   node->path_.header.frame_id = frames.world;
   node->odometry_pub_ = private_nh.advertise<nav_msgs::Odometry>("odometry", 100);
+  node->imu_rate_ = imu_rate;
+  if (imu_rate) {
+    node->imu_rate_pub_ = private_nh.advertise<nav_msgs::Odometry>("odometry_imu", 1000);
+    node->odometry_.enableImuRatePoses(true);
+  }
   node->path_pub_ = private_nh.advertise<nav_msgs::Path>("path", 10);
   node->tracks_pub_ = private_nh.advertise<sensor_msgs::Image>("tracks", 10);
   node->tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
@@ -157,6 +164,12 @@ void OdometryNode::pairAndPush() {
 }
 
 void OdometryNode::publishOutputs() {
+  if (imu_rate_) {
+    for (const pipeline::ImuRatePose& p : odometry_.takeImuRatePoses()) {
+      ++stats_.imu_rate_outputs;
+      imu_rate_pub_.publish(toOdometryMsg(p, frames_));
+    }
+  }
   for (const pipeline::OdometryOutput& out : odometry_.takeOutputs()) {
     if (!out.initialized) {
       track_left_.erase(out.t_ns);

@@ -1,6 +1,9 @@
 // The dsvio ROS1 node: stereo images (sensor_msgs/Image mono8, paired by identical header stamps)
 // and IMU (sensor_msgs/Imu) in, pipeline::Odometry in the middle, and out:
 //   ~odometry  nav_msgs/Odometry, IMU pose in the world frame with covariance
+//   ~odometry_imu  nav_msgs/Odometry at IMU rate: the filter's mean propagated from the last
+//              frame to every IMU message (pipeline/imu_rate_pose.hpp), for control loops; no
+//              covariance. Parameter imu_rate (true) turns it off.
 //   ~path      nav_msgs/Path of the poses so far (bounded, see path_max_poses)
 //   /tf        world -> imu (tf2_msgs/TFMessage, published directly: no tf2_ros needed)
 //   ~tracks    the left image with the frame's feature counts drawn (the pipeline does not expose
@@ -34,7 +37,7 @@
 namespace dsvio::ros1 {
 
 struct NodeStats {
-  std::uint64_t imu = 0, images = 0, frames = 0, outputs = 0;
+  std::uint64_t imu = 0, images = 0, frames = 0, outputs = 0, imu_rate_outputs = 0;
   std::uint64_t unpaired_dropped = 0, refused = 0;
 };
 
@@ -62,7 +65,8 @@ class OdometryNode {
   std::map<TimeNs, ImageU8> pending_[2];  // left, right, by stamp
   std::map<TimeNs, ImageU8> track_left_;  // left images of frames pushed, until their output
   ros::Subscriber imu_sub_, image_sub_[2];
-  ros::Publisher odometry_pub_, path_pub_, tf_pub_, tracks_pub_;
+  ros::Publisher odometry_pub_, path_pub_, tf_pub_, tracks_pub_, imu_rate_pub_;
+  bool imu_rate_ = true;
   nav_msgs::Path path_;
   NodeStats stats_;
 };

@@ -43,6 +43,22 @@ nav_msgs::Odometry toOdometryMsg(const pipeline::OdometryOutput& out, const Fram
   return msg;
 }
 
+nav_msgs::Odometry toOdometryMsg(const pipeline::ImuRatePose& pose, const Frames& frames) {
+  nav_msgs::Odometry msg;
+  msg.header.stamp = bag::toRosTime(pose.t_ns);
+  msg.header.frame_id = frames.world;
+  msg.child_frame_id = frames.imu;
+  fillPose(pose.pose, &msg.pose.pose);
+  const Eigen::Vector3d v_inI = pose.pose.q_ItoG.normalized().conjugate() * pose.v_IinG;
+  msg.twist.twist.linear.x = v_inI.x();
+  msg.twist.twist.linear.y = v_inI.y();
+  msg.twist.twist.linear.z = v_inI.z();
+  msg.twist.twist.angular.x = pose.w_IinI.x();
+  msg.twist.twist.angular.y = pose.w_IinI.y();
+  msg.twist.twist.angular.z = pose.w_IinI.z();
+  return msg;
+}
+
 geometry_msgs::PoseStamped toPoseStamped(const pipeline::OdometryOutput& out,
                                          const Frames& frames) {
   geometry_msgs::PoseStamped msg;

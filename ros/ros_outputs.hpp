@@ -23,6 +23,9 @@ struct Frames {
 // [δθ_I, p] is rotated: θ_G = R_ItoG δθ_I). twist: velocity in the imu frame (child_frame_id),
 // covariance unknown (all zero; angular velocity not estimated, left zero).
 nav_msgs::Odometry toOdometryMsg(const pipeline::OdometryOutput& out, const Frames& frames);
+// The pose at IMU rate: pose, velocity and bias-corrected body rate in the IMU frame; no
+// covariance (the prediction propagates the mean only; all zeros).
+nav_msgs::Odometry toOdometryMsg(const pipeline::ImuRatePose& pose, const Frames& frames);
 geometry_msgs::PoseStamped toPoseStamped(const pipeline::OdometryOutput& out, const Frames& frames);
 geometry_msgs::TransformStamped toTransform(const pipeline::OdometryOutput& out,
                                             const Frames& frames);

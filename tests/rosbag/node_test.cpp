@@ -144,11 +144,14 @@ TEST(RosNode, OdometryFromAReplayedBagMatchesTheOfflineRun) {
   // The offline reference: the same bag through `dsvio run`.
   const test::CliResult ref_run =
       test::runDsvio("run --bag '" + seq.bag.string() + "' --calib '" + seq.camchain.string() +
-                         "' --output '" + (dir / "ref.tum").string() + "'",
+                         "' --output '" + (dir / "ref.tum").string() + "' --imu-rate-output '" +
+                         (dir / "ref_imu.tum").string() + "'",
                      "rosbag_node_ref");
   ASSERT_EQ(ref_run.exit_code, 0) << ref_run.err;
   const auto ref = readTum(dir / "ref.tum");
   ASSERT_GT(ref.size(), 100u);
+  const auto ref_imu = readTum(dir / "ref_imu.tum");
+  ASSERT_GT(ref_imu.size(), 5 * ref.size());
 
   const int port = freeLoopbackPort();
   ASSERT_GT(port, 0);
@@ -178,6 +181,12 @@ TEST(RosNode, OdometryFromAReplayedBagMatchesTheOfflineRun) {
   std::mutex mutex;
   std::vector<nav_msgs::Odometry> received;
   std::size_t tf_messages = 0;
+  std::vector<nav_msgs::Odometry> received_imu;
+  ros::Subscriber imu_rate_sub = nh.subscribe<nav_msgs::Odometry>(
+      "/dsvio/odometry_imu", 100000, [&](const nav_msgs::OdometryConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        received_imu.push_back(*m);
+      });
   ros::Subscriber odo_sub = nh.subscribe<nav_msgs::Odometry>(
       "/dsvio/odometry", 10000, [&](const nav_msgs::OdometryConstPtr& m) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -252,6 +261,26 @@ TEST(RosNode, OdometryFromAReplayedBagMatchesTheOfflineRun) {
   EXPECT_LT(max_dq, 1e-3) << "max orientation difference [rad]";
   std::printf("node: %zu poses, max |dp| %.3g m, max dq %.3g rad vs the offline run\n", matched,
               max_dp, max_dq);
+  // At IMU rate: a pose per IMU message once initialized, on the offline run's IMU-rate poses.
+  // Images and IMU reach the node on separate subscriptions, so a prediction may start from the
+  // frame before the offline one's: equal within the correction of one frame's update.
+  EXPECT_GE(received_imu.size(), ref_imu.size() * 9 / 10);
+  double max_imu_dp = 0.0;
+  std::size_t imu_matched = 0, imu_exact = 0;
+  for (const nav_msgs::Odometry& m : received_imu) {
+    const auto it = ref_imu.find(bag::fromRosTime(m.header.stamp));
+    if (it == ref_imu.end()) continue;
+    ++imu_matched;
+    const auto& pp = m.pose.pose.position;
+    const double dp = (Eigen::Vector3d(pp.x, pp.y, pp.z) - it->second.p).norm();
+    max_imu_dp = std::max(max_imu_dp, dp);
+    if (dp < 1e-6) ++imu_exact;
+  }
+  EXPECT_GE(imu_matched, received_imu.size() * 9 / 10);
+  EXPECT_LT(max_imu_dp, 0.05) << "max position difference at IMU rate [m]";
+  EXPECT_GE(imu_exact, imu_matched / 2) << "IMU-rate poses equal to the offline ones";
+  std::printf("node: %zu IMU-rate poses (offline %zu), %zu equal, max |dp| %.3g m\n",
+              received_imu.size(), ref_imu.size(), imu_exact, max_imu_dp);
 }
 
 }  // namespace
