@@ -4,9 +4,8 @@
 # truth, one outage per copy; every coupling (off, cascade, joint) runs on the clean sequence and
 # on each copy (`--mode dsvio --init groundtruth`). Prints a Markdown table: ATE se3 of the whole
 # run, the position drift during each outage and over as long after it, and the resets.
-# Not a test (minutes of CPU). The starvation reset (health.max_frames_without_update, 40 frames
-# = 2 s by default) ends a 3 s outage by re-initializing; CONFIG=FILE passes a --config (e.g. one
-# with a longer starvation limit, to measure what the filter does through the outage).
+# Not a test (minutes of CPU). The filter runs on the IMU through an outage (no starvation reset
+# unless health.max_frames_without_update is set); CONFIG=FILE passes a --config.
 # usage: [COUPLINGS="off cascade joint"] [CONFIG=FILE] outage_bench.sh SEQ WORK_DIR [START_S ...]
 # (default starts: 8 18 28)
 set -euo pipefail
