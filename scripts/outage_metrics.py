@@ -5,7 +5,8 @@ usage: outage_metrics.py GT_CSV EST_TUM FIRST_FRAME_NS FRAMES START:DUR [START:D
 The estimate is aligned to the ground truth once (yaw + translation, both frames gravity-aligned;
 closed form on all positions), then: poses / FRAMES, the largest |step - true step| between consecutive poses, and
 for each outage [T, T+DUR) (seconds from the first frame) the drift after 1, 3 and 5 s of it,
-|(p(T+d) - p(T)) - (p_gt(T+d) - p_gt(T))| (nan where the outage is shorter or has no pose).
+|(p(T+d) - p(T)) - (p_gt(T+d) - p_gt(T))| (nan where the outage is shorter or has no pose), with
+the yaw aligned on the 10 s before T alone (a global yaw error would rotate the displacement).
 """
 import bisect
 import math
@@ -44,12 +45,16 @@ def main():
     sxy = sum((p[0] - me[0]) * (g[1] - mg[1]) - (p[1] - me[1]) * (g[0] - mg[0]) for _, g, p in pairs)
     sxx = sum((p[0] - me[0]) * (g[0] - mg[0]) + (p[1] - me[1]) * (g[1] - mg[1]) for _, g, p in pairs)
     th = math.atan2(sxy, sxx)
-    c, s_ = math.cos(th), math.sin(th)
 
-    def align(p):
-        x, y, z = sub(p, me)
-        return [c * x - s_ * y + mg[0], s_ * x + c * y + mg[1], z + mg[2]]
+    def aligner(th, me, mg):
+        c, s_ = math.cos(th), math.sin(th)
 
+        def align(p):
+            x, y, z = sub(p, me)
+            return [c * x - s_ * y + mg[0], s_ * x + c * y + mg[1], z + mg[2]]
+        return align
+
+    align = aligner(th, me, mg)
     A = [align(p) for _, _, p in pairs]
     G = [g for _, g, _ in pairs]
     ate = math.sqrt(sum(norm(sub(a, g)) ** 2 for a, g in zip(A, G)) / n)
@@ -62,6 +67,14 @@ def main():
     for spec in sys.argv[5:]:
         s, d = (float(x) for x in spec.split(':'))
         t0 = first + int(s * 1e9)
+        win = [(g, p) for t, g, p in pairs if t0 - 10e9 <= t <= t0]
+        if len(win) > 10:
+            wg = [sum(g[k] for g, _ in win) / len(win) for k in range(3)]
+            we = [sum(p[k] for _, p in win) / len(win) for k in range(3)]
+            a = sum((p[0] - we[0]) * (g[1] - wg[1]) - (p[1] - we[1]) * (g[0] - wg[0]) for g, p in win)
+            b = sum((p[0] - we[0]) * (g[0] - wg[0]) + (p[1] - we[1]) * (g[1] - wg[1]) for g, p in win)
+            local = aligner(math.atan2(a, b), we, wg)
+            A = [local(p) for _, _, p in pairs]
         out = []
         for h in (1, 3, 5):
             i0 = bisect.bisect_left(ts, t0)
