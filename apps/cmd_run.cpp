@@ -4,6 +4,7 @@
 // statistics; with ground truth in the dataset the ATE (se3 and posyaw alignment) is printed at the
 // end.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -49,11 +50,45 @@ nlohmann::ordered_json estimatorJson(const estimator::EstimatorStats& s, double 
             {"landmarks", s.slam.landmarks}}}};
 }
 
+// The re-initialized state after a reset: when, from which trusted pose, its pose covariance.
+nlohmann::ordered_json handoverJson(const pipeline::ResetHandover& h) {
+  const auto& P = h.pose_covariance;
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (int i = 0; i < 6; ++i) {
+    rows.push_back(nlohmann::ordered_json::array());
+    for (int k = 0; k < 6; ++k) rows.back().push_back(P(i, k));
+  }
+  nlohmann::ordered_json j = {{"t", formatNsAsSeconds(h.t_ns)}, {"anchored", h.anchored}};
+  if (h.anchored) {
+    j["anchor_t"] = formatNsAsSeconds(h.anchor_t_ns);
+    j["gap_s"] = nsToSec(h.t_ns - h.anchor_t_ns);
+  }
+  j["position_std_m"] = {std::sqrt(P(3, 3)), std::sqrt(P(4, 4)), std::sqrt(P(5, 5))};
+  j["orientation_std_deg"] = {std::sqrt(P(0, 0)) * 180.0 / M_PI, std::sqrt(P(1, 1)) * 180.0 / M_PI,
+                              std::sqrt(P(2, 2)) * 180.0 / M_PI};
+  j["pose_covariance"] = rows;
+  j["pose_covariance_note"] = "[rotation error in I (rad), position in G (m)]";
+  return j;
+}
+
 nlohmann::ordered_json odometryJson(const pipeline::OdometryStats& s) {
   nlohmann::ordered_json resets = nlohmann::ordered_json::array();
   for (const auto& e : s.reset_events) {
-    resets.push_back({{"t", formatNsAsSeconds(e.t_ns)}, {"reason", e.reason}});
+    nlohmann::ordered_json event = {{"t", formatNsAsSeconds(e.t_ns)}, {"reason", e.reason}};
+    if (e.handover) event["handover"] = handoverJson(*e.handover);
+    resets.push_back(event);
   }
+  nlohmann::ordered_json spans = nlohmann::ordered_json::array();
+  for (const pipeline::InertialSpan& span : s.modes.inertialSpans()) {
+    spans.push_back({{"start", formatNsAsSeconds(span.start_ns)},
+                     {"end", formatNsAsSeconds(span.end_ns)},
+                     {"duration_s", nsToSec(span.end_ns - span.start_ns)},
+                     {"frames", span.frames}});
+  }
+  using pipeline::FrameMode;
+  nlohmann::ordered_json modes = {{"visual", s.modes.frames(FrameMode::kVisual)},
+                                  {"inertial", s.modes.frames(FrameMode::kInertial)},
+                                  {"no_state", s.modes.frames(FrameMode::kNoState)}};
   return {{"imu_pushed", s.imu_pushed},
           {"imu_rejected_non_finite", s.imu_rejected_non_finite},
           {"imu_rejected_out_of_order", s.imu_rejected_out_of_order},
@@ -65,7 +100,15 @@ nlohmann::ordered_json odometryJson(const pipeline::OdometryStats& s) {
           {"frames_late", s.frames_late},
           {"frames_failed", s.frames_failed},
           {"initializations", s.initializations},
-          {"reset_events", resets}};
+          {"reset_events", resets},
+          {"frames_per_mode", modes},
+          {"inertial_spans_note",
+           "runs of at least " + std::to_string(pipeline::kMinListedInertialFrames) +
+               " frames without a visual update, pose propagated on the IMU; the first " +
+               std::to_string(pipeline::kMaxListedInertialSpans) + " listed"},
+          {"inertial_span_count", s.modes.inertialSpanCount()},
+          {"longest_inertial_frames", s.modes.longestInertialFrames()},
+          {"inertial_spans", spans}};
 }
 
 // Frames and samples the run could not use, by cause (the fault-injection tests compare these).
@@ -140,6 +183,10 @@ void buildJson(const RunOptions& o, const pipeline::OdometryConfig& config,
     j["ate_note"] = r->eval_problem;
   }
   if (!o.output.empty()) j["trajectory"] = o.output.string();
+  if (!o.imu_rate_output.empty()) {
+    j["imu_rate_output"] = o.imu_rate_output.string();
+    j["imu_rate_poses"] = r->imu_rate_poses;
+  }
 }
 
 }  // namespace
@@ -204,10 +251,23 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
     if (!w) return w.error();
     writer = std::move(*w);
   }
+  io::TumWriter imu_rate_writer;  // atomic: appears complete or not at all
+  if (!o.imu_rate_output.empty()) {
+    auto w = io::TumWriter::openAtomic(o.imu_rate_output);
+    if (!w) return w.error();
+    imu_rate_writer = std::move(*w);
+    odometry->enableImuRatePoses(true);
+  }
   OdometryRun run(std::move(*odometry));
   if (writer.isOpen()) run.on_pose = [&writer](const StampedPose& p) { return writer.append(p); };
-
   RunResult r;
+  if (imu_rate_writer.isOpen()) {
+    run.on_imu_pose = [&](const pipeline::ImuRatePose& p) {
+      ++r.imu_rate_poses;
+      return imu_rate_writer.append({p.t_ns, p.pose});
+    };
+  }
+
   r.dataset_frames = dataset->size();
   ProgressLine progress(o.progress_label);
   auto fed = pipeline::feedSequence(
@@ -215,6 +275,7 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
       o.prefetch);
   if (!fed) return fed.error();
   if (writer.isOpen()) DSVIO_RETURN_IF_ERROR(writer.close());
+  if (imu_rate_writer.isOpen()) DSVIO_RETURN_IF_ERROR(imu_rate_writer.close());
 
   if (!o.frame_times.empty()) {
     std::string csv =
@@ -354,8 +415,10 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
       "--mode (which replaces the file's mode) < the explicit "
       "--attitude/--clone-policy/--init/...\n"
       "flags.\n"
-      "A failing filter (non-finite, covariance not positive semidefinite, position std too\n"
-      "large, starved of features) is reset and re-initialized the same way; resets are counted.\n"
+      "Frames without a visual update (black or missing images) get the IMU-propagated pose;\n"
+      "the JSON lists these inertial-only spans and the frames per mode. A failing filter\n"
+      "(non-finite, covariance not positive semidefinite, position std above\n"
+      "health.max_position_std_m) is reset and re-initialized; resets are counted.\n"
       "--config: a YAML file in the form of config/euroc.yaml (missing keys take the defaults,\n"
       "unknown keys are an error; 'mode' and 'init.mode' as --mode and --init). IMU noise comes\n"
       "from the calibration unless set there.\n"
@@ -378,6 +441,9 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
                   "Kalibr imu.yaml for --bag (default: imu.yaml beside --calib)");
   cmd->add_option("--output,-o", args->options.output, "TUM trajectory file to write");
   cmd->add_option("--json", args->json, "Write the run statistics as JSON to FILE");
+  cmd->add_option("--imu-rate-output", args->options.imu_rate_output,
+                  "Also write the pose at every IMU sample as TUM to FILE: the filter's mean "
+                  "propagated from the last frame (for control loops); written atomically");
   // Each estimator choice is parsed by the pipeline (the ROS node's parameters the same way).
   const auto choice = [&](const char* flag, const std::string& help, const char* names) {
     const std::string name = std::string(flag).substr(2);

@@ -55,7 +55,8 @@ Odometry::Odometry(const StereoRigCalibration& rig, const OdometryConfig& config
       dynamic_init_(config.dynamic_init,
                     dynamicInitRig(estimator_.rig(), config.msckf.gravity_mps2)),
       attitude_(config.attitude, estimator_.rig().imu_noise, config.msckf.gravity_mps2),
-      ground_truth_(std::move(ground_truth)) {}
+      ground_truth_(std::move(ground_truth)),
+      predictor_(config.msckf.gravity_mps2) {}
 
 bool Odometry::usesStaticInit() const {
   return config_.init == InitMode::kStatic || config_.init == InitMode::kAuto;
@@ -79,7 +80,23 @@ Status Odometry::pushImu(const ImuSample& sample) {
   imu_.push_back(sample);
   newest_imu_ns_ = sample.t_ns;
   drain(false);
+  if (imu_rate_on_ && predictor_.active()) {
+    // Through the samples since the last frame not yet in the copy (normally this one alone).
+    for (const ImuSample& s : imu_) (void)predictor_.advance(s);
+    if (predictor_.timeNs() == sample.t_ns) imu_rate_poses_.push_back(predictor_.pose());
+  }
   return Status::ok();
+}
+
+void Odometry::enableImuRatePoses(bool on) {
+  imu_rate_on_ = on;
+  if (!on) predictor_.stop();
+}
+
+std::vector<ImuRatePose> Odometry::takeImuRatePoses() {
+  std::vector<ImuRatePose> out;
+  out.swap(imu_rate_poses_);
+  return out;
 }
 
 Status Odometry::pushFrame(StereoImages images) {
@@ -158,6 +175,7 @@ void Odometry::consumeImu(const ImuSample& sample) {
     }
   }
   pending_estimator_ += timer.elapsed();
+  if (imu_rate_on_) (void)predictor_.advance(sample);  // IMU consumed without a frame
   if (tracker_imu_.size() >= kMaxTrackerImu) {
     tracker_imu_.erase(tracker_imu_.begin(), tracker_imu_.begin() + kMaxTrackerImu / 2);
   }
@@ -237,7 +255,19 @@ void Odometry::processFrame(PendingFrame frame) {
     // checkHealth has passed, so this holds; kept as the last guard against a NaN pose.
     out.initialized = out.pose.p_IinG.allFinite() && out.pose.q_ItoG.coeffs().allFinite();
   }
-  if (out.initialized) ++stats_.frames_output;
+  if (imu_rate_on_) {
+    if (out.initialized && last_consumed_) {
+      predictor_.restart(estimator_.imuState(), *last_consumed_);
+    } else {
+      predictor_.stop();
+    }
+  }
+  if (out.initialized) {
+    ++stats_.frames_output;
+    out.mode =
+        estimator_.stats().frames_without_update == 0 ? FrameMode::kVisual : FrameMode::kInertial;
+  }
+  stats_.modes.add(t, out.mode);
   logger()->debug(
       "odometry: frame {}: frontend {:.2f} ms, estimator {:.2f} ms, features {} used {}{}", sec(t),
       out.frontend_ms, out.estimator_ms, out.features_tracked, out.features_used,
@@ -310,7 +340,7 @@ Status Odometry::initializeStatic(TimeNs t_ns, TimeNs* t_state) {
   }
   *t_state = r->t_ns;
   const Status st =
-      estimator_.initialize(r->t_ns, r->q_GtoI, r->b_g, r->v_IinG, r->b_a, r->p_IinG, r->P0);
+      startFilter({r->t_ns, r->q_GtoI, r->b_g, r->v_IinG, r->b_a, r->p_IinG, r->P0}, true);
   stats_.last_init_message =
       st ? fmt::format("static: {:.2f} s still, {}", r->still_s, images.message()) : st.message();
   if (!st) logger()->warn("odometry: initialization failed: {}", st.message());
@@ -326,7 +356,7 @@ Status Odometry::initializeDynamic(TimeNs t_ns, TimeNs* t_state) {
   }
   *t_state = r->t_ns;
   const Status st =
-      estimator_.initialize(r->t_ns, r->q_GtoI, r->b_g, r->v_IinG, r->b_a, r->p_IinG, r->P0);
+      startFilter({r->t_ns, r->q_GtoI, r->b_g, r->v_IinG, r->b_a, r->p_IinG, r->P0}, true);
   stats_.last_init_message = st ? "dynamic: " + r->summary : st.message();
   if (!st) logger()->warn("odometry: initialization failed: {}", st.message());
   return st;
@@ -339,8 +369,9 @@ Status Odometry::initializeFromGroundTruth(TimeNs t_ns, TimeNs* t_state) {
     return x.error();
   }
   *t_state = t_ns;
+  // The ground truth's frame is the trajectory's already.
   const Status st =
-      estimator_.initialize(t_ns, x->q_GtoI, x->b_g, x->v_IinG, x->b_a, x->p_IinG, x->P0);
+      startFilter({t_ns, x->q_GtoI, x->b_g, x->v_IinG, x->b_a, x->p_IinG, x->P0}, false);
   stats_.last_init_message =
       st ? std::string("groundtruth: pose") +
                (x->velocity_from_positions ? ", velocity from positions" : ", velocity") +
@@ -354,17 +385,46 @@ void Odometry::checkHealthAndReset(TimeNs t_ns) {
   if (!estimator_.initialized()) return;
   const estimator::HealthReport report = estimator::checkHealth(
       estimator_.state(), config_.health, estimator_.stats().frames_without_update);
-  if (!report.healthy()) resetFilter(t_ns, report.message);
+  if (!report.healthy()) {
+    resetFilter(t_ns, report.message);
+    return;
+  }
+  const estimator::ImuState& x = estimator_.imuState();
+  trusted_ = TrustedPose{x.t_ns, x.q_GtoI, x.p_IinG, estimator_.poseCovariance()};
+}
+
+Status Odometry::startFilter(FilterStart fresh, bool may_anchor) {
+  const bool anchored = may_anchor && anchor_.has_value();
+  if (anchored) fresh = anchorAtTrustedPose(fresh, *anchor_);
+  DSVIO_RETURN_IF_ERROR(estimator_.initialize(fresh.t_ns, fresh.q_GtoI, fresh.b_g, fresh.v_IinG,
+                                              fresh.b_a, fresh.p_IinG, fresh.P0));
+  if (!stats_.reset_events.empty() && !stats_.reset_events.back().handover) {
+    ResetHandover h;
+    h.t_ns = fresh.t_ns;
+    h.anchored = anchored;
+    if (anchored) h.anchor_t_ns = anchor_->t_ns;
+    h.pose_covariance = estimator_.poseCovariance();
+    stats_.reset_events.back().handover = h;
+  }
+  if (anchored) {
+    logger()->info("odometry: re-initialized at {} in the trajectory's frame, from the pose at {}",
+                   sec(fresh.t_ns), sec(anchor_->t_ns));
+  }
+  anchor_.reset();
+  return Status::ok();
 }
 
 void Odometry::resetFilter(TimeNs t_ns, const std::string& reason) {
   estimator_.reset();
+  if (trusted_) anchor_ = trusted_;  // else (failed at its first frame) the older anchor, if any
+  trusted_.reset();
   static_init_.clear();
   visual_still_.clear();
   dynamic_init_.clear();
   attitude_.onReset();
   ++stats_.resets;
-  if (stats_.reset_events.size() < kMaxResetEvents) stats_.reset_events.push_back({t_ns, reason});
+  if (stats_.reset_events.size() < kMaxResetEvents)
+    stats_.reset_events.push_back({t_ns, reason, std::nullopt});
   logger()->warn("odometry: reset at {}: {}; re-initializing ({})", sec(t_ns), reason,
                  toString(config_.init));
 }

@@ -20,11 +20,18 @@
 // DS-VIO stage 1 (OdometryConfig::attitude, AttitudeCoupling) sees every IMU sample and frame
 // once the filter is initialized.
 //
+// Outages: a frame without a visual update (black, featureless or missing images) still gets the
+// IMU-propagated pose, its covariance growing; when images return, new tracks give updates again.
+// Such frames are `inertial` (pipeline/frame_modes.hpp; the stats list the spans).
+//
 // Health (estimator::checkHealth after every frame: non-finite state, covariance not positive
-// semidefinite, position std above health.max_position_std_m, health.max_frames_without_update
-// frames without a visual update): a failing filter is reset and re-initialized the same way as
-// at the start; resets are counted. Outputs never hold a non-finite pose: a frame without a valid
-// state has initialized = false.
+// semidefinite, position std above health.max_position_std_m; the lack of updates only when
+// health.max_frames_without_update > 0, off by default): a failing filter is reset and
+// re-initialized the same way as at the start, anchored at the last pose that passed the check:
+// position and yaw continue from it, the rest is the initializer's, so the outputs stay one
+// trajectory in one frame (pipeline/reset_anchor.hpp); resets and their hand-over covariance are
+// in the stats. Outputs never hold a non-finite pose: a frame without a valid state has
+// initialized = false.
 //
 // Bad input, documented behaviour (never a crash):
 //   - IMU sample not finite, or not after the previous one (out of order, duplicate): refused with
@@ -53,16 +60,20 @@
 #include "estimator/msckf/msckf_estimator.hpp"
 #include "frontend/stereo_tracker.hpp"
 #include "pipeline/attitude_coupling.hpp"
+#include "pipeline/frame_modes.hpp"
+#include "pipeline/imu_rate_pose.hpp"
 #include "pipeline/odometry_config.hpp"
+#include "pipeline/reset_anchor.hpp"
 #include "pipeline/visual_stillness.hpp"
 
 namespace dsvio::pipeline {
 
 struct OdometryOutput {
-  TimeNs t_ns = 0;                    // frame time on the IMU clock
-  bool initialized = false;           // false: no valid state (pose fields are not meaningful)
-  InitMode init = InitMode::kStatic;  // how the current state was initialized (never kAuto)
-  Pose pose;                          // q_ItoG (Hamilton), p_IinG
+  TimeNs t_ns = 0;                       // frame time on the IMU clock
+  bool initialized = false;              // false: no valid state (pose fields are not meaningful)
+  FrameMode mode = FrameMode::kNoState;  // visual update, IMU only, or no state
+  InitMode init = InitMode::kStatic;     // how the current state was initialized (never kAuto)
+  Pose pose;                             // q_ItoG (Hamilton), p_IinG
   Eigen::Vector3d v_IinG = Eigen::Vector3d::Zero();
   Eigen::Matrix<double, 6, 6> pose_covariance = Eigen::Matrix<double, 6, 6>::Zero();  // [δθ, p]
   double frontend_ms = 0.0;      // StereoTracker::track (wall time; diagnostics only)
@@ -75,9 +86,18 @@ struct OdometryOutput {
   std::optional<estimator::CalibEstimate> calib;
 };
 
+// Where the filter restarted after a reset (pipeline/reset_anchor.hpp).
+struct ResetHandover {
+  TimeNs t_ns = 0;         // the re-initialized state's time
+  TimeNs anchor_t_ns = 0;  // the trusted pose it continues from
+  bool anchored = false;   // false: no trusted pose (or ground truth), the initializer's frame
+  Eigen::Matrix<double, 6, 6> pose_covariance = Eigen::Matrix<double, 6, 6>::Zero();  // [δθ, p]
+};
+
 struct ResetEvent {
   TimeNs t_ns = 0;
   std::string reason;
+  std::optional<ResetHandover> handover;  // once re-initialized
 };
 
 struct OdometryStats {
@@ -97,6 +117,7 @@ struct OdometryStats {
   std::optional<InitMode> first_init_method;  // how it was done (auto: static or dynamic)
   std::optional<TimeNs> first_frame_ns;       // first frame pushed (IMU clock)
   std::vector<ResetEvent> reset_events;       // the first 100
+  FrameModeLog modes;                         // frames per mode, inertial-only spans
   std::string last_init_message;              // why static initialization is still waiting, etc.
 };
 
@@ -113,6 +134,12 @@ class Odometry {
 
   // Outputs produced since the last call, in time order.
   std::vector<OdometryOutput> takeOutputs();
+
+  // Poses at IMU rate (pipeline/imu_rate_pose.hpp): with this on, each pushed IMU sample gives
+  // the pose at its time while the filter has a state, predicted from the last processed frame.
+  // Off by default (no cost).
+  void enableImuRatePoses(bool on);
+  std::vector<ImuRatePose> takeImuRatePoses();
 
   bool initialized() const { return estimator_.initialized(); }
   const OdometryStats& stats() const { return stats_; }
@@ -144,6 +171,8 @@ class Odometry {
   bool usesDynamicInit() const;
   void checkHealthAndReset(TimeNs t_ns);
   void resetFilter(TimeNs t_ns, const std::string& reason);
+  // estimator_.initialize with an initializer's state, anchored at anchor_ when there is one.
+  Status startFilter(FilterStart fresh, bool may_anchor);
 
   StereoRigCalibration rig_;
   OdometryConfig config_;
@@ -155,6 +184,8 @@ class Odometry {
   AttitudeCoupling attitude_;
   std::vector<GroundTruthState> ground_truth_;
   InitMode current_init_ = InitMode::kStatic;  // the method that gave the current state
+  std::optional<TrustedPose> trusted_;         // the last frame that passed the health check
+  std::optional<TrustedPose> anchor_;          // after a reset: where the next start continues
 
   std::deque<ImuSample> imu_;  // pushed, not yet consumed
   std::deque<PendingFrame> frames_;
@@ -164,6 +195,9 @@ class Odometry {
   std::vector<ImuSample> tracker_imu_;  // consumed since the last frame, for the gyro prediction
   StageTime pending_estimator_;         // propagation time since the last frame
   std::vector<OdometryOutput> outputs_;
+  bool imu_rate_on_ = false;
+  ImuRatePredictor predictor_;
+  std::vector<ImuRatePose> imu_rate_poses_;
   OdometryStats stats_;
 };
 
