@@ -3,8 +3,8 @@
 #
 # With the optional ROS bag layer there are two binaries from the same sources: `dsvio` without ROS
 # (a run on an ASL folder maps only what it needs: no ROS or boost libraries) and `dsvio-bag` with
-# it. `dsvio ... --bag FILE` re-executes itself as the `dsvio-bag` beside it (main.cpp), so users
-# only ever call `dsvio`. The files whose code depends on DSVIO_HAVE_ROSBAG are compiled for each.
+# it. `dsvio ... --bag FILE.bag` re-executes itself as the `dsvio-bag` beside it (main.cpp), so users
+# only ever call `dsvio`; ROS 2 bags (src/ros2bag, no ROS libraries) are read by both. The files whose code depends on DSVIO_HAVE_ROSBAG are compiled for each.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   file(GLOB DSVIO_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   set(DSVIO_APP_BAG_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bag_input.cpp
@@ -17,10 +17,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
                                          PRIVATE dsvio_warnings)
 
   add_executable(dsvio ${DSVIO_APP_BAG_SOURCES})
-  target_link_libraries(dsvio PRIVATE dsvio_app_common dsvio_warnings)
+  target_link_libraries(dsvio PRIVATE dsvio_app_common dsvio_ros2bag dsvio_warnings)
   if(TARGET dsvio_rosbag)
     add_executable(dsvio-bag ${DSVIO_APP_BAG_SOURCES})
-    target_link_libraries(dsvio-bag PRIVATE dsvio_app_common dsvio_rosbag dsvio_warnings)
+    target_link_libraries(dsvio-bag PRIVATE dsvio_app_common dsvio_rosbag dsvio_ros2bag
+                                            dsvio_warnings)
     target_compile_definitions(dsvio-bag PRIVATE DSVIO_HAVE_ROSBAG=1)
     target_compile_definitions(dsvio PRIVATE DSVIO_BAG_HELPER="dsvio-bag")
     add_dependencies(dsvio dsvio-bag)  # whoever builds dsvio gets --bag working

@@ -1,7 +1,8 @@
 // `dsvio info`: what a EuRoC ASL dataset holds (stereo frames, IMU, ground truth, calibration) and
 // what is wrong with it, as text or JSON on stdout. Reading and checks are io's; this file formats.
-// `dsvio info --bag`: a ROS1 bag's topics and, with --calib, its stereo frames and IMU as
-// `dsvio run --bag` would read them.
+// `dsvio info --bag`: a ROS1 or ROS 2 bag's topics (types, counts, rates; for ROS 2 the topics a
+// run would pick) and, with --calib, its stereo frames and IMU as `dsvio run --bag` would read
+// them.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include "commands.hpp"
 #include "io/dataset_summary.hpp"
 #include "io/euroc_dataset.hpp"
+#include "ros2bag/ros2_bag_sequence.hpp"
 #ifdef DSVIO_HAVE_ROSBAG
 #include "rosbag/bag_sequence.hpp"
 #include "rosbag/bag_summary.hpp"
@@ -25,7 +27,7 @@ namespace {
 struct InfoArgs {
   std::filesystem::path dataset;
   std::filesystem::path bag;
-  std::string cam0_topic = "/cam0/image_raw", cam1_topic = "/cam1/image_raw", imu_topic = "/imu0";
+  std::string cam0_topic, cam1_topic, imu_topic;  // empty: as dsvio run --bag chooses
   std::filesystem::path calib;
   std::filesystem::path imu_calib;
   bool json = false;
@@ -178,7 +180,9 @@ int runBagInfo(const InfoArgs& args) {
     // What `dsvio run --bag` would read: the topics, paired frames and IMU, checked.
     bag::BagOpenOptions open;
     open.bag = args.bag;
-    open.topics = {args.cam0_topic, args.cam1_topic, args.imu_topic};
+    if (!args.cam0_topic.empty()) open.topics.cam0 = args.cam0_topic;
+    if (!args.cam1_topic.empty()) open.topics.cam1 = args.cam1_topic;
+    if (!args.imu_topic.empty()) open.topics.imu = args.imu_topic;
     open.calibration = {args.calib, args.imu_calib};
     const auto seq = bag::BagSequence::open(open);
     if (!seq) {
@@ -196,10 +200,10 @@ int runBagInfo(const InfoArgs& args) {
     j["imu"] = streamJson(imu);
     j["calibration"] = (*seq)->calibrationSource();
     j["problems"] = (*seq)->warnings();
-    o << "stereo frames  " << frames.count << " (" << args.cam0_topic << " " << (*seq)->cam0Count()
-      << ", " << args.cam1_topic << " " << (*seq)->cam1Count() << "), "
+    o << "stereo frames  " << frames.count << " (" << open.topics.cam0 << " " << (*seq)->cam0Count()
+      << ", " << open.topics.cam1 << " " << (*seq)->cam1Count() << "), "
       << fmt("%.2f Hz", frames.rate_hz) << ", " << span(frames) << "\n";
-    o << "imu            " << imu.count << " samples on " << args.imu_topic << ", "
+    o << "imu            " << imu.count << " samples on " << open.topics.imu << ", "
       << fmt("%.2f Hz", imu.rate_hz) << ", " << span(imu) << ", largest gap "
       << fmt("%.4f s", imu.max_gap_s) << "\n";
     o << "calibration    " << (*seq)->calibrationSource() << "\n";
@@ -217,13 +221,107 @@ int runBagInfo(const InfoArgs& args) {
 }
 #endif
 
+// The stereo frames and IMU a run reads from `seq` (ROS1 or ROS 2), as text lines and JSON.
+template <typename Sequence>
+void describeRunInput(const Sequence& seq, const std::string& cam0, const std::string& cam1,
+                      const std::string& imu_topic, nlohmann::ordered_json& j,
+                      std::ostringstream& o) {
+  std::vector<TimeNs> frame_ns, imu_ns;
+  for (std::size_t k = 0; k < seq.size(); ++k) frame_ns.push_back(seq.frameTime(k));
+  for (const ImuSample& s : seq.imu()) imu_ns.push_back(s.t_ns);
+  const io::StreamSummary frames = io::summarizeStream(frame_ns);
+  const io::StreamSummary imu = io::summarizeStream(imu_ns);
+  j["stereo_frames"] = streamJson(frames);
+  j["stereo_frames"]["cam0_images"] = seq.cam0Count();
+  j["stereo_frames"]["cam1_images"] = seq.cam1Count();
+  j["imu"] = streamJson(imu);
+  j["calibration"] = seq.calibrationSource();
+  j["problems"] = seq.warnings();
+  o << "stereo frames  " << frames.count << " (" << cam0 << " " << seq.cam0Count() << ", " << cam1
+    << " " << seq.cam1Count() << "), " << fmt("%.2f Hz", frames.rate_hz) << ", " << span(frames)
+    << "\n";
+  o << "imu            " << imu.count << " samples on " << imu_topic << ", "
+    << fmt("%.2f Hz", imu.rate_hz) << ", " << span(imu) << ", largest gap "
+    << fmt("%.4f s", imu.max_gap_s) << "\n";
+  o << "calibration    " << seq.calibrationSource() << "\n";
+  o << "problems       "
+    << (seq.warnings().empty() ? "none found" : std::to_string(seq.warnings().size())) << "\n";
+  for (const std::string& p : seq.warnings()) o << "  - " << p << "\n";
+}
+
+int runRos2BagInfo(const InfoArgs& args) {
+  auto opened = ros2::Ros2Bag::open(args.bag);
+  if (!opened) {
+    std::cerr << "dsvio: error: " << opened.message() << "\n";
+    return 1;
+  }
+  const std::shared_ptr<const ros2::Ros2Bag> bag = std::move(*opened);
+  std::size_t messages = 0;
+  for (const ros2::Ros2Topic& t : bag->topics()) messages += t.messages;
+  nlohmann::ordered_json j;
+  j["bag"] = args.bag.string();
+  j["storage"] = bag->storage();
+  j["files"] = bag->files().size();
+  j["file_bytes"] = bag->fileBytes();
+  j["messages"] = messages;
+  j["topics"] = nlohmann::ordered_json::array();
+  std::ostringstream o;
+  o << "bag            " << args.bag.string() << " (ROS 2, " << bag->storage() << ", "
+    << bag->files().size() << " file(s), " << fmt("%.1f MB", bag->fileBytes() / 1e6) << ", "
+    << messages << " messages)\n";
+  for (const ros2::Ros2Topic& t : bag->topics()) {
+    const double span_s = nsToSec(t.last_ns - t.first_ns);
+    const double rate_hz = t.messages > 1 && span_s > 0 ? (t.messages - 1) / span_s : 0.0;
+    j["topics"].push_back({{"topic", t.name},
+                           {"type", t.type},
+                           {"messages", t.messages},
+                           {"start_ns", t.first_ns},
+                           {"end_ns", t.last_ns},
+                           {"rate_hz", rate_hz},
+                           {"problem", t.problem}});
+    o << "  " << t.name << "  " << t.type << "  " << t.messages << " messages, "
+      << fmt("%.2f Hz", rate_hz) << ", " << fmt("%.3f s", span_s) << "\n";
+    if (!t.problem.empty()) o << "    problem: " << t.problem << "\n";
+  }
+  const auto chosen = ros2::chooseTopics(*bag, {args.cam0_topic, args.cam1_topic, args.imu_topic});
+  if (chosen) {
+    j["run_topics"] = {{"cam0", chosen->cam0}, {"cam1", chosen->cam1}, {"imu", chosen->imu}};
+    o << "run topics     --cam0-topic " << chosen->cam0 << " --cam1-topic " << chosen->cam1
+      << " --imu-topic " << chosen->imu << "\n";
+  } else {
+    j["run_topics"] = nullptr;
+    o << "run topics     none chosen: " << chosen.message() << "\n";
+  }
+  if (!args.calib.empty()) {
+    ros2::Ros2OpenOptions open;
+    open.bag = args.bag;
+    open.topics = {args.cam0_topic, args.cam1_topic, args.imu_topic};
+    open.calibration = {args.calib, args.imu_calib};
+    const auto seq = ros2::Ros2BagSequence::open(bag, open);
+    if (!seq) {
+      std::cerr << "dsvio: error: " << seq.message() << "\n";
+      return 1;
+    }
+    const ros2::Ros2Topics& t = (*seq)->topics();
+    describeRunInput(**seq, t.cam0, t.cam1, t.imu, j, o);
+  }
+  if (args.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << o.str();
+  }
+  return 0;
+}
+
 int runInfo(const InfoArgs& args) {
+  if (!args.bag.empty() && ros2::Ros2Bag::isRos2Path(args.bag)) return runRos2BagInfo(args);
   if (!args.bag.empty()) {
 #ifdef DSVIO_HAVE_ROSBAG
     return runBagInfo(args);
 #else
     std::cerr << "dsvio: error: " << args.bag.string()
-              << ": this dsvio was built without ROS bag support (librosbag-storage-dev)\n";
+              << ": this dsvio was built without ROS1 bag support (librosbag-storage-dev); ROS 2 "
+                 "bags (a folder, .mcap or .db3) are read without it\n";
     return 1;
 #endif
   }
@@ -260,7 +358,8 @@ void addInfoCommand(CLI::App& app, CommandAction& action) {
   CLI::Option* dataset =
       cmd->add_option("--dataset,-d", args->dataset, "EuRoC ASL folder (holding mav0/, or mav0/)");
   CLI::Option* bag = cmd->add_option("--bag", args->bag,
-                                     "ROS1 bag instead of --dataset (topics; with --calib, "
+                                     "ROS1 .bag or ROS 2 bag (folder, .mcap, .db3) instead of "
+                                     "--dataset (topics; with --calib, "
                                      "the stereo frames and IMU as dsvio run reads them)");
   dataset->excludes(bag);
   cmd->add_option("--cam0-topic", args->cam0_topic, "Left image topic of --bag")->needs(bag);

@@ -1,6 +1,6 @@
-// `dsvio run`: the odometry over a EuRoC ASL folder or a ROS1 bag. IMU samples and stereo frames
-// are merged in time order into pipeline::Odometry; every pose is appended to a TUM file as it is
-// produced (flushed per line, so a killed run leaves a valid prefix); --json writes the run's
+// `dsvio run`: the odometry over a EuRoC ASL folder or a ROS1/ROS 2 bag. IMU samples and stereo
+// frames are merged in time order into pipeline::Odometry; every pose is appended to a TUM file as
+// it is produced (flushed per line, so a killed run leaves a valid prefix); --json writes the run's
 // statistics; with ground truth in the dataset the ATE (se3 and posyaw alignment) is printed at the
 // end.
 #include <CLI/CLI.hpp>
@@ -364,14 +364,15 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
                   "EuRoC ASL folder (holding mav0/); required");
   cmd->add_option("--config,-c", args->options.config, "Pipeline configuration YAML");
   cmd->add_option("--bag", args->options.bag.bag,
-                  "ROS1 bag (sensor_msgs/Image mono8, sensor_msgs/Imu) instead of --dataset; needs "
-                  "--calib");
-  cmd->add_option("--cam0-topic", args->options.bag.cam0_topic, "Left image topic of --bag")
-      ->capture_default_str();
-  cmd->add_option("--cam1-topic", args->options.bag.cam1_topic, "Right image topic of --bag")
-      ->capture_default_str();
-  cmd->add_option("--imu-topic", args->options.bag.imu_topic, "IMU topic of --bag")
-      ->capture_default_str();
+                  "Bag instead of --dataset: ROS1 .bag, or ROS 2 (rosbag2 folder, .mcap, .db3; "
+                  "sensor_msgs Image/CompressedImage, Imu); needs --calib");
+  cmd->add_option("--cam0-topic", args->options.bag.cam0_topic,
+                  "Left image topic of --bag (default: /cam0/image_raw in ROS1 bags, the only "
+                  "choice in ROS 2 bags)");
+  cmd->add_option("--cam1-topic", args->options.bag.cam1_topic,
+                  "Right image topic of --bag (default: /cam1/image_raw, or the only choice)");
+  cmd->add_option("--imu-topic", args->options.bag.imu_topic,
+                  "IMU topic of --bag (default: /imu0, or the only Imu topic)");
   cmd->add_option("--calib", args->options.calib,
                   "Kalibr camchain-imucam.yaml (default: the dataset's sensor.yaml files)");
   cmd->add_option("--imu-calib", args->options.bag.imu_yaml,

@@ -13,19 +13,24 @@
 #include <iostream>
 #include <string>
 
+#include "bag_input.hpp"
 #include "commands.hpp"
 #include "core/log.hpp"
 
 #ifdef DSVIO_BAG_HELPER
 namespace {
 
-// This dsvio has no ROS in it (so that runs on folders map no ROS libraries); a command that reads
-// or writes a bag is handed, unchanged, to the dsvio-bag built beside it. Returns only when there
-// is no bag argument or no helper (then the command reports that bags are unsupported).
+// This dsvio has no ROS1 in it (so that runs on folders map no ROS libraries); a command that reads
+// or writes a ROS1 bag is handed, unchanged, to the dsvio-bag built beside it (ROS 2 bags are read
+// here). Returns only when there is no ROS1 bag argument or no helper (then the command reports
+// that ROS1 bags are unsupported).
 void execBagHelperIfNeeded(char** argv) {
   bool bag = false;
   for (char** a = argv + 1; *a != nullptr; ++a) {
-    bag = bag || std::strcmp(*a, "--bag") == 0 || std::strncmp(*a, "--bag=", 6) == 0;
+    const char* value = nullptr;
+    if (std::strcmp(*a, "--bag") == 0) value = a[1] != nullptr ? a[1] : "";
+    if (std::strncmp(*a, "--bag=", 6) == 0) value = *a + 6;
+    bag = bag || (value != nullptr && !dsvio::app::isRos2Bag(value));
   }
   if (!bag) return;
   std::error_code ec;
