@@ -77,7 +77,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(camera)
-foreach(layer io faults sim frontend estimator pipeline eval suite apps robustness rosbag)
+foreach(layer io faults sim frontend estimator pipeline eval suite apps robustness ros2bag rosbag)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
