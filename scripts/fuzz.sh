@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (fuzz/: CSV, YAML, TUM and PNG readers) with clang, ASan and UBSan in their
+# Builds the libFuzzer targets (fuzz/: CSV, YAML, TUM, PNG and MCAP readers) with clang, ASan and UBSan in their
 # own build folder and runs each for SECONDS. A crash leaves its input in BUILD/fuzz_artifacts/
 # and fails the script; make it a regression test (tests/io) and add it to fuzz/corpus/.
 # usage: scripts/fuzz.sh [SECONDS] [BUILD_DIR]   (defaults: 60, build-fuzz)
@@ -8,7 +8,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-60}
 build=${2:-$root/build-fuzz}
 jobs=${DSVIO_JOBS:-$(nproc)}
-targets=(fuzz_csv fuzz_yaml fuzz_tum fuzz_png)
+targets=(fuzz_csv fuzz_yaml fuzz_tum fuzz_png fuzz_mcap)
 if [ ! -f "$build/CMakeCache.txt" ] || ! grep -q "DSVIO_FUZZ:BOOL=ON" "$build/CMakeCache.txt"; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_BUILD_TYPE=None -DDSVIO_FUZZ=ON -DDSVIO_BUILD_TESTS=OFF -DDSVIO_BUILD_BENCHMARKS=OFF \
@@ -20,7 +20,7 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 mkdir -p "$build/fuzz_artifacts"
 # The targets run side by side (each is one process; -max_total_time is wall time), so the stage
-# takes SECONDS rather than four times that on CI's 2 cores.
+# takes SECONDS rather than five times that on CI's 2 cores.
 pids=()
 for t in "${targets[@]}"; do
   corpus="$build/fuzz_corpus/${t#fuzz_}"

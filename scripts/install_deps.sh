@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libopencv-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libpng-dev zlib1g-dev libdeflate-dev  # io/png_codec, io/png_gray8 (OpenCV imgcodecs is not linked)
+  libzstd-dev liblz4-dev libsqlite3-dev libjpeg62-turbo-dev  # src/ros2bag: MCAP chunks, .db3, JPEG
   libgtest-dev libgmock-dev libbenchmark-dev
   libjxl-tools  # djxl, to unpack the real EuRoC subsets in ../shared/data
   clang libclang-rt-14-dev lld  # scripts/test_sanitizers.sh and scripts/fuzz.sh (ASan, UBSan, libFuzzer)
