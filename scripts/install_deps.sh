@@ -14,6 +14,9 @@ packages=(
   # Optional ROS1 layer (src/rosbag, ros/): bag reading/writing, the node, and roscore for its test.
   librosbag-storage-dev libroscpp-dev libsensor-msgs-dev libnav-msgs-dev libtf2-msgs-dev ros-core
 )
+# Not installed: Debian's nodejs + npm (about 355 packages, 23 MB to download) for the one test
+# fixture that writes MCAP bags with the public npm libraries (tests/ros2bag/npm_install.sh);
+# without them those tests skip with the reason.
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
