@@ -23,7 +23,7 @@ enum Opcode : std::uint8_t {
 };
 constexpr std::size_t kRecordHead = 9;  // opcode u8, length u64
 // Larger chunks than this are taken for corruption rather than allocated.
-constexpr std::uint64_t kMaxChunkBytes = std::uint64_t{1} << 32;
+constexpr std::uint64_t kMaxChunkBytes = std::uint64_t{1} << 30;
 
 // Little-endian fields of one record's content, bounds-checked.
 class Fields {
