@@ -187,5 +187,46 @@ TEST(RunCli, PrintConfigReadsBackAndMergesAFile) {
   EXPECT_EQ(one.out.find("  grid_rows: 4  # from:"), std::string::npos) << one.out;
 }
 
+// --imu-rate-output: a pose at every IMU sample after the start (TUM, stamps increasing) that
+// continues from each frame's pose; an unwritable path is a one-line error that leaves no file.
+TEST(RunCli, ImuRateOutputIsTumAtImuRateAndFollowsTheFramePoses) {
+  const fs::path seq = simulatedSequence("run_cli_imu_rate");
+  const fs::path dir = seq.parent_path();
+  const CliResult r = runDsvio("run --dataset '" + seq.string() +
+                                   "' --init groundtruth --output '" + (dir / "traj.txt").string() +
+                                   "' --imu-rate-output '" + (dir / "imu.txt").string() + "'",
+                               "run_imu_rate");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto frames = io::readTum(dir / "traj.txt");
+  const auto imu = io::readTum(dir / "imu.txt");
+  ASSERT_TRUE(frames.isOk() && imu.isOk());
+  ASSERT_EQ(frames->size(), 60u);
+  // 3 s of 200 Hz IMU after a start at the first frame: about 10 poses per frame.
+  EXPECT_GT(imu->size(), 8 * frames->size());
+  EXPECT_LT(imu->size(), 12 * frames->size());
+  for (size_t i = 1; i < imu->size(); ++i) ASSERT_GT((*imu)[i].t_ns, (*imu)[i - 1].t_ns) << i;
+  // The first IMU-rate pose after a frame continues from that frame's updated pose: apart by the
+  // motion over one IMU period (5 ms at ~1 m/s), not by a correction.
+  size_t matched = 0;
+  for (const StampedPose& f : *frames) {
+    const auto next = std::upper_bound(imu->begin(), imu->end(), f.t_ns,
+                                       [](TimeNs t, const StampedPose& p) { return t < p.t_ns; });
+    if (next == imu->end()) continue;
+    ++matched;
+    EXPECT_LT((next->pose.p_IinG - f.pose.p_IinG).norm(), 0.01) << f.t_ns;
+  }
+  EXPECT_GE(matched, 59u);
+
+  const CliResult bad =
+      runDsvio("run --dataset '" + seq.string() + "' --init groundtruth --output '" +
+                   (dir / "traj2.txt").string() + "' --imu-rate-output '" +
+                   (dir / "no_dir" / "imu.txt").string() + "'",
+               "run_imu_rate_bad");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_NE(bad.err.find("imu.txt"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "no_dir" / "imu.txt"));
+}
+
 }  // namespace
 }  // namespace dsvio::test
