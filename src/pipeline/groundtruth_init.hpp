@@ -11,18 +11,13 @@
 #include "core/status.hpp"
 #include "core/types.hpp"
 #include "estimator/state/msckf_types.hpp"
+#include "pipeline/filter_start.hpp"
 #include "pipeline/odometry_config.hpp"
 
 namespace dsvio::pipeline {
 
-struct InitialState {
-  TimeNs t_ns = 0;
-  QuatJpl q_GtoI = QuatJpl(0, 0, 0, 1);
-  Eigen::Vector3d b_g = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v_IinG = Eigen::Vector3d::Zero();
-  Eigen::Vector3d b_a = Eigen::Vector3d::Zero();
-  Eigen::Vector3d p_IinG = Eigen::Vector3d::Zero();
-  estimator::Mat15 P0 = estimator::Mat15::Identity();
+// The start from the ground truth, and what it had to make up.
+struct InitialState : FilterStart {
   bool velocity_from_positions = false;  // differentiated (no velocity column)
   bool biases_known = false;             // from the ground truth (else zero)
 };

@@ -370,8 +370,7 @@ Status Odometry::initializeFromGroundTruth(TimeNs t_ns, TimeNs* t_state) {
   }
   *t_state = t_ns;
   // The ground truth's frame is the trajectory's already.
-  const Status st =
-      startFilter({t_ns, x->q_GtoI, x->b_g, x->v_IinG, x->b_a, x->p_IinG, x->P0}, false);
+  const Status st = startFilter(static_cast<const FilterStart&>(*x), false);
   stats_.last_init_message =
       st ? std::string("groundtruth: pose") +
                (x->velocity_from_positions ? ", velocity from positions" : ", velocity") +

@@ -16,6 +16,7 @@
 #include "core/rotation.hpp"
 #include "core/time.hpp"
 #include "estimator/state/msckf_types.hpp"
+#include "pipeline/filter_start.hpp"
 
 namespace dsvio::pipeline {
 
@@ -25,17 +26,6 @@ struct TrustedPose {
   QuatJpl q_GtoI = QuatJpl(0, 0, 0, 1);
   Eigen::Vector3d p_IinG = Eigen::Vector3d::Zero();
   estimator::Mat6 P_pose = estimator::Mat6::Zero();  // [δθ (in I), p̃] as MsckfEstimator
-};
-
-// A filter start as the initializers suggest it (error-state order [δθ, b̃_g, ṽ, b̃_a, p̃]).
-struct FilterStart {
-  TimeNs t_ns = 0;
-  QuatJpl q_GtoI = QuatJpl(0, 0, 0, 1);
-  Eigen::Vector3d b_g = Eigen::Vector3d::Zero();
-  Eigen::Vector3d v_IinG = Eigen::Vector3d::Zero();
-  Eigen::Vector3d b_a = Eigen::Vector3d::Zero();
-  Eigen::Vector3d p_IinG = Eigen::Vector3d::Zero();
-  estimator::Mat15 P0 = estimator::Mat15::Identity();
 };
 
 // Heading ψ of a body orientation about the world z axis (rad).
