@@ -13,12 +13,18 @@ Expected<std::unique_ptr<io::StereoSequence>> openBagSequence(const BagInputOpti
   if (isRos2Bag(options.bag)) {
     ros2::Ros2OpenOptions open;
     open.bag = options.bag;
-    open.topics = {options.cam0_topic, options.cam1_topic, options.imu_topic};
+    open.topics = {options.cam0_topic, options.cam1_topic, options.imu_topic, options.gyro_topic,
+                   options.accel_topic};
     open.calibration.camchain = options.camchain;
     open.calibration.imu_yaml = options.imu_yaml;
     auto sequence = ros2::Ros2BagSequence::open(open);
     if (!sequence) return sequence.error();
     return std::unique_ptr<io::StereoSequence>(std::move(*sequence));
+  }
+  if (!options.gyro_topic.empty() || !options.accel_topic.empty()) {
+    return makeError(options.bag.string(),
+                     "--gyro-topic and --accel-topic are for ROS 2 bags; a ROS1 bag takes "
+                     "--imu-topic");
   }
 #ifdef DSVIO_HAVE_ROSBAG
   bag::BagOpenOptions open;

@@ -20,6 +20,9 @@ struct BagInputOptions {
   std::string cam0_topic;
   std::string cam1_topic;
   std::string imu_topic;
+  // ROS 2 only: a gyroscope and an accelerometer on two Imu topics, merged (both or neither).
+  std::string gyro_topic;
+  std::string accel_topic;
   // EuRoC bags carry no calibration: a Kalibr camchain-imucam.yaml (+ imu.yaml beside it or
   // given here) is required.
   std::filesystem::path camchain;

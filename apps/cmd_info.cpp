@@ -28,6 +28,7 @@ struct InfoArgs {
   std::filesystem::path dataset;
   std::filesystem::path bag;
   std::string cam0_topic, cam1_topic, imu_topic;  // empty: as dsvio run --bag chooses
+  std::string gyro_topic, accel_topic;            // ROS 2: a split IMU
   std::filesystem::path calib;
   std::filesystem::path imu_calib;
   bool json = false;
@@ -283,11 +284,20 @@ int runRos2BagInfo(const InfoArgs& args) {
       << fmt("%.2f Hz", rate_hz) << ", " << fmt("%.3f s", span_s) << "\n";
     if (!t.problem.empty()) o << "    problem: " << t.problem << "\n";
   }
-  const auto chosen = ros2::chooseTopics(*bag, {args.cam0_topic, args.cam1_topic, args.imu_topic});
+  const ros2::Ros2Topics requested = {args.cam0_topic, args.cam1_topic, args.imu_topic,
+                                      args.gyro_topic, args.accel_topic};
+  const auto chosen = ros2::chooseTopics(*bag, requested);
   if (chosen) {
-    j["run_topics"] = {{"cam0", chosen->cam0}, {"cam1", chosen->cam1}, {"imu", chosen->imu}};
-    o << "run topics     --cam0-topic " << chosen->cam0 << " --cam1-topic " << chosen->cam1
-      << " --imu-topic " << chosen->imu << "\n";
+    j["run_topics"] = {{"cam0", chosen->cam0}, {"cam1", chosen->cam1}};
+    o << "run topics     --cam0-topic " << chosen->cam0 << " --cam1-topic " << chosen->cam1;
+    if (chosen->splitImu()) {
+      j["run_topics"]["gyro"] = chosen->gyro;
+      j["run_topics"]["accel"] = chosen->accel;
+      o << " --gyro-topic " << chosen->gyro << " --accel-topic " << chosen->accel << "\n";
+    } else {
+      j["run_topics"]["imu"] = chosen->imu;
+      o << " --imu-topic " << chosen->imu << "\n";
+    }
   } else {
     j["run_topics"] = nullptr;
     o << "run topics     none chosen: " << chosen.message() << "\n";
@@ -295,7 +305,7 @@ int runRos2BagInfo(const InfoArgs& args) {
   if (!args.calib.empty()) {
     ros2::Ros2OpenOptions open;
     open.bag = args.bag;
-    open.topics = {args.cam0_topic, args.cam1_topic, args.imu_topic};
+    open.topics = requested;
     open.calibration = {args.calib, args.imu_calib};
     const auto seq = ros2::Ros2BagSequence::open(bag, open);
     if (!seq) {
@@ -303,7 +313,7 @@ int runRos2BagInfo(const InfoArgs& args) {
       return 1;
     }
     const ros2::Ros2Topics& t = (*seq)->topics();
-    describeRunInput(**seq, t.cam0, t.cam1, t.imu, j, o);
+    describeRunInput(**seq, t.cam0, t.cam1, ros2::imuSource(t), j, o);
   }
   if (args.json) {
     std::cout << j.dump(2) << "\n";
@@ -365,6 +375,13 @@ void addInfoCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--cam0-topic", args->cam0_topic, "Left image topic of --bag")->needs(bag);
   cmd->add_option("--cam1-topic", args->cam1_topic, "Right image topic of --bag")->needs(bag);
   cmd->add_option("--imu-topic", args->imu_topic, "IMU topic of --bag")->needs(bag);
+  cmd->add_option("--gyro-topic", args->gyro_topic,
+                  "Gyroscope Imu topic of a ROS 2 --bag with a split IMU (with --accel-topic)")
+      ->needs(bag);
+  cmd->add_option("--accel-topic", args->accel_topic,
+                  "Accelerometer Imu topic (with --gyro-topic), interpolated to the gyroscope's "
+                  "stamps")
+      ->needs(bag);
   CLI::Option* calib = cmd->add_option("--calib", args->calib,
                                        "Kalibr camchain-imucam.yaml to use instead of sensor.yaml");
   cmd->add_option("--imu-calib", args->imu_calib, "Kalibr imu.yaml (with --calib)")->needs(calib);

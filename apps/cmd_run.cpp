@@ -436,6 +436,13 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
                   "Right image topic of --bag (default: /cam1/image_raw, or the only choice)");
   cmd->add_option("--imu-topic", args->options.bag.imu_topic,
                   "IMU topic of --bag (default: /imu0, or the only Imu topic)");
+  cmd->add_option("--gyro-topic", args->options.bag.gyro_topic,
+                  "Gyroscope Imu topic of a ROS 2 --bag whose IMU is split in two (RealSense); "
+                  "with --accel-topic, merged onto its stamps (default: chosen when the bag has "
+                  "exactly two Imu topics named gyro and accel)");
+  cmd->add_option("--accel-topic", args->options.bag.accel_topic,
+                  "Accelerometer Imu topic with --gyro-topic, linearly interpolated to the "
+                  "gyroscope's stamps (gyroscope samples outside its span are dropped)");
   cmd->add_option("--calib", args->options.calib,
                   "Kalibr camchain-imucam.yaml (default: the dataset's sensor.yaml files)");
   cmd->add_option("--imu-calib", args->options.bag.imu_yaml,

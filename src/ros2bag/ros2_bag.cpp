@@ -263,11 +263,38 @@ Expected<Ros2Topics> chooseTopics(const Ros2Bag& bag, const Ros2Topics& requeste
     if (out.cam0.empty()) out.cam0 = free[k++];
     if (out.cam1.empty()) out.cam1 = free[k++];
   }
+  if (out.splitImu()) {
+    if (!out.imu.empty()) {
+      return makeError(bag.path().string(),
+                       "give either --imu-topic or --gyro-topic and --accel-topic, not both");
+    }
+    if (out.gyro.empty() || out.accel.empty()) {
+      return makeError(bag.path().string(),
+                       "--gyro-topic and --accel-topic go together: give both" + have);
+    }
+    return out;
+  }
   if (out.imu.empty()) {
+    if (imus.size() == 2) {
+      const auto says = [](const std::string& name, const char* word) {
+        return name.find(word) != std::string::npos;
+      };
+      for (int k = 0; k < 2; ++k) {
+        const std::string& g = imus[static_cast<std::size_t>(k)];
+        const std::string& a = imus[static_cast<std::size_t>(1 - k)];
+        if (says(g, "gyro") && !says(g, "accel") && says(a, "accel") && !says(a, "gyro")) {
+          out.gyro = g;
+          out.accel = a;
+          return out;
+        }
+      }
+    }
     if (imus.size() != 1) {
       return makeError(bag.path().string(),
                        std::to_string(imus.size()) + " sensor_msgs/msg/Imu topics: " +
-                           (imus.empty() ? "no IMU to read" : "give --imu-topic") + have);
+                           (imus.empty() ? "no IMU to read"
+                                         : "give --imu-topic (or --gyro-topic and --accel-topic)") +
+                           have);
     }
     out.imu = imus.front();
   }

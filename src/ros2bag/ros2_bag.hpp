@@ -80,11 +80,18 @@ class Ros2Bag {
 
 struct Ros2Topics {
   std::string cam0, cam1, imu;  // empty: choose
+  // A gyroscope and an accelerometer on two Imu topics (ros2bag/imu_merge.hpp), instead of `imu`:
+  // both set or both empty.
+  std::string gyro, accel;
+
+  bool splitImu() const { return !gyro.empty() || !accel.empty(); }
 };
 
 // The topics a run reads: those given, and for the empty ones the bag's only choice: exactly two
 // image topics (cam0 the one whose name says left/cam0/infra1, else the first by name) and exactly
-// one Imu topic. An ambiguous or missing topic is an error listing what the bag has.
+// one Imu topic, or exactly two whose names say gyro and accel (taken as gyro + accel). An
+// ambiguous or missing topic is an error listing what the bag has; so is --imu-topic with
+// --gyro-topic/--accel-topic, or only one of these two.
 Expected<Ros2Topics> chooseTopics(const Ros2Bag& bag, const Ros2Topics& requested);
 
 }  // namespace dsvio::ros2

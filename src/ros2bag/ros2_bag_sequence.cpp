@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "core/log.hpp"
+#include "ros2bag/imu_merge.hpp"
 #include "ros2bag/ros2_image.hpp"
 
 namespace dsvio::ros2 {
@@ -12,6 +13,10 @@ namespace {
 std::string stampText(TimeNs t_ns) { return formatNsAsSeconds(t_ns) + " s"; }
 
 }  // namespace
+
+std::string imuSource(const Ros2Topics& topics) {
+  return topics.splitImu() ? topics.gyro + " + " + topics.accel : topics.imu;
+}
 
 struct Ros2BagSequence::Impl {
   std::shared_ptr<const Ros2Bag> bag;
@@ -62,6 +67,21 @@ struct Ros2BagSequence::Impl {
       }
     }
     return Status::ok();
+  }
+
+  // The samples of an Imu topic, checked to be strictly increasing.
+  Expected<std::vector<ImuSample>> readImu(const std::string& name) const {
+    auto t = checkTopic(name, false);
+    if (!t) return t.error();
+    const std::vector<ImuSample>& samples = (*t)->imu;
+    for (std::size_t k = 1; k < samples.size(); ++k) {
+      if (samples[k].t_ns <= samples[k - 1].t_ns) {
+        return makeError(bag->where(name), "header stamp " + stampText(samples[k].t_ns) +
+                                               " is not after the previous one (" +
+                                               stampText(samples[k - 1].t_ns) + ")");
+      }
+    }
+    return samples;
   }
 
   void pair() {
@@ -129,15 +149,24 @@ Expected<std::unique_ptr<Ros2BagSequence>> Ros2BagSequence::open(std::shared_ptr
     impl->cam[k] = *t;
     DSVIO_RETURN_IF_ERROR(impl->checkImages(**t, *K[k]));
   }
-  auto imu = impl->checkTopic(impl->topics.imu, false);
-  if (!imu) return imu.error();
-  impl->imu = (*imu)->imu;
-  for (std::size_t k = 1; k < impl->imu.size(); ++k) {
-    if (impl->imu[k].t_ns <= impl->imu[k - 1].t_ns) {
-      return makeError(b.where(impl->topics.imu), "header stamp " + stampText(impl->imu[k].t_ns) +
-                                                      " is not after the previous one (" +
-                                                      stampText(impl->imu[k - 1].t_ns) + ")");
+  if (impl->topics.splitImu()) {
+    auto gyro = impl->readImu(impl->topics.gyro);
+    if (!gyro) return gyro.error();
+    auto accel = impl->readImu(impl->topics.accel);
+    if (!accel) return accel.error();
+    impl->imu = mergeGyroAccel(*gyro, *accel);
+    if (impl->imu.empty()) {
+      return makeError(b.path().string(), "no sample of " + impl->topics.gyro +
+                                              " lies within the span of " + impl->topics.accel);
     }
+    logger()->debug(
+        "{} gyroscope samples, {} accelerometer samples: {} merged, {} outside the "
+        "accelerometer's span dropped",
+        gyro->size(), accel->size(), impl->imu.size(), gyro->size() - impl->imu.size());
+  } else {
+    auto imu = impl->readImu(impl->topics.imu);
+    if (!imu) return imu.error();
+    impl->imu = std::move(*imu);
   }
   impl->pair();
   if (impl->frames.empty()) {
@@ -147,7 +176,7 @@ Expected<std::unique_ptr<Ros2BagSequence>> Ros2BagSequence::open(std::shared_ptr
   for (const std::string& w : impl->warnings) logger()->warn("{}", w);
   logger()->debug("opened {}: {} stereo frames from {} and {}, {} IMU samples from {}",
                   b.path().string(), impl->frames.size(), impl->topics.cam0, impl->topics.cam1,
-                  impl->imu.size(), impl->topics.imu);
+                  impl->imu.size(), imuSource(impl->topics));
   return std::unique_ptr<Ros2BagSequence>(new Ros2BagSequence(std::move(impl)));
 }
 

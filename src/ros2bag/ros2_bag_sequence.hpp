@@ -4,8 +4,10 @@
 //
 // open() picks the topics (given, or the bag's only choice), checks them (types, raw images in a
 // readable encoding at the calibration's resolution, stamps increasing) and pairs left and right
-// images by identical header stamps. Pixels are read lazily by loadStereo(): memory stays bounded
-// by the index and one stereo pair (plus the MCAP chunk last read). Stamps are header stamps.
+// images by identical header stamps. A gyroscope and an accelerometer on two topics are merged
+// onto the gyroscope's stamps (ros2bag/imu_merge.hpp). Pixels are read lazily by loadStereo():
+// memory stays bounded by the index and one stereo pair (plus the MCAP chunk last read). Stamps are
+// header stamps.
 //
 // Bags carry no calibration: a Kalibr camchain-imucam.yaml (+ imu.yaml) is required. Ground truth
 // is not read from bags. Not thread-safe.
@@ -29,6 +31,9 @@ struct Ros2OpenOptions {
   Ros2Topics topics;                 // empty names: chosen by chooseTopics()
   io::CalibrationFiles calibration;  // camchain required; imu_yaml empty: look beside it
 };
+
+// "/imu0", or "/camera/gyro/sample + /camera/accel/sample" for a split IMU.
+std::string imuSource(const Ros2Topics& topics);
 
 class Ros2BagSequence : public io::StereoSequence {
  public:

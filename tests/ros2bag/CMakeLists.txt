@@ -10,13 +10,15 @@ find_package(ZLIB REQUIRED)
 set(dsvio_ros2bag_test_deps dsvio_ros2bag dsvio_io PkgConfig::DSVIO_TEST_ZSTD
     PkgConfig::DSVIO_TEST_LZ4 SQLite::SQLite3 ZLIB::ZLIB)
 dsvio_test(ros2bag_test SOURCES ros2bag_test.cpp DEPS ${dsvio_ros2bag_test_deps} LABELS unit)
+dsvio_test(imu_merge_test SOURCES imu_merge_test.cpp DEPS dsvio_ros2bag LABELS unit)
 
 set(DSVIO_NPM_PREFIX "${CMAKE_BINARY_DIR}/npm")
 add_test(NAME ros2bag_npm_install
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/npm_install.sh ${DSVIO_NPM_PREFIX})
 set_tests_properties(ros2bag_npm_install PROPERTIES FIXTURES_SETUP ros2bag_npm LABELS slow)
 if(TARGET dsvio)
-  dsvio_test(ros2bag_cli_test SOURCES ros2bag_cli_test.cpp DEPS ${dsvio_ros2bag_test_deps}
+  dsvio_test(ros2bag_cli_test SOURCES ros2bag_cli_test.cpp
+             DEPS ${dsvio_ros2bag_test_deps} dsvio_eval
              LABELS slow FIXTURE ros2bag_npm)
   target_compile_definitions(ros2bag_cli_test PRIVATE
     DSVIO_EXE="$<TARGET_FILE:dsvio>"

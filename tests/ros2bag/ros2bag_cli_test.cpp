@@ -10,6 +10,8 @@
 
 #include "apps/run_cli.hpp"
 #include "db3_writer.hpp"
+#include "eval/evaluate.hpp"
+#include "io/trajectory_io.hpp"
 #include "ros2bag/mcap_reader.hpp"
 
 namespace dsvio {
@@ -57,13 +59,13 @@ std::string npmUnavailable() {
 }
 
 std::filesystem::path writeMcap(const std::string& name, const std::string& compression,
-                                const std::string& images) {
+                                const std::string& images, const std::string& imu = "imu") {
   const auto out = sequence().dir / name;
   if (std::filesystem::exists(out)) return out;
   const auto tmp = out.string() + ".tmp";
   const std::string cmd = "node " + q(DSVIO_WRITE_MCAP_SCRIPT) + " " + q(DSVIO_NPM_PREFIX) + " " +
                           q(sequence().asl) + " " + q(tmp) + " " + compression + " " + images +
-                          " >/dev/null";
+                          " " + imu + " >/dev/null";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::filesystem::rename(tmp, out);
   return out;
@@ -118,6 +120,47 @@ TEST(Ros2BagCli, InfoListsTopicsRatesAndTheRunsTopics) {
   EXPECT_EQ(j["stereo_frames"]["count"], 60);
   EXPECT_EQ(j["imu"]["count"], 600);
   EXPECT_EQ(j["run_topics"]["imu"], "/imu0");
+}
+
+double ateSe3(const std::filesystem::path& tum) {
+  const auto gt =
+      io::readTrajectory(sequence().asl / "mav0" / "state_groundtruth_estimate0" / "data.csv");
+  EXPECT_TRUE(gt) << gt.message();
+  const auto est = io::readTrajectory(tum);
+  EXPECT_TRUE(est) << est.message();
+  if (!gt || !est) return -1.0;
+  const auto result = eval::evaluate(*est, *gt);
+  EXPECT_TRUE(result) << result.message();
+  return result ? result->report.ate_rmse_m : -1.0;
+}
+
+// A RealSense-like IMU: gyroscope at 200 Hz and accelerometer at 100 Hz on two topics, picked by
+// their names and merged onto the gyroscope's stamps.
+TEST(Ros2BagCli, SplitImuIsMergedAndRunsAsTheAslFolder) {
+  SKIP_WITHOUT_NPM();
+  const auto bag = writeMcap("split.mcap", "zstd", "raw", "split");
+  const CliResult info = runDsvio(
+      "info --bag " + q(bag) + " --calib " + q(sequence().camchain) + " --json", "ros2bag_split_i");
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto j = nlohmann::json::parse(info.out);
+  EXPECT_EQ(j["run_topics"]["gyro"], "/camera/gyro/sample");
+  EXPECT_EQ(j["run_topics"]["accel"], "/camera/accel/sample");
+  EXPECT_EQ(j["imu"]["count"], 599);  // the last gyroscope sample is after the last accelerometer's
+  const CliResult both = runDsvio("info --bag " + q(bag) + " --imu-topic /camera/gyro/sample " +
+                                      "--gyro-topic /camera/gyro/sample",
+                                  "ros2bag_split_both");
+  EXPECT_NE(both.out.find("not both"), std::string::npos) << both.out;
+
+  const auto tum = sequence().dir / "split.tum";
+  const CliResult r =
+      runDsvio("run --bag " + q(bag) + " --calib " + q(sequence().camchain) + " --output " + q(tum),
+               "ros2bag_split");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const double asl_ate = ateSe3(sequence().asl_tum), split_ate = ateSe3(tum);
+  ASSERT_GT(asl_ate, 0.0);
+  ASSERT_GT(split_ate, 0.0);
+  EXPECT_LE(std::abs(split_ate - asl_ate), 0.1 * asl_ate)
+      << "ATE " << split_ate << " m with the split IMU, " << asl_ate << " m on the ASL folder";
 }
 
 // The MCAP's CDR messages copied into a rosbag2 sqlite3 folder; `keep_imu` false leaves /imu0 out.

@@ -260,7 +260,7 @@ TEST(Ros2Bag, NoImuOrTooManyImagesIsAnErrorListingTheTopics) {
   const auto ambiguous = ros2::chooseTopics(**bag, {});
   ASSERT_FALSE(ambiguous);
   EXPECT_NE(ambiguous.message().find("3 image topics"), std::string::npos) << ambiguous.message();
-  const auto no_imu = ros2::chooseTopics(**bag, {"/cam1", "/cam2", ""});
+  const auto no_imu = ros2::chooseTopics(**bag, {"/cam1", "/cam2", "", "", ""});
   ASSERT_FALSE(no_imu);
   EXPECT_EQ(no_imu.message().rfind(path.string() + ": 0 sensor_msgs/msg/Imu topics", 0), 0u)
       << no_imu.message();

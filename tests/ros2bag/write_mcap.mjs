@@ -2,17 +2,21 @@
 // the public libraries (@mcap/core writes the file, @foxglove/rosmsg2-serialization the CDR), to
 // check dsvio's own readers against them.
 //
-// usage: node write_mcap.mjs NPM_PREFIX ASL_DIR OUT.mcap [zstd|lz4|none] [raw|png]
+// usage: node write_mcap.mjs NPM_PREFIX ASL_DIR OUT.mcap [zstd|lz4|none] [raw|png] [imu|split]
 //   NPM_PREFIX: where `npm install --prefix` put the packages; zstd (default) compresses the
 //   chunks with @foxglove/wasm-zstd; raw (default) writes sensor_msgs/msg/Image mono8 (the PNGs
 //   decoded here), png writes sensor_msgs/msg/CompressedImage holding the PNG files' bytes.
 // Topics /cam0/image_raw, /cam1/image_raw, /imu0; header stamps and log times are the ASL stamps.
+// split: the IMU as a RealSense camera publishes it, on two topics: /camera/gyro/sample (every
+// ASL row, angular_velocity only) and /camera/accel/sample (every second row, linear_acceleration
+// only), instead of /imu0.
 import fs from "node:fs";
 import path from "node:path";
 import zlib from "node:zlib";
 import { createRequire } from "node:module";
 
-const [prefix, asl, out, compression = "zstd", images = "raw"] = process.argv.slice(2);
+const [prefix, asl, out, compression = "zstd", images = "raw", imuMode = "imu"] =
+  process.argv.slice(2);
 if (!prefix || !asl || !out) {
   console.error("usage: node write_mcap.mjs NPM_PREFIX ASL_DIR OUT.mcap [zstd|lz4|none] [raw|png]");
   process.exit(2);
@@ -149,22 +153,42 @@ async function channel(topic, type) {
 const imageType = images === "png" ? "sensor_msgs/msg/CompressedImage" : "sensor_msgs/msg/Image";
 await channel("/cam0/image_raw", imageType);
 await channel("/cam1/image_raw", imageType);
-await channel("/imu0", "sensor_msgs/msg/Imu");
+if (imuMode === "split") {
+  await channel("/camera/gyro/sample", "sensor_msgs/msg/Imu");
+  await channel("/camera/accel/sample", "sensor_msgs/msg/Imu");
+} else {
+  await channel("/imu0", "sensor_msgs/msg/Imu");
+}
 
 // Every message, in stamp order (IMU before an image of the same stamp).
 const events = [];
-for (const row of csvRows(path.join(asl, "mav0", "imu0", "data.csv"))) {
-  const v = row.slice(1, 7).map(Number);
-  events.push({ ns: BigInt(row[0]), order: 0, topic: "/imu0", message: (s) => ({
-    header: { stamp: s, frame_id: "imu0" },
+function imuMessage(s, frame, w, a) {
+  return {
+    header: { stamp: s, frame_id: frame },
     orientation: { x: 0, y: 0, z: 0, w: 1 },
     orientation_covariance: [-1, 0, 0, 0, 0, 0, 0, 0, 0],
-    angular_velocity: { x: v[0], y: v[1], z: v[2] },
+    angular_velocity: { x: w[0], y: w[1], z: w[2] },
     angular_velocity_covariance: new Array(9).fill(0),
-    linear_acceleration: { x: v[3], y: v[4], z: v[5] },
+    linear_acceleration: { x: a[0], y: a[1], z: a[2] },
     linear_acceleration_covariance: new Array(9).fill(0),
-  }) });
+  };
 }
+const zero = [0, 0, 0];
+csvRows(path.join(asl, "mav0", "imu0", "data.csv")).forEach((row, k) => {
+  const v = row.slice(1, 7).map(Number);
+  const ns = BigInt(row[0]);
+  if (imuMode !== "split") {
+    events.push({ ns, order: 0, topic: "/imu0",
+      message: (s) => imuMessage(s, "imu0", v.slice(0, 3), v.slice(3, 6)) });
+    return;
+  }
+  events.push({ ns, order: 0, topic: "/camera/gyro/sample",
+    message: (s) => imuMessage(s, "camera_gyro_optical_frame", v.slice(0, 3), zero) });
+  if (k % 2 === 0) {
+    events.push({ ns, order: 0, topic: "/camera/accel/sample",
+      message: (s) => imuMessage(s, "camera_accel_optical_frame", zero, v.slice(3, 6)) });
+  }
+});
 for (const cam of ["cam0", "cam1"]) {
   for (const row of csvRows(path.join(asl, "mav0", cam, "data.csv"))) {
     const file = path.join(asl, "mav0", cam, "data", row[1]);
