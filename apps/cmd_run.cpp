@@ -20,6 +20,7 @@
 #include "io/stereo_prefetch.hpp"
 #include "io/trajectory_io.hpp"
 #include "run_calibration.hpp"
+#include "run_mcap_output.hpp"
 #include "run_report.hpp"
 
 namespace dsvio::app {
@@ -187,6 +188,10 @@ void buildJson(const RunOptions& o, const pipeline::OdometryConfig& config,
     j["imu_rate_output"] = o.imu_rate_output.string();
     j["imu_rate_poses"] = r->imu_rate_poses;
   }
+  if (!o.mcap_output.empty()) {
+    j["mcap"] = o.mcap_output.string();
+    j["mcap_messages"] = r->mcap_messages;
+  }
 }
 
 }  // namespace
@@ -258,7 +263,18 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
     imu_rate_writer = std::move(*w);
     odometry->enableImuRatePoses(true);
   }
+  std::unique_ptr<RunMcapOutput> mcap;  // atomic too
+  if (!o.mcap_output.empty()) {
+    McapOutputOptions mcap_options;
+    mcap_options.path = o.mcap_output;
+    mcap_options.image_every_poses = o.mcap_image_every;
+    auto m = RunMcapOutput::open(mcap_options, dataset->calibration());
+    if (!m) return m.error();
+    mcap = std::move(*m);
+    if (o.mcap_image_every > 0) odometry->enableTrackedFrames(true);
+  }
   OdometryRun run(std::move(*odometry));
+  if (mcap) run.on_output = [&mcap](const pipeline::OdometryOutput& out) { return mcap->add(out); };
   if (writer.isOpen()) run.on_pose = [&writer](const StampedPose& p) { return writer.append(p); };
   RunResult r;
   if (imu_rate_writer.isOpen()) {
@@ -276,6 +292,10 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
   if (!fed) return fed.error();
   if (writer.isOpen()) DSVIO_RETURN_IF_ERROR(writer.close());
   if (imu_rate_writer.isOpen()) DSVIO_RETURN_IF_ERROR(imu_rate_writer.close());
+  if (mcap) {
+    DSVIO_RETURN_IF_ERROR(mcap->close());
+    r.mcap_messages = mcap->messages();
+  }
 
   if (!o.frame_times.empty()) {
     std::string csv =
@@ -452,6 +472,13 @@ void addRunCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--imu-rate-output", args->options.imu_rate_output,
                   "Also write the pose at every IMU sample as TUM to FILE: the filter's mean "
                   "propagated from the last frame (for control loops); written atomically");
+  cmd->add_option("--mcap", args->options.mcap_output,
+                  "Also write the outputs as a ROS 2 bag (MCAP, for Foxglove or ros2 bag play) to "
+                  "FILE: /dsvio/odometry, /tf, /dsvio/path, /dsvio/track_image; written "
+                  "atomically");
+  cmd->add_option("--mcap-image-every", args->options.mcap_image_every,
+                  "A track image in --mcap every N poses (0: none)")
+      ->capture_default_str();
   // Each estimator choice is parsed by the pipeline (the ROS node's parameters the same way).
   const auto choice = [&](const char* flag, const std::string& help, const char* names) {
     const std::string name = std::string(flag).substr(2);

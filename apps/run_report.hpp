@@ -125,6 +125,8 @@ struct RunOptions {
   size_t prefetch = 2;                    // stereo pairs decoded ahead on a second thread; 0: none
   std::filesystem::path frame_times;      // --frame-times CSV (per-frame stage times); empty: none
   std::filesystem::path imu_rate_output;  // --imu-rate-output TUM (poses at IMU rate); empty: none
+  std::filesystem::path mcap_output;      // --mcap ROS 2 bag of the outputs; empty: none
+  size_t mcap_image_every = 1;  // --mcap-image-every: a track image every N poses; 0: none
 };
 
 struct RunResult {
@@ -142,6 +144,7 @@ struct RunResult {
   double rss_end_mb = 0;                 // VmRSS at the end
   std::vector<StampedPose> trajectory;   // every pose written
   size_t imu_rate_poses = 0;             // written to --imu-rate-output
+  std::uint64_t mcap_messages = 0;       // written to --mcap
   estimator::CalibEstimate calibration;  // the final online-calibration estimate (or the prior)
   std::optional<eval::EvalResult> ate_se3, ate_posyaw;
   std::string eval_problem;     // why there is no ATE

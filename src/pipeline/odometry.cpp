@@ -272,6 +272,10 @@ void Odometry::processFrame(PendingFrame frame) {
       "odometry: frame {}: frontend {:.2f} ms, estimator {:.2f} ms, features {} used {}{}", sec(t),
       out.frontend_ms, out.estimator_ms, out.features_tracked, out.features_used,
       out.initialized ? "" : " (no state)");
+  if (keep_tracked_) {
+    out.tracked = std::make_shared<const TrackedFrame>(
+        TrackedFrame{std::move(frame.images), std::move(*measurements)});
+  }
   outputs_.push_back(out);
 }
 

@@ -47,11 +47,13 @@
 
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "camera/rig_calibration.hpp"
+#include "core/feature_measurements.hpp"
 #include "core/stage_timer.hpp"
 #include "core/status.hpp"
 #include "core/types.hpp"
@@ -67,6 +69,12 @@
 #include "pipeline/visual_stillness.hpp"
 
 namespace dsvio::pipeline {
+
+// A processed frame's images and the frontend's measurements, for drawing the tracks.
+struct TrackedFrame {
+  StereoImages images;
+  FeatureMeasurements measurements;
+};
 
 struct OdometryOutput {
   TimeNs t_ns = 0;                       // frame time on the IMU clock
@@ -84,6 +92,8 @@ struct OdometryOutput {
   int features_used = 0;     // in this frame's estimator update
   // With online calibration (estimator.online_calib): the estimate after this frame.
   std::optional<estimator::CalibEstimate> calib;
+  // With enableTrackedFrames(true): the frame as tracked; else null.
+  std::shared_ptr<const TrackedFrame> tracked;
 };
 
 // Where the filter restarted after a reset (pipeline/reset_anchor.hpp).
@@ -140,6 +150,8 @@ class Odometry {
   // Off by default (no cost).
   void enableImuRatePoses(bool on);
   std::vector<ImuRatePose> takeImuRatePoses();
+  // Outputs keep the frame's images and measurements (OdometryOutput::tracked). Off by default.
+  void enableTrackedFrames(bool on) { keep_tracked_ = on; }
 
   bool initialized() const { return estimator_.initialized(); }
   const OdometryStats& stats() const { return stats_; }
@@ -196,6 +208,7 @@ class Odometry {
   StageTime pending_estimator_;         // propagation time since the last frame
   std::vector<OdometryOutput> outputs_;
   bool imu_rate_on_ = false;
+  bool keep_tracked_ = false;
   ImuRatePredictor predictor_;
   std::vector<ImuRatePose> imu_rate_poses_;
   OdometryStats stats_;

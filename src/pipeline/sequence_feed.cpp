@@ -31,6 +31,7 @@ Expected<FeedResult> feedSequence(const io::StereoSequence& dataset,
         const StampedPose pose{out.t_ns, out.pose};
         run->trajectory.push_back(pose);
         if (run->on_pose && write_status) write_status = run->on_pose(pose);
+        if (run->on_output && write_status) write_status = run->on_output(out);
       }
     }
   };

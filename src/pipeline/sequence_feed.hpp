@@ -25,6 +25,8 @@ struct OdometryRun {
   std::vector<StampedPose> trajectory;                                   // every valid pose
   std::vector<std::pair<TimeNs, estimator::CalibEstimate>> calib_track;  // online calibration
   std::function<Status(const StampedPose&)> on_pose;  // e.g. the TUM writer; may be empty
+  // Every output with a pose, after on_pose (e.g. the MCAP writer); may be empty.
+  std::function<Status(const OdometryOutput&)> on_output;
   // Poses at IMU rate (set it and call odometry.enableImuRatePoses(true)); may be empty.
   std::function<Status(const ImuRatePose&)> on_imu_pose;
 };

@@ -266,6 +266,41 @@ TEST(Ros2Bag, NoImuOrTooManyImagesIsAnErrorListingTheTopics) {
       << no_imu.message();
 }
 
+// Two Imu topics, one named gyro and one accel (RealSense), are taken as a split IMU; any other
+// pair needs the topics given.
+TEST(Ros2Bag, TwoImuTopicsNamedGyroAndAccelAreASplitImu) {
+  const auto bagWith = [](const std::string& name, const std::string& a, const std::string& b) {
+    Bytes r;
+    McapBytes::append(r, McapBytes::schema(1, "sensor_msgs/msg/Imu"));
+    const double w[3] = {0, 0, 0}, f[3] = {0, 0, 9.81};
+    McapBytes::append(r, McapBytes::channel(1, 1, a));
+    McapBytes::append(r, McapBytes::channel(2, 1, b));
+    McapBytes::append(r, McapBytes::message(1, 1, test::imuCdr(1, 0, w, f)));
+    McapBytes::append(r, McapBytes::message(2, 1, test::imuCdr(1, 0, w, f)));
+    return writeFile(name, McapBytes::file(r));
+  };
+  auto bag =
+      ros2::Ros2Bag::open(bagWith("split.mcap", "/camera/accel/sample", "/camera/gyro/sample"));
+  ASSERT_TRUE(bag) << bag.message();
+  const auto chosen = ros2::chooseTopics(**bag, {"/l", "/r", "", "", ""});
+  ASSERT_TRUE(chosen) << chosen.message();
+  EXPECT_EQ(chosen->gyro, "/camera/gyro/sample");
+  EXPECT_EQ(chosen->accel, "/camera/accel/sample");
+  EXPECT_TRUE(chosen->imu.empty());
+  const auto half = ros2::chooseTopics(**bag, {"/l", "/r", "", "/camera/gyro/sample", ""});
+  ASSERT_FALSE(half);
+  EXPECT_NE(half.message().find("go together"), std::string::npos) << half.message();
+  const auto both = ros2::chooseTopics(**bag, {"/l", "/r", "/x", "/camera/gyro/sample", "/y"});
+  ASSERT_FALSE(both);
+  EXPECT_NE(both.message().find("not both"), std::string::npos) << both.message();
+  auto other = ros2::Ros2Bag::open(bagWith("two_imus.mcap", "/imu_a", "/imu_b"));
+  ASSERT_TRUE(other);
+  const auto ambiguous = ros2::chooseTopics(**other, {"/l", "/r", "", "", ""});
+  ASSERT_FALSE(ambiguous);
+  EXPECT_NE(ambiguous.message().find("2 sensor_msgs/msg/Imu topics"), std::string::npos)
+      << ambiguous.message();
+}
+
 TEST(Ros2Bag, ReadsADb3FolderWithMetadata) {
   const auto dir = test::scratchDir("ros2bag_unit_db3");
   {
