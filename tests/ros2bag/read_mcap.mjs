@@ -71,11 +71,9 @@ for await (const m of reader.readMessages()) {
     pathLength = msg.poses.length;
   } else if (channel.topic === "/tf") {
     tfCount += msg.transforms.length;
-  } else if (channel.type !== undefined || image === null) {
-    if (msg.encoding !== undefined && image === null) {
-      image = { width: msg.width, height: msg.height, encoding: msg.encoding, step: msg.step,
-        bytes: msg.data.length };
-    }
+  } else if (channel.topic === "/dsvio/track_image" && image === null) {
+    image = { width: msg.width, height: msg.height, encoding: msg.encoding, step: msg.step,
+      bytes: msg.data.length };
   }
 }
 const s = reader.statistics;
