@@ -326,6 +326,12 @@ int runRos2BagInfo(const InfoArgs& args) {
 int runInfo(const InfoArgs& args) {
   if (!args.bag.empty() && ros2::Ros2Bag::isRos2Path(args.bag)) return runRos2BagInfo(args);
   if (!args.bag.empty()) {
+    if (!args.gyro_topic.empty() || !args.accel_topic.empty()) {
+      std::cerr << "dsvio: error: " << args.bag.string()
+                << ": --gyro-topic and --accel-topic are for ROS 2 bags; a ROS1 bag takes "
+                   "--imu-topic\n";
+      return 1;
+    }
 #ifdef DSVIO_HAVE_ROSBAG
     return runBagInfo(args);
 #else

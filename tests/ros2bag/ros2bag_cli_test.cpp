@@ -146,6 +146,12 @@ TEST(Ros2BagCli, SplitImuIsMergedAndRunsAsTheAslFolder) {
   EXPECT_EQ(j["run_topics"]["gyro"], "/camera/gyro/sample");
   EXPECT_EQ(j["run_topics"]["accel"], "/camera/accel/sample");
   EXPECT_EQ(j["imu"]["count"], 599);  // the last gyroscope sample is after the last accelerometer's
+  const CliResult given = runDsvio("info --bag " + q(bag) + " --calib " + q(sequence().camchain) +
+                                       " --gyro-topic /camera/gyro/sample --accel-topic " +
+                                       "/camera/accel/sample --json",
+                                   "ros2bag_split_given");
+  ASSERT_EQ(given.exit_code, 0) << given.err;
+  EXPECT_EQ(nlohmann::json::parse(given.out)["imu"]["count"], 599);
   const CliResult both = runDsvio("info --bag " + q(bag) + " --imu-topic /camera/gyro/sample " +
                                       "--gyro-topic /camera/gyro/sample",
                                   "ros2bag_split_both");
