@@ -1,13 +1,14 @@
 // `dsvio run --mcap OUT.mcap`: the run's outputs as a ROS 2 bag (MCAP, profile ros2, CDR) that
 // Foxglove and `ros2 bag play` open: /dsvio/odometry (nav_msgs/msg/Odometry, one per pose, at the
 // frame's stamp: the pose with its covariance in ROS order, the velocity in the body frame as the
-// twist; angular velocity and the twist's covariance are not estimated and left zero), /tf (tf2_msgs/msg/TFMessage, world -> body), /dsvio/path (nav_msgs/msg/Path, the
-// trajectory so far every `path_every_poses` poses and once at the end, thinned to at most
-// `path_max_poses` evenly spaced poses and the last, so a long run's file stays bounded) and
-// /dsvio/track_image (sensor_msgs/msg/Image rgb8: the left image with the tracked features and
-// their trails drawn, frontend/track_drawing; every `image_every_poses` poses, 0: none). Messages
-// are built by ros2bag/ros2_output_messages and written by ros2bag/mcap_writer, atomically (no file
-// unless the run succeeds).
+// twist; angular velocity and the twist's covariance are not estimated and left zero), /tf
+// (tf2_msgs/msg/TFMessage, world -> body), /dsvio/path (nav_msgs/msg/Path, the trajectory so far
+// every `path_every_poses` poses and once at the end, thinned to at most `path_max_poses` evenly
+// spaced poses and the last, so a long run's file stays bounded) and /dsvio/track_image
+// (sensor_msgs/msg/Image rgb8: the left image with the tracked features and their trails drawn,
+// frontend/track_drawing; every `image_every_poses` poses, 0: none). Messages are built by
+// ros2bag/ros2_output_messages and written by ros2bag/mcap_writer, atomically (no file unless the
+// run succeeds).
 #pragma once
 
 #include <cstddef>
