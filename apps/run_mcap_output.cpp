@@ -23,7 +23,8 @@ Expected<std::unique_ptr<RunMcapOutput>> RunMcapOutput::open(const McapOutputOpt
                            std::uint16_t* id) -> Status {
     auto schema = out->writer_->addSchema(type, "ros2msg", ros2::ros2MessageDefinition(type));
     if (!schema) return schema.error();
-    auto c = out->writer_->addChannel(topic, *schema, "cdr");
+    auto c = out->writer_->addChannel(
+        topic, *schema, "cdr", {{"offered_qos_profiles", ros2::kOfferedQosReliableVolatile}});
     if (!c) return c.error();
     *id = *c;
     return Status::ok();

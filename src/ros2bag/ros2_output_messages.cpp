@@ -9,6 +9,13 @@
 #include "ros2bag/cdr_writer.hpp"
 
 namespace dsvio::ros2 {
+
+const char* const kOfferedQosReliableVolatile =
+    "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: "
+    "9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  "
+    "liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  "
+    "avoid_ros_namespace_conventions: false";
+
 namespace {
 
 struct Definition {

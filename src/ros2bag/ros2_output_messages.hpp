@@ -24,6 +24,10 @@ constexpr const char* kPathType = "nav_msgs/msg/Path";
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
+// A channel's `offered_qos_profiles` (the ros2 profile requires it), as rosbag2 in Humble records
+// a reliable, volatile publisher; `ros2 bag play` offers its topics with it.
+extern const char* const kOfferedQosReliableVolatile;
+
 // The schema text of one of the four types above (empty for another name).
 std::string ros2MessageDefinition(const std::string& type);
 

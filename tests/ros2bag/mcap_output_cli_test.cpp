@@ -96,6 +96,9 @@ TEST(McapOutputCli, PublicReadersSeeOneOdometryPerPoseEqualToTheTumFile) {
   for (const auto& [name, t] : topics.items()) {
     EXPECT_EQ(t["encoding"], "ros2msg") << name;
     EXPECT_EQ(t["message_encoding"], "cdr") << name;
+    EXPECT_EQ(t["metadata"]["offered_qos_profiles"].get<std::string>().rfind("- history: 3\n", 0),
+              0u)
+        << name;
     messages += t["count"].get<int>();
   }
   EXPECT_EQ(j["statistics"]["messages"], messages);

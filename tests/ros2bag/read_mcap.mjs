@@ -52,7 +52,8 @@ for (const [id, channel] of reader.channelsById) {
   const text = new TextDecoder().decode(schema.data);
   readers.set(id, new MessageReader(parse(text, { ros2: true })));
   topics[channel.topic] = { type: schema.name, encoding: schema.encoding,
-    message_encoding: channel.messageEncoding, count: 0 };
+    message_encoding: channel.messageEncoding, metadata: Object.fromEntries(channel.metadata),
+    count: 0 };
 }
 const odometry = [];
 let pathLength = null, image = null, tfCount = 0;
