@@ -27,6 +27,10 @@ if(TARGET dsvio)
     DSVIO_NPM_PREFIX="${DSVIO_NPM_PREFIX}"
     DSVIO_WRITE_MCAP_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/write_mcap.mjs")
   add_dependencies(ros2bag_cli_test dsvio)
+  dsvio_test(run_mcap_output_test
+             SOURCES run_mcap_output_test.cpp ${PROJECT_SOURCE_DIR}/apps/run_mcap_output.cpp
+             DEPS dsvio_all ${dsvio_ros2bag_test_deps} LABELS unit)
+  target_include_directories(run_mcap_output_test PRIVATE ${PROJECT_SOURCE_DIR})
   dsvio_test(mcap_output_cli_test SOURCES mcap_output_cli_test.cpp
              DEPS ${dsvio_ros2bag_test_deps} LABELS slow FIXTURE ros2bag_npm)
   target_compile_definitions(mcap_output_cli_test PRIVATE
