@@ -88,6 +88,7 @@ nlohmann::ordered_json odometryJson(const pipeline::OdometryStats& s) {
   using pipeline::FrameMode;
   nlohmann::ordered_json modes = {{"visual", s.modes.frames(FrameMode::kVisual)},
                                   {"inertial", s.modes.frames(FrameMode::kInertial)},
+                                  {"mono", s.modes.frames(FrameMode::kMono)},
                                   {"no_state", s.modes.frames(FrameMode::kNoState)}};
   return {{"imu_pushed", s.imu_pushed},
           {"imu_rejected_non_finite", s.imu_rejected_non_finite},

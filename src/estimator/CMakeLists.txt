@@ -22,7 +22,7 @@ dsvio_estimator_part(calib
   SOURCES calib_state.cpp calib_jacobians.cpp online_calibration.cpp
   DEPS dsvio_estimator_state)
 dsvio_estimator_part(filter
-  SOURCES propagator.cpp stereo_measurement.cpp triangulation.cpp feature_map.cpp feature_update.cpp
+  SOURCES propagator.cpp stereo_measurement.cpp mono_measurement.cpp triangulation.cpp feature_map.cpp feature_update.cpp
     update_budget.cpp chi2.cpp health.cpp
   DEPS dsvio_estimator_state)
 dsvio_estimator_part(noise

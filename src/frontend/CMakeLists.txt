@@ -13,6 +13,7 @@ dsvio_layer(frontend
     motion_refinement.cpp
     stereo_tracker.cpp
     stereo_tracker_steps.cpp
+    right_camera_check.cpp
     track_scoring.cpp
     epipolar_field.cpp
     track_statistics.cpp

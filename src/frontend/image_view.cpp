@@ -32,6 +32,7 @@ Status checkOne(const ImageU8& image, const CameraIntrinsics& K, const std::stri
 Status checkStereoImages(const StereoImages& images, const StereoRigCalibration& rig) {
   const std::string where = "frame " + std::to_string(images.t_ns);
   DSVIO_RETURN_IF_ERROR(checkOne(images.left, rig.cam0, where, "left (cam0)"));
+  if (images.right.empty()) return Status::ok();  // cam1 absent: a monocular frame
   DSVIO_RETURN_IF_ERROR(checkOne(images.right, rig.cam1, where, "right (cam1)"));
   return Status::ok();
 }

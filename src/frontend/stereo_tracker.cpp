@@ -66,14 +66,18 @@ Expected<FeatureMeasurements> StereoTracker::track(const StereoImages& images,
   stats_ = FrameStats{};
   stats_.t_ns = t_imu_ns;
   stats_.previous = static_cast<int>(tracks_.size());
+  stats_.right_image = right_check_.check(images.left, images.right);
+  const bool right_usable = stats_.right_image == RightImageState::kUsable;
 
   auto clock = std::chrono::steady_clock::now();
   cv::Mat left, right;
-  preprocessStereo(asMat(images.left), asMat(images.right), config_, left, right);
+  // A monocular frame preprocesses the left image alone (its result never depends on the right).
+  preprocessStereo(asMat(images.left), asMat(right_usable ? images.right : images.left), config_,
+                   left, right);
   stats_.preprocess_ms = lap(clock);
   const cv::Size size = left.size();
   Pyramid left_pyr = buildPyramid(left, config_, true);
-  const Pyramid right_pyr = buildPyramid(right, config_, false);
+  const Pyramid right_pyr = right_usable ? buildPyramid(right, config_, false) : Pyramid();
   stats_.pyramid_ms = lap(clock);
 
   std::vector<Track> kept;
@@ -90,18 +94,33 @@ Expected<FeatureMeasurements> StereoTracker::track(const StereoImages& images,
     std::vector<std::vector<StereoSeed>> seeds(kept.size());
     for (size_t i = 0; i < kept.size(); ++i) {
       // The last stereo depth predicts the disparity well: few levels, the full pyramid if not.
-      seeds[i] = {{kept[i].depth_m, config_.stereo_tracked_levels},
-                  {kept[i].depth_m, config_.pyramid_levels}};
+      if (kept[i].depth_m > 0.0) {
+        seeds[i] = {{kept[i].depth_m, config_.stereo_tracked_levels},
+                    {kept[i].depth_m, config_.pyramid_levels}};
+      } else {  // born in a monocular frame: no depth yet
+        for (double d : config_.stereo_seed_depths_m)
+          seeds[i].push_back({d, config_.pyramid_levels});
+      }
     }
-    kept = matchStereo(std::move(kept), seeds, left_pyr, right_pyr, size);
+    if (right_usable) {
+      kept = matchStereo(std::move(kept), seeds, left_pyr, right_pyr, size);
+    } else {
+      for (Track& t : kept) t.has_xy1 = false;
+      stats_.stereo_attempted = 0;
+    }
     stats_.stereo_lost = stats_.temporal_tracked - static_cast<int>(kept.size());
     stats_.stereo_matched = static_cast<int>(kept.size());
     stats_.stereo_ms = lap(clock);
     const size_t before = kept.size();
-    const Eigen::Matrix3d R_C0_measured = measureRotation(kept, R_C0, R_IcurToIprev, dt_s);
+    Eigen::Matrix3d R_C0_measured = R_C0;
+    if (right_usable) {
+      R_C0_measured = measureRotation(kept, R_C0, R_IcurToIprev, dt_s);
+    } else {
+      velocity_C0_mps_.reset();  // no stereo depth this frame: no motion measured
+    }
     const Eigen::Matrix3d R_C0toC1 = stereo_.R_C0toC1();
     kept = rejectOutliers(std::move(kept), R_C0_measured,
-                          R_C0toC1 * R_C0_measured * R_C0toC1.transpose());
+                          R_C0toC1 * R_C0_measured * R_C0toC1.transpose(), right_usable);
     stats_.ransac_rejected = static_cast<int>(before - kept.size());
     stats_.ransac_ms = lap(clock);
     const size_t before_prune = kept.size();
@@ -129,14 +148,18 @@ Expected<FeatureMeasurements> StereoTracker::track(const StereoImages& images,
   }
   std::vector<Track> fresh = detectNew(left, kept);
   stats_.detected = static_cast<int>(fresh.size());
-  stats_.stereo_attempted += static_cast<int>(fresh.size());
   stats_.detect_ms = lap(clock);
-  std::vector<Track> matched =
-      matchStereo(fresh, seedsForNew(fresh, kept, size), left_pyr, right_pyr, size);
-  stats_.stereo_ms += lap(clock);
-  stats_.stereo_matched += static_cast<int>(matched.size());
-  updateCooldown(fresh, matched, size);
-  fresh = std::move(matched);
+  if (right_usable) {
+    stats_.stereo_attempted += static_cast<int>(fresh.size());
+    std::vector<Track> matched =
+        matchStereo(fresh, seedsForNew(fresh, kept, size), left_pyr, right_pyr, size);
+    stats_.stereo_ms += lap(clock);
+    stats_.stereo_matched += static_cast<int>(matched.size());
+    updateCooldown(fresh, matched, size);
+    fresh = std::move(matched);
+  } else {
+    for (Track& t : fresh) t.has_xy1 = false;  // left-only until the right camera is back
+  }
   for (Track& t : fresh) t.id = next_id_++;  // after matching: ids of outputs only, no gaps wasted
   kept.insert(kept.end(), fresh.begin(), fresh.end());
 
@@ -156,7 +179,7 @@ Expected<FeatureMeasurements> StereoTracker::track(const StereoImages& images,
   FeatureMeasurements out;
   out.t_ns = t_imu_ns;
   out.features.reserve(tracks_.size());
-  for (const Track& t : tracks_) out.features.push_back({t.id, t.xy0, t.xy1});
+  for (const Track& t : tracks_) out.features.push_back({t.id, t.xy0, t.xy1, t.has_xy1});
   stats_.output = static_cast<int>(out.features.size());
   return out;
 }

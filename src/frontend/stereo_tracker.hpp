@@ -12,6 +12,10 @@
 //   4. caps crowded cells, continues over-long tracks under fresh ids, and tops up thin grid
 //      cells with FAST corners, which get fresh, monotonically increasing ids.
 // Output: FeatureMeasurements in normalized undistorted coordinates of C0 and C1, ordered by id.
+// When the right image is absent or unusable (right_camera_check.hpp) the frame is monocular:
+// the left features are tracked and topped up as usual but not matched into the right image, the
+// rotation is the gyro's and the RANSAC runs on cam0 alone; the output's observations then have no
+// xy1 (has_xy1 false). Tracks are matched into the right image again when it is usable again.
 // Deterministic: the same frames and IMU samples give bit-identical measurements.
 #pragma once
 
@@ -27,6 +31,7 @@
 #include "core/status.hpp"
 #include "core/types.hpp"
 #include "frontend/klt.hpp"
+#include "frontend/right_camera_check.hpp"
 #include "frontend/stereo_geometry.hpp"
 #include "frontend/tracker_config.hpp"
 
@@ -50,6 +55,7 @@ struct FrameStats {
   int stereo_attempted = 0;       // tracked + new features tried in the right image
   int stereo_matched = 0;         // of those, matched and within the epipolar threshold
   int output = 0;
+  RightImageState right_image = RightImageState::kUsable;  // not kUsable: a monocular frame
   // Wall time of the stages [ms] (diagnostics only; never affects results).
   double preprocess_ms = 0, pyramid_ms = 0, temporal_ms = 0, stereo_ms = 0, ransac_ms = 0,
          detect_ms = 0;
@@ -87,6 +93,8 @@ class StereoTracker {
     double depth_m = 0.0;       // stereo depth in C0 (0: unknown)
     double prev_depth_m = 0.0;  // the same in the previous frame
     int length = 0;             // frames observed
+    bool has_xy1 = true;        // matched into the current right image (xy1, uv1 valid)
+    bool prev_has_xy1 = true;   // the same in the previous frame
   };
 
   StereoTracker(const StereoRigCalibration& rig, const TrackerConfig& config);
@@ -112,9 +120,11 @@ class StereoTracker {
   std::vector<std::vector<StereoSeed>> seedsForNew(const std::vector<Track>& fresh,
                                                    const std::vector<Track>& matched,
                                                    const cv::Size& size) const;
+  // RANSAC per camera; cam1 only for tracks seen by it in both frames (none when !right_usable).
   std::vector<Track> rejectOutliers(std::vector<Track> tracks,
                                     const Eigen::Matrix3d& R_C0prevToC0cur,
-                                    const Eigen::Matrix3d& R_C1prevToC1cur) const;
+                                    const Eigen::Matrix3d& R_C1prevToC1cur,
+                                    bool right_usable) const;
   std::vector<Track> prune(std::vector<Track> tracks, const cv::Size& size) const;
   std::vector<Track> detectNew(const cv::Mat& left, const std::vector<Track>& existing);
   // Starts the cool-down of cells whose new corners all failed stereo; counts the others down.
@@ -129,6 +139,7 @@ class StereoTracker {
   // gyro bias update it implies.
   Eigen::Matrix3d measureRotation(const std::vector<Track>& tracks, const Eigen::Matrix3d& R_prior,
                                   const Eigen::Matrix3d& R_IcurToIprev_gyro, double dt_s);
+  RightCameraCheck right_check_;
   std::vector<int> cell_cooldown_;  // frames left before a cell is searched again
   std::vector<ImuSample> imu_buffer_;
   Eigen::Vector3d gyro_bias_radps_ = Eigen::Vector3d::Zero();

@@ -96,6 +96,7 @@ std::vector<StereoTracker::Track> StereoTracker::trackTemporal(
     t.prev_xy0 = t.xy0;
     t.prev_xy1 = t.xy1;
     t.prev_depth_m = t.depth_m;
+    t.prev_has_xy1 = t.has_xy1;
     t.uv0 = to[i];
     t.xy0 = *xy0;
     ++t.length;
@@ -137,6 +138,7 @@ std::vector<StereoTracker::Track> StereoTracker::matchStereo(
         t.uv1 = to[k];
         t.xy1 = *xy1;
         t.depth_m = *depth;
+        t.has_xy1 = true;
         matched[idx[k]] = 1;
       }
     }
@@ -151,12 +153,17 @@ std::vector<StereoTracker::Track> StereoTracker::matchStereo(
 
 std::vector<StereoTracker::Track> StereoTracker::rejectOutliers(std::vector<Track> tracks,
                                                                 const Eigen::Matrix3d& R_C0,
-                                                                const Eigen::Matrix3d& R_C1) const {
+                                                                const Eigen::Matrix3d& R_C1,
+                                                                bool right_usable) const {
   if (!config_.use_ransac) return tracks;
   std::vector<Eigen::Vector2d> p0, c0, p1, c1;
-  for (const Track& t : tracks) {
+  std::vector<int> right_index(tracks.size(), -1);  // into p1, c1
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    const Track& t = tracks[i];
     p0.push_back(t.prev_xy0);
     c0.push_back(t.xy0);
+    if (!right_usable || !t.prev_has_xy1) continue;
+    right_index[i] = static_cast<int>(p1.size());
     p1.push_back(t.prev_xy1);
     c1.push_back(t.xy1);
   }
@@ -172,7 +179,9 @@ std::vector<StereoTracker::Track> StereoTracker::rejectOutliers(std::vector<Trac
   std::vector<Track> out;
   out.reserve(tracks.size());
   for (size_t i = 0; i < tracks.size(); ++i) {
-    if (left.inlier[i] && right.inlier[i]) out.push_back(tracks[i]);
+    const bool right_inlier =
+        right_index[i] < 0 || right.inlier[static_cast<size_t>(right_index[i])];
+    if (left.inlier[i] && right_inlier) out.push_back(tracks[i]);
   }
   return out;
 }

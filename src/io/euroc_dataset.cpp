@@ -96,9 +96,10 @@ Expected<ImageList> readImageList(const fs::path& cam_dir, bool lenient,
 }
 
 std::string unpairedWarning(const fs::path& csv, const ImageList& list,
-                            const std::vector<std::size_t>& unpaired, const char* other) {
+                            const std::vector<std::size_t>& unpaired, const char* other,
+                            const char* what) {
   return csv.string() + ": " + std::to_string(unpaired.size()) + " frame(s) have no " + other +
-         " frame with the same timestamp and are left out (first at line " +
+         " frame with the same timestamp and are " + what + " (first at line " +
          std::to_string(list.line[unpaired.front()]) +
          ", t=" + std::to_string(list.t_ns[unpaired.front()]) + " ns)";
 }
@@ -133,6 +134,14 @@ Expected<EurocDataset> EurocDataset::open(const fs::path& dir, const EurocOpenOp
   size_t i = 0, j = 0;
   while (i < L.size() || j < R.size()) {
     if (j == R.size() || (i < L.size() && L.t_ns[i] < R.t_ns[j])) {
+      // A left image without its right one is a frame with cam1 absent (monocular).
+      if (options.stream) {
+        ds.frame_names_[0].add(L.names[i]);
+        ds.frame_names_[1].add("");
+      } else {
+        ds.frames_.push_back(StereoFrame{L.t_ns[i], L.file(i), fs::path()});
+      }
+      ds.frame_t_ns_.push_back(L.t_ns[i]);
       left_only.push_back(i++);
     } else if (i == L.size() || R.t_ns[j] < L.t_ns[i]) {
       right_only.push_back(j++);
@@ -150,13 +159,15 @@ Expected<EurocDataset> EurocDataset::open(const fs::path& dir, const EurocOpenOp
   ds.cam0_only_ = left_only.size();
   ds.cam1_only_ = right_only.size();
   if (!left_only.empty()) {
-    ds.warnings_.push_back(unpairedWarning(ds.mav0_ / "cam0" / "data.csv", L, left_only, "cam1"));
+    ds.warnings_.push_back(
+        unpairedWarning(ds.mav0_ / "cam0" / "data.csv", L, left_only, "cam1", "run on cam0 alone"));
   }
   if (!right_only.empty()) {
-    ds.warnings_.push_back(unpairedWarning(ds.mav0_ / "cam1" / "data.csv", R, right_only, "cam0"));
+    ds.warnings_.push_back(
+        unpairedWarning(ds.mav0_ / "cam1" / "data.csv", R, right_only, "cam0", "left out"));
   }
   if (ds.frame_t_ns_.empty()) {
-    return makeError(ds.mav0_.string(), "cam0 and cam1 share no timestamp: no stereo frames");
+    return makeError(ds.mav0_.string(), "cam0 lists no frames");
   }
 
   ds.stream_ = options.stream;
@@ -186,7 +197,9 @@ Expected<StereoImages> EurocDataset::loadStereo(std::size_t index) const {
   const StereoFrame f =
       frames_.empty()
           ? StereoFrame{frame_t_ns_[index], mav0_ / "cam0" / "data" / frame_names_[0][index],
-                        mav0_ / "cam1" / "data" / frame_names_[1][index]}
+                        frame_names_[1][index].empty()
+                            ? fs::path()
+                            : mav0_ / "cam1" / "data" / frame_names_[1][index]}
           : frames_[index];
   StereoImages out;
   out.t_ns = f.t_ns;
@@ -194,14 +207,21 @@ Expected<StereoImages> EurocDataset::loadStereo(std::size_t index) const {
       {&f.left, &calibration_.cam0}, {&f.right, &calibration_.cam1}};
   ImageU8* dest[2] = {&out.left, &out.right};
   for (int k = 0; k < 2; ++k) {
+    if (k == 1 && f.right.empty()) break;  // no right image: cam1 absent
     auto img = readGrayImage(*cams[k].first);
-    if (!img) return img.error();
+    Status st = img.status();
     const CameraIntrinsics& K = *cams[k].second;
-    if (img->width != K.width || img->height != K.height) {
-      return makeError(cams[k].first->string(),
-                       "image is " + std::to_string(img->width) + "x" +
-                           std::to_string(img->height) + " but the calibration says " +
-                           std::to_string(K.width) + "x" + std::to_string(K.height));
+    if (img && (img->width != K.width || img->height != K.height)) {
+      st = makeError(cams[k].first->string(),
+                     "image is " + std::to_string(img->width) + "x" + std::to_string(img->height) +
+                         " but the calibration says " + std::to_string(K.width) + "x" +
+                         std::to_string(K.height));
+    }
+    if (!st) {
+      if (k == 0) return st.error();
+      // A missing or corrupt right image: the frame goes on with cam1 absent.
+      logger()->warn("{}: cam1 taken as absent", st.message());
+      break;
     }
     *dest[k] = std::move(*img);
   }

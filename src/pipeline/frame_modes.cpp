@@ -12,6 +12,8 @@ const char* toString(FrameMode mode) {
       return "visual";
     case FrameMode::kInertial:
       return "inertial";
+    case FrameMode::kMono:
+      return "mono";
   }
   return "unknown";
 }

@@ -3,8 +3,10 @@
 // A frame is `visual` when its estimator update used at least one feature, `inertial` when the
 // filter had a state but no visual update (lens cap, black or featureless images, every track
 // rejected): the pose is then the IMU propagation since the last update, with its growing
-// covariance. `no_state` frames have no valid state (before initialization, after a reset).
-// An outage is not a failure: the health check, not the lack of updates, decides a reset.
+// covariance. `mono` frames had a visual update from cam0 alone (the right image absent, black,
+// saturated or frozen: monocular MSCKF rows). `no_state` frames have no valid state (before
+// initialization, after a reset). An outage is not a failure: the health check, not the lack of
+// updates, decides a reset.
 //
 // Inertial-only spans: maximal runs of consecutive inertial frames of at least
 // kMinListedInertialFrames frames (single frames without an update happen in normal tracking);
@@ -19,8 +21,8 @@
 
 namespace dsvio::pipeline {
 
-enum class FrameMode { kNoState, kVisual, kInertial };
-const char* toString(FrameMode mode);  // "no_state", "visual", "inertial"
+enum class FrameMode { kNoState, kVisual, kInertial, kMono };
+const char* toString(FrameMode mode);  // "no_state", "visual", "inertial", "mono"
 
 struct InertialSpan {
   TimeNs start_ns = 0;  // first inertial frame (IMU clock)
@@ -42,7 +44,7 @@ class FrameModeLog {
   std::uint64_t longestInertialFrames() const { return longest_; }
 
  private:
-  std::uint64_t counts_[3] = {0, 0, 0};
+  std::uint64_t counts_[4] = {0, 0, 0, 0};
   InertialSpan current_;  // frames == 0: none open
   bool current_listed_ = false;
   std::vector<InertialSpan> spans_;

@@ -105,7 +105,8 @@ Status Odometry::pushFrame(StereoImages images) {
     return !im.empty() && im.width == c.width && im.height == c.height &&
            im.pixels.size() == static_cast<size_t>(im.width) * static_cast<size_t>(im.height);
   };
-  if (!sizeOk(images.left) || !sizeOk(images.right)) {
+  // An empty right image is cam1 absent: the frame is tracked on cam0 alone.
+  if (!sizeOk(images.left) || (!images.right.empty() && !sizeOk(images.right))) {
     ++stats_.frames_refused;
     return makeError(kWhere, "frame at " + sec(images.t_ns) + ": images missing or not " +
                                  std::to_string(c.width) + "x" + std::to_string(c.height));
@@ -264,8 +265,10 @@ void Odometry::processFrame(PendingFrame frame) {
   }
   if (out.initialized) {
     ++stats_.frames_output;
-    out.mode =
-        estimator_.stats().frames_without_update == 0 ? FrameMode::kVisual : FrameMode::kInertial;
+    const bool mono = tracker_.lastStats().right_image != frontend::RightImageState::kUsable;
+    out.mode = estimator_.stats().frames_without_update != 0 ? FrameMode::kInertial
+               : mono                                        ? FrameMode::kMono
+                                                             : FrameMode::kVisual;
   }
   stats_.modes.add(t, out.mode);
   logger()->debug(

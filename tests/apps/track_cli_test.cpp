@@ -36,7 +36,7 @@ TEST(TrackCli, ErrorsAreOneLineWithExitOne) {
   // A corrupt image in the middle of the sequence: the error names it, no JSON is left behind.
   const fs::path root = writeFixtureDataset("track_cli_corrupt");
   fs::path victim;
-  for (const auto& e : fs::directory_iterator(root / "mav0" / "cam1" / "data")) {
+  for (const auto& e : fs::directory_iterator(root / "mav0" / "cam0" / "data")) {
     if (victim.empty() || e.path() > victim) victim = e.path();
   }
   writeText(victim, "not a png");

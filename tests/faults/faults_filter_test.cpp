@@ -97,7 +97,7 @@ TEST_F(FaultFilter, MissingRightImageRowOrFile) {
   EXPECT_EQ(r.faults[0].count, 2u);
   EXPECT_EQ(r.expected.cam0_only, 2u);
   const auto ds = openOut();
-  EXPECT_EQ(ds.size(), frames_in_ - 2);
+  EXPECT_EQ(ds.size(), frames_in_);  // the left-only frames are kept, cam1 absent
   EXPECT_EQ(ds.cam0OnlyCount(), 2u);
   EXPECT_FALSE(ds.warnings().empty());
 

@@ -132,9 +132,11 @@ TEST(StereoTrackerRobustness, BadFramesGiveEmptyMeasurementsOrClearErrors) {
   StereoImages no_right = s.frames[1];
   no_right.t_ns = t + dt;
   no_right.right = ImageU8{};
-  r = tracker->track(no_right, {});
-  ASSERT_FALSE(r.isOk());
-  EXPECT_NE(r.message().find("right (cam1) image is missing"), std::string::npos) << r.message();
+  r = tracker->track(no_right, {});  // cam1 absent: a monocular frame, not an error
+  ASSERT_TRUE(r.isOk()) << r.message();
+  for (const FeatureObservation& f : r->features) EXPECT_FALSE(f.has_xy1);
+  EXPECT_EQ(tracker->lastStats().right_image, RightImageState::kAbsent);
+  t = no_right.t_ns;
 
   StereoImages short_buffer = s.frames[1];
   short_buffer.t_ns = t + dt;
@@ -164,6 +166,53 @@ TEST(StereoTrackerRobustness, RejectsInvalidConfigAndCalibration) {
   StereoRigCalibration rig = test::syntheticRig();
   rig.cam1.width = 640;
   EXPECT_FALSE(StereoTracker::create(rig, TrackerConfig{}).isOk());
+}
+
+}  // namespace
+}  // namespace dsvio::frontend
+
+namespace dsvio::frontend {
+namespace {
+
+// A black or frozen right image makes the frame monocular: the left tracks go on under their
+// ids without a right observation, and are matched into the right image again when it is back.
+TEST(StereoTrackerRobustness, UnusableRightImageGivesMonocularFramesUntilItIsBack) {
+  const test::PlaneSequence s =
+      test::makePlaneSequence(5, Eigen::Vector3d(0.2, 0.0, 0.0), Eigen::Vector3d::Zero());
+  auto tracker = StereoTracker::create(s.rig, TrackerConfig{});
+  ASSERT_TRUE(tracker.isOk()) << tracker.message();
+  const auto first = tracker->track(s.frames[0], {});
+  ASSERT_TRUE(first.isOk());
+  ASSERT_GT(first->features.size(), 100u);
+  EXPECT_EQ(tracker->lastStats().right_image, RightImageState::kUsable);
+
+  StereoImages black = s.frames[1];
+  std::fill(black.right.pixels.begin(), black.right.pixels.end(), std::uint8_t{0});
+  const auto mono = tracker->track(black, {});
+  ASSERT_TRUE(mono.isOk()) << mono.message();
+  EXPECT_EQ(tracker->lastStats().right_image, RightImageState::kUniform);
+  ASSERT_GT(mono->features.size(), 100u);
+  int continued = 0;
+  for (const FeatureObservation& f : mono->features) {
+    EXPECT_FALSE(f.has_xy1);
+    continued += f.id < first->features.back().id + 1 ? 1 : 0;
+  }
+  EXPECT_GT(continued, 100);
+
+  StereoImages frozen = s.frames[2];
+  frozen.right = s.frames[1].right;
+  ASSERT_TRUE(tracker->track(frozen, {}).isOk());
+  StereoImages frozen_again = s.frames[3];
+  frozen_again.right = s.frames[1].right;
+  ASSERT_TRUE(tracker->track(frozen_again, {}).isOk());
+  EXPECT_EQ(tracker->lastStats().right_image, RightImageState::kFrozen);
+
+  const auto back = tracker->track(s.frames[4], {});
+  ASSERT_TRUE(back.isOk()) << back.message();
+  EXPECT_EQ(tracker->lastStats().right_image, RightImageState::kUsable);
+  int stereo = 0;
+  for (const FeatureObservation& f : back->features) stereo += f.has_xy1 ? 1 : 0;
+  EXPECT_GT(stereo, 100);
 }
 
 }  // namespace

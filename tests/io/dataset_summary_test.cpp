@@ -79,10 +79,10 @@ TEST(DatasetSummary, FindsImuAndFrameProblems) {
   auto ds = EurocDataset::open(root);
   ASSERT_TRUE(ds.isOk()) << ds.message();
   const DatasetSummary s = summarizeDataset(*ds);
-  EXPECT_EQ(s.stereo.count, 7u);
+  EXPECT_EQ(s.stereo.count, 8u);  // 7 is a left-only frame
   EXPECT_EQ(s.cam0_frames, 8u);
   EXPECT_EQ(s.cam1_frames, 7u);
-  EXPECT_EQ(s.dropped_frames, 3u);  // 4 and 5 (a 150 ms gap), 7 (unpaired: a 100 ms gap)
+  EXPECT_EQ(s.dropped_frames, 2u);  // 4 and 5 (a 150 ms gap); 7 is kept with cam1 absent
   EXPECT_EQ(s.imu_gaps, 1u);
   EXPECT_DOUBLE_EQ(s.imu.max_gap_s, 0.025);
   EXPECT_FALSE(s.imu_covers_frames);

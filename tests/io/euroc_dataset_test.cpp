@@ -56,7 +56,7 @@ TEST(EurocDataset, LoadsStereoPairsLazily) {
   EXPECT_FALSE(ds->loadStereo(6).isOk());
 }
 
-TEST(EurocDataset, UnpairedFramesAreWarningsAndLeftOut) {
+TEST(EurocDataset, LeftOnlyFramesHaveCam1Absent) {
   const auto root = writeFixtureDataset("ds_unpaired");
   // Drop cam1's third image row (line 4 of its data.csv).
   const auto csv = root / "mav0" / "cam1" / "data.csv";
@@ -68,7 +68,7 @@ TEST(EurocDataset, UnpairedFramesAreWarningsAndLeftOut) {
   writeText(csv, text);
   auto ds = EurocDataset::open(root);
   ASSERT_TRUE(ds.isOk()) << ds.message();
-  EXPECT_EQ(ds->size(), 5u);
+  EXPECT_EQ(ds->size(), 6u);  // the left-only frame is kept, with cam1 absent
   EXPECT_EQ(ds->cam0Count(), 6u);
   EXPECT_EQ(ds->cam1Count(), 5u);
   EXPECT_EQ(ds->cam0OnlyCount(), 1u);
@@ -77,7 +77,16 @@ TEST(EurocDataset, UnpairedFramesAreWarningsAndLeftOut) {
             std::string::npos)
       << ds->warnings()[0];
   EXPECT_NE(ds->warnings()[0].find("line 4"), std::string::npos);
-  for (const StereoFrame& f : ds->frames()) EXPECT_NE(dropped.find(std::to_string(f.t_ns)), 0u);
+  EXPECT_NE(ds->warnings()[0].find("run on cam0 alone"), std::string::npos);
+  for (size_t k = 0; k < ds->frames().size(); ++k) {
+    const StereoFrame& f = ds->frames()[k];
+    const bool left_only = dropped.find(std::to_string(f.t_ns)) == 0u;
+    EXPECT_EQ(f.right.empty(), left_only) << k;
+    auto images = ds->loadStereo(k);
+    ASSERT_TRUE(images.isOk()) << images.message();
+    EXPECT_FALSE(images->left.empty());
+    EXPECT_EQ(images->right.empty(), left_only) << k;
+  }
 }
 
 TEST(EurocDataset, MissingGroundTruthIsANoteAndMocapIsFound) {
@@ -185,9 +194,16 @@ TEST(EurocDatasetErrors, CorruptAndWrongSizeImages) {
   ASSERT_TRUE(ds.isOk()) << ds.message();
   const auto corrupt = ds->frames()[1].right;
   writeText(corrupt, "\x89PNG\r\n\x1a\n this is not really a png file, just garbage bytes");
+  // A corrupt right image is cam1 absent in that frame, not an error.
   auto pair = ds->loadStereo(1);
+  ASSERT_TRUE(pair.isOk()) << pair.message();
+  EXPECT_TRUE(pair->right.empty());
+  EXPECT_FALSE(pair->left.empty());
+  const auto corrupt_left = ds->frames()[1].left;
+  writeText(corrupt_left, "\x89PNG\r\n\x1a\n this is not really a png file, just garbage bytes");
+  pair = ds->loadStereo(1);
   ASSERT_FALSE(pair.isOk());
-  EXPECT_EQ(pair.message().rfind(corrupt.string() + ": cannot decode image", 0), 0u)
+  EXPECT_EQ(pair.message().rfind(corrupt_left.string() + ": cannot decode image", 0), 0u)
       << pair.message();
   EXPECT_TRUE(test::isOneLine(pair.message()));
   EXPECT_TRUE(ds->loadStereo(0).isOk());  // the others still load

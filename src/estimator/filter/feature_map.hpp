@@ -19,6 +19,7 @@ using FeatureId = std::uint64_t;
 struct StereoObservation {
   Eigen::Vector2d xy0 = Eigen::Vector2d::Zero();
   Eigen::Vector2d xy1 = Eigen::Vector2d::Zero();
+  bool has_xy1 = true;  // false: a cam0-only (monocular) observation
 };
 
 struct FeatureTrack {

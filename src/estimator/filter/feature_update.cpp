@@ -7,6 +7,7 @@
 #include <map>
 #include <utility>
 
+#include "estimator/filter/mono_measurement.hpp"
 #include "estimator/filter/stereo_measurement.hpp"
 
 namespace dsvio::estimator {
@@ -16,25 +17,46 @@ bool featureSystem(const MsckfState& state, const FeatureTrack& track,
                    const FeatureJacobianOptions& options, FeatureSystem* out) {
   const int m = static_cast<int>(clones.size());
   if (m < 2) return false;
-  Eigen::MatrixXd H_x = Eigen::MatrixXd::Zero(4 * m, 6 * m);
-  Eigen::MatrixXd H_f(4 * m, 3);
-  Eigen::VectorXd r(4 * m);
+  // 4 rows per stereo observation, 2 per monocular (cam0-only) one.
+  int rows = 0;
+  for (int i = 0; i < m; ++i) {
+    const auto obs = track.observations.find(clones[i]);
+    if (obs == track.observations.end()) return false;
+    rows += obs->second.has_xy1 ? 4 : 2;
+  }
+  Eigen::MatrixXd H_x = Eigen::MatrixXd::Zero(rows, 6 * m);
+  Eigen::MatrixXd H_f(rows, 3);
+  Eigen::VectorXd r(rows);
+  int row = 0;
   for (int i = 0; i < m; ++i) {
     const CloneState* clone = state.findClone(clones[i]);
-    const auto obs = track.observations.find(clones[i]);
-    if (clone == nullptr || obs == track.observations.end()) return false;
+    const StereoObservation& obs = track.observations.find(clones[i])->second;
+    if (clone == nullptr) return false;
+    if (!obs.has_xy1) {
+      MonoJacobians J;
+      if (!monoJacobians(*clone, p_FinG, obs.xy0, &J)) return false;
+      if (options.observability_constraint) {
+        constrainMonoJacobian(*clone, p_FinG, options.g_G, &J);
+      }
+      H_x.block<2, 6>(row, 6 * i) = J.H_x;
+      H_f.middleRows<2>(row) = J.H_f;
+      r.segment<2>(row) = J.residual;
+      row += 2;
+      continue;
+    }
     StereoJacobians J;
-    if (!stereoJacobians(*clone, p_FinG, obs->second.xy0, obs->second.xy1, options.T_C0toC1, &J)) {
+    if (!stereoJacobians(*clone, p_FinG, obs.xy0, obs.xy1, options.T_C0toC1, &J)) {
       return false;
     }
     if (options.observability_constraint) {
       constrainMeasurementJacobian(*clone, p_FinG, options.g_G, &J);
     }
-    H_x.block<4, 6>(4 * i, 6 * i) = J.H_x;
-    H_f.middleRows<4>(4 * i) = J.H_f;
-    r.segment<4>(4 * i) = J.residual;
+    H_x.block<4, 6>(row, 6 * i) = J.H_x;
+    H_f.middleRows<4>(row) = J.H_f;
+    r.segment<4>(row) = J.residual;
+    row += 4;
   }
-  // With H_f = Q [R; 0], the last 4m-3 columns of Q span its left nullspace. Apply Qᵀ by its 3
+  // With H_f = Q [R; 0], the last rows-3 columns of Q span its left nullspace. Apply Qᵀ by its 3
   // Householder reflectors (never forming Q).
   const Eigen::HouseholderQR<Eigen::MatrixXd> qr(H_f);
   H_x.applyOnTheLeft(qr.householderQ().adjoint());

@@ -23,6 +23,7 @@ std::vector<View> makeViews(const std::vector<TrackObservation>& obs,
     const Eigen::Matrix3d R_GtoC0 = jplToRot(o.q_GtoC0);
     const Eigen::Matrix3d R_GtoC1 = T_C0toC1.linear() * R_GtoC0;
     views.push_back({R_GtoC0, o.p_C0inG, o.xy0});
+    if (!o.has_xy1) continue;  // a monocular observation: one ray
     views.push_back({R_GtoC1, o.p_C0inG - R_GtoC1.transpose() * T_C0toC1.translation(), o.xy1});
   }
   return views;

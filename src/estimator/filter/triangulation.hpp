@@ -21,7 +21,8 @@ struct TrackObservation {
   QuatJpl q_GtoC0 = QuatJpl(0, 0, 0, 1);
   Eigen::Vector3d p_C0inG = Eigen::Vector3d::Zero();
   Eigen::Vector2d xy0 = Eigen::Vector2d::Zero();  // normalized, left camera
-  Eigen::Vector2d xy1 = Eigen::Vector2d::Zero();  // normalized, right camera
+  Eigen::Vector2d xy1 = Eigen::Vector2d::Zero();  // normalized, right camera, when has_xy1
+  bool has_xy1 = true;                            // false: seen by the left camera only
 };
 
 struct TriangulationConfig {

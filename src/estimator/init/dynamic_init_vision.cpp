@@ -209,7 +209,7 @@ StereoFrame triangulateStereo(const FeatureMeasurements& frame, const Eigen::Iso
   const Eigen::Matrix3d R = T_C0toC1.linear();
   const Eigen::Vector3d t = T_C0toC1.translation();
   for (const FeatureObservation& f : frame.features) {
-    if (!f.xy0.allFinite() || !f.xy1.allFinite()) continue;
+    if (!f.has_xy1 || !f.xy0.allFinite() || !f.xy1.allFinite()) continue;
     // Depth d along b0 with R (d b0) + t ∥ b1: least squares on b1 × (R b0 d + t) = 0.
     const Eigen::Vector3d b0(f.xy0.x(), f.xy0.y(), 1.0);
     const Eigen::Vector3d b1(f.xy1.x(), f.xy1.y(), 1.0);
