@@ -112,7 +112,27 @@ TEST(RobustnessRun, MissingRightImages) {
   ASSERT_FALSE(fr.injected.is_null());
   EXPECT_EQ(injectedCount(fr, 0), 4);
   expectRecovered("drop_right", spec, fr);
-  EXPECT_EQ(frames(fr.run), frames(fr.clean) - 4);  // left-only frames are not stereo frames
+  EXPECT_EQ(frames(fr.run), frames(fr.clean));  // left-only frames run on cam0 alone
+  EXPECT_EQ(fr.run.json.at("resets").get<int>(), 0);
+}
+
+TEST(RobustnessRun, RightCameraLostSixSecondsRunsMonocularAndReturnsToStereo) {
+  // 120 frames without a right image: monocular updates from cam0 through them (no reset, a pose
+  // per frame, the accuracy of the clean run), stereo again after.
+  const std::string spec = "drop_right@4:6";
+  const FaultRun fr = runFault("drop_right_6s", spec);
+  ASSERT_FALSE(fr.injected.is_null());
+  EXPECT_EQ(injectedCount(fr, 0), 120);
+  expectRecovered("drop_right_6s", spec, fr);
+  EXPECT_EQ(fr.run.json.at("resets").get<int>(), 0);
+  EXPECT_EQ(fr.run.json.at("poses_written"), fr.clean.json.at("poses_written"));
+  const auto& modes = fr.run.json.at("odometry").at("frames_per_mode");
+  EXPECT_GE(modes.at("mono").get<int>(), 110);
+  EXPECT_LE(modes.at("mono").get<int>(), 120);
+  EXPECT_EQ(fr.clean.json.at("odometry").at("frames_per_mode").at("mono").get<int>(), 0);
+  // After the outage: stereo frames again (the clean run's visual frames minus the outage's).
+  EXPECT_GE(modes.at("visual").get<int>() + 120,
+            fr.clean.json.at("odometry").at("frames_per_mode").at("visual").get<int>());
 }
 
 TEST(RobustnessRun, MissingRightImageFileListedInTheCsv) {
@@ -121,9 +141,9 @@ TEST(RobustnessRun, MissingRightImageFileListedInTheCsv) {
   ASSERT_FALSE(fr.injected.is_null());
   EXPECT_EQ(expected(fr, "missing_image_files"), 1);
   expectRecovered("drop_right_file", spec, fr);
-  // Left out when opening, or a frame that fails to decode: either way one frame, counted.
-  EXPECT_EQ(frames(fr.clean) - frames(fr.run) + skippedCount(fr.run.json, "frames_decode_failed"),
-            1);
+  // The frame runs on cam0 alone: none is lost.
+  EXPECT_EQ(frames(fr.run), frames(fr.clean));
+  EXPECT_EQ(skippedCount(fr.run.json, "frames_decode_failed"), 0);
 }
 
 TEST(RobustnessRun, ImuGapsOf50To500Ms) {
