@@ -19,8 +19,9 @@ struct Ros2BagSequence::Impl {
   const Ros2Topic* cam[2] = {nullptr, nullptr};
   struct Frame {
     TimeNs t_ns;
-    std::size_t left, right;  // into cam[0]->images / cam[1]->images
+    std::size_t left, right;  // into cam[0]->images / cam[1]->images; right kNoRight: absent
   };
+  static constexpr std::size_t kNoRight = static_cast<std::size_t>(-1);
   std::vector<Frame> frames;
   std::vector<ImuSample> imu;
   std::vector<GroundTruthState> ground_truth;
@@ -71,7 +72,9 @@ struct Ros2BagSequence::Impl {
     std::optional<TimeNs> first_left_only, first_right_only;
     while (i < left.size() || j < right.size()) {
       if (j == right.size() || (i < left.size() && left[i].head.t_ns < right[j].head.t_ns)) {
+        // A left image without its right one is a frame with cam1 absent (monocular).
         if (!first_left_only) first_left_only = left[i].head.t_ns;
+        frames.push_back({left[i].head.t_ns, i, kNoRight});
         ++left_only, ++i;
       } else if (i == left.size() || right[j].head.t_ns < left[i].head.t_ns) {
         if (!first_right_only) first_right_only = right[j].head.t_ns;
@@ -81,14 +84,14 @@ struct Ros2BagSequence::Impl {
         ++i, ++j;
       }
     }
-    const auto warn = [&](const std::string& topic, std::size_t n, TimeNs first,
-                          const char* other) {
+    const auto warn = [&](const std::string& topic, std::size_t n, TimeNs first, const char* other,
+                          const char* what) {
       warnings.push_back(bag->where(topic) + ": " + std::to_string(n) + " image(s) have no " +
-                         other + " image with the same stamp and are left out (first at " +
+                         other + " image with the same stamp and are " + what + " (first at " +
                          stampText(first) + ")");
     };
-    if (left_only > 0) warn(topics.cam0, left_only, *first_left_only, "cam1");
-    if (right_only > 0) warn(topics.cam1, right_only, *first_right_only, "cam0");
+    if (left_only > 0) warn(topics.cam0, left_only, *first_left_only, "cam1", "run on cam0 alone");
+    if (right_only > 0) warn(topics.cam1, right_only, *first_right_only, "cam0", "left out");
   }
 };
 
@@ -164,17 +167,28 @@ Expected<StereoImages> Ros2BagSequence::loadStereo(std::size_t index) const {
   const CameraIntrinsics* K[2] = {&impl_->calibration.cam0, &impl_->calibration.cam1};
   ImageU8* dest[2] = {&out.left, &out.right};
   for (int k = 0; k < 2; ++k) {
+    if (k == 1 && f.right == Impl::kNoRight) break;  // cam1 absent
     const Ros2Topic& t = *impl_->cam[k];
     const Ros2ImageEntry& e = t.images[entry[k]];
     const std::string where = impl_->bag->where(t.name) + ": image at " + stampText(f.t_ns);
-    auto bytes = impl_->bag->read(e.ref);
-    if (!bytes) return bytes.error();
-    auto image = imageToGray(e.head, bytes->data(), bytes->size(), where);
-    if (!image) return image.error();
-    if (image->width != K[k]->width || image->height != K[k]->height) {
-      return makeError(where, "is " + std::to_string(image->width) + "x" +
-                                  std::to_string(image->height) + " but the calibration says " +
-                                  std::to_string(K[k]->width) + "x" + std::to_string(K[k]->height));
+    auto image = [&]() -> Expected<ImageU8> {
+      auto bytes = impl_->bag->read(e.ref);
+      if (!bytes) return bytes.error();
+      auto decoded = imageToGray(e.head, bytes->data(), bytes->size(), where);
+      if (!decoded) return decoded.error();
+      if (decoded->width != K[k]->width || decoded->height != K[k]->height) {
+        return makeError(where, "is " + std::to_string(decoded->width) + "x" +
+                                    std::to_string(decoded->height) + " but the calibration says " +
+                                    std::to_string(K[k]->width) + "x" +
+                                    std::to_string(K[k]->height));
+      }
+      return decoded;
+    }();
+    if (!image) {
+      if (k == 0) return image.error();
+      // An unreadable right image: the frame goes on with cam1 absent.
+      logger()->warn("{}: cam1 taken as absent", image.message());
+      break;
     }
     *dest[k] = std::move(*image);
   }

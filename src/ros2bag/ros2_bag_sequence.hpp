@@ -4,8 +4,10 @@
 //
 // open() picks the topics (given, or the bag's only choice), checks them (types, raw images in a
 // readable encoding at the calibration's resolution, stamps increasing) and pairs left and right
-// images by identical header stamps. Pixels are read lazily by loadStereo(): memory stays bounded
-// by the index and one stereo pair (plus the MCAP chunk last read). Stamps are header stamps.
+// images by identical header stamps; a left image without its right one is a frame with cam1
+// absent (run on cam0 alone), as is one whose right image cannot be read. Pixels are read lazily by
+// loadStereo(): memory stays bounded by the index and one stereo pair (plus the MCAP chunk last
+// read). Stamps are header stamps.
 //
 // Bags carry no calibration: a Kalibr camchain-imucam.yaml (+ imu.yaml) is required. Ground truth
 // is not read from bags. Not thread-safe.
