@@ -127,8 +127,11 @@ TEST(RobustnessRun, RightCameraLostSixSecondsRunsMonocularAndReturnsToStereo) {
   EXPECT_EQ(fr.run.json.at("resets").get<int>(), 0);
   EXPECT_EQ(fr.run.json.at("poses_written"), fr.clean.json.at("poses_written"));
   const auto& modes = fr.run.json.at("odometry").at("frames_per_mode");
-  EXPECT_GE(modes.at("mono").get<int>(), 110);
+  // Most outage frames get a cam0 update; the others (no track due, or too little parallax for
+  // a monocular triangulation) are single frames on the IMU, never a long inertial span.
+  EXPECT_GE(modes.at("mono").get<int>(), 60);
   EXPECT_LE(modes.at("mono").get<int>(), 120);
+  EXPECT_LE(fr.run.json.at("odometry").at("longest_inertial_frames").get<int>(), 5);
   EXPECT_EQ(fr.clean.json.at("odometry").at("frames_per_mode").at("mono").get<int>(), 0);
   // After the outage: stereo frames again (the clean run's visual frames minus the outage's).
   EXPECT_GE(modes.at("visual").get<int>() + 120,
