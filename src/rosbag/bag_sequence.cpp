@@ -79,8 +79,9 @@ struct BagSequence::Impl {
   std::vector<rosbag::MessageInstance> cam0_messages, cam1_messages;
   struct Frame {
     TimeNs t_ns;
-    std::size_t left, right;  // into cam0_messages / cam1_messages
+    std::size_t left, right;  // into cam0_messages / cam1_messages; right kNoRight: absent
   };
+  static constexpr std::size_t kNoRight = static_cast<std::size_t>(-1);
   std::vector<Frame> frames;
   std::vector<ImuSample> imu;
   std::vector<GroundTruthState> ground_truth;
@@ -159,7 +160,9 @@ struct BagSequence::Impl {
     std::optional<TimeNs> first_left_only, first_right_only;
     while (i < left.size() || j < right.size()) {
       if (j == right.size() || (i < left.size() && left[i].t_ns < right[j].t_ns)) {
+        // A left image without its right one is a frame with cam1 absent (monocular).
         if (!first_left_only) first_left_only = left[i].t_ns;
+        frames.push_back({left[i].t_ns, left[i].message, kNoRight});
         ++left_only, ++i;
       } else if (i == left.size() || right[j].t_ns < left[i].t_ns) {
         if (!first_right_only) first_right_only = right[j].t_ns;
@@ -169,14 +172,14 @@ struct BagSequence::Impl {
         ++i, ++j;
       }
     }
-    const auto warn = [&](const std::string& topic, std::size_t n, TimeNs first,
-                          const char* other) {
+    const auto warn = [&](const std::string& topic, std::size_t n, TimeNs first, const char* other,
+                          const char* what) {
       warnings.push_back(where(topic) + ": " + std::to_string(n) + " image(s) have no " + other +
-                         " image with the same stamp and are left out (first at " +
+                         " image with the same stamp and are " + what + " (first at " +
                          stampText(first) + ")");
     };
-    if (left_only > 0) warn(topics.cam0, left_only, *first_left_only, "cam1");
-    if (right_only > 0) warn(topics.cam1, right_only, *first_right_only, "cam0");
+    if (left_only > 0) warn(topics.cam0, left_only, *first_left_only, "cam1", "run on cam0 alone");
+    if (right_only > 0) warn(topics.cam1, right_only, *first_right_only, "cam0", "left out");
   }
 };
 
@@ -232,21 +235,30 @@ Expected<StereoImages> BagSequence::loadStereo(std::size_t index) const {
   const Impl::Frame& f = impl_->frames[index];
   StereoImages out;
   out.t_ns = f.t_ns;
-  const rosbag::MessageInstance* messages[2] = {&impl_->cam0_messages[f.left],
-                                                &impl_->cam1_messages[f.right]};
+  const rosbag::MessageInstance* messages[2] = {
+      &impl_->cam0_messages[f.left],
+      f.right == Impl::kNoRight ? nullptr : &impl_->cam1_messages[f.right]};
   const std::string* topics[2] = {&impl_->topics.cam0, &impl_->topics.cam1};
   ImageU8* dest[2] = {&out.left, &out.right};
   for (int k = 0; k < 2; ++k) {
-    boost::shared_ptr<sensor_msgs::Image> msg;
-    try {
-      msg = messages[k]->instantiate<sensor_msgs::Image>();
-    } catch (const std::exception& e) {
-      return makeError(impl_->where(*topics[k]),
-                       "cannot read the image at " + stampText(f.t_ns) + ": " + e.what());
+    if (messages[k] == nullptr) break;  // cam1 absent
+    auto image = [&]() -> Expected<ImageU8> {
+      boost::shared_ptr<sensor_msgs::Image> msg;
+      try {
+        msg = messages[k]->instantiate<sensor_msgs::Image>();
+      } catch (const std::exception& e) {
+        return makeError(impl_->where(*topics[k]),
+                         "cannot read the image at " + stampText(f.t_ns) + ": " + e.what());
+      }
+      if (!msg) return makeError(impl_->where(*topics[k]), "message is not a sensor_msgs/Image");
+      return imageFromMsg(std::move(*msg), impl_->where(*topics[k]));
+    }();
+    if (!image) {
+      if (k == 0) return image.error();
+      // An unreadable right image: the frame goes on with cam1 absent.
+      logger()->warn("{}: cam1 taken as absent", image.message());
+      break;
     }
-    if (!msg) return makeError(impl_->where(*topics[k]), "message is not a sensor_msgs/Image");
-    auto image = imageFromMsg(std::move(*msg), impl_->where(*topics[k]));
-    if (!image) return image.error();
     *dest[k] = std::move(*image);
   }
   return out;

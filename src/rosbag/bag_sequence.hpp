@@ -5,7 +5,8 @@
 // open() checks the three topics (sensor_msgs/Image, sensor_msgs/Image, sensor_msgs/Imu), reads
 // every IMU message and, for the images, only each message's header, size and encoding (mono8 and
 // the calibration's resolution are required, so bad input fails before the first frame). Left and
-// right are paired by identical header stamps, as the ASL reader pairs by identical file stamps.
+// right are paired by identical header stamps, as the ASL reader pairs by identical file stamps; a
+// left image without its right one, or with an unreadable one, is a frame with cam1 absent.
 // Pixels are read lazily by loadStereo() through the bag's index: memory stays bounded by one
 // stereo pair whatever the bag's length. Stamps are the messages' header stamps (not bag time).
 //

@@ -105,7 +105,8 @@ TEST(BagSequence, WriterRefusesToOverwriteUnlessAsked) {
   EXPECT_TRUE(bag::writeBag(seq, f.bag, w).isOk());
 }
 
-// Stamps are header stamps; images without a partner are left out with a warning.
+// Stamps are header stamps; a left image without a partner is a frame with cam1 absent, a right
+// one is left out, each with a warning.
 TEST(BagSequence, PairsByHeaderStampNotBagTime) {
   const Files f = setUp("pairing");
   {
@@ -123,8 +124,12 @@ TEST(BagSequence, PairsByHeaderStampNotBagTime) {
   }
   auto read = bag::BagSequence::open(openOptions(f));
   ASSERT_TRUE(read.isOk()) << read.message();
-  ASSERT_EQ((*read)->size(), 3u);
-  EXPECT_EQ((*read)->frameTime(2), kT0 + 150'000'000);
+  ASSERT_EQ((*read)->size(), 4u);
+  EXPECT_EQ((*read)->frameTime(3), kT0 + 150'000'000);
+  const auto left_only = (*read)->loadStereo(2);
+  ASSERT_TRUE(left_only.isOk()) << left_only.message();
+  EXPECT_FALSE(left_only->left.empty());
+  EXPECT_TRUE(left_only->right.empty());
   EXPECT_EQ((*read)->cam0Count(), 4u);
   EXPECT_EQ((*read)->cam1Count(), 4u);
   ASSERT_EQ((*read)->warnings().size(), 2u);
