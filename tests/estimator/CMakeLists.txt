@@ -39,7 +39,7 @@ dsvio_test(attitude_real_imu_test SOURCES attitude/attitude_real_imu_test.cpp
 dsvio_estimator_test(clones SOURCES clone_policy_test.cpp keyframe_policy_test.cpp LABELS unit)
 # Jacobians and delayed initialization, and a short Monte-Carlo.
 dsvio_estimator_test(slam SOURCES slam_landmarks_test.cpp LABELS slow)
-dsvio_estimator_test(msckf SOURCES estimator_test.cpp LABELS unit)
+dsvio_estimator_test(msckf SOURCES estimator_test.cpp mono_estimator_test.cpp LABELS unit)
 # The Monte-Carlo NEES runs of the filter, without and with calibration states.
 dsvio_estimator_test(msckf KIND slow SOURCES consistency_test.cpp calib_consistency_test.cpp
   LABELS slow)
