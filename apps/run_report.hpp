@@ -126,7 +126,7 @@ struct RunOptions {
   std::filesystem::path frame_times;      // --frame-times CSV (per-frame stage times); empty: none
   std::filesystem::path imu_rate_output;  // --imu-rate-output TUM (poses at IMU rate); empty: none
   std::filesystem::path mcap_output;      // --mcap ROS 2 bag of the outputs; empty: none
-  size_t mcap_image_every = 1;  // --mcap-image-every: a track image every N poses; 0: none
+  size_t mcap_image_every = 10;  // --mcap-image-every: a track image every N poses; 0: none
 };
 
 struct RunResult {

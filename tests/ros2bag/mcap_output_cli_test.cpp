@@ -41,7 +41,7 @@ const Run& run() {
                                    "mcap_output_sim");
     EXPECT_EQ(sim.exit_code, 0) << sim.err;
     s.result = runDsvio("run --dataset " + q(s.asl) + " --calib " + q(s.camchain) + " --output " +
-                            q(s.tum) + " --mcap " + q(s.mcap),
+                            q(s.tum) + " --mcap " + q(s.mcap) + " --mcap-image-every 1",
                         "mcap_output_run");
     return s;
   }();
