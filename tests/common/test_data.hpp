@@ -2,6 +2,8 @@
 // eurocDir(name) and GTEST_SKIP() with its message when it is absent.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
@@ -39,6 +41,13 @@ inline std::optional<std::filesystem::path> sharedTrajectory(const std::string& 
 }
 
 // A fresh, empty folder under <build>/test_scratch, one per test name.
+// `base` made unique to the running test: CTest runs each test in its own process, in parallel,
+// so a fixture each process builds for itself needs a folder of its own.
+inline std::string perTest(const std::string& base) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return info ? base + "_" + info->name() : base;
+}
+
 inline std::filesystem::path scratchDir(const std::string& test_name) {
   const std::filesystem::path dir =
       std::filesystem::path(testPath("DSVIO_BINARY_DIR", DSVIO_TEST_BINARY_DIR)) / "test_scratch" /

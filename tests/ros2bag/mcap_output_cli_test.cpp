@@ -30,7 +30,7 @@ struct Run {
 const Run& run() {
   static const Run r = [] {
     Run s;
-    s.dir = test::scratchDir("mcap_output_cli");
+    s.dir = test::scratchDir(test::perTest("mcap_output_cli"));
     s.asl = s.dir / "asl";
     s.camchain = s.asl / "camchain-imucam.yaml";
     s.tum = s.dir / "run.tum";
@@ -38,11 +38,11 @@ const Run& run() {
     const CliResult sim = runDsvio("sim --output " + q(s.asl) +
                                        " --profile static-start --duration 3 "
                                        "--resolution-scale 0.5 --seed 3",
-                                   "mcap_output_sim");
+                                   test::perTest("mcap_output_sim"));
     EXPECT_EQ(sim.exit_code, 0) << sim.err;
     s.result = runDsvio("run --dataset " + q(s.asl) + " --calib " + q(s.camchain) + " --output " +
                             q(s.tum) + " --mcap " + q(s.mcap) + " --mcap-image-every 1",
-                        "mcap_output_run");
+                        test::perTest("mcap_output_run"));
     return s;
   }();
   return r;

@@ -165,7 +165,7 @@ struct Written {
 
 // Writes `n` messages alternating between two channels, reads them back with McapReader.
 void roundTrip(const std::string& compression, std::size_t chunk_bytes, int n) {
-  const auto dir = test::scratchDir("mcap_writer_" + (compression.empty() ? "none" : compression));
+  const auto dir = test::scratchDir(test::perTest("mcap_writer"));
   const auto file = dir / "out.mcap";
   McapWriterOptions options;
   options.compression = compression;

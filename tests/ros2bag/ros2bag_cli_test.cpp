@@ -30,7 +30,7 @@ struct Sequence {
 const Sequence& sequence() {
   static const Sequence s = [] {
     Sequence r;
-    r.dir = test::scratchDir("ros2bag_cli");
+    r.dir = test::scratchDir(test::perTest("ros2bag_cli"));
     r.asl = r.dir / "asl";
     r.camchain = r.asl / "camchain-imucam.yaml";
     r.asl_tum = r.dir / "asl.tum";
@@ -38,11 +38,11 @@ const Sequence& sequence() {
     const CliResult sim = runDsvio("sim --output " + q(r.asl) +
                                        " --profile static-start --duration 3 "
                                        "--resolution-scale 0.5 --seed 3",
-                                   "ros2bag_sim");
+                                   test::perTest("ros2bag_sim"));
     EXPECT_EQ(sim.exit_code, 0) << sim.err;
     const CliResult run = runDsvio(
         "run --dataset " + q(r.asl) + " --calib " + q(r.camchain) + " --output " + q(r.asl_tum),
-        "ros2bag_asl_run");
+        test::perTest("ros2bag_asl_run"));
     EXPECT_EQ(run.exit_code, 0) << run.err;
     return r;
   }();
