@@ -7,20 +7,12 @@
 #include <algorithm>
 #include <cstring>
 
-namespace dsvio::ros2 {
+#include "ros2bag/mcap_format.hpp"
 
-const std::uint8_t kMcapMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+namespace dsvio::ros2 {
 
 namespace {
 
-enum Opcode : std::uint8_t {
-  kHeader = 0x01,
-  kFooter = 0x02,
-  kSchema = 0x03,
-  kChannel = 0x04,
-  kMessage = 0x05,
-  kChunk = 0x06,
-};
 constexpr std::size_t kRecordHead = 9;  // opcode u8, length u64
 // Larger chunks than this are taken for corruption rather than allocated.
 constexpr std::uint64_t kMaxChunkBytes = std::uint64_t{1} << 30;

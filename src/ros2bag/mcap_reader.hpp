@@ -98,7 +98,4 @@ class McapReader {
   mutable std::vector<std::uint8_t> cached_records_;
 };
 
-// The magic at the start and the end of every MCAP file.
-extern const std::uint8_t kMcapMagic[8];
-
 }  // namespace dsvio::ros2

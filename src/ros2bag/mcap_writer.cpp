@@ -6,24 +6,11 @@
 #include <algorithm>
 #include <utility>
 
+#include "ros2bag/mcap_format.hpp"
 #include "ros2bag/mcap_reader.hpp"
 
 namespace dsvio::ros2 {
 namespace {
-
-enum Opcode : std::uint8_t {
-  kHeader = 0x01,
-  kFooter = 0x02,
-  kSchema = 0x03,
-  kChannel = 0x04,
-  kMessage = 0x05,
-  kChunk = 0x06,
-  kMessageIndex = 0x07,
-  kChunkIndex = 0x08,
-  kStatistics = 0x0B,
-  kSummaryOffset = 0x0E,
-  kDataEnd = 0x0F,
-};
 
 using Bytes = std::vector<std::uint8_t>;
 

@@ -11,6 +11,7 @@
 #include "common/test_data.hpp"
 #include "ros2bag/cdr.hpp"
 #include "ros2bag/cdr_writer.hpp"
+#include "ros2bag/mcap_format.hpp"
 #include "ros2bag/mcap_reader.hpp"
 #include "ros2bag/mcap_writer.hpp"
 #include "ros2bag/ros2_bag.hpp"

@@ -9,26 +9,12 @@
 #include "estimator/filter/feature_update.hpp"
 #include "estimator/state/msckf_state.hpp"
 #include "euroc_rig.hpp"
+#include "filter/sample_clone.hpp"
 
 namespace dsvio::estimator {
 namespace {
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
-
-CloneState sampleClone() {
-  CloneState c;
-  c.id = 4;
-  c.q_GtoC0 = jplNormalize(QuatJpl(-0.4, 0.5, 0.5, 0.55));
-  c.p_C0inG = Eigen::Vector3d(0.5, -1.0, 1.2);
-  c.q_GtoC0_null = c.q_GtoC0;
-  c.p_C0inG_null = c.p_C0inG;
-  return c;
-}
-
-// A point 4 m in front of the clone's left camera, a little off axis.
-Eigen::Vector3d pointInFront(const CloneState& c) {
-  return jplToRot(c.q_GtoC0).transpose() * Eigen::Vector3d(0.4, -0.3, 4.0) + c.p_C0inG;
-}
 
 TEST(StereoMeasurement, JacobiansMatchFiniteDifferences) {
   const Eigen::Isometry3d T01 = test::eurocT_C0toC1();

@@ -9,25 +9,12 @@
 #include "estimator/filter/triangulation.hpp"
 #include "estimator/state/msckf_state.hpp"
 #include "euroc_rig.hpp"
+#include "filter/sample_clone.hpp"
 
 namespace dsvio::estimator {
 namespace {
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
-
-CloneState monoSampleClone() {
-  CloneState c;
-  c.id = 4;
-  c.q_GtoC0 = jplNormalize(QuatJpl(-0.4, 0.5, 0.5, 0.55));
-  c.p_C0inG = Eigen::Vector3d(0.5, -1.0, 1.2);
-  c.q_GtoC0_null = c.q_GtoC0;
-  c.p_C0inG_null = c.p_C0inG;
-  return c;
-}
-
-Eigen::Vector3d monoPointInFront(const CloneState& c) {
-  return jplToRot(c.q_GtoC0).transpose() * Eigen::Vector3d(0.4, -0.3, 4.0) + c.p_C0inG;
-}
 
 // h(x) of the left camera: the first two rows of the stereo prediction.
 Eigen::Vector2d monoPredictLeft(const QuatJpl& q, const Eigen::Vector3d& p,
@@ -36,8 +23,8 @@ Eigen::Vector2d monoPredictLeft(const QuatJpl& q, const Eigen::Vector3d& p,
 }
 
 TEST(MonoMeasurement, JacobiansMatchFiniteDifferences) {
-  const CloneState c = monoSampleClone();
-  const Eigen::Vector3d p_F = monoPointInFront(c);
+  const CloneState c = sampleClone();
+  const Eigen::Vector3d p_F = pointInFront(c);
   const Eigen::Vector2d xy0(0.1, -0.05);
   MonoJacobians J;
   ASSERT_TRUE(monoJacobians(c, p_F, xy0, &J));
@@ -57,7 +44,7 @@ TEST(MonoMeasurement, JacobiansMatchFiniteDifferences) {
 }
 
 TEST(MonoMeasurement, PointBehindIsRejected) {
-  const CloneState c = monoSampleClone();
+  const CloneState c = sampleClone();
   const Eigen::Vector3d p_behind =
       jplToRot(c.q_GtoC0).transpose() * Eigen::Vector3d(0.1, 0.1, -3.0) + c.p_C0inG;
   MonoJacobians J;
@@ -66,10 +53,10 @@ TEST(MonoMeasurement, PointBehindIsRejected) {
 
 TEST(MonoMeasurement, ObservabilityConstraintZeroesTheNullspace) {
   const Eigen::Vector3d g(0, 0, -9.81);
-  CloneState c = monoSampleClone();
+  CloneState c = sampleClone();
   c.q_GtoC0 = test::perturbQuat(c.q_GtoC0, Eigen::Vector3d(0.02, -0.03, 0.01));
   c.p_C0inG += Eigen::Vector3d(0.05, 0.02, -0.04);
-  const Eigen::Vector3d p_F = monoPointInFront(c);
+  const Eigen::Vector3d p_F = pointInFront(c);
   MonoJacobians J;
   ASSERT_TRUE(monoJacobians(c, p_F, Eigen::Vector2d::Zero(), &J));
   Eigen::Matrix<double, 9, 4> N = Eigen::Matrix<double, 9, 4>::Zero();
@@ -98,7 +85,7 @@ TEST(MonoMeasurement, MixedTrackTriangulatesAndProjects) {
     s.propagate(next, Mat15::Identity(), 1e-4 * Mat15::Identity());
     ASSERT_TRUE(s.augmentClone(id, test::eurocT_C0toI()).isOk());
   }
-  const Eigen::Vector3d p_F = monoPointInFront(s.clones()[0]);
+  const Eigen::Vector3d p_F = pointInFront(s.clones()[0]);
   FeatureTrack track;
   track.id = 3;
   std::vector<CloneId> ids;

@@ -1,0 +1,25 @@
+// The MCAP container's constants (mcap.dev/spec) that its reader and writer share: the magic
+// at both ends of a file and the record opcodes.
+#pragma once
+
+#include <cstdint>
+
+namespace dsvio::ros2 {
+
+inline constexpr std::uint8_t kMcapMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+
+enum McapOpcode : std::uint8_t {
+  kHeader = 0x01,
+  kFooter = 0x02,
+  kSchema = 0x03,
+  kChannel = 0x04,
+  kMessage = 0x05,
+  kChunk = 0x06,
+  kMessageIndex = 0x07,
+  kChunkIndex = 0x08,
+  kStatistics = 0x0B,
+  kSummaryOffset = 0x0E,
+  kDataEnd = 0x0F,
+};
+
+}  // namespace dsvio::ros2
