@@ -4,6 +4,7 @@
 
 #include "core/log.hpp"
 #include "io/csv.hpp"
+#include "io/stereo_pairing.hpp"
 
 namespace dsvio::io {
 namespace {
@@ -127,44 +128,29 @@ Expected<EurocDataset> EurocDataset::open(const fs::path& dir, const EurocOpenOp
   if (!right) return right.error();
   ds.cam0_count_ = left->size();
   ds.cam1_count_ = right->size();
-  // Both lists are strictly increasing: pair by a merge on identical timestamps.
   const ImageList& L = *left;
   const ImageList& R = *right;
-  std::vector<std::size_t> left_only, right_only;
-  size_t i = 0, j = 0;
-  while (i < L.size() || j < R.size()) {
-    if (j == R.size() || (i < L.size() && L.t_ns[i] < R.t_ns[j])) {
-      // A left image without its right one is a frame with cam1 absent (monocular).
-      if (options.stream) {
-        ds.frame_names_[0].add(L.names[i]);
-        ds.frame_names_[1].add("");
-      } else {
-        ds.frames_.push_back(StereoFrame{L.t_ns[i], L.file(i), fs::path()});
-      }
-      ds.frame_t_ns_.push_back(L.t_ns[i]);
-      left_only.push_back(i++);
-    } else if (i == L.size() || R.t_ns[j] < L.t_ns[i]) {
-      right_only.push_back(j++);
-    } else if (options.stream) {
-      ds.frame_t_ns_.push_back(L.t_ns[i]);
-      ds.frame_names_[0].add(L.names[i]);
-      ds.frame_names_[1].add(R.names[j]);
-      ++i, ++j;
+  const StereoPairing pairing = pairByStamp(L.t_ns, R.t_ns);
+  for (const StereoPairing::Frame& f : pairing.frames) {
+    const bool absent = f.right == StereoPairing::kAbsent;
+    ds.frame_t_ns_.push_back(f.t_ns);
+    if (options.stream) {
+      ds.frame_names_[0].add(L.names[f.left]);
+      ds.frame_names_[1].add(absent ? std::string() : R.names[f.right]);
     } else {
-      ds.frames_.push_back(StereoFrame{L.t_ns[i], L.file(i), R.file(j)});
-      ds.frame_t_ns_.push_back(L.t_ns[i]);
-      ++i, ++j;
+      ds.frames_.push_back(
+          StereoFrame{f.t_ns, L.file(f.left), absent ? fs::path() : R.file(f.right)});
     }
   }
-  ds.cam0_only_ = left_only.size();
-  ds.cam1_only_ = right_only.size();
-  if (!left_only.empty()) {
-    ds.warnings_.push_back(
-        unpairedWarning(ds.mav0_ / "cam0" / "data.csv", L, left_only, "cam1", "run on cam0 alone"));
+  ds.cam0_only_ = pairing.left_only.size();
+  ds.cam1_only_ = pairing.right_only.size();
+  if (!pairing.left_only.empty()) {
+    ds.warnings_.push_back(unpairedWarning(ds.mav0_ / "cam0" / "data.csv", L, pairing.left_only,
+                                           "cam1", "run on cam0 alone"));
   }
-  if (!right_only.empty()) {
+  if (!pairing.right_only.empty()) {
     ds.warnings_.push_back(
-        unpairedWarning(ds.mav0_ / "cam1" / "data.csv", R, right_only, "cam0", "left out"));
+        unpairedWarning(ds.mav0_ / "cam1" / "data.csv", R, pairing.right_only, "cam0", "left out"));
   }
   if (ds.frame_t_ns_.empty()) {
     return makeError(ds.mav0_.string(), "cam0 lists no frames");

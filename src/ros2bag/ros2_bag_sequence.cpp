@@ -1,9 +1,9 @@
 #include "ros2bag/ros2_bag_sequence.hpp"
 
-#include <optional>
 #include <utility>
 
 #include "core/log.hpp"
+#include "io/stereo_pairing.hpp"
 #include "ros2bag/imu_merge.hpp"
 #include "ros2bag/ros2_image.hpp"
 
@@ -86,32 +86,26 @@ struct Ros2BagSequence::Impl {
   }
 
   void pair() {
-    const auto& left = cam[0]->images;
-    const auto& right = cam[1]->images;
-    std::size_t i = 0, j = 0, left_only = 0, right_only = 0;
-    std::optional<TimeNs> first_left_only, first_right_only;
-    while (i < left.size() || j < right.size()) {
-      if (j == right.size() || (i < left.size() && left[i].head.t_ns < right[j].head.t_ns)) {
-        // A left image without its right one is a frame with cam1 absent (monocular).
-        if (!first_left_only) first_left_only = left[i].head.t_ns;
-        frames.push_back({left[i].head.t_ns, i, kNoRight});
-        ++left_only, ++i;
-      } else if (i == left.size() || right[j].head.t_ns < left[i].head.t_ns) {
-        if (!first_right_only) first_right_only = right[j].head.t_ns;
-        ++right_only, ++j;
-      } else {
-        frames.push_back({left[i].head.t_ns, i, j});
-        ++i, ++j;
-      }
+    std::vector<TimeNs> t_ns[2];
+    for (int k = 0; k < 2; ++k) {
+      t_ns[k].reserve(cam[k]->images.size());
+      for (const Ros2ImageEntry& e : cam[k]->images) t_ns[k].push_back(e.head.t_ns);
     }
-    const auto warn = [&](const std::string& topic, std::size_t n, TimeNs first, const char* other,
-                          const char* what) {
-      warnings.push_back(bag->where(topic) + ": " + std::to_string(n) + " image(s) have no " +
-                         other + " image with the same stamp and are " + what + " (first at " +
-                         stampText(first) + ")");
-    };
-    if (left_only > 0) warn(topics.cam0, left_only, *first_left_only, "cam1", "run on cam0 alone");
-    if (right_only > 0) warn(topics.cam1, right_only, *first_right_only, "cam0", "left out");
+    const io::StereoPairing pairing = io::pairByStamp(t_ns[0], t_ns[1]);
+    for (const io::StereoPairing::Frame& f : pairing.frames) {
+      frames.push_back(
+          {f.t_ns, f.left, f.right == io::StereoPairing::kAbsent ? kNoRight : f.right});
+    }
+    if (!pairing.left_only.empty()) {
+      warnings.push_back(io::unpairedImagesWarning(
+          bag->where(topics.cam0), pairing.left_only.size(), t_ns[0][pairing.left_only.front()],
+          "cam1", "run on cam0 alone"));
+    }
+    if (!pairing.right_only.empty()) {
+      warnings.push_back(
+          io::unpairedImagesWarning(bag->where(topics.cam1), pairing.right_only.size(),
+                                    t_ns[1][pairing.right_only.front()], "cam0", "left out"));
+    }
   }
 };
 

@@ -3,10 +3,10 @@
 #include <ros/serialization.h>
 #include <rosbag/view.h>
 
-#include <optional>
 #include <utility>
 
 #include "core/log.hpp"
+#include "io/stereo_pairing.hpp"
 #include "rosbag/bag_file.hpp"
 #include "rosbag/bag_messages.hpp"
 
@@ -155,31 +155,27 @@ struct BagSequence::Impl {
   }
 
   void pair(const std::vector<ImageEntry>& left, const std::vector<ImageEntry>& right) {
-    // Both lists are strictly increasing: merge on identical stamps (as the ASL reader does).
-    std::size_t i = 0, j = 0, left_only = 0, right_only = 0;
-    std::optional<TimeNs> first_left_only, first_right_only;
-    while (i < left.size() || j < right.size()) {
-      if (j == right.size() || (i < left.size() && left[i].t_ns < right[j].t_ns)) {
-        // A left image without its right one is a frame with cam1 absent (monocular).
-        if (!first_left_only) first_left_only = left[i].t_ns;
-        frames.push_back({left[i].t_ns, left[i].message, kNoRight});
-        ++left_only, ++i;
-      } else if (i == left.size() || right[j].t_ns < left[i].t_ns) {
-        if (!first_right_only) first_right_only = right[j].t_ns;
-        ++right_only, ++j;
-      } else {
-        frames.push_back({left[i].t_ns, left[i].message, right[j].message});
-        ++i, ++j;
-      }
-    }
-    const auto warn = [&](const std::string& topic, std::size_t n, TimeNs first, const char* other,
-                          const char* what) {
-      warnings.push_back(where(topic) + ": " + std::to_string(n) + " image(s) have no " + other +
-                         " image with the same stamp and are " + what + " (first at " +
-                         stampText(first) + ")");
+    const auto stamps = [](const std::vector<ImageEntry>& entries) {
+      std::vector<TimeNs> t_ns;
+      t_ns.reserve(entries.size());
+      for (const ImageEntry& e : entries) t_ns.push_back(e.t_ns);
+      return t_ns;
     };
-    if (left_only > 0) warn(topics.cam0, left_only, *first_left_only, "cam1", "run on cam0 alone");
-    if (right_only > 0) warn(topics.cam1, right_only, *first_right_only, "cam0", "left out");
+    const io::StereoPairing pairing = io::pairByStamp(stamps(left), stamps(right));
+    for (const io::StereoPairing::Frame& f : pairing.frames) {
+      const bool absent = f.right == io::StereoPairing::kAbsent;
+      frames.push_back({f.t_ns, left[f.left].message, absent ? kNoRight : right[f.right].message});
+    }
+    if (!pairing.left_only.empty()) {
+      warnings.push_back(io::unpairedImagesWarning(where(topics.cam0), pairing.left_only.size(),
+                                                   left[pairing.left_only.front()].t_ns, "cam1",
+                                                   "run on cam0 alone"));
+    }
+    if (!pairing.right_only.empty()) {
+      warnings.push_back(io::unpairedImagesWarning(where(topics.cam1), pairing.right_only.size(),
+                                                   right[pairing.right_only.front()].t_ns, "cam0",
+                                                   "left out"));
+    }
   }
 };
 

@@ -1,7 +1,7 @@
 dsvio_test(io_test
   SOURCES csv_test.cpp trajectory_io_test.cpp calibration_yaml_test.cpp euroc_dataset_test.cpp
           dataset_summary_test.cpp config_schema_test.cpp stereo_prefetch_test.cpp
-          euroc_stream_test.cpp png_gray8_test.cpp
+          euroc_stream_test.cpp png_gray8_test.cpp stereo_pairing_test.cpp
   DEPS dsvio_io dsvio_eval
   LABELS unit)
 
