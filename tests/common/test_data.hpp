@@ -48,10 +48,18 @@ inline std::string perTest(const std::string& base) {
   return info ? base + "_" + info->name() : base;
 }
 
-inline std::filesystem::path scratchDir(const std::string& test_name) {
+// A folder under the build tree's test_scratch/, created if absent, its files kept.
+inline std::filesystem::path scratchFolder(const std::string& test_name) {
   const std::filesystem::path dir =
       std::filesystem::path(testPath("DSVIO_BINARY_DIR", DSVIO_TEST_BINARY_DIR)) / "test_scratch" /
       test_name;
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// The same folder, emptied.
+inline std::filesystem::path scratchDir(const std::string& test_name) {
+  const std::filesystem::path dir = scratchFolder(test_name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

@@ -21,8 +21,10 @@ using test::Bytes;
 using test::CdrBytes;
 using test::McapBytes;
 
+// Into a folder of the running test's own (ctest runs the tests as parallel processes), kept
+// across the test's files.
 std::filesystem::path writeFile(const std::string& name, const Bytes& bytes) {
-  const auto path = test::scratchDir("ros2bag_unit") / name;
+  const auto path = test::scratchFolder(test::perTest("ros2bag_unit")) / name;
   std::ofstream(path, std::ios::binary)
       .write(reinterpret_cast<const char*>(bytes.data()),
              static_cast<std::streamsize>(bytes.size()));
