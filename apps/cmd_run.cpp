@@ -110,7 +110,9 @@ nlohmann::ordered_json odometryJson(const pipeline::OdometryStats& s) {
                std::to_string(pipeline::kMaxListedInertialSpans) + " listed"},
           {"inertial_span_count", s.modes.inertialSpanCount()},
           {"longest_inertial_frames", s.modes.longestInertialFrames()},
-          {"inertial_spans", spans}};
+          {"inertial_spans", spans},
+          {"frames_smoothed", s.frames_smoothed},
+          {"max_smoothing_offset_m", s.max_smoothing_offset_m}};
 }
 
 // Frames and samples the run could not use, by cause (the fault-injection tests compare these).

@@ -120,6 +120,9 @@ attitude:
 buffer:
   max_imu_buffer_s: 1.0
   max_pending_frames: 20
+output:
+  recovery_rate_mps: 0.5  # after an outage the published position glides onto the filter's at most this fast; 0: off
+  recovery_yaw_rate_dps: 2.0  # the same for the heading [deg/s]; 0: heading not smoothed
 tracker:
   grid_rows: 4
   grid_cols: 5

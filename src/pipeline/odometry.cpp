@@ -4,7 +4,9 @@
 #include <utility>
 
 #include "core/log.hpp"
+#include "core/rotation.hpp"
 #include "estimator/filter/health.hpp"
+#include "estimator/filter/propagator.hpp"
 #include "pipeline/groundtruth_init.hpp"
 
 namespace dsvio::pipeline {
@@ -56,7 +58,8 @@ Odometry::Odometry(const StereoRigCalibration& rig, const OdometryConfig& config
                     dynamicInitRig(estimator_.rig(), config.msckf.gravity_mps2)),
       attitude_(config.attitude, estimator_.rig().imu_noise, config.msckf.gravity_mps2),
       ground_truth_(std::move(ground_truth)),
-      predictor_(config.msckf.gravity_mps2) {}
+      predictor_(config.msckf.gravity_mps2),
+      continuity_(config.output) {}
 
 bool Odometry::usesStaticInit() const {
   return config_.init == InitMode::kStatic || config_.init == InitMode::kAuto;
@@ -83,7 +86,12 @@ Status Odometry::pushImu(const ImuSample& sample) {
   if (imu_rate_on_ && predictor_.active()) {
     // Through the samples since the last frame not yet in the copy (normally this one alone).
     for (const ImuSample& s : imu_) (void)predictor_.advance(s);
-    if (predictor_.timeNs() == sample.t_ns) imu_rate_poses_.push_back(predictor_.pose());
+    if (predictor_.timeNs() == sample.t_ns) {
+      ImuRatePose p = predictor_.pose();
+      p.pose = continuity_.published(p.pose);
+      p.v_IinG = continuity_.publishedVelocity(p.v_IinG);
+      imu_rate_poses_.push_back(p);
+    }
   }
   return Status::ok();
 }
@@ -227,6 +235,9 @@ void Odometry::processFrame(PendingFrame frame) {
     if (usesDynamicInit()) dynamic_init_.addFrame(*measurements);
   }
   const StageTimer estimator_timer;
+  // The filter's pose at the frame before its update, for a continuous output after an outage.
+  std::optional<Pose> prior;
+  if (continuity_.enabled() && estimator_.initialized()) prior = priorPoseAt(t);
   bool frame_ok = estimator_.initialized() || tryInitialize(t);
   if (frame_ok) {
     const Status st = estimator_.processFrame(*measurements);
@@ -256,6 +267,17 @@ void Odometry::processFrame(PendingFrame frame) {
     // checkHealth has passed, so this holds; kept as the last guard against a NaN pose.
     out.initialized = out.pose.p_IinG.allFinite() && out.pose.q_ItoG.coeffs().allFinite();
   }
+  const bool updated = estimator_.stats().frames_without_update == 0;
+  if (out.initialized && prior) {
+    continuity_.onFrame(t, *prior, out.pose, updated);
+    out.pose = continuity_.published(out.pose);
+    out.v_IinG = continuity_.publishedVelocity(out.v_IinG);
+    if (continuity_.active()) {
+      ++stats_.frames_smoothed;
+      stats_.max_smoothing_offset_m =
+          std::max(stats_.max_smoothing_offset_m, continuity_.offsetM());
+    }
+  }
   if (imu_rate_on_) {
     if (out.initialized && last_consumed_) {
       predictor_.restart(estimator_.imuState(), *last_consumed_);
@@ -266,9 +288,7 @@ void Odometry::processFrame(PendingFrame frame) {
   if (out.initialized) {
     ++stats_.frames_output;
     const bool mono = tracker_.lastStats().right_image != frontend::RightImageState::kUsable;
-    out.mode = estimator_.stats().frames_without_update != 0 ? FrameMode::kInertial
-               : mono                                        ? FrameMode::kMono
-                                                             : FrameMode::kVisual;
+    out.mode = !updated ? FrameMode::kInertial : mono ? FrameMode::kMono : FrameMode::kVisual;
   }
   stats_.modes.add(t, out.mode);
   logger()->debug(
@@ -280,6 +300,18 @@ void Odometry::processFrame(PendingFrame frame) {
         TrackedFrame{std::move(frame.images), std::move(*measurements)});
   }
   outputs_.push_back(out);
+}
+
+Pose Odometry::priorPoseAt(TimeNs t_ns) const {
+  estimator::ImuState x = estimator_.imuState();
+  if (last_consumed_ && t_ns > x.t_ns) {
+    // As the estimator: the last sample held up to the frame.
+    ImuSample u0 = *last_consumed_, u1 = *last_consumed_;
+    u0.t_ns = x.t_ns;
+    u1.t_ns = t_ns;
+    x = estimator::propagateMean(x, u0, u1, Eigen::Vector3d(0.0, 0.0, -config_.msckf.gravity_mps2));
+  }
+  return Pose{jplToHamilton(x.q_GtoI), x.p_IinG};
 }
 
 bool Odometry::tryInitialize(TimeNs t_ns) {

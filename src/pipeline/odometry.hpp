@@ -22,7 +22,9 @@
 //
 // Outages: a frame without a visual update (black, featureless or missing images) still gets the
 // IMU-propagated pose, its covariance growing; when images return, new tracks give updates again.
-// Such frames are `inertial` (pipeline/frame_modes.hpp; the stats list the spans).
+// Such frames are `inertial` (pipeline/frame_modes.hpp; the stats list the spans). The published
+// pose (outputs and IMU-rate poses) glides onto the filter's after an outage instead of jumping
+// with its first corrections (OdometryConfig::output, pipeline/output_continuity.hpp).
 //
 // Health (estimator::checkHealth after every frame: non-finite state, covariance not positive
 // semidefinite, position std above health.max_position_std_m; the lack of updates only when
@@ -65,6 +67,7 @@
 #include "pipeline/frame_modes.hpp"
 #include "pipeline/imu_rate_pose.hpp"
 #include "pipeline/odometry_config.hpp"
+#include "pipeline/output_continuity.hpp"
 #include "pipeline/reset_anchor.hpp"
 #include "pipeline/visual_stillness.hpp"
 
@@ -129,6 +132,10 @@ struct OdometryStats {
   std::vector<ResetEvent> reset_events;       // the first 100
   FrameModeLog modes;                         // frames per mode, inertial-only spans
   std::string last_init_message;              // why static initialization is still waiting, etc.
+  // Output continuity after outages (pipeline/output_continuity.hpp): frames whose published pose
+  // is offset from the filter's, and the largest position offset [m].
+  std::uint64_t frames_smoothed = 0;
+  double max_smoothing_offset_m = 0.0;
 };
 
 class Odometry {
@@ -174,6 +181,7 @@ class Odometry {
   void consumeImu(const ImuSample& sample);
   void processFrame(PendingFrame frame);
   bool tryInitialize(TimeNs t_ns);
+  Pose priorPoseAt(TimeNs t_ns) const;  // the filter's mean propagated to t_ns, no update
   // One initialization method each: on success the estimator is initialized and *t_state is the
   // state's time; on failure stats_.last_init_message says why.
   Status initializeStatic(TimeNs t_ns, TimeNs* t_state);
@@ -210,6 +218,7 @@ class Odometry {
   bool imu_rate_on_ = false;
   bool keep_tracked_ = false;
   ImuRatePredictor predictor_;
+  OutputContinuity continuity_;
   std::vector<ImuRatePose> imu_rate_poses_;
   OdometryStats stats_;
 };

@@ -235,6 +235,11 @@ io::ConfigSchema configSchema(OdometryConfig* c) {
         "cascade: stage 2 conditioned on stage 1's updates");
   s.add("buffer.max_imu_buffer_s", &c->buffer.max_imu_buffer_s);
   s.add("buffer.max_pending_frames", &c->buffer.max_pending_frames);
+  s.add(
+      "output.recovery_rate_mps", &c->output.max_rate_mps,
+      "after an outage the published position glides onto the filter's at most this fast; 0: off");
+  s.add("output.recovery_yaw_rate_dps", &c->output.max_yaw_rate_dps,
+        "the same for the heading [deg/s]; 0: heading not smoothed");
   addTracker(s, &c->tracker);
   return s;
 }
@@ -246,6 +251,9 @@ Status checkOdometryConfig(const OdometryConfig& config, const std::string& wher
   }
   if (!(config.buffer.max_imu_buffer_s > 0) || config.buffer.max_pending_frames < 1) {
     return makeError(where, "buffer.max_imu_buffer_s and max_pending_frames must be positive");
+  }
+  if (!(config.output.max_rate_mps >= 0) || !(config.output.max_yaw_rate_dps >= 0)) {
+    return makeError(where, "output.recovery_rate_mps and recovery_yaw_rate_dps must be >= 0");
   }
   return Status::ok();
 }

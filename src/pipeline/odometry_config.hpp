@@ -20,6 +20,7 @@
 #include "frontend/tracker_config.hpp"
 #include "io/config_schema.hpp"
 #include "pipeline/attitude_coupling.hpp"
+#include "pipeline/output_continuity.hpp"
 #include "pipeline/visual_stillness.hpp"
 
 namespace dsvio::pipeline {
@@ -84,6 +85,7 @@ struct OdometryConfig {
   GroundTruthInitConfig groundtruth_init;
   estimator::DynamicInitConfig dynamic_init;
   BufferConfig buffer;
+  OutputContinuityConfig output;  // the published pose after an outage
 };
 
 // The YAML schema over `config`'s fields (keys as in config/euroc.yaml); `config` must outlive it.
