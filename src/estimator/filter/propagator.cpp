@@ -1,5 +1,7 @@
 #include "estimator/filter/propagator.hpp"
 
+#include <algorithm>
+
 namespace dsvio::estimator {
 namespace {
 
@@ -144,6 +146,17 @@ PropagationResult ImuPropagator::propagate(const ImuState& x, const ImuSample& u
   const Mat15 L4 = rhs(R4, w1, a1, h * L3);
   const Mat15 Q = h / 6.0 * (L1 + 2.0 * L2 + 2.0 * L3 + L4);
   out.Q = 0.5 * (Q + Q.transpose());
+  return out;
+}
+
+ImuSample imuInputAt(const ImuSample& a, const ImuSample& b, TimeNs t_ns) {
+  ImuSample out = b;
+  out.t_ns = t_ns;
+  if (b.t_ns > a.t_ns && t_ns < b.t_ns) {
+    const double s = std::max(0.0, nsToSec(t_ns - a.t_ns) / nsToSec(b.t_ns - a.t_ns));
+    out.w_radps = (1.0 - s) * a.w_radps + s * b.w_radps;
+    out.a_mps2 = (1.0 - s) * a.a_mps2 + s * b.a_mps2;
+  }
   return out;
 }
 

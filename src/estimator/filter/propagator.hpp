@@ -70,6 +70,10 @@ class ImuPropagator {
 ImuState propagateMean(const ImuState& x, const ImuSample& u0, const ImuSample& u1,
                        const Eigen::Vector3d& g_G);
 
+// The input at t_ns on the segment between samples a and b (linear; b's value held beyond b, a's
+// before a): the u0 of a propagation from a state between two samples.
+ImuSample imuInputAt(const ImuSample& a, const ImuSample& b, TimeNs t_ns);
+
 // OC-EKF (Hesch et al. 2014; the form of msckf_vio's processModel): modify Φ so that it maps the
 // unobservable yaw direction evaluated at the previous null point `null_k` to the one at the new
 // estimate x_k1:  Φ11 = R_{k+1} R_null,kᵀ, and Φ31, Φ51 replaced by their closest matrices (in the

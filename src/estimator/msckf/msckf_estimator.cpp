@@ -16,18 +16,6 @@ std::string timeText(TimeNs t_ns) { return formatNsAsSeconds(t_ns) + " s"; }
 
 bool finiteSample(const ImuSample& s) { return s.w_radps.allFinite() && s.a_mps2.allFinite(); }
 
-// The input at time t on the segment between two samples (linear; held beyond the ends).
-ImuSample inputAt(const ImuSample& a, const ImuSample& b, TimeNs t_ns) {
-  ImuSample out = b;
-  out.t_ns = t_ns;
-  if (b.t_ns > a.t_ns && t_ns < b.t_ns) {
-    const double s = std::max(0.0, nsToSec(t_ns - a.t_ns) / nsToSec(b.t_ns - a.t_ns));
-    out.w_radps = (1.0 - s) * a.w_radps + s * b.w_radps;
-    out.a_mps2 = (1.0 - s) * a.a_mps2 + s * b.a_mps2;
-  }
-  return out;
-}
-
 Status checked(const MsckfConfig& config, const RigModel& rig) {
   DSVIO_RETURN_IF_ERROR(config.validate());
   return rig.validate();
@@ -153,8 +141,8 @@ Status MsckfEstimator::propagate(const ImuSample& sample) {
     logger()->warn("estimator: IMU gap of {:.3f} s before {}", nsToSec(sample.t_ns - t_state),
                    timeText(sample.t_ns));
   }
-  const ImuSample u0 =
-      have_last_sample_ ? inputAt(last_sample_, sample, t_state) : inputAt(sample, sample, t_state);
+  const ImuSample u0 = have_last_sample_ ? imuInputAt(last_sample_, sample, t_state)
+                                         : imuInputAt(sample, sample, t_state);
   DSVIO_RETURN_IF_ERROR(propagateTo(u0, sample));
   last_sample_ = sample;
   have_last_sample_ = true;

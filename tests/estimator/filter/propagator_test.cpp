@@ -202,5 +202,22 @@ TEST(Propagator, NullspaceIsTheGlobalYawAndTranslation) {
   EXPECT_MATRIX_NEAR(d, expected, 1e-12);
 }
 
+TEST(Propagator, InputBetweenTwoSamplesIsLinearAndHeldBeyondThem) {
+  ImuSample a, b;
+  a.t_ns = 1'000'000;
+  b.t_ns = 6'000'000;
+  a.w_radps = Eigen::Vector3d(0.1, 0.2, 0.3);
+  b.w_radps = Eigen::Vector3d(0.6, -0.3, 0.3);
+  a.a_mps2 = Eigen::Vector3d(1.0, 2.0, 9.0);
+  b.a_mps2 = Eigen::Vector3d(2.0, 0.0, 10.0);
+  const ImuSample m = imuInputAt(a, b, 2'000'000);  // a fifth of the way
+  EXPECT_EQ(m.t_ns, 2'000'000);
+  EXPECT_MATRIX_NEAR(m.w_radps, Eigen::Vector3d(0.2, 0.1, 0.3), 1e-15);
+  EXPECT_MATRIX_NEAR(m.a_mps2, Eigen::Vector3d(1.2, 1.6, 9.2), 1e-15);
+  EXPECT_EQ(imuInputAt(a, b, 500'000).w_radps, a.w_radps);  // before a: a's value
+  EXPECT_EQ(imuInputAt(a, b, 7'000'000).a_mps2, b.a_mps2);  // beyond b: b's value
+  EXPECT_EQ(imuInputAt(b, b, 7'000'000).a_mps2, b.a_mps2);  // one sample: held
+}
+
 }  // namespace
 }  // namespace dsvio::estimator
