@@ -4,6 +4,7 @@
 // Kalibr camchain.
 #pragma once
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -32,6 +33,71 @@ inline nlohmann::ordered_json vec3Json(const Eigen::Vector3d& v) {
   return nlohmann::ordered_json::array({v.x(), v.y(), v.z()});
 }
 
+inline nlohmann::ordered_json vecJson(const Eigen::VectorXd& v) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v(i));
+  return a;
+}
+
+// The cameras' intrinsics and stereo extrinsic (intrinsics modes): estimate, correction to the
+// written calibration and σ, and a warning for each part whose correction exceeds its prior σ
+// (the written calibration is off by more than the filter was told).
+inline nlohmann::ordered_json cameraCalibrationJson(const StereoRigCalibration& prior_rig,
+                                                    const estimator::CameraCalibEstimate& e,
+                                                    std::vector<std::string>* warnings) {
+  static const char* const kNames[] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2"};
+  nlohmann::ordered_json j;
+  j["intrinsics_estimated"] = e.intrinsics_estimated;
+  j["stereo_estimated"] = e.stereo_estimated;
+  const CameraIntrinsics* lenses[] = {&prior_rig.cam0, &prior_rig.cam1};
+  const Eigen::VectorXd* dks[] = {&e.dk0, &e.dk1};
+  const Eigen::VectorXd* sigmas[] = {&e.sigma_dk0, &e.sigma_dk1};
+  for (int c = 0; c < 2; ++c) {
+    const CameraIntrinsics& K = *lenses[c];
+    const Eigen::VectorXd& dk = *dks[c];
+    Eigen::VectorXd written(8);
+    written << K.fx, K.fy, K.cx, K.cy, K.coeffs[0], K.coeffs[1], K.coeffs[2], K.coeffs[3];
+    nlohmann::ordered_json cam;
+    const int n = static_cast<int>(dk.size());
+    cam["parameters"] = nlohmann::ordered_json::array();
+    for (int i = 0; i < n; ++i) cam["parameters"].push_back(kNames[i]);
+    cam["written"] = vecJson(written.head(n));
+    cam["estimate"] = vecJson(written.head(n) + dk);
+    cam["correction"] = vecJson(dk);
+    cam["std"] = vecJson(*sigmas[c]);
+    cam["prior_std"] = vecJson(e.prior_sigma_dk);
+    const std::string name = c == 0 ? "cam0" : "cam1";
+    for (int i = 0; e.intrinsics_estimated && i < n; ++i) {
+      if (std::abs(dk(i)) > e.prior_sigma_dk(i)) {
+        warnings->push_back(name + " " + kNames[i] + " corrected by " + std::to_string(dk(i)) +
+                            ", beyond its prior std " + std::to_string(e.prior_sigma_dk(i)));
+      }
+    }
+    j[name + "_intrinsics"] = cam;
+  }
+  const Eigen::Isometry3d prior = prior_rig.T_C0toC1();
+  const Eigen::Isometry3d d = prior.inverse() * e.T_C0toC1;
+  const double rot_deg = kRadToDegCalib * logSO3(d.linear()).norm();
+  const double trans_m = (e.T_C0toC1.translation() - prior.translation()).norm();
+  nlohmann::ordered_json st;
+  st["T_cn_cnm1"] = rowMajor16(e.T_C0toC1.matrix());
+  st["T_cn_cnm1_prior"] = rowMajor16(prior.matrix());
+  st["change_rotation_deg"] = rot_deg;
+  st["change_translation_m"] = trans_m;
+  st["rotation_std_deg"] = vec3Json(kRadToDegCalib * e.sigma_stereo_rotation_rad);
+  st["translation_std_m"] = vec3Json(e.sigma_stereo_translation_m);
+  if (e.stereo_estimated && rot_deg > kRadToDegCalib * e.prior_sigma_stereo_rotation_rad) {
+    warnings->push_back("stereo rotation corrected by " + std::to_string(rot_deg) +
+                        " deg, beyond its prior std");
+  }
+  if (e.stereo_estimated && trans_m > e.prior_sigma_stereo_translation_m) {
+    warnings->push_back("stereo translation corrected by " + std::to_string(trans_m * 1e3) +
+                        " mm, beyond its prior std");
+  }
+  j["stereo"] = st;
+  return j;
+}
+
 // The final calibration of a run: the estimate with its standard deviations (0: held fixed).
 inline nlohmann::ordered_json calibrationJson(const std::string& source,
                                               const pipeline::OdometryConfig& config,
@@ -52,7 +118,15 @@ inline nlohmann::ordered_json calibrationJson(const std::string& source,
   cam0["change_rotation_deg"] = kRadToDegCalib * logSO3(d.linear()).norm();
   cam0["change_translation_m"] = (e.T_C0toI.translation() - prior_rig.T_C0toI.translation()).norm();
   j["cam0"] = cam0;
-  j["estimated"] = {{"timeshift", e.time_estimated}, {"extrinsics", e.extrinsics_estimated}};
+  j["estimated"] = {{"timeshift", e.time_estimated},
+                    {"extrinsics", e.extrinsics_estimated},
+                    {"intrinsics", e.camera.intrinsics_estimated},
+                    {"stereo", e.camera.stereo_estimated}};
+  if (estimator::estimatesIntrinsics(config.msckf.calib.mode)) {
+    std::vector<std::string> warnings;
+    j["cameras"] = cameraCalibrationJson(prior_rig, e.camera, &warnings);
+    j["warnings"] = warnings;
+  }
   j["std_note"] =
       "rotation std of the left-multiplied error of R_cam_imu (in cam0), translation std of "
       "T_cam_imu's translation; 0 where held fixed";

@@ -1,7 +1,9 @@
 # The estimator layer in sub-libraries, one per folder; each links only the ones it builds on:
 #   state                      the error state: typed variables, the covariance, updates
-#   calib    -> state          online calibration: time shift and cam0 extrinsics as variables
-#   filter   -> state          propagation, measurements, triangulation, feature updates, health
+#   calib    -> state          online calibration: time shift, cam0 extrinsics, the cameras' intrinsics
+#                              and stereo extrinsic as variables
+#   filter   -> state, camera  propagation, measurements (with the cameras' calibration states),
+#                              triangulation, feature updates, health
 #   noise                      noise meters (IMU stream, feature tracks)
 #   init     -> state          static and in-motion initialization
 #   attitude -> state          DS-VIO stage 1 and its gravity measurement
@@ -19,12 +21,12 @@ dsvio_estimator_part(state
   SOURCES state_covariance.cpp state_covariance_isotropic.cpp msckf_state.cpp
   DEPS dsvio_core)
 dsvio_estimator_part(calib
-  SOURCES calib_state.cpp calib_jacobians.cpp online_calibration.cpp
+  SOURCES calib_state.cpp calib_jacobians.cpp online_calibration.cpp camera_calibration.cpp
   DEPS dsvio_estimator_state)
 dsvio_estimator_part(filter
   SOURCES propagator.cpp stereo_measurement.cpp mono_measurement.cpp triangulation.cpp feature_map.cpp feature_update.cpp
-    update_budget.cpp chi2.cpp health.cpp
-  DEPS dsvio_estimator_state)
+    update_budget.cpp chi2.cpp health.cpp calib_measurement.cpp
+  DEPS dsvio_estimator_state dsvio_camera)
 dsvio_estimator_part(noise
   SOURCES imu_noise_meter.cpp feature_noise_meter.cpp
   DEPS dsvio_core)

@@ -87,8 +87,11 @@ void addEstimator(io::ConfigSchema& s, estimator::MsckfConfig* m) {
   s.add(p + "triangulation.max_reprojection_px", &t->max_reprojection_px);
   s.add(p + "triangulation.max_iterations", &t->max_iterations);
   estimator::CalibConfig* k2 = &m->calib;
-  s.add(p + "online_calib", enumChoice(&k2->mode, {"none", "time", "extrinsics", "all"}),
-        "camera-IMU time shift / cam0 extrinsics estimated in the filter");
+  s.add(
+      p + "online_calib",
+      enumChoice(&k2->mode, {"none", "time", "extrinsics", "all", "intrinsics", "time_extrinsics"}),
+      "estimated in the filter: camera-IMU time shift / cam0 extrinsics / both cameras' "
+      "intrinsics and the stereo extrinsic / time_extrinsics / all of them");
   s.add(p + "calib.sigma_timeshift_s", &k2->sigma_timeshift_s, "prior 1-sigma");
   s.add(p + "calib.sigma_rotation_deg", &k2->sigma_rotation_deg);
   s.add(p + "calib.sigma_translation_m", &k2->sigma_translation_m);
@@ -98,6 +101,16 @@ void addEstimator(io::ConfigSchema& s, estimator::MsckfConfig* m) {
         "with extrinsics: clone first estimates follow the extrinsic estimate");
   s.add(p + "calib.rate_fit_window_s", &k2->rate_fit_window_s,
         "time column's body rate: a line through the gyro samples of this window; 0: last sample");
+  s.add(p + "calib.sigma_focal_px", &k2->sigma_focal_px, "intrinsics: prior 1-sigma of fx, fy");
+  s.add(p + "calib.sigma_center_px", &k2->sigma_center_px, "of cx, cy");
+  s.add(p + "calib.intrinsic_distortion", &k2->intrinsic_distortion,
+        "intrinsics: radtan k1 k2 p1 p2 estimated too");
+  s.add(p + "calib.sigma_radial", &k2->sigma_radial, "prior 1-sigma of k1, k2");
+  s.add(p + "calib.sigma_tangential", &k2->sigma_tangential, "of p1, p2");
+  s.add(p + "calib.stereo_extrinsic", &k2->stereo_extrinsic,
+        "intrinsics: cam1 relative to cam0 estimated too");
+  s.add(p + "calib.sigma_stereo_rotation_deg", &k2->sigma_stereo_rotation_deg);
+  s.add(p + "calib.sigma_stereo_translation_m", &k2->sigma_stereo_translation_m);
 }
 
 void addInit(io::ConfigSchema& s, OdometryConfig* c) {
@@ -267,6 +280,8 @@ estimator::RigModel rigModelFor(const StereoRigCalibration& rig, const OdometryC
   m.T_C0toI = rig.T_C0toI;
   m.T_C0toC1 = rig.T_C0toC1();
   m.focal_px = meanFocalPx(rig);
+  m.cam0 = rig.cam0;
+  m.cam1 = rig.cam1;
   m.prior_timeshift_s = nsToSec(rig.timeshift_cam_imu_ns);
   m.max_abs_timeshift_s = config.buffer.max_imu_buffer_s;
   return m;

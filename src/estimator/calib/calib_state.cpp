@@ -14,17 +14,23 @@ std::string toString(OnlineCalib mode) {
       return "extrinsics";
     case OnlineCalib::kAll:
       return "all";
+    case OnlineCalib::kIntrinsics:
+      return "intrinsics";
+    case OnlineCalib::kTimeExtrinsics:
+      return "time_extrinsics";
   }
   return "none";
 }
 
 Expected<OnlineCalib> parseOnlineCalib(std::string_view name) {
   for (OnlineCalib m :
-       {OnlineCalib::kNone, OnlineCalib::kTime, OnlineCalib::kExtrinsics, OnlineCalib::kAll}) {
+       {OnlineCalib::kNone, OnlineCalib::kTime, OnlineCalib::kExtrinsics, OnlineCalib::kAll,
+        OnlineCalib::kIntrinsics, OnlineCalib::kTimeExtrinsics}) {
     if (name == toString(m)) return m;
   }
-  return makeError("--online-calib", "unknown online calibration '" + std::string(name) +
-                                         "' (none, time, extrinsics, all)");
+  return makeError("--online-calib",
+                   "unknown online calibration '" + std::string(name) +
+                       "' (none, time, extrinsics, intrinsics, time_extrinsics, all)");
 }
 
 Status CalibConfig::validate() const {
@@ -35,6 +41,13 @@ Status CalibConfig::validate() const {
   }
   if (!(max_timeshift_correction_s > 0) || !std::isfinite(max_timeshift_correction_s)) {
     return makeError("estimator config", "calib.max_timeshift_correction_s must be positive");
+  }
+  for (double v : {sigma_focal_px, sigma_center_px, sigma_radial, sigma_tangential,
+                   sigma_stereo_rotation_deg, sigma_stereo_translation_m}) {
+    if (!(v > 0) || !std::isfinite(v)) {
+      return makeError("estimator config",
+                       "calib intrinsic and stereo prior sigmas must be positive and finite");
+    }
   }
   if (!(rate_fit_window_s >= 0) || !std::isfinite(rate_fit_window_s)) {
     return makeError("estimator config", "calib.rate_fit_window_s must be >= 0 and finite");

@@ -25,14 +25,22 @@
 
 namespace dsvio::estimator {
 
-enum class OnlineCalib { kNone, kTime, kExtrinsics, kAll };
-std::string toString(OnlineCalib mode);  // "none", "time", "extrinsics", "all"
+// What is estimated: time (the time shift), extrinsics (cam0-IMU), intrinsics (both cameras'
+// intrinsics and the stereo extrinsic, camera_calibration.hpp), time_extrinsics (both of the
+// first), all (everything).
+enum class OnlineCalib { kNone, kTime, kExtrinsics, kAll, kIntrinsics, kTimeExtrinsics };
+// "none", "time", "extrinsics", "all", "intrinsics", "time_extrinsics" (enum order)
+std::string toString(OnlineCalib mode);
 Expected<OnlineCalib> parseOnlineCalib(std::string_view name);
 inline bool estimatesTime(OnlineCalib m) {
-  return m == OnlineCalib::kTime || m == OnlineCalib::kAll;
+  return m == OnlineCalib::kTime || m == OnlineCalib::kTimeExtrinsics || m == OnlineCalib::kAll;
 }
 inline bool estimatesExtrinsics(OnlineCalib m) {
-  return m == OnlineCalib::kExtrinsics || m == OnlineCalib::kAll;
+  return m == OnlineCalib::kExtrinsics || m == OnlineCalib::kTimeExtrinsics ||
+         m == OnlineCalib::kAll;
+}
+inline bool estimatesIntrinsics(OnlineCalib m) {
+  return m == OnlineCalib::kIntrinsics || m == OnlineCalib::kAll;
 }
 
 struct CalibConfig {
@@ -54,6 +62,17 @@ struct CalibConfig {
   // on the real-IMU replays the held sample gives the better trajectory and time shift
   // (docs/online_calibration.md).
   double rate_fit_window_s = 0.0;
+  // The cameras' own calibration (intrinsics modes; camera_calibration.hpp). Priors of a Kalibr
+  // calibration's size: its reported σ of focal length and centre are a few tenths of a pixel,
+  // of the stereo extrinsic a few hundredths of a degree and a fraction of a millimetre.
+  double sigma_focal_px = 0.5;
+  double sigma_center_px = 0.5;
+  bool intrinsic_distortion = false;  // radtan k1 k2 p1 p2 too (8 per camera instead of 4)
+  double sigma_radial = 5e-4;         // k1, k2
+  double sigma_tangential = 5e-5;     // p1, p2
+  bool stereo_extrinsic = true;       // cam1 relative to cam0
+  double sigma_stereo_rotation_deg = 0.05;
+  double sigma_stereo_translation_m = 0.001;
   // The prior time shift and the span the input supports are the rig's (msckf/rig_model.hpp).
   double sigmaRotationRad() const { return sigma_rotation_deg * 0.017453292519943295; }
   Status validate() const;
@@ -68,6 +87,20 @@ struct CalibState {
   Eigen::Isometry3d T_C0toI() const;
 };
 
+// The cameras' calibration for reports (camera_calibration.hpp): corrections to the written one and
+// their standard deviations (the prior's where the part is not estimated now).
+struct CameraCalibEstimate {
+  bool intrinsics_estimated = false;
+  bool stereo_estimated = false;
+  int intrinsic_dim = 0;                           // 4 (fx fy cx cy) or 8 (and k1 k2 p1 p2)
+  Eigen::VectorXd dk0, dk1, sigma_dk0, sigma_dk1;  // [px | radtan] correction and σ per camera
+  Eigen::VectorXd prior_sigma_dk;                  // the prior's σ of each entry
+  Eigen::Isometry3d T_C0toC1 = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d sigma_stereo_rotation_rad = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma_stereo_translation_m = Eigen::Vector3d::Zero();
+  double prior_sigma_stereo_rotation_rad = 0.0, prior_sigma_stereo_translation_m = 0.0;
+};
+
 // The estimate in Kalibr's conventions, for reports. Standard deviations are of the error-state
 // components: time [s]; rotation δθ_ext [rad] (in C0); translation of T_cam_imu, p_IinC0 [m].
 struct CalibEstimate {
@@ -79,7 +112,8 @@ struct CalibEstimate {
   Eigen::Isometry3d T_C0toI = Eigen::Isometry3d::Identity();
   Eigen::Vector3d sigma_rotation_rad = Eigen::Vector3d::Zero();
   Eigen::Vector3d sigma_p_IinC0_m = Eigen::Vector3d::Zero();
-  std::string note;  // why a state is not estimated (empty when all is well)
+  std::string note;            // why a state is not estimated (empty when all is well)
+  CameraCalibEstimate camera;  // the cameras' intrinsics and stereo extrinsic
 
   Eigen::Matrix4d T_cam_imu() const { return T_C0toI.inverse().matrix(); }
 };

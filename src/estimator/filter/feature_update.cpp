@@ -27,14 +27,27 @@ bool featureSystem(const MsckfState& state, const FeatureTrack& track,
   Eigen::MatrixXd H_x = Eigen::MatrixXd::Zero(rows, 6 * m);
   Eigen::MatrixXd H_f(rows, 3);
   Eigen::VectorXd r(rows);
+  const MeasurementCalib* calib = options.calib;
+  Eigen::MatrixXd H_c;
+  if (calib != nullptr) H_c.setZero(rows, calib->cols());
   int row = 0;
   for (int i = 0; i < m; ++i) {
     const CloneState* clone = state.findClone(clones[i]);
     const StereoObservation& obs = track.observations.find(clones[i])->second;
     if (clone == nullptr) return false;
+    // With calibration states the prediction is π(p) + A δk: the residual of the observation
+    // less A δk (calib_measurement.hpp).
+    Eigen::Vector2d xy0 = obs.xy0, xy1 = obs.xy1;
+    if (calib != nullptr) {
+      const Eigen::Vector3d p_C0 = jplToRot(clone->q_GtoC0) * (p_FinG - clone->p_C0inG);
+      const CalibRows c = calibRows(*calib, p_C0, obs.xy0, obs.xy1, obs.has_xy1);
+      H_c.middleRows(row, c.H_c.rows()) = c.H_c;
+      xy0 -= c.shift.head<2>();
+      xy1 -= c.shift.tail<2>();
+    }
     if (!obs.has_xy1) {
       MonoJacobians J;
-      if (!monoJacobians(*clone, p_FinG, obs.xy0, &J)) return false;
+      if (!monoJacobians(*clone, p_FinG, xy0, &J)) return false;
       if (options.observability_constraint) {
         constrainMonoJacobian(*clone, p_FinG, options.g_G, &J);
       }
@@ -45,7 +58,7 @@ bool featureSystem(const MsckfState& state, const FeatureTrack& track,
       continue;
     }
     StereoJacobians J;
-    if (!stereoJacobians(*clone, p_FinG, obs.xy0, obs.xy1, options.T_C0toC1, &J)) {
+    if (!stereoJacobians(*clone, p_FinG, xy0, xy1, options.T_C0toC1, &J)) {
       return false;
     }
     if (options.observability_constraint) {
@@ -61,9 +74,11 @@ bool featureSystem(const MsckfState& state, const FeatureTrack& track,
   const Eigen::HouseholderQR<Eigen::MatrixXd> qr(H_f);
   H_x.applyOnTheLeft(qr.householderQ().adjoint());
   r.applyOnTheLeft(qr.householderQ().adjoint());
+  if (calib != nullptr) H_c.applyOnTheLeft(qr.householderQ().adjoint());
   out->clones = clones;
   out->H_x = std::move(H_x);
   out->r = std::move(r);
+  out->H_c = std::move(H_c);
   out->R_f = qr.matrixQR().topRows<3>().triangularView<Eigen::Upper>();
   return true;
 }
@@ -78,13 +93,24 @@ bool projectFeature(const MsckfState& state, const FeatureTrack& track,
   out->clones = std::move(sys.clones);
   out->H_x = sys.H_x.bottomRows(rows);
   out->r = sys.r.tail(rows);
+  if (options.calib != nullptr) {
+    out->H_c = sys.H_c.bottomRows(rows);
+    out->calib_vars = options.calib->vars;
+  }
   return true;
 }
 
 Eigen::MatrixXd innovationCovarianceWithoutNoise(const MsckfState& state,
                                                  const ProjectedFeature& f) {
-  const Eigen::MatrixXd P = state.marginalCovariance(state.cloneVariables(f.clones));
-  return f.H_x * P * f.H_x.transpose();
+  if (f.calib_vars.empty()) {
+    const Eigen::MatrixXd P = state.marginalCovariance(state.cloneVariables(f.clones));
+    return f.H_x * P * f.H_x.transpose();
+  }
+  VariableList vars = state.cloneVariables(f.clones);
+  vars.insert(vars.end(), f.calib_vars.begin(), f.calib_vars.end());
+  Eigen::MatrixXd H(f.H_x.rows(), f.H_x.cols() + f.H_c.cols());
+  H << f.H_x, f.H_c;
+  return H * state.marginalCovariance(vars) * H.transpose();
 }
 
 double mahalanobisDistance(const Eigen::MatrixXd& HPHt, const Eigen::VectorXd& r, double sigma2) {
@@ -140,6 +166,11 @@ StackedMeasurement stackAndCompress(const std::vector<ProjectedFeature>& feature
     cols += kCloneErrorDim;
     out.clones.push_back(id);
   }
+  // The calibration states' columns (the same for every feature) after the clones'.
+  const int clone_cols = cols;
+  const int calib_cols = features.empty() ? 0 : static_cast<int>(features.front().H_c.cols());
+  if (calib_cols > 0) out.calib_vars = features.front().calib_vars;
+  cols += calib_cols;
   if (rows <= cols) {  // nothing to compress: the rows as they are
     out.H = Eigen::MatrixXd::Zero(rows, cols);
     out.r.resize(rows);
@@ -150,6 +181,7 @@ StackedMeasurement stackAndCompress(const std::vector<ProjectedFeature>& feature
         out.H.block(row, col_of[f.clones[i]], fr, kCloneErrorDim) =
             f.H_x.middleCols(kCloneErrorDim * static_cast<int>(i), kCloneErrorDim);
       }
+      if (calib_cols > 0) out.H.block(row, clone_cols, fr, calib_cols) = f.H_c;
       out.r.segment(row, fr) = f.r;
       row += fr;
     }
@@ -171,6 +203,7 @@ StackedMeasurement stackAndCompress(const std::vector<ProjectedFeature>& feature
       Hf.middleCols(col_of[f.clones[i]] - first, kCloneErrorDim) =
           f.H_x.middleCols(kCloneErrorDim * static_cast<int>(i), kCloneErrorDim);
     }
+    if (calib_cols > 0) Hf.rightCols(calib_cols) = f.H_c;
     rf = f.r;
     foldRows(Hf, rf, first, R, z);
   }

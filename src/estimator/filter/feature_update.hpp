@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "estimator/filter/calib_measurement.hpp"
 #include "estimator/filter/feature_map.hpp"
 #include "estimator/state/msckf_state.hpp"
 
@@ -19,12 +20,18 @@ struct ProjectedFeature {
   std::vector<CloneId> clones;  // column blocks of H_x (6 each), in this order
   Eigen::MatrixXd H_x;          // (4M - 3) × 6M
   Eigen::VectorXd r;            // 4M - 3
+  // With camera calibration states: their columns (rows × calib.cols()) and variables; else empty.
+  Eigen::MatrixXd H_c;
+  VariableList calib_vars;
 };
 
 struct FeatureJacobianOptions {
   Eigen::Isometry3d T_C0toC1 = Eigen::Isometry3d::Identity();
   bool observability_constraint = true;
   Eigen::Vector3d g_G = Eigen::Vector3d(0, 0, -9.81);
+  // The cameras' calibration states (calib_measurement.hpp; T_C0toC1 above is their stereo
+  // estimate then); nullptr: the calibration is fixed and the model is as before.
+  const MeasurementCalib* calib = nullptr;
 };
 
 // The track's stacked stereo system over `clones` at p_FinG (OC-modified when options say so),
@@ -35,6 +42,7 @@ struct FeatureSystem {
   Eigen::MatrixXd H_x;          // 4M × 6M
   Eigen::VectorXd r;            // 4M
   Eigen::Matrix3d R_f = Eigen::Matrix3d::Zero();
+  Eigen::MatrixXd H_c;  // 4M × calib.cols() with calibration states, else empty
 };
 bool featureSystem(const MsckfState& state, const FeatureTrack& track,
                    const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
@@ -46,7 +54,8 @@ bool projectFeature(const MsckfState& state, const FeatureTrack& track,
                     const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
                     const FeatureJacobianOptions& options, ProjectedFeature* out);
 
-// H P Hᵀ of the feature's rows over its clones: its innovation covariance without image noise.
+// H P Hᵀ of the feature's rows over its clones (and calibration states): its innovation covariance
+// without image noise.
 Eigen::MatrixXd innovationCovarianceWithoutNoise(const MsckfState& state,
                                                  const ProjectedFeature& f);
 // rᵀ (HPHt + σ² I)⁻¹ r.
@@ -54,12 +63,14 @@ double mahalanobisDistance(const Eigen::MatrixXd& HPHt, const Eigen::VectorXd& r
 
 struct StackedMeasurement {
   std::vector<CloneId> clones;  // column blocks of H (6 each), increasing id
+  VariableList calib_vars;      // the calibration states' columns, after the clones'
   Eigen::MatrixXd H;
   Eigen::VectorXd r;
 };
 
-// All features in one system over the union of their clones; QR-compressed to at most
-// (6 × clones) rows. With R = σ² I before, R stays σ² I (orthonormal projections).
+// All features in one system over the union of their clones (then the calibration states);
+// QR-compressed to at most (its columns) rows. With R = σ² I before, R stays σ² I (orthonormal
+// projections).
 StackedMeasurement stackAndCompress(const std::vector<ProjectedFeature>& features);
 
 }  // namespace dsvio::estimator

@@ -60,6 +60,7 @@ Status MsckfEstimator::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eige
   x.p_IinG = p_IinG;
   DSVIO_RETURN_IF_ERROR(state_.initialize(x, P0));
   calib_.detach();
+  camera_calib_.detach();
   slam_.clear();
   DSVIO_RETURN_IF_ERROR(initializeCalibration());
   features_.clear();
@@ -73,6 +74,7 @@ Status MsckfEstimator::initialize(TimeNs t_ns, const QuatJpl& q_GtoI, const Eige
 void MsckfEstimator::reset() {
   state_.clear();
   calib_.detach();
+  camera_calib_.detach();
   features_.clear();
   slam_.clear();
   have_last_sample_ = false;
@@ -255,8 +257,9 @@ Status MsckfEstimator::processFrame(const FeatureMeasurements& frame) {
   Status update_status = Status::ok();
   if (!accepted.empty()) {
     const StackedMeasurement m = stackAndCompress(accepted);
-    update_status =
-        state_.ekfUpdate(state_.cloneVariables(m.clones), m.H, m.r, feature_noise_.sigma2());
+    VariableList vars = state_.cloneVariables(m.clones);
+    vars.insert(vars.end(), m.calib_vars.begin(), m.calib_vars.end());
+    update_status = state_.ekfUpdate(vars, m.H, m.r, feature_noise_.sigma2());
     if (update_status.isOk()) {
       ++stats_.updates;
       stats_.features_used += accepted.size();
@@ -299,7 +302,7 @@ bool MsckfEstimator::triangulate(FeatureTrack* track) const {
   }
   const Eigen::Vector3d* guess = track->p_FinG ? &*track->p_FinG : nullptr;
   const TriangulationResult tri =
-      triangulateTrack(obs, rig_.T_C0toC1, config_.triangulation, rig_.focal_px, guess);
+      triangulateTrack(obs, currentT_C0toC1(), config_.triangulation, rig_.focal_px, guess);
   if (!tri.ok()) return false;
   track->p_FinG = tri.p_FinG;
   return true;
@@ -345,7 +348,27 @@ FeatureJacobianOptions MsckfEstimator::jacobianOptions() const {
   opt.T_C0toC1 = rig_.T_C0toC1;
   opt.observability_constraint = config_.observability_constraint;
   opt.g_G = propagator_.gravity();
+  if (camera_calib_.estimatesAny()) {
+    MeasurementCalib& c = measurement_calib_;
+    c.vars = camera_calib_.variables();
+    c.dim0 = camera_calib_.cam0() != nullptr ? camera_calib_.cam0()->dim() : 0;
+    c.dim1 = camera_calib_.cam1() != nullptr ? camera_calib_.cam1()->dim() : 0;
+    if (c.dim0 > 0) {
+      c.dk0 = camera_calib_.cam0()->dk;
+      c.dk1 = camera_calib_.cam1()->dk;
+      if (!c.cam0) c.cam0.emplace(*rig_.cam0);
+      if (!c.cam1) c.cam1.emplace(*rig_.cam1);
+    }
+    c.stereo = camera_calib_.stereo() != nullptr;
+    c.T_C0toC1 = currentT_C0toC1();
+    opt.T_C0toC1 = c.T_C0toC1;
+    opt.calib = &c;
+  }
   return opt;
+}
+
+Eigen::Isometry3d MsckfEstimator::currentT_C0toC1() const {
+  return camera_calib_.stereo() != nullptr ? camera_calib_.stereo()->T_C0toC1() : rig_.T_C0toC1;
 }
 
 }  // namespace dsvio::estimator

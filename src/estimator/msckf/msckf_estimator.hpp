@@ -23,6 +23,7 @@
 #include "core/feature_measurements.hpp"
 #include "core/status.hpp"
 #include "core/types.hpp"
+#include "estimator/calib/camera_calibration.hpp"
 #include "estimator/calib/online_calibration.hpp"
 #include "estimator/clones/clone_policy.hpp"
 #include "estimator/filter/chi2.hpp"
@@ -116,6 +117,8 @@ class MsckfEstimator {
   TimeNs imuTimeOf(TimeNs frame_t_ns) const;
   // The current estimate with its standard deviations; the prior (config) before initialize.
   CalibEstimate calibration() const;
+  // The cameras' intrinsics and stereo extrinsic (intrinsics modes): corrections and σ.
+  CameraCalibEstimate cameraCalibration() const;
 
   const MsckfConfig& config() const { return config_; }
   const RigModel& rig() const { return rig_; }
@@ -133,6 +136,7 @@ class MsckfEstimator {
   bool passesGate(const ProjectedFeature& f);
   Status propagateTo(const ImuSample& u0, const ImuSample& u1);
   Status initializeCalibration();
+  Status attachCameraCalibration();  // the cameras' intrinsics and stereo (intrinsics modes)
   Status augmentCurrentClone(CloneId id);
   void checkTimeShiftBound();
   void keepForRateFit(const ImuSample& sample);  // the gyro window of the time column's rate
@@ -141,6 +145,8 @@ class MsckfEstimator {
   bool promoteToLandmark(FeatureTrack* track, CloneId current,
                          std::vector<ProjectedFeature>* accepted);
   FeatureJacobianOptions jacobianOptions() const;
+  // The stereo extrinsic the measurements use: the estimate with a stereo state, else the rig's.
+  Eigen::Isometry3d currentT_C0toC1() const;
 
   MsckfConfig config_;
   RigModel rig_;
@@ -151,6 +157,9 @@ class MsckfEstimator {
   FeatureNoiseMeter feature_noise_;
   MsckfState state_;
   OnlineCalibration calib_;
+  CameraCalibration camera_calib_;
+  // The measurement model's view of camera_calib_, refreshed by jacobianOptions().
+  mutable MeasurementCalib measurement_calib_;
   FeatureMap features_;
   std::unique_ptr<ClonePolicy> policy_;
   SlamLandmarks slam_;

@@ -24,7 +24,7 @@ Status MsckfEstimator::initializeCalibration() {
     logger()->warn("estimator: {}", calib_note_);
     time = false;
   }
-  if (!time && !extrinsics) return Status::ok();
+  if (!time && !extrinsics) return attachCameraCalibration();
   Eigen::VectorXd sigma(time * kCalibTimeDim + extrinsics * kCalibExtrinsicDim);
   int i = 0;
   if (time) sigma(i++) = c.sigma_timeshift_s;
@@ -33,8 +33,31 @@ Status MsckfEstimator::initializeCalibration() {
     sigma.segment<3>(i + 3).setConstant(c.sigma_translation_m);
   }
   const Eigen::MatrixXd P = sigma.cwiseProduct(sigma).asDiagonal();
-  return calib_.attach(&state_, CalibState::fromExtrinsic(rig_.T_C0toI), time, extrinsics, P,
-                       c.rebase_clone_nulls);
+  DSVIO_RETURN_IF_ERROR(calib_.attach(&state_, CalibState::fromExtrinsic(rig_.T_C0toI), time,
+                                      extrinsics, P, c.rebase_clone_nulls));
+  return attachCameraCalibration();
+}
+
+Status MsckfEstimator::attachCameraCalibration() {
+  const CalibConfig& c = config_.calib;
+  if (!estimatesIntrinsics(c.mode)) return Status::ok();
+  const bool lenses = rig_.cam0.has_value() && rig_.cam1.has_value();
+  if (!lenses) {
+    calib_note_ = "no camera intrinsics in the rig model: intrinsics not estimated";
+    logger()->warn("estimator: {}", calib_note_);
+  }
+  const bool distortion = lenses && c.intrinsic_distortion &&
+                          rig_.cam0->distortion == DistortionModel::kRadtan &&
+                          rig_.cam1->distortion == DistortionModel::kRadtan;
+  if (lenses && c.intrinsic_distortion && !distortion) {
+    calib_note_ = "distortion states need radtan lenses: focal lengths and centres only";
+    logger()->warn("estimator: {}", calib_note_);
+  }
+  return camera_calib_.attach(&state_, lenses, distortion, c.stereo_extrinsic, rig_.T_C0toC1, c);
+}
+
+CameraCalibEstimate MsckfEstimator::cameraCalibration() const {
+  return camera_calib_.estimate(state_, rig_.T_C0toC1, config_.calib);
 }
 
 Status MsckfEstimator::augmentCurrentClone(CloneId id) {
@@ -93,6 +116,7 @@ CalibEstimate MsckfEstimator::calibration() const {
   const CalibConfig& c = config_.calib;
   CalibEstimate e;
   e.note = calib_note_;
+  e.camera = cameraCalibration();
   const bool on = state_.initialized() && calib_.estimatesAny();
   const CalibState x = on ? calib_.mean() : CalibState::fromExtrinsic(rig_.T_C0toI);
   e.dt_s = x.dt_s;

@@ -7,6 +7,9 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <optional>
+
+#include "camera/camera_model.hpp"
 
 #include "core/status.hpp"
 #include "core/types.hpp"
@@ -20,6 +23,9 @@ struct RigModel {
   // Pixels per normalized image unit of cam0 (the mean of fx and fy); 1: the pixel settings are
   // read as normalized units.
   double focal_px = 1.0;
+  // The lenses the frontend undistorted with (the written calibration); needed to estimate the
+  // intrinsics (calib.intrinsic_*; without them those states are not estimated).
+  std::optional<CameraIntrinsics> cam0, cam1;
   // Kalibr's timeshift_cam_imu the frames were moved by before they reach the estimator (t_imu =
   // t_cam + shift); online time calibration estimates the correction to it.
   double prior_timeshift_s = 0.0;

@@ -19,6 +19,10 @@ bool landmarkInitSystem(const MsckfState& state, const FeatureTrack& track,
   out->msckf.clones = clones;
   out->msckf.H_x = sys.H_x.bottomRows(rows);
   out->msckf.r = sys.r.tail(rows);
+  if (options.calib != nullptr) {  // the landmark's own rows treat the calibration as known
+    out->msckf.H_c = sys.H_c.bottomRows(rows);
+    out->msckf.calib_vars = options.calib->vars;
+  }
   out->H_x = sys.H_x.topRows<3>();
   out->H_f = sys.R_f;
   out->r = sys.r.head<3>();
