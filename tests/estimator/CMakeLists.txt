@@ -43,4 +43,5 @@ dsvio_estimator_test(slam SOURCES slam_landmarks_test.cpp LABELS slow)
 dsvio_estimator_test(msckf SOURCES estimator_test.cpp mono_estimator_test.cpp LABELS unit)
 # The Monte-Carlo NEES runs of the filter, without and with calibration states.
 dsvio_estimator_test(msckf KIND slow SOURCES consistency_test.cpp calib_consistency_test.cpp
+    camera_calib_consistency_test.cpp
   LABELS slow)

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "error_state.hpp"
 
@@ -40,6 +41,21 @@ void calibError(const SimData& sim, const MsckfEstimator& est, FrameError* e) {
     for (int i = 0; i < 3; ++i) err.push_back(dth(i));
     for (int i = 0; i < 3; ++i) err.push_back(dp(i));
   }
+  const CameraCalibration& cam = est.cameraCalibrationStates();
+  for (const auto& [v, truth] :
+       {std::pair{cam.cam0(), &sim.config.cam0_dk}, std::pair{cam.cam1(), &sim.config.cam1_dk}}) {
+    if (v == nullptr) continue;
+    blocks.push_back(v);
+    for (int i = 0; i < 4; ++i) err.push_back((*truth)(i)-v->dk(i));
+  }
+  if (cam.stereo() != nullptr) {
+    blocks.push_back(cam.stereo());
+    const Eigen::Vector3d dth =
+        quatError(rotToJpl(sim.T_C0toC1_true.linear()), cam.stereo()->q_C0toC1);
+    const Eigen::Vector3d dp = sim.T_C0toC1_true.translation() - cam.stereo()->p_C0inC1;
+    for (int i = 0; i < 3; ++i) err.push_back(dth(i));
+    for (int i = 0; i < 3; ++i) err.push_back(dp(i));
+  }
   if (blocks.empty()) return;
   e->calib_error = Eigen::Map<const Eigen::VectorXd>(err.data(), static_cast<int>(err.size()));
   e->calib_P = est.state().marginalCovariance(blocks);
@@ -53,6 +69,13 @@ RigModel rigFor(const SimData& sim) {
   r.T_C0toI = sim.T_C0toI;
   r.T_C0toC1 = sim.T_C0toC1;
   r.focal_px = sim.config.focal_px;
+  CameraIntrinsics K;  // the written pinhole lens (intrinsic states are corrections to it)
+  K.width = sim.config.width_px;
+  K.height = sim.config.height_px;
+  K.fx = K.fy = sim.config.focal_px;
+  K.cx = 0.5 * sim.config.width_px;
+  K.cy = 0.5 * sim.config.height_px;
+  r.cam0 = r.cam1 = K;
   return r;
 }
 

@@ -23,7 +23,7 @@ struct FrameError {
   Mat6 P = Mat6::Identity();                         // [δθ, p̃] covariance
   int landmarks = 0;                                 // SLAM landmarks in the state
   // With online calibration: the true error of the calibration states the filter holds, in the
-  // state order [δt | δθ_ext, p̃_C0inI], and their covariance.
+  // state order [δt | δθ_ext, p̃_C0inI | cam0 δk, cam1 δk | δθ_s, p̃_C0inC1], and their covariance.
   Eigen::VectorXd calib_error;
   Eigen::MatrixXd calib_P;
   double neesOrientation() const;

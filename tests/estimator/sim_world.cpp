@@ -65,9 +65,19 @@ SimData simulate(const SimConfig& cfg) {
     sim.T_C0toI_true.linear() =
         (expSO3(-cfg.extrinsic_dtheta) * sim.T_C0toI.linear().transpose()).transpose();
   sim.T_C0toI_true.translation() += cfg.extrinsic_dp;
-  const bool perturbed = !cfg.extrinsic_dtheta.isZero() || !cfg.extrinsic_dp.isZero();
+  sim.T_C0toC1_true = sim.T_C0toC1;
+  sim.T_C0toC1_true.linear() = expSO3(-cfg.stereo_dtheta) * sim.T_C0toC1.linear();
+  sim.T_C0toC1_true.translation() += cfg.stereo_dp;
+  const bool perturbed = !cfg.extrinsic_dtheta.isZero() || !cfg.extrinsic_dp.isZero() ||
+                         !cfg.stereo_dtheta.isZero() || !cfg.stereo_dp.isZero();
   const Eigen::Isometry3d T_C1toI_true =
-      perturbed ? sim.T_C0toI_true * sim.T_C0toC1.inverse() : sim.T_C1toI;
+      perturbed ? sim.T_C0toI_true * sim.T_C0toC1_true.inverse() : sim.T_C1toI;
+  // The true lens's pixel read through the written one: xy (1 + δf/f) + δc/f per axis.
+  const auto throughLens = [&cfg](const Eigen::Vector2d& xy, const Eigen::Vector4d& dk) {
+    return Eigen::Vector2d(xy.x() * (1.0 + dk(0) / cfg.focal_px) + dk(2) / cfg.focal_px,
+                           xy.y() * (1.0 + dk(1) / cfg.focal_px) + dk(3) / cfg.focal_px);
+  };
+  const bool lens_errors = !cfg.cam0_dk.isZero() || !cfg.cam1_dk.isZero();
   std::mt19937_64 rng(cfg.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   auto randn3 = [&]() { return Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)); };
@@ -193,6 +203,10 @@ SimData simulate(const SimConfig& cfg) {
       o.id = t.id;
       o.xy0 = xy[j].head<2>() + sigma_n * Eigen::Vector2d(gauss(rng), gauss(rng));
       o.xy1 = xy[j].tail<2>() + sigma_n * Eigen::Vector2d(gauss(rng), gauss(rng));
+      if (lens_errors) {
+        o.xy0 = throughLens(xy[j].head<2>(), cfg.cam0_dk) + (o.xy0 - xy[j].head<2>());
+        o.xy1 = throughLens(xy[j].tail<2>(), cfg.cam1_dk) + (o.xy1 - xy[j].tail<2>());
+      }
       fm.features.push_back(o);
     }
     sim.frames.push_back(std::move(fm));

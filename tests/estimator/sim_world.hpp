@@ -62,12 +62,21 @@ struct SimConfig {
   double timeshift_s = 0.0;
   Eigen::Vector3d extrinsic_dtheta = Eigen::Vector3d::Zero();
   Eigen::Vector3d extrinsic_dp = Eigen::Vector3d::Zero();
+  // The cameras' own calibration truth: each camera's pinhole lens (written: f, f, w/2, h/2, no
+  // distortion) is off by cam*_dk = [δfx δfy δcx δcy] px (true minus written), and the stereo
+  // extrinsic by R_C0toC1,true = exp(-[stereo_dtheta]×) R_C0toC1, p_C0inC1,true = p + stereo_dp.
+  // The measurements are the true lens's pixels read through the written lens.
+  Eigen::Vector4d cam0_dk = Eigen::Vector4d::Zero();
+  Eigen::Vector4d cam1_dk = Eigen::Vector4d::Zero();
+  Eigen::Vector3d stereo_dtheta = Eigen::Vector3d::Zero();
+  Eigen::Vector3d stereo_dp = Eigen::Vector3d::Zero();
 };
 
 struct SimData {
   SimConfig config;
   Eigen::Isometry3d T_C0toI, T_C1toI, T_C0toC1;  // nominal (what the filter is told)
   Eigen::Isometry3d T_C0toI_true;                // what rendered the frames
+  Eigen::Isometry3d T_C0toC1_true;
   std::vector<ImuSample> imu;
   std::vector<TruthState> imu_truth;      // same index as imu
   std::vector<Eigen::Vector3d> b_g, b_a;  // true biases at each IMU sample

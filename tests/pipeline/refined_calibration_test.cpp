@@ -56,6 +56,28 @@ TEST(RefinedCalibration, KeepsTheStereoExtrinsicAndReadsBack) {
   EXPECT_EQ(back->cam0.fx, rig.cam0.fx);
 }
 
+TEST(RefinedCalibration, TakesTheIntrinsicsAndStereoEstimates) {
+  const StereoRigCalibration rig = sampleRig();
+  estimator::CalibEstimate e;
+  e.T_C0toI = rig.T_C0toI;
+  e.timeshift_cam_imu_s = 0.001;
+  estimator::CameraCalibEstimate& c = e.camera;
+  c.intrinsics_estimated = c.stereo_estimated = true;
+  c.dk0 = (Eigen::VectorXd(8) << 0.1, -0.2, 0.3, -0.4, 1e-4, -2e-4, 3e-5, -4e-5).finished();
+  c.dk1 = (Eigen::VectorXd(4) << -0.1, 0.2, -0.3, 0.4).finished();
+  c.T_C0toC1 = rig.T_C0toC1();
+  c.T_C0toC1.linear() = expSO3(Eigen::Vector3d(1e-4, -2e-4, 3e-4)) * c.T_C0toC1.linear();
+  c.T_C0toC1.translation() += Eigen::Vector3d(2e-4, 1e-4, -1e-4);
+  const StereoRigCalibration out = refinedCalibration(rig, e);
+  EXPECT_DOUBLE_EQ(out.cam0.fx, rig.cam0.fx + 0.1);
+  EXPECT_DOUBLE_EQ(out.cam0.cy, rig.cam0.cy - 0.4);
+  EXPECT_DOUBLE_EQ(out.cam0.coeffs[3], rig.cam0.coeffs[3] - 4e-5);
+  EXPECT_DOUBLE_EQ(out.cam1.cx, rig.cam1.cx - 0.3);
+  EXPECT_EQ(out.cam1.coeffs, rig.cam1.coeffs);
+  EXPECT_TRUE(out.T_C0toC1().isApprox(c.T_C0toC1, 1e-12));
+  EXPECT_TRUE(out.T_C0toI.isApprox(rig.T_C0toI, 1e-15));
+}
+
 TEST(RefinedCalibration, ConfigKeysSetThePrior) {
   OdometryConfig c;
   const Status st = io::readConfigText(
@@ -76,6 +98,24 @@ TEST(RefinedCalibration, ConfigKeysSetThePrior) {
   EXPECT_FALSE(
       io::readConfigText("estimator:\n  online_calib: sometimes\n", "test", configSchema(&c))
           .isOk());
+  // The cameras' priors, and the lenses the intrinsic states are corrections to.
+  ASSERT_TRUE(io::readConfigText(
+                  "estimator:\n  online_calib: intrinsics\n  calib:\n    sigma_focal_px: 0.3\n"
+                  "    sigma_center_px: 0.4\n    intrinsic_distortion: true\n"
+                  "    stereo_extrinsic: false\n    sigma_stereo_rotation_deg: 0.02\n"
+                  "    sigma_stereo_translation_m: 0.0005\n",
+                  "test", configSchema(&c))
+                  .isOk());
+  EXPECT_EQ(m.mode, estimator::OnlineCalib::kIntrinsics);
+  EXPECT_TRUE(estimator::estimatesIntrinsics(m.mode));
+  EXPECT_FALSE(estimator::estimatesTime(m.mode));
+  EXPECT_EQ(m.sigma_focal_px, 0.3);
+  EXPECT_EQ(m.sigma_center_px, 0.4);
+  EXPECT_TRUE(m.intrinsic_distortion);
+  EXPECT_FALSE(m.stereo_extrinsic);
+  EXPECT_EQ(m.sigma_stereo_rotation_deg, 0.02);
+  EXPECT_EQ(m.sigma_stereo_translation_m, 0.0005);
+  EXPECT_EQ(rigModelFor(sampleRig(), c).cam1->fx, sampleRig().cam1.fx);
 }
 
 }  // namespace

@@ -33,9 +33,11 @@ Eigen::MatrixXd intrinsicJacobian(const CameraModel& lens, const Eigen::Vector2d
   return J_uv_xy.inverse() * B;
 }
 
-CalibRows calibRows(const MeasurementCalib& calib, const Eigen::Vector3d& p_C0,
-                    const Eigen::Vector2d& xy0, const Eigen::Vector2d& xy1, bool has_xy1) {
+CalibRows calibRows(const MeasurementCalib& calib, const Eigen::Vector3d& p_C0, bool has_xy1) {
   CalibRows out;
+  const Eigen::Vector3d Rp = calib.T_C0toC1.linear() * p_C0;
+  const Eigen::Vector3d p1 = Rp + calib.T_C0toC1.translation();
+  const Eigen::Vector2d xy0 = p_C0.head<2>() / p_C0.z(), xy1 = p1.head<2>() / p1.z();
   out.H_c = Eigen::MatrixXd::Zero(has_xy1 ? 4 : 2, calib.cols());
   out.shift.setZero();
   int col = 0;
@@ -54,8 +56,6 @@ CalibRows calibRows(const MeasurementCalib& calib, const Eigen::Vector3d& p_C0,
     col += calib.dim1;
   }
   if (calib.stereo && has_xy1) {
-    const Eigen::Vector3d Rp = calib.T_C0toC1.linear() * p_C0;
-    const Eigen::Vector3d p1 = Rp + calib.T_C0toC1.translation();
     Eigen::Matrix<double, 3, 6> dp1;
     dp1.leftCols<3>() = skew(Rp);
     dp1.rightCols<3>().setIdentity();

@@ -8,7 +8,9 @@
 //   ∂P/∂[fx fy cx cy] = [x_d 0 1 0; 0 y_d 0 1]   (x_d: the distorted normalized point),
 //   ∂P/∂[k1 k2 p1 p2] = diag(fx, fy) [x r²  x r⁴  2xy  r²+2x²; y r²  y r⁴  r²+2y²  2xy].
 // δk is a fraction of a pixel, so the terms of second order are 1e-7 of a pixel and below. A is
-// evaluated at the observation (where the pixel was), which makes the model linear in δk.
+// evaluated at the predicted point, not at the observation: A of the observation carries its
+// noise n, and A(z)ᵀ r then has the mean σ²/f per row (errors in variables), which pushes the
+// focal lengths up steadily (in simulation ~0.5 px/s with σ = 0.5 px).
 // The stereo rows use the estimated T_C0toC1: p_C1 = R̂ p_C0 + p̂ with
 //   ∂p_C1/∂δθ_s = [R̂ p_C0]×,  ∂p_C1/∂p̃ = I.
 // None of these variables moves under a global translation or yaw, so the OC-EKF modification
@@ -42,12 +44,11 @@ struct MeasurementCalib {
 Eigen::MatrixXd intrinsicJacobian(const CameraModel& lens, const Eigen::Vector2d& xy, int dim);
 
 // One observation's calibration columns (2 rows for cam0, 2 more for cam1 when `has_xy1`) and
-// the shift of its prediction A δk, at p_C0 (the point in cam0).
+// the shift of its prediction A δk, at p_C0 (the point in cam0; A at its projections).
 struct CalibRows {
   Eigen::MatrixXd H_c;    // (2 or 4) × calib.cols()
   Eigen::Vector4d shift;  // A0 δk0, A1 δk1 (the second half 0 without cam1)
 };
-CalibRows calibRows(const MeasurementCalib& calib, const Eigen::Vector3d& p_C0,
-                    const Eigen::Vector2d& xy0, const Eigen::Vector2d& xy1, bool has_xy1);
+CalibRows calibRows(const MeasurementCalib& calib, const Eigen::Vector3d& p_C0, bool has_xy1);
 
 }  // namespace dsvio::estimator

@@ -40,7 +40,7 @@ bool featureSystem(const MsckfState& state, const FeatureTrack& track,
     Eigen::Vector2d xy0 = obs.xy0, xy1 = obs.xy1;
     if (calib != nullptr) {
       const Eigen::Vector3d p_C0 = jplToRot(clone->q_GtoC0) * (p_FinG - clone->p_C0inG);
-      const CalibRows c = calibRows(*calib, p_C0, obs.xy0, obs.xy1, obs.has_xy1);
+      const CalibRows c = calibRows(*calib, p_C0, obs.has_xy1);
       H_c.middleRows(row, c.H_c.rows()) = c.H_c;
       xy0 -= c.shift.head<2>();
       xy1 -= c.shift.tail<2>();

@@ -101,6 +101,7 @@ class MsckfEstimator {
   Eigen::Matrix3d velocityCovariance() const { return state_.velocityCovariance(); }
   const MsckfState& state() const { return state_; }
   const OnlineCalibration& onlineCalibration() const { return calib_; }
+  const CameraCalibration& cameraCalibrationStates() const { return camera_calib_; }
   const SlamLandmarks& landmarks() const { return slam_; }
   const FeatureMap& features() const { return features_; }
   const EstimatorStats& stats() const { return stats_; }

@@ -80,8 +80,7 @@ TEST(CalibMeasurement, StereoColumnsMatchFiniteDifferences) {
   MeasurementCalib calib;
   calib.stereo = true;
   calib.T_C0toC1 = T01;
-  const CalibRows rows =
-      calibRows(calib, p_C0, Eigen::Vector2d(0.1, 0.0), Eigen::Vector2d(0.08, 0.0), true);
+  const CalibRows rows = calibRows(calib, p_C0, true);
   ASSERT_EQ(rows.H_c.rows(), 4);
   ASSERT_EQ(rows.H_c.cols(), 6);
   const auto f = [&](const Vec6& d) -> Eigen::Vector4d {
@@ -104,9 +103,8 @@ TEST(CalibMeasurement, MonoObservationHasCam0ColumnsOnly) {
   calib.dk0 = Eigen::Vector4d(0.1, 0.1, -0.2, 0.05);
   calib.dk1 = Eigen::Vector4d(0.3, 0.0, 0.0, 0.0);
   calib.stereo = true;
-  const Eigen::Vector2d xy0(0.2, -0.1);
-  const CalibRows rows =
-      calibRows(calib, Eigen::Vector3d(0.8, -0.4, 4.0), xy0, Eigen::Vector2d::Zero(), false);
+  const Eigen::Vector2d xy0(0.2, -0.1);  // the projection of the point below
+  const CalibRows rows = calibRows(calib, Eigen::Vector3d(0.8, -0.4, 4.0), false);
   ASSERT_EQ(rows.H_c.rows(), 2);
   ASSERT_EQ(rows.H_c.cols(), 14);
   EXPECT_MATRIX_NEAR(rows.H_c.leftCols<4>(), intrinsicJacobian(lens, xy0, 4), 0.0);

@@ -22,7 +22,7 @@ namespace {
 
 CalibConfig calibAll() {
   CalibConfig c;
-  c.mode = OnlineCalib::kAll;
+  c.mode = OnlineCalib::kTimeExtrinsics;
   return c;
 }
 

@@ -1,0 +1,97 @@
+// The cameras' calibration states (both cameras' intrinsics and the stereo extrinsic,
+// calib/camera_calibration.hpp) in the running filter, on simulated feature measurements whose
+// lenses and stereo extrinsic are off by errors drawn from the filter's prior (sim_world.hpp):
+// Monte-Carlo ANEES of orientation, position and of the 14 calibration states inside the
+// two-sided 95 % band, and the errors shrink. DSVIO_CAMCAL_MC_RUNS / DSVIO_CAMCAL_MC_SECONDS
+// enlarge the experiment.
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <random>
+
+#include "estimator/filter/chi2.hpp"
+#include "sim_runner.hpp"
+
+namespace dsvio::estimator {
+namespace {
+
+TEST(CameraCalibConsistency, MonteCarloNeesInsideTheBand) {
+  const int runs = test::envInt("DSVIO_CAMCAL_MC_RUNS", 12);
+  const double seconds = test::envInt("DSVIO_CAMCAL_MC_SECONDS", 20);
+  CalibConfig prior;
+  prior.mode = OnlineCalib::kIntrinsics;
+  const double deg = 0.017453292519943295;
+  const double lo3 = chi2Quantile(0.025, 3 * runs) / runs,
+               hi3 = chi2Quantile(0.975, 3 * runs) / runs;
+  const double lo14 = chi2Quantile(0.025, 14 * runs) / runs,
+               hi14 = chi2Quantile(0.975, 14 * runs) / runs;
+  std::vector<double> o_per_frame, p_per_frame, c_per_frame;
+  double prior_norm = 0, final_norm = 0;
+  for (int i = 0; i < runs; ++i) {
+    std::mt19937_64 rng(700 + i);
+    std::normal_distribution<double> n(0.0, 1.0);
+    test::SimConfig sc;
+    sc.duration_s = seconds;
+    sc.seed = 300 + i;
+    for (Eigen::Vector4d* dk : {&sc.cam0_dk, &sc.cam1_dk}) {
+      *dk << prior.sigma_focal_px * n(rng), prior.sigma_focal_px * n(rng),
+          prior.sigma_center_px * n(rng), prior.sigma_center_px * n(rng);
+    }
+    for (int k = 0; k < 3; ++k)
+      sc.stereo_dtheta(k) = prior.sigma_stereo_rotation_deg * deg * n(rng);
+    for (int k = 0; k < 3; ++k) sc.stereo_dp(k) = prior.sigma_stereo_translation_m * n(rng);
+    if (test::envInt("DSVIO_CAMCAL_ZERO", 0) != 0) {
+      sc.cam0_dk.setZero();
+      sc.cam1_dk.setZero();
+      sc.stereo_dtheta.setZero();
+      sc.stereo_dp.setZero();
+    }
+    const test::SimData sim = test::simulate(sc);
+    MsckfConfig cfg = test::configFor(sim);
+    cfg.calib = prior;
+    if (test::envInt("DSVIO_CAMCAL_NOOC", 0) != 0) cfg.observability_constraint = false;
+    if (test::envInt("DSVIO_CAMCAL_NOSTEREO", 0) != 0) cfg.calib.stereo_extrinsic = false;
+    const test::RunResult r = test::runOnSim(sim, cfg, test::smallInitialCovariance(), 1000 + i);
+    EXPECT_EQ(r.failed_frames, 0);
+    ASSERT_FALSE(r.errors.empty());
+    o_per_frame.resize(r.errors.size(), 0.0);
+    p_per_frame.resize(r.errors.size(), 0.0);
+    c_per_frame.resize(r.errors.size(), 0.0);
+    for (size_t f = 0; f < r.errors.size(); ++f) {
+      ASSERT_EQ(r.errors[f].calib_error.size(), 14);
+      o_per_frame[f] += r.errors[f].neesOrientation() / runs;
+      p_per_frame[f] += r.errors[f].neesPosition() / runs;
+      c_per_frame[f] += r.errors[f].neesCalib() / runs;
+    }
+    // The intrinsic errors in pixels, at the start (the drawn truth) and at the end.
+    if (test::envInt("DSVIO_CAMCAL_VERBOSE", 0) != 0) {
+      for (size_t f = 0; f < r.errors.size(); f += 40) {
+        std::cout << "frame " << f << " error " << r.errors[f].calib_error.transpose() << "\n";
+      }
+    }
+    prior_norm += r.errors.front().calib_error.head<8>().norm() / runs;
+    final_norm += r.errors.back().calib_error.head<8>().norm() / runs;
+  }
+  double anees_o = 0, anees_p = 0, anees_c = 0;
+  const double nf = static_cast<double>(o_per_frame.size());
+  for (size_t f = 0; f < o_per_frame.size(); ++f) {
+    anees_o += o_per_frame[f] / nf;
+    anees_p += p_per_frame[f] / nf;
+    anees_c += c_per_frame[f] / nf;
+  }
+  std::cout << runs << " runs x " << seconds << " s, calibration intrinsics: ANEES orientation "
+            << anees_o << " position " << anees_p << " (band " << lo3 << " .. " << hi3
+            << "), calibration " << anees_c << " (band " << lo14 << " .. " << hi14
+            << "); intrinsic error " << prior_norm << " px after the first frame, " << final_norm
+            << " px at the end\n";
+  EXPECT_GT(anees_o, lo3);
+  EXPECT_LT(anees_o, hi3);
+  EXPECT_GT(anees_p, lo3);
+  EXPECT_LT(anees_p, hi3);
+  EXPECT_GT(anees_c, lo14);
+  EXPECT_LT(anees_c, hi14);
+  EXPECT_LT(final_norm, 0.5 * prior_norm);
+}
+
+}  // namespace
+}  // namespace dsvio::estimator
