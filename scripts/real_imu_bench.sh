@@ -61,9 +61,9 @@ for seq in V2_01 MH01clip V1_03; do
   d=${data[$seq]}
   for a in off cascade joint; do run "${seq}_att_${a}" "$d" --attitude "$a"; done
   run "${seq}_pol_smsckf" "$d" --clone-policy smsckf
-  for c in time extrinsics all; do run "${seq}_calib_${c}" "$d" --online-calib "$c"; done
+  for c in time extrinsics time_extrinsics; do run "${seq}_calib_${c}" "$d" --online-calib "$c"; done
   f=${fault[$seq]}
-  for c in none time extrinsics all; do
+  for c in none time extrinsics time_extrinsics; do
     run "${seq}_fault_calib_${c}" "$f" --online-calib "$c" --calib-log "$out/runs/${seq}_fault_calib_${c}.csv"
   done
 done

@@ -168,7 +168,7 @@ def table_calib_fault(runs, truths):
     for key, label in SEQS:
         truth = truths.get(key + "_fault")
         base = ate(load(runs, f"{key}_att_off"))
-        for c in ("none", "time", "extrinsics", "all"):
+        for c in ("none", "time", "extrinsics", "time_extrinsics"):
             d = load(runs, f"{key}_fault_calib_{c}")
             if not d or not truth:
                 continue
@@ -188,7 +188,7 @@ def table_calib_cost(runs, truths):
         base = load(runs, f"{key}_att_off")
         if not base:
             continue
-        for c in ("none", "time", "extrinsics", "all"):
+        for c in ("none", "time", "extrinsics", "time_extrinsics"):
             d = base if c == "none" else load(runs, f"{key}_calib_{c}")
             if not d:
                 continue

@@ -34,8 +34,10 @@ std::vector<PresetSetting> smsckfSettings() {
 //   stage 1 cannot pay when the images fail.
 // - Auto initialization starts at rest like smsckf and in motion where smsckf cannot start.
 // - No online calibration: on well-calibrated data it costs accuracy somewhere whatever is
-//   estimated; on faulted rigs `all` recovers the accuracy, so turn it on for rigs that are not
-//   calibrated like EuRoC.
+//   estimated; on faulted rigs `time_extrinsics` recovers the accuracy, so turn it on for rigs
+//   that are not calibrated like EuRoC. The intrinsic states gain on the real clip and on
+//   replays whose intrinsics are off, but cost up to 8 % on an exactly calibrated rig and lose
+//   on one of the replays (docs/online_calibration.md), so they stay opt-in too.
 // - IMU noise measured from the data (estimator/imu_noise_meter.hpp): the real EuRoC IMU vibrates
 //   far above its datasheet densities in flight, and propagating with the measured noise improves
 //   the whole real-IMU replays markedly; where the IMU reads its datasheet level nothing changes.

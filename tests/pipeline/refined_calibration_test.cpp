@@ -102,7 +102,7 @@ TEST(RefinedCalibration, ConfigKeysSetThePrior) {
   ASSERT_TRUE(io::readConfigText(
                   "estimator:\n  online_calib: intrinsics\n  calib:\n    sigma_focal_px: 0.3\n"
                   "    sigma_center_px: 0.4\n    intrinsic_distortion: true\n"
-                  "    stereo_extrinsic: false\n    sigma_stereo_rotation_deg: 0.02\n"
+                  "    stereo_extrinsic: true\n    sigma_stereo_rotation_deg: 0.02\n"
                   "    sigma_stereo_translation_m: 0.0005\n",
                   "test", configSchema(&c))
                   .isOk());
@@ -112,7 +112,7 @@ TEST(RefinedCalibration, ConfigKeysSetThePrior) {
   EXPECT_EQ(m.sigma_focal_px, 0.3);
   EXPECT_EQ(m.sigma_center_px, 0.4);
   EXPECT_TRUE(m.intrinsic_distortion);
-  EXPECT_FALSE(m.stereo_extrinsic);
+  EXPECT_TRUE(m.stereo_extrinsic);
   EXPECT_EQ(m.sigma_stereo_rotation_deg, 0.02);
   EXPECT_EQ(m.sigma_stereo_translation_m, 0.0005);
   EXPECT_EQ(rigModelFor(sampleRig(), c).cam1->fx, sampleRig().cam1.fx);

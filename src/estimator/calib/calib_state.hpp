@@ -26,8 +26,8 @@
 namespace dsvio::estimator {
 
 // What is estimated: time (the time shift), extrinsics (cam0-IMU), intrinsics (both cameras'
-// intrinsics and the stereo extrinsic, camera_calibration.hpp), time_extrinsics (both of the
-// first), all (everything).
+// intrinsics, and the stereo extrinsic with calib.stereo_extrinsic; camera_calibration.hpp),
+// time_extrinsics (both of the first), all (everything).
 enum class OnlineCalib { kNone, kTime, kExtrinsics, kAll, kIntrinsics, kTimeExtrinsics };
 // "none", "time", "extrinsics", "all", "intrinsics", "time_extrinsics" (enum order)
 std::string toString(OnlineCalib mode);
@@ -70,7 +70,9 @@ struct CalibConfig {
   bool intrinsic_distortion = false;  // radtan k1 k2 p1 p2 too (8 per camera instead of 4)
   double sigma_radial = 5e-4;         // k1, k2
   double sigma_tangential = 5e-5;     // p1, p2
-  bool stereo_extrinsic = true;       // cam1 relative to cam0
+  // cam1 relative to cam0 too: off by default, as it costs on exactly calibrated rigs and on the
+  // real clip (docs/online_calibration.md).
+  bool stereo_extrinsic = false;
   double sigma_stereo_rotation_deg = 0.05;
   double sigma_stereo_translation_m = 0.001;
   // The prior time shift and the span the input supports are the rig's (msckf/rig_model.hpp).
