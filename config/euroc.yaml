@@ -50,7 +50,7 @@ estimator:
     max_depth_m: 100.0
     max_reprojection_px: 4.58
     max_iterations: 10
-  online_calib: none  # camera-IMU time shift / cam0 extrinsics estimated in the filter
+  online_calib: none  # estimated in the filter: camera-IMU time shift / cam0 extrinsics / both cameras' intrinsics and the stereo extrinsic / time_extrinsics / all of them
   calib:
     sigma_timeshift_s: 0.005  # prior 1-sigma
     sigma_rotation_deg: 1.0
@@ -58,6 +58,14 @@ estimator:
     max_timeshift_correction_s: 0.05  # beyond: time shift not estimated, prior kept
     rebase_clone_nulls: true  # with extrinsics: clone first estimates follow the extrinsic estimate
     rate_fit_window_s: 0.0  # time column's body rate: a line through the gyro samples of this window; 0: last sample
+    sigma_focal_px: 0.5  # intrinsics: prior 1-sigma of fx, fy
+    sigma_center_px: 0.5  # of cx, cy
+    intrinsic_distortion: false  # intrinsics: radtan k1 k2 p1 p2 estimated too
+    sigma_radial: 0.0005  # prior 1-sigma of k1, k2
+    sigma_tangential: 5e-05  # of p1, p2
+    stereo_extrinsic: false  # intrinsics: cam1 relative to cam0 estimated too (off: it did not pay)
+    sigma_stereo_rotation_deg: 0.05
+    sigma_stereo_translation_m: 0.001
 health:
   max_position_std_m: 2.0  # largest 1-sigma
   max_frames_without_update: 0  # starvation reset; 0: off (outages run on the IMU)
