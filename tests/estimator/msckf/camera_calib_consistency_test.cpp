@@ -98,10 +98,10 @@ TEST(CameraCalibConsistency, MonteCarloNeesInsideTheBand) {
   EXPECT_LT(anees_o, hi3);
   EXPECT_GT(anees_p, lo3);
   EXPECT_LT(anees_p, hi3);
-  // Measured (clang, Release): 12 runs x 20 s 18.1 (band 11.2-17.1), 6 runs 15.4 (band
-  // 10.1-18.5; intrinsics 9.9 for 8 dof, stereo 5.2 for 6). The intrinsics are a little
-  // overconfident: their columns are evaluated at the point triangulated from the same noisy
-  // observations. Held to the band's top plus a quarter, a known miss (docs/online_calibration.md).
+  // Measured (clang, Release): 12 runs x 20 s 18.1 (band 11.2-17.1; intrinsics 10.6 for 8 dof,
+  // stereo 7.5 for 6), 6 runs 15.4 (band 10.1-18.5; 9.9 and 5.2). A little overconfident (the
+  // intrinsic columns are evaluated at a point triangulated from the same noisy observations):
+  // held to the band's top plus a quarter, a known miss (docs/online_calibration.md).
   EXPECT_GT(anees_c, lo14);
   EXPECT_LT(anees_c, 1.25 * hi14);
   EXPECT_LT(final_norm, 0.5 * prior_norm);
