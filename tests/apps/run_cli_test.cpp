@@ -68,6 +68,17 @@ TEST(RunCli, OnlineCalibrationJsonLogAndRefinedCamchain) {
   for (int i = 0; i < 16; ++i) EXPECT_NEAR(T_cam_imu(i / 4, i % 4), T[i].get<double>(), 1e-12);
   EXPECT_NEAR(nsToSec(back->timeshift_cam_imu_ns), shift, 1e-9);
   EXPECT_NE(r.out.find("calibration (all): timeshift_cam_imu"), std::string::npos) << r.out;
+  // `all` estimates both cameras' intrinsics too: corrections with σ, written into the camchain.
+  EXPECT_TRUE(c.at("estimated").at("intrinsics").get<bool>());
+  const auto& k0 = c.at("cameras").at("cam0_intrinsics");
+  ASSERT_EQ(k0.at("correction").size(), 4u);
+  ASSERT_EQ(k0.at("std").size(), 4u);
+  EXPECT_GT(k0.at("std")[0].get<double>(), 0.0);
+  EXPECT_LT(k0.at("std")[0].get<double>(), 0.5);  // the prior's 0.5 px, reduced by the run
+  EXPECT_NEAR(back->cam0.fx, k0.at("estimate")[0].get<double>(), 1e-9);
+  EXPECT_NEAR(back->cam1.cy, c.at("cameras").at("cam1_intrinsics").at("estimate")[3].get<double>(),
+              1e-9);
+  EXPECT_TRUE(c.at("warnings").is_array());
 }
 
 TEST(RunCli, SimulatedSequenceGivesTumJsonProgressAndAte) {
