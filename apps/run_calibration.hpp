@@ -134,6 +134,28 @@ inline nlohmann::ordered_json calibrationJson(const std::string& source,
   return j;
 }
 
+// The console lines of the cameras' calibration (intrinsics modes): corrections, σ and warnings.
+inline void printCameraCalibration(const nlohmann::ordered_json& c) {
+  const auto& k = c.at("cameras");
+  const auto row = [](const nlohmann::ordered_json& v) {
+    std::string t;
+    for (const auto& x : v) t += (t.empty() ? "" : " ") + std::to_string(x.get<double>());
+    return t;
+  };
+  std::printf("cam0 intrinsics correction [%s] (std [%s])\n",
+              row(k.at("cam0_intrinsics").at("correction")).c_str(),
+              row(k.at("cam0_intrinsics").at("std")).c_str());
+  std::printf("cam1 intrinsics correction [%s] (std [%s])\n",
+              row(k.at("cam1_intrinsics").at("correction")).c_str(),
+              row(k.at("cam1_intrinsics").at("std")).c_str());
+  std::printf("stereo moved %.4f deg / %.3f mm from the prior\n",
+              k.at("stereo").at("change_rotation_deg").get<double>(),
+              1e3 * k.at("stereo").at("change_translation_m").get<double>());
+  for (const auto& w : c.at("warnings")) {
+    std::printf("warning: the written calibration is off: %s\n", w.get<std::string>().c_str());
+  }
+}
+
 // One row per frame: time, Kalibr time shift and its std, T_cam_imu as quaternion (Hamilton,
 // x y z w) and translation, and the standard deviations.
 inline std::string calibLogCsv(
