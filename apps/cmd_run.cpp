@@ -129,11 +129,12 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
 
   if (!o.frame_times.empty()) {
     std::string csv =
-        "# frame,frontend_cpu_ms,estimator_cpu_ms,frontend_wall_ms,estimator_wall_ms\n";
+        "# frame,frontend_cpu_ms,estimator_cpu_ms,frontend_wall_ms,estimator_wall_ms,mode\n";
     for (size_t i = 0; i < run.frontend_cpu_ms.size(); ++i) {
       char line[160];
-      std::snprintf(line, sizeof line, "%zu,%.4f,%.4f,%.4f,%.4f\n", i, run.frontend_cpu_ms[i],
-                    run.estimator_cpu_ms[i], run.frontend_ms[i], run.estimator_ms[i]);
+      std::snprintf(line, sizeof line, "%zu,%.4f,%.4f,%.4f,%.4f,%s\n", i, run.frontend_cpu_ms[i],
+                    run.estimator_cpu_ms[i], run.frontend_ms[i], run.estimator_ms[i],
+                    pipeline::toString(run.modes[i]));
       csv += line;
     }
     DSVIO_RETURN_IF_ERROR(writeFileAtomically(o.frame_times, csv));
@@ -159,6 +160,16 @@ Expected<RunResult> runOdometryOnDataset(const RunOptions& o) {
   r.frontend_cpu = summarizeTimes(run.frontend_cpu_ms);
   r.estimator_cpu = summarizeTimes(run.estimator_cpu_ms);
   r.total_cpu = summarizeTimes(run.total_cpu_ms);
+  for (const pipeline::FrameMode mode :
+       {pipeline::FrameMode::kVisual, pipeline::FrameMode::kMono, pipeline::FrameMode::kInertial,
+        pipeline::FrameMode::kNoState}) {
+    std::vector<double> ms;
+    for (size_t i = 0; i < run.modes.size(); ++i) {
+      if (run.modes[i] == mode) ms.push_back(run.total_cpu_ms[i]);
+    }
+    if (!ms.empty())
+      r.total_cpu_per_mode.emplace_back(pipeline::toString(mode), summarizeTimes(ms));
+  }
   r.process_cpu_s = processCpuSeconds();
   r.shared_libraries = mappedSharedLibraries();
   r.peak_rss_mb = peakRssMb();

@@ -151,6 +151,10 @@ void buildRunJson(const RunOptions& o, const pipeline::OdometryConfig& config,
   j["timing_cpu_ms"] = {{"frontend", toJson(r->frontend_cpu)},
                         {"estimator", toJson(r->estimator_cpu)},
                         {"frontend_plus_estimator", toJson(r->total_cpu)}};
+  // What a frame costs by how it was estimated (an inertial-only frame has no update).
+  nlohmann::ordered_json per_mode = nlohmann::ordered_json::object();
+  for (const auto& [mode, t] : r->total_cpu_per_mode) per_mode[mode] = toJson(t);
+  j["timing_cpu_ms_per_mode"] = per_mode;
   j["wall_s"] = r->wall_s;
   j["process_cpu_s"] = r->process_cpu_s;
   j["shared_libraries_mapped"] = r->shared_libraries;

@@ -136,6 +136,7 @@ struct RunResult {
   estimator::EstimatorStats estimator;
   TimingSummary frontend, estimator_time, total, decode, decode_wait;  // wall time
   TimingSummary frontend_cpu, estimator_cpu, total_cpu;  // the frame thread's CPU time
+  std::vector<std::pair<std::string, TimingSummary>> total_cpu_per_mode;  // frames of each mode
   double wall_s = 0;
   double process_cpu_s = 0;              // user + system, all threads
   size_t shared_libraries = 0;           // mapped at the end of the run

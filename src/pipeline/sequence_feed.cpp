@@ -26,6 +26,7 @@ Expected<FeedResult> feedSequence(const io::StereoSequence& dataset,
         run->frontend_cpu_ms.push_back(out.frontend_cpu_ms);
         run->estimator_cpu_ms.push_back(out.estimator_cpu_ms);
         run->total_cpu_ms.push_back(out.frontend_cpu_ms + out.estimator_cpu_ms);
+        run->modes.push_back(out.mode);
         if (!out.initialized) continue;
         if (out.calib) run->calib_track.emplace_back(out.t_ns, *out.calib);
         const StampedPose pose{out.t_ns, out.pose};

@@ -22,6 +22,7 @@ struct OdometryRun {
   Odometry odometry;
   std::vector<double> frontend_ms, estimator_ms, total_ms;  // per output frame
   std::vector<double> frontend_cpu_ms, estimator_cpu_ms, total_cpu_ms;
+  std::vector<FrameMode> modes;                                          // per output frame
   std::vector<StampedPose> trajectory;                                   // every valid pose
   std::vector<std::pair<TimeNs, estimator::CalibEstimate>> calib_track;  // online calibration
   std::function<Status(const StampedPose&)> on_pose;  // e.g. the TUM writer; may be empty

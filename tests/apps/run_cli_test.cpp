@@ -7,7 +7,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "apps/run_cli.hpp"
@@ -86,7 +88,8 @@ TEST(RunCli, SimulatedSequenceGivesTumJsonProgressAndAte) {
   const fs::path dir = seq.parent_path();
   const CliResult r =
       runDsvio("run --dataset '" + seq.string() + "' --init groundtruth --output '" +
-                   (dir / "traj.txt").string() + "' --json '" + (dir / "run.json").string() + "'",
+                   (dir / "traj.txt").string() + "' --json '" + (dir / "run.json").string() +
+                   "' --frame-times '" + (dir / "times.csv").string() + "'",
                "run_sim");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto poses = io::readTum(dir / "traj.txt");
@@ -105,6 +108,19 @@ TEST(RunCli, SimulatedSequenceGivesTumJsonProgressAndAte) {
     EXPECT_EQ(t.at("count").get<int>(), 60) << stage;
     EXPECT_LE(t.at("p50").get<double>(), t.at("p99").get<double>()) << stage;
     EXPECT_GT(t.at("mean").get<double>(), 0.0) << stage;
+  }
+  // Per frame: CPU times and how the frame was estimated; the JSON sums them up per mode.
+  std::istringstream times(slurp(dir / "times.csv"));
+  std::string row;
+  std::getline(times, row);
+  EXPECT_EQ(row.substr(row.rfind(',') + 1), "mode");
+  std::map<std::string, int> rows_per_mode;
+  while (std::getline(times, row)) ++rows_per_mode[row.substr(row.rfind(',') + 1)];
+  EXPECT_EQ(rows_per_mode["visual"] + rows_per_mode["inertial"], 60);
+  EXPECT_GT(rows_per_mode["visual"], 50);
+  for (const auto& [mode, n] : rows_per_mode) {
+    EXPECT_EQ(j.at("timing_cpu_ms_per_mode").at(mode).at("count").get<int>(), n) << mode;
+    EXPECT_EQ(j.at("odometry").at("frames_per_mode").at(mode).get<int>(), n) << mode;
   }
   EXPECT_GT(j.at("peak_rss_mb").get<double>(), 1.0);
   EXPECT_EQ(j.at("estimator").at("frames").get<int>(), 60);
