@@ -125,6 +125,7 @@ TEST(CameraModel, DistortionNames) {
   EXPECT_EQ(parseDistortionModel("radtan"), DistortionModel::kRadtan);
   EXPECT_EQ(parseDistortionModel("equidistant"), DistortionModel::kEquidistant);
   EXPECT_FALSE(parseDistortionModel("omni").has_value());
+  EXPECT_EQ(parseDistortionModel("fov"), DistortionModel::kFov);
   EXPECT_EQ(toString(DistortionModel::kEquidistant), "equidistant");
 }
 
