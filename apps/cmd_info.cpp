@@ -54,6 +54,7 @@ nlohmann::ordered_json streamJson(const io::StreamSummary& s) {
 nlohmann::ordered_json cameraJson(const io::CameraSummary& c) {
   nlohmann::ordered_json j;
   j["model"] = c.model;
+  if (!c.model_params.empty()) j["model_params"] = c.model_params;
   j["distortion_model"] = c.distortion;
   j["resolution"] = {c.width, c.height};
   j["fx"] = c.fx;
@@ -104,6 +105,11 @@ std::string cameraLine(const io::CameraSummary& c) {
   std::string line = c.model + "/" + c.distortion + " " + std::to_string(c.width) + "x" +
                      std::to_string(c.height) + "  fx " + fmt("%.3f", c.fx) + " fy " +
                      fmt("%.3f", c.fy) + " cx " + fmt("%.3f", c.cx) + " cy " + fmt("%.3f", c.cy);
+  if (!c.model_params.empty()) {
+    const char* names = c.model == "eucm" ? "alpha beta" : c.model == "ds" ? "xi alpha" : "xi";
+    line += std::string("  ") + names;
+    for (double v : c.model_params) line += " " + fmt("%.6g", v);
+  }
   if (c.distortion != "none") {
     line += "  d [";
     for (size_t i = 0; i < c.coeffs.size(); ++i) line += (i ? ", " : "") + fmt("%.9g", c.coeffs[i]);

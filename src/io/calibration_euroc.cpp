@@ -133,17 +133,21 @@ Expected<StereoRigCalibration> readEurocCalibration(const std::filesystem::path&
 
 Status writeEurocSensorYaml(const std::filesystem::path& path, const EurocCameraSensor& camera) {
   const CameraIntrinsics& K = camera.intrinsics;
-  const double f[4] = {K.fx, K.fy, K.cx, K.cy};
+  int n_intrinsics = 0;
+  const std::array<double, 6> f = kalibrIntrinsics(K, &n_intrinsics);
+  // EuRoC's files always carry 4 distortion numbers (zeros for none); fov has its one.
+  const int n_coeffs = K.distortion == DistortionModel::kFov ? 1 : 4;
   std::string s = "# General sensor definitions.\nsensor_type: camera\n";
   s += "comment: " + oneLine(camera.comment.empty() ? "camera" : camera.comment) + "\n\n";
   s += "# Sensor extrinsics wrt. the body-frame.\n" + tBsBlock(camera.T_BS) + "\n";
   s += "# Camera specific definitions.\n";
   s += "rate_hz: " + formatDoubleRoundTrip(camera.rate_hz) + "\n";
   s += "resolution: [" + std::to_string(K.width) + ", " + std::to_string(K.height) + "]\n";
-  s += "camera_model: pinhole\n";
-  s += "intrinsics: " + list(f, 4) + " #fu, fv, cu, cv\n";
+  s += "camera_model: " + toString(K.projection) + "\n";
+  s += "intrinsics: " + list(f.data(), n_intrinsics) +
+       (K.projection == ProjectionModel::kPinhole ? " #fu, fv, cu, cv\n" : "\n");
   s += "distortion_model: " + eurocDistortionName(K.distortion) + "\n";
-  s += "distortion_coefficients: " + list(K.coeffs.data(), 4) + "\n";
+  s += "distortion_coefficients: " + list(K.coeffs.data(), n_coeffs) + "\n";
   return writeFileAtomically(path, s);
 }
 

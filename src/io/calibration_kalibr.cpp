@@ -76,15 +76,15 @@ std::string list(const double* v, int n) {
 std::string cameraBlock(const std::string& name, const CameraIntrinsics& K,
                         const Eigen::Isometry3d& T_cam_imu, const Eigen::Isometry3d* T_cn_cnm1,
                         int overlap, TimeNs timeshift_ns) {
-  const double f[4] = {K.fx, K.fy, K.cx, K.cy};
+  int n_intrinsics = 0;
+  const std::array<double, 6> f = kalibrIntrinsics(K, &n_intrinsics);
   std::string s = name + ":\n" + matrixBlock("T_cam_imu", T_cam_imu);
   if (T_cn_cnm1) s += matrixBlock("T_cn_cnm1", *T_cn_cnm1);
   s += "  cam_overlaps: [" + std::to_string(overlap) + "]\n";
-  s += "  camera_model: pinhole\n";
-  s += "  distortion_coeffs: " +
-       list(K.coeffs.data(), K.distortion == DistortionModel::kNone ? 0 : 4) + "\n";
+  s += "  camera_model: " + toString(K.projection) + "\n";
+  s += "  distortion_coeffs: " + list(K.coeffs.data(), distortionCoeffCount(K.distortion)) + "\n";
   s += "  distortion_model: " + toString(K.distortion) + "\n";
-  s += "  intrinsics: " + list(f, 4) + "\n";
+  s += "  intrinsics: " + list(f.data(), n_intrinsics) + "\n";
   s += "  resolution: [" + std::to_string(K.width) + ", " + std::to_string(K.height) + "]\n";
   s += "  rostopic: /" + name + "/image_raw\n";
   s += "  timeshift_cam_imu: " + formatDoubleRoundTrip(nsToSec(timeshift_ns)) + "\n";

@@ -15,10 +15,15 @@ std::string fmt(const char* format, double v) {
 
 CameraSummary summarizeCamera(const CameraIntrinsics& K) {
   CameraSummary c;
+  c.model = toString(K.projection);
   c.distortion = toString(K.distortion);
   c.width = K.width, c.height = K.height;
   c.fx = K.fx, c.fy = K.fy, c.cx = K.cx, c.cy = K.cy;
-  c.coeffs = K.coeffs;
+  int n = 0;
+  const auto values = kalibrIntrinsics(K, &n);
+  c.model_params.assign(values.begin(), values.begin() + (n - 4));
+  c.coeffs.assign(K.coeffs.begin(),
+                  K.coeffs.begin() + (K.distortion == DistortionModel::kFov ? 1 : 4));
   return c;
 }
 

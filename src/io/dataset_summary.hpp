@@ -27,11 +27,12 @@ struct StreamSummary {
 };
 
 struct CameraSummary {
-  std::string model = "pinhole";
-  std::string distortion;  // "radtan", "equidistant", "none"
+  std::string model = "pinhole";  // "pinhole", "omni", "ds", "eucm"
+  std::string distortion;         // "radtan", "equidistant", "fov", "none"
   int width = 0, height = 0;
   double fx = 0, fy = 0, cx = 0, cy = 0;
-  std::array<double, 4> coeffs{};
+  std::vector<double> model_params;  // omni: xi; ds: xi alpha; eucm: alpha beta; pinhole: none
+  std::vector<double> coeffs;        // 4 (zeros for none), fov: 1
 };
 
 struct DatasetSummary {

@@ -1,5 +1,6 @@
 #include "io/yaml_util.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -150,10 +151,13 @@ Expected<CameraIntrinsics> getIntrinsics(const Doc& doc, const YAML::Node& map,
   if (has(map, "camera_model")) {
     auto model = getString(doc, map, "camera_model", prefix + "camera_model");
     if (!model) return model.error();
-    if (*model != "pinhole") {
-      return makeError(doc.where, "unsupported camera_model '" + *model + "' (only pinhole)",
+    const auto projection = parseProjectionModel(*model);
+    if (!projection) {
+      return makeError(doc.where,
+                       "unsupported camera_model '" + *model + "' (pinhole, omni, ds or eucm)",
                        lineOf(map["camera_model"]));
     }
+    K.projection = *projection;
   }
   auto resolution = getDoubles(doc, map, "resolution", prefix + "resolution", 2);
   if (!resolution) return resolution.error();
@@ -165,9 +169,20 @@ Expected<CameraIntrinsics> getIntrinsics(const Doc& doc, const YAML::Node& map,
   }
   K.width = static_cast<int>((*resolution)[0]);
   K.height = static_cast<int>((*resolution)[1]);
-  auto f = getDoubles(doc, map, "intrinsics", prefix + "intrinsics", 4);
+  auto f = getDoubles(doc, map, "intrinsics", prefix + "intrinsics", 0);
   if (!f) return f.error();
-  K.fx = (*f)[0], K.fy = (*f)[1], K.cx = (*f)[2], K.cy = (*f)[3];
+  const int n_intrinsics = intrinsicsCount(K.projection);
+  if (static_cast<int>(f->size()) != n_intrinsics) {
+    static const char* const kLayout[] = {"fx fy cx cy", "xi fx fy cx cy", "xi alpha fx fy cx cy",
+                                          "alpha beta fx fy cx cy"};
+    return makeError(doc.where,
+                     "'" + prefix + "intrinsics' must have " + std::to_string(n_intrinsics) +
+                         " values for camera_model " + toString(K.projection) + " (" +
+                         kLayout[static_cast<int>(K.projection)] + "), has " +
+                         std::to_string(f->size()),
+                     lineOf(map["intrinsics"]));
+  }
+  setKalibrIntrinsics(K, f->data());
 
   auto model_name = getString(doc, map, "distortion_model", prefix + "distortion_model");
   if (!model_name) return model_name.error();
@@ -175,21 +190,27 @@ Expected<CameraIntrinsics> getIntrinsics(const Doc& doc, const YAML::Node& map,
   if (!model) {
     return makeError(doc.where,
                      "unsupported distortion_model '" + *model_name +
-                         "' (radtan/radial-tangential, equidistant or none)",
+                         "' (radtan/radial-tangential, equidistant, fov or none)",
                      lineOf(map["distortion_model"]));
   }
   K.distortion = *model;
   if (K.distortion != DistortionModel::kNone || has(map, coeffs_key)) {
     auto d = getDoubles(doc, map, coeffs_key, prefix + coeffs_key, 0);
     if (!d) return d.error();
-    const bool none_ok = K.distortion == DistortionModel::kNone && d->empty();
-    if (d->size() != 4 && !none_ok) {
-      return makeError(
-          doc.where,
-          "'" + prefix + coeffs_key + "' must have 4 values, has " + std::to_string(d->size()),
-          lineOf(map[coeffs_key]));
+    const int n_coeffs = distortionCoeffCount(K.distortion);
+    // "none" with an empty list or 4 zeros (EuRoC's sensor.yaml files carry 4 numbers).
+    const bool none_ok =
+        K.distortion == DistortionModel::kNone &&
+        (d->empty() || (d->size() == 4 && *std::max_element(d->begin(), d->end()) == 0.0 &&
+                        *std::min_element(d->begin(), d->end()) == 0.0));
+    if (static_cast<int>(d->size()) != n_coeffs && !none_ok) {
+      return makeError(doc.where,
+                       "'" + prefix + coeffs_key + "' must have " + std::to_string(n_coeffs) +
+                           " values for distortion_model " + toString(K.distortion) + ", has " +
+                           std::to_string(d->size()),
+                       lineOf(map[coeffs_key]));
     }
-    for (size_t i = 0; i < d->size(); ++i) K.coeffs[i] = (*d)[i];
+    for (size_t i = 0; i < d->size() && i < K.coeffs.size(); ++i) K.coeffs[i] = (*d)[i];
   }
   DSVIO_RETURN_IF_ERROR(validate(K, doc.where));
   return K;

@@ -42,9 +42,11 @@ Expected<std::vector<double>> getDoubles(const Doc& doc, const YAML::Node& map,
 Expected<Eigen::Matrix4d> getMatrix4(const Doc& doc, const YAML::Node& map, const std::string& key,
                                      const std::string& key_path);
 
-// Pinhole intrinsics shared by both formats: `resolution` [w, h], `intrinsics` [fu fv cu cv],
-// `camera_model` (pinhole; absent means pinhole), `distortion_model` and the 4 coefficients
-// under `coeffs_key`. `prefix` is prepended to key names in messages ("cam0." or "").
+// Camera intrinsics shared by both formats: `resolution` [w, h], `camera_model` (pinhole, omni,
+// ds or eucm; absent means pinhole), `intrinsics` of the model's length (pinhole: fu fv cu cv;
+// omni: xi fu fv cu cv; ds: xi alpha fu fv cu cv; eucm: alpha beta fu fv cu cv),
+// `distortion_model` (radtan, equidistant, fov, none) and its coefficients under `coeffs_key`.
+// `prefix` is prepended to key names in messages ("cam0." or "").
 Expected<CameraIntrinsics> getIntrinsics(const Doc& doc, const YAML::Node& map,
                                          const std::string& prefix, const std::string& coeffs_key);
 

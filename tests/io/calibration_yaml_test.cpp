@@ -234,12 +234,14 @@ TEST(CalibrationErrors, OneLineNamingFileKeyAndLine) {
 
   writeText(dir / "short.yaml", test::eurocCamYaml(0, "[752, 480]", "[458.654, 457.296, 367.215]"));
   EXPECT_EQ(readEurocCameraSensor(dir / "short.yaml").message(),
-            (dir / "short.yaml").string() + ":18: 'intrinsics' must have 4 values, has 3");
+            (dir / "short.yaml").string() + ":18: 'intrinsics' must have 4 values for camera_model pinhole (fx fy cx cy), has 3");
 
   std::string omni = test::kalibrCamchainEuroc();
   omni.replace(omni.find("camera_model: pinhole"), 21, "camera_model: omni");
   writeText(dir / "omni.yaml", omni);
-  EXPECT_NE(readKalibrCamchain(dir / "omni.yaml").message().find("unsupported camera_model 'omni'"),
+  EXPECT_NE(readKalibrCamchain(dir / "omni.yaml")
+                .message()
+                .find("'cam0.intrinsics' must have 5 values for camera_model omni (xi fx fy cx cy)"),
             std::string::npos);
 
   writeText(dir / "imu.yaml", "imu0:\n  accelerometer_noise_density: 0.002\n");
