@@ -16,6 +16,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "io/calibration_yaml.hpp"
 #include "io/euroc_dataset.hpp"
 #include "sim/calibration_error.hpp"
 #include "sim/photometric.hpp"
@@ -41,6 +42,7 @@ struct SimArgs {
   std::string photometric;
   double resolution_scale = 1.0;
   std::filesystem::path replay;
+  std::filesystem::path rig;  // Kalibr camchain of the cameras to render through
   double replay_knots_s = 0.0;
   double timeshift_ms = 0.0;
   std::string extrinsic_error;
@@ -144,6 +146,11 @@ int runSim(const SimArgs& args) {
   }
   cfg.resolution_scale = args.resolution_scale;
   cfg.replay_dir = args.replay;
+  if (!args.rig.empty()) {
+    auto rig = io::readKalibrCamchain(args.rig);
+    if (!rig) return fail(rig.message());
+    cfg.camera_rig = *rig;
+  }
   cfg.replay_knot_spacing_s = args.replay_knots_s;
   cfg.timeshift_ms = args.timeshift_ms;
   if (!args.extrinsic_error.empty()) {
@@ -216,7 +223,10 @@ std::string footer() {
       "  --bag FILE: also a ROS1 bag of the same data (/cam0/image_raw, /cam1/image_raw mono8,\n"
       "  /imu0; header stamps = bag time); run it with --bag FILE --calib "
       "DIR/camchain-imucam.yaml\n"
-      "Rig: EuRoC MAV (pinhole + radtan, real intrinsics and extrinsics). Camera stamps lie on an\n"
+      "Rig: EuRoC MAV (pinhole + radtan, real intrinsics and extrinsics), or --rig CAMCHAIN: any\n"
+      "Kalibr camera model (pinhole radtan/equidistant/fov/none, omni, ds, eucm), its resolution,\n"
+      "intrinsics and extrinsics (the IMU stays EuRoC's or the recording's). Camera stamps lie on "
+      "an\n"
       "exact 50 ms grid on IMU samples. The same options and seed give the same bytes.\n"
       "The written calibration is not exact: images are rendered with a true rig off by\n"
       "Kalibr-size errors drawn from the seed (intrinsics 0.04-0.1 px, stereo 0.008-0.018 deg /\n"
@@ -237,6 +247,8 @@ std::string footer() {
        "  dsvio sim --output sim_mh01 --trajectory euroc_MH_01_easy.txt --start 10 --duration 60\n"
        "  dsvio sim --output sim_v203 --profile aggressive --photometric gain1=1.6,blur=0.005\n"
        "  dsvio sim --output replay_v201 --replay ../shared/data/euroc_sensors/V2_01_easy\n"
+       "  dsvio sim --output fisheye_v201 --replay ../shared/data/euroc_sensors/V2_01_easy "
+       "--rig config/rigs/fisheye_equidistant_camchain.yaml\n"
        "  dsvio sim --output shifted --profile mav --timeshift-ms 5 --extrinsic-error 0.5,2";
   return s;
 }
@@ -264,6 +276,9 @@ void addSimCommand(CLI::App& app, CommandAction& action) {
       "stamps, write its calibration");
   replay->excludes(traj);
   cmd->get_option("--profile")->excludes(replay);
+  cmd->add_option("--rig", args->rig,
+                  "Kalibr camchain-imucam.yaml CAMCHAIN to render through (camera model, "
+                  "resolution, intrinsics, camera-IMU extrinsics; --replay too); default EuRoC's");
   cmd->add_option("--replay-knots", args->replay_knots_s,
                   "Knot spacing in s of the replay's ground-truth fit (default 0.015)");
   cmd->add_option("--timeshift-ms", args->timeshift_ms,

@@ -68,9 +68,15 @@ void reprojectionDifference(const CameraIntrinsics& truth, const CameraIntrinsic
   for (int iy = 0; iy <= 8; ++iy) {
     for (int ix = 0; ix <= 8; ++ix) {
       const Eigen::Vector2d uv((truth.width - 1) * ix / 8.0, (truth.height - 1) * iy / 8.0);
-      const auto xy = t.pixelToNormalized(uv);
-      if (!xy) continue;
-      const double d = (w.normalizedToPixel(*xy) - uv).norm();
+      std::optional<Eigen::Vector2d> back;
+      if (truth.projection == ProjectionModel::kPinhole) {
+        const auto xy = t.pixelToNormalized(uv);
+        if (xy) back = w.normalizedToPixel(*xy);
+      } else if (const auto b = t.unproject(uv)) {
+        back = w.project(*b);  // wide models: corners beyond the normalized plane too
+      }
+      if (!back) continue;
+      const double d = (*back - uv).norm();
       sum += d * d;
       mx = std::max(mx, d);
       ++n;
@@ -84,7 +90,13 @@ std::string intrinsicsLine(const char* name, const CameraIntrinsics& K) {
   char buf[320];
   std::snprintf(buf, sizeof buf, "%s: fx=%.9g fy=%.9g cx=%.9g cy=%.9g d=%.9g,%.9g,%.9g,%.9g\n",
                 name, K.fx, K.fy, K.cx, K.cy, K.coeffs[0], K.coeffs[1], K.coeffs[2], K.coeffs[3]);
-  return buf;
+  if (K.projection == ProjectionModel::kPinhole) return buf;
+  std::string line(buf);
+  line.pop_back();
+  char model[160];
+  std::snprintf(model, sizeof model, " model=%s xi=%.9g alpha=%.9g beta=%.9g\n",
+                toString(K.projection).c_str(), K.xi, K.alpha, K.beta);
+  return line + model;
 }
 
 std::string poseLine(const char* name, const Eigen::Isometry3d& T) {

@@ -174,6 +174,21 @@ StereoRigCalibration eurocDefaultRig() {
   return rig;
 }
 
+namespace {
+
+// `rig` with the cameras and camera-IMU extrinsics of `cameras` (IMU noise and rate kept).
+StereoRigCalibration withCameras(const StereoRigCalibration& rig,
+                                 const StereoRigCalibration& cameras) {
+  StereoRigCalibration out = rig;
+  out.cam0 = cameras.cam0;
+  out.cam1 = cameras.cam1;
+  out.T_C0toI = cameras.T_C0toI;
+  out.T_C1toI = cameras.T_C1toI;
+  return out;
+}
+
+}  // namespace
+
 StereoRigCalibration scaledRig(const StereoRigCalibration& rig, double scale) {
   StereoRigCalibration out = rig;
   for (CameraIntrinsics* K : {&out.cam0, &out.cam1}) {
@@ -191,7 +206,7 @@ namespace {
 
 // The synthetic sequence: the trajectory or profile fitted, frames on an exact grid, the IMU
 // synthesized along it.
-Expected<SequencePlan> planSynthetic(const SimConfig& c) {
+Expected<SequencePlan> planSynthetic(const SimConfig& c, const StereoRigCalibration& rig) {
   const std::string where =
       c.trajectory_file.empty() ? "profile " + c.profile : c.trajectory_file.string();
   if (!(c.camera_rate_hz > 0.0 && c.imu_rate_hz > 0.0 && std::isfinite(c.camera_rate_hz) &&
@@ -248,7 +263,7 @@ Expected<SequencePlan> planSynthetic(const SimConfig& c) {
   // IMU and its ground truth.
   ImuSynthConfig imu_cfg;
   imu_cfg.rate_hz = c.imu_rate_hz;
-  imu_cfg.noise = c.rig.imu_noise;
+  imu_cfg.noise = rig.imu_noise;
   imu_cfg.noise_scale = c.imu_noise_scale;
   imu_cfg.initial_b_g_std = c.initial_gyro_bias_std * c.imu_noise_scale;
   imu_cfg.initial_b_a_std = c.initial_accel_bias_std * c.imu_noise_scale;
@@ -264,7 +279,7 @@ Expected<SequencePlan> planSynthetic(const SimConfig& c) {
   }
 
   SequencePlan plan;
-  plan.rig = c.resolution_scale != 1.0 ? scaledRig(c.rig, c.resolution_scale) : c.rig;
+  plan.rig = c.resolution_scale != 1.0 ? scaledRig(rig, c.resolution_scale) : rig;
   plan.camera_rate_hz = c.camera_rate_hz;
   plan.t0_ns = t0;
   plan.t_end_ns = t_end;
@@ -291,15 +306,17 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
   if (!std::isfinite(c.timeshift_ms) || std::abs(c.timeshift_ms) > 1000.0) {
     return makeError("simulator", "the time shift must be finite and at most 1000 ms");
   }
-  DSVIO_RETURN_IF_ERROR(validate(c.rig, "simulator rig"));
+  const StereoRigCalibration rig = c.camera_rig ? withCameras(c.rig, *c.camera_rig) : c.rig;
+  DSVIO_RETURN_IF_ERROR(validate(rig, "simulator rig"));
   const TimeNs shift_ns = std::llround(c.timeshift_ms * 1e6);  // true t_imu = t_cam + shift
 
   Expected<SequencePlan> planned = Error{};
   if (c.replay_dir.empty()) {
-    planned = planSynthetic(c);
+    planned = planSynthetic(c, rig);
   } else {
     auto source = readReplaySource(c.replay_dir);
     if (!source) return source.error();
+    if (c.camera_rig) source->rig = withCameras(source->rig, *c.camera_rig);
     if (c.resolution_scale != 1.0) source->rig = scaledRig(source->rig, c.resolution_scale);
     ReplayOptions options;
     options.start_s = c.start_s;

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <functional>
 #include <string>
 
@@ -69,6 +70,10 @@ struct SimConfig {
   // (truth_error.hpp: real ground truth is not the true pose); none when `clean`.
   double truth_error_mm = 1.0;
   double truth_error_deg = 0.05;
+  // The cameras to render through (`dsvio sim --rig CAMCHAIN`): both cameras' models, resolution
+  // and intrinsics and their camera-IMU extrinsics replace those of `rig` or the recording's; the
+  // IMU's noise and rate stay. None: the EuRoC rig or the recording's.
+  std::optional<StereoRigCalibration> camera_rig;
   double resolution_scale = 1.0;     // render at this fraction of the rig's resolution (scaledRig)
   double timeshift_ms = 0.0;         // true timeshift_cam_imu (the written calibration says 0)
   bool extrinsic_error_set = false;  // camera-IMU extrinsics written off by exactly:
