@@ -61,7 +61,14 @@ Eigen::Vector2d CameraModel::normalizedToPixel(const Eigen::Vector2d& xy,
 }
 
 std::optional<Eigen::Vector2d> CameraModel::pixelToNormalized(const Eigen::Vector2d& uv) const {
-  if (K_.projection == ProjectionModel::kPinhole) return pinhole::pixelToNormalized(K_, uv);
+  if (K_.projection == ProjectionModel::kPinhole) {
+    const auto xy = pinhole::pixelToNormalized(K_, uv);
+    // z of the bearing (x, y, 1) / |(x, y, 1)|, compared squared.
+    if (xy && wideEquidistant() && 1.0 < kMinPlaneZ * kMinPlaneZ * (1.0 + xy->squaredNorm())) {
+      return std::nullopt;
+    }
+    return xy;
+  }
   const auto b = unproject(uv);
   if (!b || !(b->z() >= kMinPlaneZ)) return std::nullopt;
   return Eigen::Vector2d(b->x() / b->z(), b->y() / b->z());

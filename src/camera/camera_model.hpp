@@ -27,8 +27,9 @@ class CameraModel {
   // Normalized undistorted point -> pixel (the point (x, y, 1) projected).
   Eigen::Vector2d normalizedToPixel(const Eigen::Vector2d& xy,
                                     Eigen::Matrix2d* J_uv_wrt_xy = nullptr) const;
-  // Pixel -> normalized undistorted point. nullopt if the model cannot invert it there, or (wide
-  // models) its bearing is too far off the axis for the normalized plane (z < kMinPlaneZ |b|).
+  // Pixel -> normalized undistorted point. nullopt if the model cannot invert it there, or (the
+  // wide models: equidistant, omni, ds, eucm) its bearing is more than acos(kMinPlaneZ) off the
+  // axis.
   std::optional<Eigen::Vector2d> pixelToNormalized(const Eigen::Vector2d& uv) const;
 
   // Point in the camera frame -> pixel. nullopt outside the field of view; for the pinhole family
@@ -46,9 +47,11 @@ class CameraModel {
 
   bool inImage(const Eigen::Vector2d& uv, double border_px = 0.0) const;
 
-  // Bearings closer than this (cos of the angle from the axis) to the image plane are not given as
-  // normalized points: their plane coordinates grow without bound.
-  static constexpr double kMinPlaneZ = 0.1;
+  // The wide models give normalized points only for bearings with z >= kMinPlaneZ |b| (60° off
+  // the axis): a pixel's noise grows on the plane as 1/cos²θ radially while the estimator weighs
+  // every normalized point alike, so the far field would be over-trusted; bearings beyond need
+  // measurements on the sphere.
+  static constexpr double kMinPlaneZ = 0.5;
 
  private:
   bool wideEquidistant() const;
