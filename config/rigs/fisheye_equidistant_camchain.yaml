@@ -1,5 +1,5 @@
 # A TUM-VI-like stereo fisheye on the EuRoC MAV: 512x512 equidistant (Kannala-Brandt) cameras
-# with TUM-VI's cam0/cam1 intrinsics (about 195 degrees across the diagonal), mounted where
+# with TUM-VI's cam0/cam1 intrinsics (153 degrees across, corners 115 degrees off the axis), mounted where
 # EuRoC's cameras are (EuRoC's camera-IMU extrinsics), so a replay of a EuRoC recording sees the
 # same scene as the pinhole rig. For `dsvio sim --rig`.
 cam0:
