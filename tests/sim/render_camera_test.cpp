@@ -84,17 +84,21 @@ struct MarkerSetup {
 
 // Discs of 3 cm radius at 2.5–4 m in front of cam0, spread over the image (corners included,
 // where the radtan distortion is strongest), each facing cam0.
-MarkerSetup makeMarkers() {
+MarkerSetup makeMarkers(const StereoRigCalibration* rig = nullptr,
+                        const std::vector<double>& us = {90.37, 250.81, 376.12, 500.55, 640.93},
+                        const std::vector<double>& vs = {60.44, 240.18, 420.71}) {
   MarkerSetup s;
+  if (rig) s.rig = *rig;
   const CameraModel cam0(s.rig.cam0);
   const Eigen::Isometry3d T_ItoG = Eigen::Translation3d(s.pose.p_IinG) * s.pose.q_ItoG;
   const Eigen::Isometry3d T_C0toG = T_ItoG * s.rig.T_C0toI;
   int k = 0;
-  for (double v : {60.44, 240.18, 420.71}) {  // off the pixel grid: a sub-pixel test
-    for (double u : {90.37, 250.81, 376.12, 500.55, 640.93}) {
+  for (double v : vs) {  // off the pixel grid: a sub-pixel test
+    for (double u : us) {
       const Eigen::Vector3d ray = *cam0.unproject(Eigen::Vector2d(u, v));
       const double depth = 2.5 + 0.1 * (k++ % 16);
-      const Eigen::Vector3d p_inC0 = ray * (depth / ray.z());
+      // Depth along the axis for the pinhole rig; along the ray for wide ones (beyond 90°).
+      const Eigen::Vector3d p_inC0 = rig ? Eigen::Vector3d(ray * depth) : ray * (depth / ray.z());
       DiscMarker m;
       m.centre_inG = T_C0toG * p_inC0;
       m.normal_inG = -(T_C0toG.linear() * ray);
@@ -107,8 +111,7 @@ MarkerSetup makeMarkers() {
   return s;
 }
 
-TEST(RenderCamera, MarkerCentroidsMatchCameraProjection) {
-  const MarkerSetup s = makeMarkers();
+void expectCentroidsAtProjection(const MarkerSetup& s, int min_markers) {
   const RenderScene rs = compileScene(s.scene);
   const Eigen::Isometry3d T_ItoG = Eigen::Translation3d(s.pose.p_IinG) * s.pose.q_ItoG;
   for (int c = 0; c < 2; ++c) {
@@ -129,9 +132,51 @@ TEST(RenderCamera, MarkerCentroidsMatchCameraProjection) {
       max_err = std::max(max_err, (cen.uv - *uv).norm());
       ++measured;
     }
-    EXPECT_GE(measured, 12) << "camera " << c;
+    EXPECT_GE(measured, min_markers) << "camera " << c;
     EXPECT_LT(max_err, 0.3) << "camera " << c << ": centroid vs CameraModel::project [px]";
     std::printf("camera %d: %d markers, max centroid error %.4f px\n", c, measured, max_err);
+  }
+}
+
+TEST(RenderCamera, MarkerCentroidsMatchCameraProjection) {
+  expectCentroidsAtProjection(makeMarkers(), 12);
+}
+
+// 512x512 TUM-VI-like wide cameras on the EuRoC mounting: markers over the whole image, the
+// corners more than 90° off the axis.
+TEST(RenderCamera, MarkerCentroidsMatchProjectionThroughWideRigs) {
+  StereoRigCalibration rig = eurocDefaultRig();
+  for (CameraIntrinsics* K : {&rig.cam0, &rig.cam1}) {
+    *K = CameraIntrinsics{};
+    K->width = K->height = 512;
+    K->cx = 254.93, K->cy = 256.90;
+  }
+  rig.cam1.cx = 252.6;
+  std::vector<StereoRigCalibration> rigs;
+  for (CameraIntrinsics* K : {&rig.cam0, &rig.cam1}) {
+    K->fx = K->fy = 190.97;
+    K->distortion = DistortionModel::kEquidistant;
+    K->coeffs = {0.0034823894, 0.0007150348, -0.0020532361, 0.0002029367};
+  }
+  rigs.push_back(rig);
+  for (CameraIntrinsics* K : {&rig.cam0, &rig.cam1}) {
+    K->fx = K->fy = 158.28;
+    K->distortion = DistortionModel::kNone;
+    K->coeffs = {};
+    K->projection = ProjectionModel::kDoubleSphere;
+    K->xi = -0.17, K->alpha = 0.59;
+  }
+  rigs.push_back(rig);
+  for (const StereoRigCalibration& r : rigs) {
+    SCOPED_TRACE(toString(r.cam0.projection) + "-" + toString(r.cam0.distortion));
+    const MarkerSetup s =
+        makeMarkers(&r, {30.37, 140.81, 256.12, 370.55, 480.93}, {30.44, 256.18, 480.71});
+    int beyond_90 = 0;
+    const Eigen::Isometry3d T_C0toG =
+        (Eigen::Translation3d(s.pose.p_IinG) * s.pose.q_ItoG) * r.T_C0toI;
+    for (const Eigen::Vector3d& p_G : s.centres_inG) beyond_90 += (T_C0toG.inverse() * p_G).z() < 0;
+    EXPECT_GE(beyond_90, 4);
+    expectCentroidsAtProjection(s, 11);
   }
 }
 
