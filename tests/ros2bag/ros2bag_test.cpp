@@ -22,7 +22,7 @@ using test::CdrBytes;
 using test::McapBytes;
 
 std::filesystem::path writeFile(const std::string& name, const Bytes& bytes) {
-  const auto path = test::scratchDir("ros2bag_unit") / name;
+  const auto path = test::scratchDir(test::perTest("ros2bag_unit")) / name;
   std::ofstream(path, std::ios::binary)
       .write(reinterpret_cast<const char*>(bytes.data()),
              static_cast<std::streamsize>(bytes.size()));
@@ -333,7 +333,8 @@ TEST(Ros2Bag, ReadsADb3FolderWithMetadata) {
   EXPECT_EQ(image->pixels, (Bytes{3, 4}));
   const auto not_sqlite = ros2::Ros2Bag::open(writeFile("junk.db3", Bytes(100, 'x')));
   ASSERT_FALSE(not_sqlite);
-  EXPECT_EQ(not_sqlite.message().rfind(test::scratchDir("ros2bag_unit").string(), 0), 0u);
+  EXPECT_EQ(not_sqlite.message().rfind(test::scratchDir(test::perTest("ros2bag_unit")).string(), 0),
+            0u);
 }
 
 }  // namespace
