@@ -335,7 +335,8 @@ TEST(Ros2Bag, ReadsADb3FolderWithMetadata) {
   EXPECT_EQ(image->pixels, (Bytes{3, 4}));
   const auto not_sqlite = ros2::Ros2Bag::open(writeFile("junk.db3", Bytes(100, 'x')));
   ASSERT_FALSE(not_sqlite);
-  EXPECT_EQ(not_sqlite.message().rfind(test::scratchDir("ros2bag_unit").string(), 0), 0u);
+  EXPECT_EQ(not_sqlite.message().rfind(test::scratchDir(test::perTest("ros2bag_unit")).string(), 0),
+            0u);
 }
 
 }  // namespace
