@@ -38,6 +38,7 @@ struct SimArgs {
   double start_s = 0.0;
   std::uint64_t seed = 0;
   std::string imu_noise = "euroc";
+  std::string vibration = "handheld";
   std::string photometric;
   double resolution_scale = 1.0;
   std::filesystem::path replay;
@@ -133,6 +134,7 @@ int runSim(const SimArgs& args) {
   cfg.seed = args.seed;
   cfg.overwrite = args.overwrite;
   cfg.clean = args.clean;
+  cfg.imu_vibration_envelope = args.vibration;
   if (!parseImuNoise(args.imu_noise, &cfg.imu_noise_scale)) {
     return fail("--imu-noise: '" + args.imu_noise + "' is not euroc, none or a scale >= 0");
   }
@@ -282,6 +284,9 @@ void addSimCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--start", args->start_s, "Seconds of the trajectory to skip (default 0)");
   cmd->add_option("--seed", args->seed, "Seed of noise, biases, scene and profile (default 0)");
   cmd->add_option("--imu-noise", args->imu_noise, "euroc (default), none, or a scale factor");
+  cmd->add_option("--vibration", args->vibration,
+                  "How the synthetic IMU's vibration follows the motion: handheld (default; the "
+                  "real MH_01 rig carried), flying (rotors on), fixed (constant level)");
   cmd->add_option("--photometric", args->photometric,
                   "Gain/brightness/blur/noise options, e.g. gain1=1.6,brightness=ramp:0.6");
   cmd->add_option("--resolution-scale", args->resolution_scale,

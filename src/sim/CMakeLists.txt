@@ -22,6 +22,7 @@ dsvio_layer(sim
     relief.cpp
     calibration_error.cpp
     imu_vibration.cpp
+    vibration_envelope.cpp
   DEPS
     dsvio_io
     dsvio_camera

@@ -65,7 +65,11 @@ ImuVibrationConfig eurocMavVibration() {
   return c;
 }
 
-Status addVibration(const ImuVibrationConfig& c, double rate_hz, std::vector<ImuSample>* imu) {
+Status addVibration(const ImuVibrationConfig& c, double rate_hz, std::vector<ImuSample>* imu,
+                    const std::vector<Eigen::Matrix<double, 6, 1>>* axis_scale) {
+  if (axis_scale != nullptr && axis_scale->size() != imu->size()) {
+    return makeError("IMU vibration", "one axis scale per sample is needed");
+  }
   if (!(std::isfinite(rate_hz) && rate_hz > 0.0 && std::isfinite(c.scale) && c.scale >= 0.0)) {
     return makeError("IMU vibration", "rate and scale must be finite and positive");
   }
@@ -89,10 +93,12 @@ Status addVibration(const ImuVibrationConfig& c, double rate_hz, std::vector<Imu
   for (int n = 0; n < kWarmupSamples; ++n) {
     for (Resonator& f : filters) f.step(n01(rng));
   }
-  for (ImuSample& s : *imu) {
+  for (std::size_t n = 0; n < imu->size(); ++n) {
+    ImuSample& s = (*imu)[n];
     for (std::size_t i = 0; i < filters.size(); ++i) {
-      const double v = filters[i].step(n01(rng));
       const int k = static_cast<int>(i % 6);
+      // The filters run unscaled (same draws with or without an envelope); the output is scaled.
+      const double v = filters[i].step(n01(rng)) * (axis_scale ? (*axis_scale)[n][k] : 1.0);
       if (k < 3) {
         s.w_radps[k] += v;
       } else {

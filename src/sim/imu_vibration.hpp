@@ -38,7 +38,11 @@ ImuVibrationConfig eurocMavVibration();
 
 // Adds vibration to samples at a uniform rate (rate_hz). Errors on a band at or above Nyquist,
 // a non-positive bandwidth or non-finite values.
-Status addVibration(const ImuVibrationConfig& config, double rate_hz, std::vector<ImuSample>* imu);
+// axis_scale (optional, one per sample): multiplies each axis's vibration at that sample (an
+// envelope that follows the motion, vibration_envelope.hpp); it must vary slowly against the
+// bands' frequencies. Errors on a size other than the samples'.
+Status addVibration(const ImuVibrationConfig& config, double rate_hz, std::vector<ImuSample>* imu,
+                    const std::vector<Eigen::Matrix<double, 6, 1>>* axis_scale = nullptr);
 
 // Std of successive differences per axis (gyro x y z, accel x y z) of samples [begin, end): the
 // statistic the vibration is fitted to.

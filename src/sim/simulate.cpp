@@ -21,6 +21,7 @@
 #include "sim/texture.hpp"
 #include "sim/trajectory.hpp"
 #include "sim/truth_error.hpp"
+#include "sim/vibration_envelope.hpp"
 
 namespace dsvio::sim {
 namespace {
@@ -260,7 +261,23 @@ Expected<SequencePlan> planSynthetic(const SimConfig& c) {
   vibration.scale = c.clean ? 0.0 : c.imu_vibration_scale * c.imu_noise_scale;
   vibration.seed = hashMix(c.seed ^ 0x7EB1A7E5ull);
   if (vibration.scale > 0.0) {
-    DSVIO_RETURN_IF_ERROR(addVibration(vibration, c.imu_rate_hz, &imu->imu));
+    auto envelope_cfg = vibrationEnvelopeByName(c.imu_vibration_envelope);
+    if (!envelope_cfg) return makeError(where, envelope_cfg.message());
+    if (envelope_cfg->enabled) {
+      // The level follows the true motion; the envelope is a real rig's at noise scale 1.
+      std::vector<KinematicState> motion;
+      motion.reserve(imu->imu.size());
+      for (const ImuSample& s : imu->imu) motion.push_back(traj.evaluate(s.t_ns));
+      auto envelope = vibrationEnvelope(*envelope_cfg, motion, c.imu_rate_hz);
+      if (!envelope) return makeError(where, envelope.message());
+      for (Vector6d& e : *envelope) e *= c.imu_vibration_scale * c.imu_noise_scale;
+      const std::vector<Vector6d> scales = vibrationScales(
+          *envelope, whiteNoiseDiffStd(c.rig.imu_noise, c.imu_noise_scale, c.imu_rate_hz),
+          vibration);
+      DSVIO_RETURN_IF_ERROR(addVibration(vibration, c.imu_rate_hz, &imu->imu, &scales));
+    } else {
+      DSVIO_RETURN_IF_ERROR(addVibration(vibration, c.imu_rate_hz, &imu->imu));
+    }
   }
 
   SequencePlan plan;

@@ -48,6 +48,9 @@ struct SimConfig {
   // × the airframe vibration fitted to the real MH_01 IMU (imu_vibration.hpp), also × the noise
   // scale; none when `clean`.
   double imu_vibration_scale = 1.0;
+  // How the vibration's level follows the motion (vibration_envelope.hpp): "handheld" (the real
+  // MH_01 rig carried), "flying" (rotors on) or "fixed" (the bands' constant level).
+  std::string imu_vibration_envelope = "handheld";
   double initial_gyro_bias_std = 0.005;  // [rad/s] at noise scale 1
   double initial_accel_bias_std = 0.05;  // [m/s²] at noise scale 1
   double camera_rate_hz = 20.0;

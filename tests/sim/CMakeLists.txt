@@ -15,6 +15,7 @@ dsvio_test(sim_test
     replay_test.cpp
     calibration_error_test.cpp
     imu_vibration_test.cpp
+    vibration_envelope_test.cpp
     truth_error_test.cpp
     relief_test.cpp
   DEPS

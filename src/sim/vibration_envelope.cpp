@@ -1,0 +1,122 @@
+#include "sim/vibration_envelope.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace dsvio::sim {
+namespace {
+
+Vector6d v6(double a, double b, double c, double d, double e, double f) {
+  Vector6d v;
+  v << a, b, c, d, e, f;
+  return v;
+}
+
+// Centred moving mean over 2·half + 1 samples (shorter at the ends).
+std::vector<double> movingMean(const std::vector<double>& x, std::size_t half) {
+  std::vector<double> prefix(x.size() + 1, 0.0);
+  for (std::size_t k = 0; k < x.size(); ++k) prefix[k + 1] = prefix[k] + x[k];
+  std::vector<double> out(x.size(), 0.0);
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const std::size_t lo = k >= half ? k - half : 0;
+    const std::size_t hi = std::min(x.size(), k + half + 1);
+    out[k] = (prefix[hi] - prefix[lo]) / static_cast<double>(hi - lo);
+  }
+  return out;
+}
+
+}  // namespace
+
+VibrationEnvelopeConfig handheldEnvelope() {
+  // Least squares over 0.5 s windows of the real MH_01 clip and MH_04's first 9.5 s (mean |jerk|
+  // of the ground truth smoothed over 0.1 s, as the 0.1 s spline is); standing: the clip's
+  // quietest windows (the held-out MH_01 window stands at ~0.06 m/s² on x).
+  VibrationEnvelopeConfig c;
+  c.moving_floor_diff_std = v6(0.0047, 0.0055, 0.0065, 0.068, 0.055, 0.043);
+  c.gain_per_jerk = v6(0.00075, 0.00088, 0.00112, 0.0066, 0.0063, 0.0027);
+  c.standing_diff_std = v6(0.0045, 0.0045, 0.0050, 0.055, 0.050, 0.040);
+  return c;
+}
+
+VibrationEnvelopeConfig flyingEnvelope() {
+  // In flight the rotors set the level; it does not follow the motion (correlation with jerk,
+  // speed, acceleration or rate under 0.3 per axis): the mean of the three flights' windows.
+  VibrationEnvelopeConfig c;
+  c.moving_floor_diff_std = v6(0.027, 0.109, 0.052, 2.36, 0.79, 1.36);
+  c.gain_per_jerk.setZero();
+  c.standing_diff_std = v6(0.014, 0.016, 0.015, 0.32, 0.31, 0.20);
+  return c;
+}
+
+Expected<VibrationEnvelopeConfig> vibrationEnvelopeByName(const std::string& name) {
+  if (name == "handheld") return handheldEnvelope();
+  if (name == "flying") return flyingEnvelope();
+  if (name == "fixed") {
+    VibrationEnvelopeConfig c;
+    c.enabled = false;
+    return c;
+  }
+  return makeError("vibration envelope",
+                   "unknown envelope '" + name + "' (handheld, flying or fixed)");
+}
+
+Expected<std::vector<Vector6d>> vibrationEnvelope(const VibrationEnvelopeConfig& c,
+                                                  const std::vector<KinematicState>& motion,
+                                                  double rate_hz) {
+  if (!(std::isfinite(rate_hz) && rate_hz > 0.0 && std::isfinite(c.window_s) && c.window_s > 0.0)) {
+    return makeError("vibration envelope", "rate and window must be finite and positive");
+  }
+  const std::size_t n = motion.size();
+  std::vector<double> speed(n), rate(n), jerk(n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    speed[k] = motion[k].v_IinG.norm();
+    rate[k] = motion[k].w_IinI.norm();
+    if (k > 0) {
+      const double dt_s = 1e-9 * static_cast<double>(motion[k].t_ns - motion[k - 1].t_ns);
+      if (dt_s > 0.0) jerk[k] = (motion[k].a_IinG - motion[k - 1].a_IinG).norm() / dt_s;
+    }
+  }
+  if (n > 1) jerk[0] = jerk[1];
+  const auto half = static_cast<std::size_t>(std::lround(0.5 * c.window_s * rate_hz));
+  const std::vector<double> speed_m = movingMean(speed, half);
+  const std::vector<double> rate_m = movingMean(rate, half);
+  const std::vector<double> jerk_m = movingMean(jerk, half);
+  std::vector<Vector6d> out(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool standing = speed_m[k] < c.standing_speed_mps && rate_m[k] < c.standing_rate_radps;
+    out[k] = standing ? c.standing_diff_std
+                      : Vector6d(c.moving_floor_diff_std + c.gain_per_jerk * jerk_m[k]);
+  }
+  return out;
+}
+
+std::vector<Vector6d> vibrationScales(const std::vector<Vector6d>& envelope,
+                                      const Vector6d& base_diff_std,
+                                      const ImuVibrationConfig& bands) {
+  Vector6d band_var = Vector6d::Zero();
+  for (const VibrationBand& b : bands.bands) {
+    Vector6d s;
+    s << b.gyro_diff_std, b.accel_diff_std;
+    band_var += s.cwiseProduct(s);
+  }
+  const Vector6d band_std = (band_var * bands.scale * bands.scale).cwiseSqrt();
+  std::vector<Vector6d> out(envelope.size(), Vector6d::Zero());
+  for (std::size_t k = 0; k < envelope.size(); ++k) {
+    for (int i = 0; i < 6; ++i) {
+      if (!(band_std[i] > 0.0)) continue;
+      const double missing2 = envelope[k][i] * envelope[k][i] - base_diff_std[i] * base_diff_std[i];
+      out[k][i] = std::sqrt(std::max(missing2, 0.0)) / band_std[i];
+    }
+  }
+  return out;
+}
+
+Vector6d whiteNoiseDiffStd(const ImuNoise& noise, double noise_scale, double rate_hz) {
+  // Discrete white noise σ = density·√rate; a difference of two independent samples: ×√2.
+  const double k = noise_scale * std::sqrt(2.0 * rate_hz);
+  return v6(noise.gyro_noise_density, noise.gyro_noise_density, noise.gyro_noise_density,
+            noise.accel_noise_density, noise.accel_noise_density, noise.accel_noise_density) *
+         k;
+}
+
+}  // namespace dsvio::sim
