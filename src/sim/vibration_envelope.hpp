@@ -6,7 +6,8 @@
 // vibration (imu_vibration.hpp) is then scaled to add what the white noise leaves missing.
 //
 // Model per axis: standing (window mean speed and angular rate under thresholds) → standing_std;
-// otherwise moving_floor + gain_per_jerk · (window mean |jerk| of the true motion). Presets fitted
+// otherwise moving_floor + gain_per_jerk · (window mean |jerk| of the true motion); a set-down
+// (the first standing sample after moving) is followed by a jolt of its own level. Presets fitted
 // to real EuRoC windows (docs/simulator.md). Deterministic (no random draws).
 #pragma once
 
@@ -27,7 +28,10 @@ struct VibrationEnvelopeConfig {
   Vector6d standing_diff_std = Vector6d::Zero();  // [rad/s ×3, m/s² ×3]
   Vector6d moving_floor_diff_std = Vector6d::Zero();
   Vector6d gain_per_jerk = Vector6d::Zero();  // diff std per m/s³ of mean |jerk|
-  double window_s = 0.5;                      // centred window of the motion measures
+  // A set-down (moving, then standing) jolts the rig: this level for setdown_s after it.
+  Vector6d setdown_diff_std = Vector6d::Zero();
+  double setdown_s = 1.5;
+  double window_s = 0.5;  // centred window of the motion measures
   double standing_speed_mps = 0.03;
   double standing_rate_radps = 0.03;
 };

@@ -27,7 +27,7 @@ Trajectory standThenMove() {
     s.pose.p_IinG =
         Eigen::Vector3d(0.3 * (1.0 - std::cos(w * u)), 0.2 * (1.0 - std::cos(1.3 * w * u)), 1.0);
     s.pose.q_ItoG = Eigen::Quaterniond(
-        Eigen::AngleAxisd(0.3 * (1.0 - std::cos(w * u)), Eigen::Vector3d::UnitZ()));
+        Eigen::AngleAxisd(0.05 * (1.0 - std::cos(w * u)), Eigen::Vector3d::UnitZ()));
     poses.push_back(s);
   }
   return *Trajectory::fit(poses);
@@ -92,12 +92,29 @@ TEST(VibrationEnvelope, RenderedImuFollowsTheEnvelopeStandingThenMoving) {
 TEST(VibrationEnvelope, FlyingIsLoudAndFlatWhileMoving) {
   const VibrationEnvelopeConfig env = flyingEnvelope();
   const EnvRendered r = envRender(env, 9);
-  const Vector6d a = successiveDifferenceStd(r.imu, 7 * 200, 9 * 200);
-  const Vector6d b = successiveDifferenceStd(r.imu, 11 * 200, 13 * 200);
+  // Over 7 s (the narrow 65 Hz band alone on accel z makes 2 s estimates scatter by ~15 %).
+  const Vector6d a = successiveDifferenceStd(r.imu, 7 * 200, 14 * 200);
   for (int i = 0; i < 6; ++i) {
-    EXPECT_NEAR(a[i], env.moving_floor_diff_std[i], 0.1 * env.moving_floor_diff_std[i]) << i;
-    EXPECT_NEAR(b[i], env.moving_floor_diff_std[i], 0.1 * env.moving_floor_diff_std[i]) << i;
+    EXPECT_NEAR(a[i], env.moving_floor_diff_std[i], 0.12 * env.moving_floor_diff_std[i]) << i;
   }
+}
+
+TEST(VibrationEnvelope, ASetDownJoltsThenTheRigStandsQuiet) {
+  // 3 s moving at 0.5 m/s, then standing: the set-down level for setdown_s, then standing.
+  std::vector<KinematicState> motion(1600);
+  for (std::size_t k = 0; k < motion.size(); ++k) {
+    motion[k].t_ns = static_cast<TimeNs>(k) * 5'000'000;
+    if (k < 600) motion[k].v_IinG = Eigen::Vector3d(0.5, 0.0, 0.0);
+  }
+  const VibrationEnvelopeConfig c = handheldEnvelope();
+  const auto e = *vibrationEnvelope(c, motion, kEnvRateHz);
+  EXPECT_EQ(e[300], c.moving_floor_diff_std);
+  // The window mean speed drops under the threshold about half a window after the stop.
+  const std::size_t stop = 600 + 50;
+  EXPECT_EQ(e[stop + 10], c.setdown_diff_std);
+  EXPECT_EQ(e[stop + 250], c.setdown_diff_std);
+  EXPECT_EQ(e[stop + 400], c.standing_diff_std);
+  EXPECT_GT(c.setdown_diff_std[3], 5.0 * c.standing_diff_std[3]);
 }
 
 TEST(VibrationEnvelope, UnitScalesLeaveTheVibrationUnchangedAndNamesParse) {
