@@ -33,7 +33,9 @@ VibrationEnvelopeConfig handheldEnvelope() {
   // quietest windows (the held-out MH_01 window stands at ~0.06 m/s² on x).
   VibrationEnvelopeConfig c;
   c.moving_floor_diff_std = v6(0.0047, 0.0055, 0.0065, 0.068, 0.055, 0.043);
-  c.gain_per_jerk = v6(0.00075, 0.00088, 0.00112, 0.0066, 0.0063, 0.0027);
+  // The simulator's 0.1 s spline has about 3× the jerk of that smoothed ground truth (the
+  // rendered clip came out 1.2-1.8× too loud with these gains as fitted): gains / 3.
+  c.gain_per_jerk = v6(0.00075, 0.00088, 0.00112, 0.0066, 0.0063, 0.0027) / 3.0;
   // Standing: MH_04's 2.5 s on the ground before its rotors start (the held-out MH_01 window
   // stands at ~0.06 m/s² on x); the gyro is then at its white noise.
   c.standing_diff_std = v6(0.0030, 0.0045, 0.0040, 0.080, 0.050, 0.045);

@@ -36,6 +36,7 @@ Trajectory standThenMove() {
 struct EnvRendered {
   std::vector<ImuSample> imu;
   std::vector<Vector6d> envelope;
+  std::vector<ImuSample> ideal;  // the motion alone (no noise, no vibration)
 };
 
 EnvRendered envRender(const VibrationEnvelopeConfig& env, std::uint64_t seed) {
@@ -47,6 +48,9 @@ EnvRendered envRender(const VibrationEnvelopeConfig& env, std::uint64_t seed) {
   EXPECT_TRUE(synth.isOk());
   EnvRendered r;
   r.imu = synth->imu;
+  ImuSynthConfig ideal_cfg = cfg;
+  ideal_cfg.noise_scale = 0.0;
+  r.ideal = synthesizeImu(traj, traj.startNs(), traj.endNs(), ideal_cfg)->imu;
   std::vector<KinematicState> motion;
   for (const ImuSample& s : r.imu) motion.push_back(traj.evaluate(s.t_ns));
   r.envelope = *vibrationEnvelope(env, motion, kEnvRateHz);
@@ -73,15 +77,20 @@ TEST(VibrationEnvelope, RenderedImuFollowsTheEnvelopeStandingThenMoving) {
   for (int i = 0; i < 6; ++i) {
     EXPECT_NEAR(still[i], env.standing_diff_std[i], 0.1 * env.standing_diff_std[i]) << i;
   }
-  // Moving, in 1 s windows: the envelope's mean there, which is above the standing level.
+  // Moving, in 1 s windows: the envelope's mean there, with the motion's own differences (the
+  // envelope is what a real IMU shows, motion included; the test's sway is harder than a hand's).
   for (double t = 7.0; t < 14.0; t += 1.0) {
     const Vector6d moving = successiveDifferenceStd(r.imu, atS(t), atS(t + 1.0));
-    const Vector6d target = meanEnvelope(r, atS(t), atS(t + 1.0));
+    const Vector6d own = successiveDifferenceStd(r.ideal, atS(t), atS(t + 1.0));
+    const Vector6d envelope = meanEnvelope(r, atS(t), atS(t + 1.0));
+    const Vector6d target = (envelope.cwiseProduct(envelope) + own.cwiseProduct(own)).cwiseSqrt();
+    EXPECT_GT(envelope.minCoeff(), 0.0);
     for (int i = 0; i < 6; ++i) {
-      EXPECT_GT(target[i], 1.1 * env.standing_diff_std[i]) << t << " " << i;
+      EXPECT_GT(envelope[i], env.moving_floor_diff_std[i]) << t << " " << i;
       EXPECT_NEAR(moving[i], target[i], 0.15 * target[i]) << t << " " << i;
-      EXPECT_GT(moving[i], still[i]) << t << " " << i;
     }
+    // Moving is louder than standing (accel x stands near its moving floor: a quiet hand).
+    for (int i : {0, 1, 2, 4, 5}) EXPECT_GT(moving[i], still[i]) << t << " " << i;
   }
   // Same seed, same samples.
   const EnvRendered again = envRender(env, 5);
