@@ -264,6 +264,7 @@ Expected<SequencePlan> planSynthetic(const SimConfig& c) {
     auto envelope_cfg = vibrationEnvelopeByName(c.imu_vibration_envelope);
     if (!envelope_cfg) return makeError(where, envelope_cfg.message());
     if (envelope_cfg->enabled) {
+      if (!envelope_cfg->bands.empty()) vibration.bands = envelope_cfg->bands;
       // The level follows the true motion; the envelope is a real rig's at noise scale 1.
       std::vector<KinematicState> motion;
       motion.reserve(imu->imu.size());

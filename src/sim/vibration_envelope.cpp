@@ -52,6 +52,20 @@ VibrationEnvelopeConfig flyingEnvelope() {
   c.gain_per_jerk.setZero();
   c.standing_diff_std = v6(0.014, 0.016, 0.015, 0.32, 0.31, 0.20);
   c.setdown_diff_std = c.standing_diff_std;  // landing with rotors on: not measured
+  // Rotor lines alias near Nyquist: real V2_01 in flight has 69 % of the accelerometer's
+  // difference power at 80-100 Hz, 29 % at 30-80 Hz and 3 % below 30 Hz (the hand-held bands
+  // put half of it at 10-30 Hz, where it integrates into velocity the filter cannot explain).
+  VibrationBand rotor;
+  rotor.centre_hz = 90.0;
+  rotor.bandwidth_hz = 15.0;
+  rotor.gyro_diff_std = Eigen::Vector3d(0.83, 0.83, 0.83);
+  rotor.accel_diff_std = rotor.gyro_diff_std;
+  VibrationBand mid;
+  mid.centre_hz = 50.0;
+  mid.bandwidth_hz = 25.0;
+  mid.gyro_diff_std = Eigen::Vector3d(0.55, 0.55, 0.55);
+  mid.accel_diff_std = mid.gyro_diff_std;
+  c.bands = {rotor, mid};
   return c;
 }
 

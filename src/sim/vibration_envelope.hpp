@@ -32,6 +32,8 @@ struct VibrationEnvelopeConfig {
   Vector6d setdown_diff_std = Vector6d::Zero();
   double setdown_s = 1.5;
   double window_s = 0.5;  // centred window of the motion measures
+  // The spectrum's shape (levels are set by the envelope); empty: eurocMavVibration()'s bands.
+  std::vector<VibrationBand> bands;
   double standing_speed_mps = 0.03;
   double standing_rate_radps = 0.03;
 };

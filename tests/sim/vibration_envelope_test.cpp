@@ -55,6 +55,7 @@ EnvRendered envRender(const VibrationEnvelopeConfig& env, std::uint64_t seed) {
   for (const ImuSample& s : r.imu) motion.push_back(traj.evaluate(s.t_ns));
   r.envelope = *vibrationEnvelope(env, motion, kEnvRateHz);
   ImuVibrationConfig bands = eurocMavVibration();
+  if (!env.bands.empty()) bands.bands = env.bands;
   bands.seed = seed + 1;
   const auto scales =
       vibrationScales(r.envelope, whiteNoiseDiffStd(cfg.noise, 1.0, kEnvRateHz), bands);
