@@ -39,7 +39,7 @@ struct SimArgs {
   double start_s = 0.0;
   std::uint64_t seed = 0;
   std::string imu_noise = "euroc";
-  std::string vibration = "handheld";
+  std::string vibration = "fixed";
   std::string photometric;
   double resolution_scale = 1.0;
   std::filesystem::path replay;
@@ -300,8 +300,8 @@ void addSimCommand(CLI::App& app, CommandAction& action) {
   cmd->add_option("--seed", args->seed, "Seed of noise, biases, scene and profile (default 0)");
   cmd->add_option("--imu-noise", args->imu_noise, "euroc (default), none, or a scale factor");
   cmd->add_option("--vibration", args->vibration,
-                  "How the synthetic IMU's vibration follows the motion: handheld (default; the "
-                  "real MH_01 rig carried), flying (rotors on), fixed (constant level)");
+                  "How the synthetic IMU's vibration follows the motion: handheld (the "
+                  "real MH_01 rig carried), flying (rotors on), fixed (default: constant level)");
   cmd->add_option("--photometric", args->photometric,
                   "Gain/brightness/blur/noise options, e.g. gain1=1.6,brightness=ramp:0.6");
   cmd->add_option("--resolution-scale", args->resolution_scale,

@@ -51,7 +51,7 @@ struct SimConfig {
   double imu_vibration_scale = 1.0;
   // How the vibration's level follows the motion (vibration_envelope.hpp): "handheld" (the real
   // MH_01 rig carried), "flying" (rotors on) or "fixed" (the bands' constant level).
-  std::string imu_vibration_envelope = "handheld";
+  std::string imu_vibration_envelope = "fixed";
   double initial_gyro_bias_std = 0.005;  // [rad/s] at noise scale 1
   double initial_accel_bias_std = 0.05;  // [m/s²] at noise scale 1
   double camera_rate_hz = 20.0;
