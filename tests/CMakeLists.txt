@@ -62,11 +62,13 @@ function(dsvio_test name)
     DSVIO_TEST_EUROC_DIR="${DSVIO_TEST_EUROC_DIR}"
     DSVIO_TEST_SHARED_DATA_DIR="${DSVIO_SHARED_DATA_DIR}"
     DSVIO_TEST_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  set(properties DISCOVERY_TIMEOUT 60)
+  # DISCOVERY_TIMEOUT is an argument of gtest_discover_tests, not a test property: given after
+  # PROPERTIES it swallowed the fixture, and the tests ran without their set-up.
   if(T_FIXTURE)
-    list(APPEND properties FIXTURES_REQUIRED ${T_FIXTURE})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED ${T_FIXTURE})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endif()
-  gtest_discover_tests(${name} PROPERTIES ${properties})
   # The labels are set by a CTest script that runs after the discovered tests' one: a list value
   # does not survive gtest_discover_tests' PROPERTIES (it is split into separate arguments).
   set(label_script ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
