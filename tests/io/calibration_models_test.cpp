@@ -99,7 +99,8 @@ TEST(KalibrCameraModels, KalibrLayoutOfTheIntrinsics) {
   const auto dir = test::scratchDir("calib_models_layout");
   ASSERT_TRUE(writeKalibrCamchain(dir / "camchain.yaml", rigWith(K)).isOk());
   const std::string text = test::readText(dir / "camchain.yaml");
-  EXPECT_NE(text.find("  intrinsics: [-0.25, 0.5, 150.0, 151.0, 250.0, 251.0]\n"), std::string::npos)
+  EXPECT_NE(text.find("  intrinsics: [-0.25, 0.5, 150.0, 151.0, 250.0, 251.0]\n"),
+            std::string::npos)
       << text;
   EXPECT_NE(text.find("  distortion_coeffs: []\n  distortion_model: none\n"), std::string::npos);
 }

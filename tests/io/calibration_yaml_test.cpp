@@ -233,16 +233,19 @@ TEST(CalibrationErrors, OneLineNamingFileKeyAndLine) {
             (dir / "kalibr_no_intr.yaml").string() + ": missing key 'cam0.intrinsics'");
 
   writeText(dir / "short.yaml", test::eurocCamYaml(0, "[752, 480]", "[458.654, 457.296, 367.215]"));
-  EXPECT_EQ(readEurocCameraSensor(dir / "short.yaml").message(),
-            (dir / "short.yaml").string() + ":18: 'intrinsics' must have 4 values for camera_model pinhole (fx fy cx cy), has 3");
+  EXPECT_EQ(
+      readEurocCameraSensor(dir / "short.yaml").message(),
+      (dir / "short.yaml").string() +
+          ":18: 'intrinsics' must have 4 values for camera_model pinhole (fx fy cx cy), has 3");
 
   std::string omni = test::kalibrCamchainEuroc();
   omni.replace(omni.find("camera_model: pinhole"), 21, "camera_model: omni");
   writeText(dir / "omni.yaml", omni);
-  EXPECT_NE(readKalibrCamchain(dir / "omni.yaml")
-                .message()
-                .find("'cam0.intrinsics' must have 5 values for camera_model omni (xi fx fy cx cy)"),
-            std::string::npos);
+  EXPECT_NE(
+      readKalibrCamchain(dir / "omni.yaml")
+          .message()
+          .find("'cam0.intrinsics' must have 5 values for camera_model omni (xi fx fy cx cy)"),
+      std::string::npos);
 
   writeText(dir / "imu.yaml", "imu0:\n  accelerometer_noise_density: 0.002\n");
   EXPECT_EQ(readKalibrImu(dir / "imu.yaml").message(),
