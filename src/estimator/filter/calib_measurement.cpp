@@ -1,18 +1,9 @@
 #include "estimator/filter/calib_measurement.hpp"
 
 #include "core/rotation.hpp"
+#include "estimator/filter/stereo_measurement.hpp"
 
 namespace dsvio::estimator {
-namespace {
-
-Eigen::Matrix<double, 2, 3> projectionJacobian(const Eigen::Vector3d& p) {
-  const double iz = 1.0 / p.z();
-  Eigen::Matrix<double, 2, 3> J;
-  J << iz, 0.0, -p.x() * iz * iz, 0.0, iz, -p.y() * iz * iz;
-  return J;
-}
-
-}  // namespace
 
 Eigen::MatrixXd intrinsicJacobian(const CameraModel& lens, const Eigen::Vector2d& xy, int dim) {
   const CameraIntrinsics& K = lens.intrinsics();
@@ -59,7 +50,7 @@ CalibRows calibRows(const MeasurementCalib& calib, const Eigen::Vector3d& p_C0, 
     Eigen::Matrix<double, 3, 6> dp1;
     dp1.leftCols<3>() = skew(Rp);
     dp1.rightCols<3>().setIdentity();
-    out.H_c.block<2, 6>(2, col) = projectionJacobian(p1) * dp1;
+    out.H_c.block<2, 6>(2, col) = normalizedProjectionJacobian(p1) * dp1;
   }
   return out;
 }

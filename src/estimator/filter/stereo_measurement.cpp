@@ -1,16 +1,13 @@
 #include "estimator/filter/stereo_measurement.hpp"
 
 namespace dsvio::estimator {
-namespace {
 
-Eigen::Matrix<double, 2, 3> projectionJacobian(const Eigen::Vector3d& p) {
+Eigen::Matrix<double, 2, 3> normalizedProjectionJacobian(const Eigen::Vector3d& p) {
   const double iz = 1.0 / p.z();
   Eigen::Matrix<double, 2, 3> J;
   J << iz, 0.0, -p.x() * iz * iz, 0.0, iz, -p.y() * iz * iz;
   return J;
 }
-
-}  // namespace
 
 std::optional<Eigen::Vector4d> predictStereo(const QuatJpl& q_GtoC0, const Eigen::Vector3d& p_C0inG,
                                              const Eigen::Vector3d& p_FinG,
@@ -33,8 +30,8 @@ bool stereoJacobians(const CloneState& clone, const Eigen::Vector3d& p_FinG,
   Eigen::Matrix<double, 3, 6> dp0_dx;
   dp0_dx.leftCols<3>() = skew(p0);
   dp0_dx.rightCols<3>() = -R_GtoC0;
-  const Eigen::Matrix<double, 2, 3> J0 = projectionJacobian(p0);
-  const Eigen::Matrix<double, 2, 3> J1 = projectionJacobian(p1) * R_C0toC1;
+  const Eigen::Matrix<double, 2, 3> J0 = normalizedProjectionJacobian(p0);
+  const Eigen::Matrix<double, 2, 3> J1 = normalizedProjectionJacobian(p1) * R_C0toC1;
   out->H_x.topRows<2>() = J0 * dp0_dx;
   out->H_x.bottomRows<2>() = J1 * dp0_dx;
   out->H_f.topRows<2>() = J0 * R_GtoC0;

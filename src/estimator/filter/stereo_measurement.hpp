@@ -22,6 +22,9 @@ struct StereoJacobians {
   Eigen::Matrix<double, 4, 3> H_f = Eigen::Matrix<double, 4, 3>::Zero();  // p_FinG
 };
 
+// Jπ(p), the projection onto the normalized plane differentiated at p (Z > 0).
+Eigen::Matrix<double, 2, 3> normalizedProjectionJacobian(const Eigen::Vector3d& p);
+
 // h(x): predicted [xy0; xy1], nullopt when the point is not in front of both cameras.
 std::optional<Eigen::Vector4d> predictStereo(const QuatJpl& q_GtoC0, const Eigen::Vector3d& p_C0inG,
                                              const Eigen::Vector3d& p_FinG,
