@@ -121,6 +121,15 @@ std::optional<Eigen::Vector3d> CameraModel::unproject(const Eigen::Vector2d& uv)
   return Eigen::Vector3d(xy->x(), xy->y(), 1.0).normalized();
 }
 
+std::optional<Eigen::Vector3d> CameraModel::pixelToRay(const Eigen::Vector2d& uv) const {
+  // Through pixelToNormalized where it holds, so pinhole points stay exactly (x, y, 1).
+  if (const auto xy = pixelToNormalized(uv)) return Eigen::Vector3d(xy->x(), xy->y(), 1.0);
+  if (K_.projection == ProjectionModel::kPinhole && !wideEquidistant()) return std::nullopt;
+  const auto b = unproject(uv);
+  if (!b) return std::nullopt;
+  return rayFromDirection(*b);
+}
+
 bool CameraModel::inFieldOfView(const Eigen::Vector3d& p) const {
   switch (K_.projection) {
     case ProjectionModel::kOmni:

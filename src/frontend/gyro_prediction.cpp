@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/feature_ray.hpp"
 #include "core/rotation.hpp"
 
 namespace dsvio::frontend {
@@ -48,21 +49,31 @@ Eigen::Matrix3d cameraRotation(const Eigen::Matrix3d& R_IcurToIprev,
   return R_CtoI.transpose() * R_IcurToIprev.transpose() * R_CtoI;
 }
 
+namespace {
+// A ray on the plane keeps to the plane's seeds (none beyond ~84° off the axis); one off it is
+// projected wherever the lens sees it.
+std::optional<Eigen::Vector2d> seedPixel(const CameraModel& camera, const Eigen::Vector3d& ray_prev,
+                                         const Eigen::Vector3d& p_inCcur) {
+  if (!onNormalizedPlane(ray_prev)) {
+    if (!camera.inFieldOfView(p_inCcur)) return std::nullopt;
+    return camera.project(p_inCcur);
+  }
+  if (p_inCcur.z() < 0.1 * p_inCcur.norm() || p_inCcur.z() < 1e-3) return std::nullopt;
+  return camera.normalizedToPixel(p_inCcur.hnormalized());
+}
+}  // namespace
+
 std::optional<Eigen::Vector2d> predictPixel(const CameraModel& camera,
                                             const Eigen::Matrix3d& R_CprevToCcur,
-                                            const Eigen::Vector2d& xy_prev) {
-  const Eigen::Vector3d ray = R_CprevToCcur * xy_prev.homogeneous();
-  if (ray.z() < 0.1 * ray.norm()) return std::nullopt;  // beyond ~84 deg off-axis: no sensible seed
-  return camera.normalizedToPixel(ray.hnormalized());
+                                            const Eigen::Vector3d& ray_prev) {
+  return seedPixel(camera, ray_prev, R_CprevToCcur * ray_prev);
 }
 
 std::optional<Eigen::Vector2d> predictPixel(const CameraModel& camera,
                                             const Eigen::Matrix3d& R_CprevToCcur,
                                             const Eigen::Vector3d& p_CprevinCcur,
-                                            const Eigen::Vector2d& xy_prev, double depth_m) {
-  const Eigen::Vector3d p = R_CprevToCcur * (depth_m * xy_prev.homogeneous()) + p_CprevinCcur;
-  if (p.z() < 0.1 * p.norm() || p.z() < 1e-3) return std::nullopt;
-  return camera.normalizedToPixel(p.hnormalized());
+                                            const Eigen::Vector3d& ray_prev, double depth_m) {
+  return seedPixel(camera, ray_prev, R_CprevToCcur * (depth_m * ray_prev) + p_CprevinCcur);
 }
 
 }  // namespace dsvio::frontend

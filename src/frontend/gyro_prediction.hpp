@@ -24,18 +24,18 @@ Eigen::Matrix3d integrateGyro(const std::vector<ImuSample>& samples, TimeNs t_pr
 // Camera rotation R_CprevToCcur for a camera rigidly mounted with rotation R_CtoI.
 Eigen::Matrix3d cameraRotation(const Eigen::Matrix3d& R_IcurToIprev, const Eigen::Matrix3d& R_CtoI);
 
-// Pixel where a point at infinity seen at uv_prev appears after the camera rotates by
-// R_CprevToCcur (K·R·K⁻¹ on undistorted coordinates, redistorted). nullopt when the point turns
-// behind the camera or the undistortion fails.
+// Pixel where a point at infinity seen along ray_prev (core/feature_ray.hpp) appears after the
+// camera rotates by R_CprevToCcur (K·R·K⁻¹ on undistorted coordinates, redistorted). nullopt when
+// the point turns out of the field of view (for a ray on the plane: beyond ~84° off the axis).
 std::optional<Eigen::Vector2d> predictPixel(const CameraModel& camera,
                                             const Eigen::Matrix3d& R_CprevToCcur,
-                                            const Eigen::Vector2d& xy_prev);
+                                            const Eigen::Vector3d& ray_prev);
 
-// The same for a point at depth depth_m (along the previous camera's z) when the camera also
-// moves by p_CprevinCcur: the projection of R·(depth·[xy;1]) + p.
+// The same for the point depth_m * ray_prev when the camera also moves by p_CprevinCcur: the
+// projection of R·(depth·ray) + p.
 std::optional<Eigen::Vector2d> predictPixel(const CameraModel& camera,
                                             const Eigen::Matrix3d& R_CprevToCcur,
                                             const Eigen::Vector3d& p_CprevinCcur,
-                                            const Eigen::Vector2d& xy_prev, double depth_m);
+                                            const Eigen::Vector3d& ray_prev, double depth_m);
 
 }  // namespace dsvio::frontend

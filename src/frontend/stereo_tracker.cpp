@@ -105,7 +105,7 @@ Expected<FeatureMeasurements> StereoTracker::track(const StereoImages& images,
     if (right_usable) {
       kept = matchStereo(std::move(kept), seeds, left_pyr, right_pyr, size);
     } else {
-      for (Track& t : kept) t.has_xy1 = false;
+      for (Track& t : kept) t.has_ray1 = false;
       stats_.stereo_attempted = 0;
     }
     stats_.stereo_lost = stats_.temporal_tracked - static_cast<int>(kept.size());
@@ -158,7 +158,7 @@ Expected<FeatureMeasurements> StereoTracker::track(const StereoImages& images,
     updateCooldown(fresh, matched, size);
     fresh = std::move(matched);
   } else {
-    for (Track& t : fresh) t.has_xy1 = false;  // left-only until the right camera is back
+    for (Track& t : fresh) t.has_ray1 = false;  // left-only until the right camera is back
   }
   for (Track& t : fresh) t.id = next_id_++;  // after matching: ids of outputs only, no gaps wasted
   kept.insert(kept.end(), fresh.begin(), fresh.end());
@@ -179,7 +179,7 @@ Expected<FeatureMeasurements> StereoTracker::track(const StereoImages& images,
   FeatureMeasurements out;
   out.t_ns = t_imu_ns;
   out.features.reserve(tracks_.size());
-  for (const Track& t : tracks_) out.features.push_back({t.id, t.xy0, t.xy1, t.has_xy1});
+  for (const Track& t : tracks_) out.features.push_back({t.id, t.ray0, t.ray1, t.has_ray1});
   stats_.output = static_cast<int>(out.features.size());
   return out;
 }
@@ -192,8 +192,9 @@ Eigen::Matrix3d StereoTracker::measureRotation(const std::vector<Track>& tracks,
   std::vector<StereoPointMatch> matches;
   matches.reserve(tracks.size());
   for (const Track& t : tracks) {
-    if (t.prev_depth_m <= 0.0) continue;
-    matches.push_back({t.prev_depth_m * t.prev_xy0.homogeneous(), t.xy0, t.xy1});
+    // The refinement works on the normalized plane: rays off it do not take part.
+    if (t.prev_depth_m <= 0.0 || !onNormalizedPlane(t.ray0) || !onNormalizedPlane(t.ray1)) continue;
+    matches.push_back({t.prev_depth_m * t.prev_ray0, planePoint(t.ray0), planePoint(t.ray1)});
   }
   MotionRefinementOptions options;
   options.cauchy_scale = 1.0 / (0.5 * (rig_.cam0.fx + rig_.cam0.fy));

@@ -11,11 +11,11 @@
 //      two-point RANSAC per camera using it;
 //   4. caps crowded cells, continues over-long tracks under fresh ids, and tops up thin grid
 //      cells with FAST corners, which get fresh, monotonically increasing ids.
-// Output: FeatureMeasurements in normalized undistorted coordinates of C0 and C1, ordered by id.
+// Output: FeatureMeasurements as undistorted rays of C0 and C1 (core/feature_ray.hpp), by id.
 // When the right image is absent or unusable (right_camera_check.hpp) the frame is monocular:
 // the left features are tracked and topped up as usual but not matched into the right image, the
 // rotation is the gyro's and the RANSAC runs on cam0 alone; the output's observations then have no
-// xy1 (has_xy1 false). Tracks are matched into the right image again when it is usable again.
+// ray1 (has_ray1 false). Tracks are matched into the right image again when it is usable again.
 // Deterministic: the same frames and IMU samples give bit-identical measurements.
 #pragma once
 
@@ -85,16 +85,16 @@ class StereoTracker {
  private:
   struct Track {
     std::uint64_t id = 0;
-    cv::Point2f uv0, uv1;                           // distorted pixels in the left and right images
-    Eigen::Vector2d xy0 = Eigen::Vector2d::Zero();  // normalized undistorted coordinates
-    Eigen::Vector2d xy1 = Eigen::Vector2d::Zero();
-    Eigen::Vector2d prev_xy0 = Eigen::Vector2d::Zero();  // the same in the previous frame
-    Eigen::Vector2d prev_xy1 = Eigen::Vector2d::Zero();
-    double depth_m = 0.0;       // stereo depth in C0 (0: unknown)
+    cv::Point2f uv0, uv1;  // distorted pixels in the left and right images
+    Eigen::Vector3d ray0 = Eigen::Vector3d::UnitZ();  // undistorted rays (core/feature_ray.hpp)
+    Eigen::Vector3d ray1 = Eigen::Vector3d::UnitZ();
+    Eigen::Vector3d prev_ray0 = Eigen::Vector3d::UnitZ();  // the same in the previous frame
+    Eigen::Vector3d prev_ray1 = Eigen::Vector3d::UnitZ();
+    double depth_m = 0.0;       // stereo point p_C0 = depth_m * ray0 (0: unknown)
     double prev_depth_m = 0.0;  // the same in the previous frame
     int length = 0;             // frames observed
-    bool has_xy1 = true;        // matched into the current right image (xy1, uv1 valid)
-    bool prev_has_xy1 = true;   // the same in the previous frame
+    bool has_ray1 = true;       // matched into the current right image (ray1, uv1 valid)
+    bool prev_has_ray1 = true;  // the same in the previous frame
   };
 
   StereoTracker(const StereoRigCalibration& rig, const TrackerConfig& config);
@@ -109,7 +109,7 @@ class StereoTracker {
     double depth_m;  // the right-image guess is the left point at this depth
     int levels;      // pyramid levels of the KLT attempt
   };
-  // Matches tracks (xy0/uv0 current) into the right image, trying seeds[i] in order for track i;
+  // Matches tracks (ray0/uv0 current) into the right image, trying seeds[i] in order for track i;
   // keeps the matched ones.
   std::vector<Track> matchStereo(std::vector<Track> tracks,
                                  const std::vector<std::vector<StereoSeed>>& seeds,

@@ -26,10 +26,10 @@ std::vector<StereoTracker::Track> StereoTracker::trackTemporal(
     const Track& t = tracks_[i];
     from[i] = t.uv0;
     const auto rotated =
-        config_.use_gyro_prediction ? predictPixel(cam0_, R_C0, t.xy0) : std::nullopt;
+        config_.use_gyro_prediction ? predictPixel(cam0_, R_C0, t.ray0) : std::nullopt;
     fallback[i] = rotated ? toCv(*rotated) : t.uv0;
-    const auto moved =
-        p_C0 && t.depth_m > 0.0 ? predictPixel(cam0_, R_C0, *p_C0, t.xy0, t.depth_m) : std::nullopt;
+    const auto moved = p_C0 && t.depth_m > 0.0 ? predictPixel(cam0_, R_C0, *p_C0, t.ray0, t.depth_m)
+                                               : std::nullopt;
     guess[i] = moved ? toCv(*moved) : fallback[i];
   }
   // Predicted points first with few levels (cheap); the ones that fail get the full pyramid.
@@ -90,15 +90,15 @@ std::vector<StereoTracker::Track> StereoTracker::trackTemporal(
   out.reserve(n);
   for (size_t i = 0; i < n; ++i) {
     if (!ok[i]) continue;
-    const auto xy0 = cam0_.pixelToNormalized(toEigen(to[i]));
-    if (!xy0) continue;
+    const auto ray0 = cam0_.pixelToRay(toEigen(to[i]));
+    if (!ray0) continue;
     Track t = tracks_[i];
-    t.prev_xy0 = t.xy0;
-    t.prev_xy1 = t.xy1;
+    t.prev_ray0 = t.ray0;
+    t.prev_ray1 = t.ray1;
     t.prev_depth_m = t.depth_m;
-    t.prev_has_xy1 = t.has_xy1;
+    t.prev_has_ray1 = t.has_ray1;
     t.uv0 = to[i];
-    t.xy0 = *xy0;
+    t.ray0 = *ray0;
     ++t.length;
     out.push_back(t);
   }
@@ -118,10 +118,10 @@ std::vector<StereoTracker::Track> StereoTracker::matchStereo(
       std::vector<size_t> idx;
       for (size_t i = 0; i < tracks.size(); ++i) {
         if (matched[i] || seeds[i].size() <= p || seeds[i][p].levels != levels) continue;
-        const auto xy1 = stereo_.rightNormalized(tracks[i].xy0, seeds[i][p].depth_m);
-        if (!xy1) continue;
+        const auto uv1 = cam1_.project(stereo_.rightPoint(tracks[i].ray0, seeds[i][p].depth_m));
+        if (!uv1) continue;
         from.push_back(tracks[i].uv0);
-        to.push_back(toCv(cam1_.normalizedToPixel(*xy1)));
+        to.push_back(toCv(*uv1));
         idx.push_back(i);
       }
       if (idx.empty()) continue;
@@ -129,16 +129,16 @@ std::vector<StereoTracker::Track> StereoTracker::matchStereo(
       trackKlt(left_pyr, right_pyr, from, to, ok, config_, size, levels);
       for (size_t k = 0; k < idx.size(); ++k) {
         if (!ok[k]) continue;
-        const auto xy1 = cam1_.pixelToNormalized(toEigen(to[k]));
-        if (!xy1) continue;
+        const auto ray1 = cam1_.pixelToRay(toEigen(to[k]));
+        if (!ray1) continue;
         Track& t = tracks[idx[k]];
-        if (stereo_.epipolarErrorPx(t.xy0, *xy1) > config_.stereo_epipolar_threshold_px) continue;
-        const auto depth = stereo_.depthInC0(t.xy0, *xy1);
+        if (stereo_.epipolarErrorPx(t.ray0, *ray1) > config_.stereo_epipolar_threshold_px) continue;
+        const auto depth = stereo_.depthInC0(t.ray0, *ray1);
         if (!depth) continue;  // in front of the left camera only: wrong by construction
         t.uv1 = to[k];
-        t.xy1 = *xy1;
+        t.ray1 = *ray1;
         t.depth_m = *depth;
-        t.has_xy1 = true;
+        t.has_ray1 = true;
         matched[idx[k]] = 1;
       }
     }
@@ -156,16 +156,16 @@ std::vector<StereoTracker::Track> StereoTracker::rejectOutliers(std::vector<Trac
                                                                 const Eigen::Matrix3d& R_C1,
                                                                 bool right_usable) const {
   if (!config_.use_ransac) return tracks;
-  std::vector<Eigen::Vector2d> p0, c0, p1, c1;
+  std::vector<Eigen::Vector3d> p0, c0, p1, c1;
   std::vector<int> right_index(tracks.size(), -1);  // into p1, c1
   for (size_t i = 0; i < tracks.size(); ++i) {
     const Track& t = tracks[i];
-    p0.push_back(t.prev_xy0);
-    c0.push_back(t.xy0);
-    if (!right_usable || !t.prev_has_xy1) continue;
+    p0.push_back(t.prev_ray0);
+    c0.push_back(t.ray0);
+    if (!right_usable || !t.prev_has_ray1) continue;
     right_index[i] = static_cast<int>(p1.size());
-    p1.push_back(t.prev_xy1);
-    c1.push_back(t.xy1);
+    p1.push_back(t.prev_ray1);
+    c1.push_back(t.ray1);
   }
   RansacOptions opt;
   opt.max_iterations = config_.ransac_max_iterations;
@@ -197,11 +197,11 @@ std::vector<StereoTracker::Track> StereoTracker::detectNew(const cv::Mat& left,
   std::vector<Track> fresh;
   fresh.reserve(corners.size());
   for (const DetectedCorner& c : corners) {
-    const auto xy0 = cam0_.pixelToNormalized(toEigen(c.pt));
-    if (!xy0) continue;
+    const auto ray0 = cam0_.pixelToRay(toEigen(c.pt));
+    if (!ray0) continue;
     Track t;
     t.uv0 = c.pt;
-    t.xy0 = *xy0;
+    t.ray0 = *ray0;
     t.length = 1;
     fresh.push_back(t);
   }

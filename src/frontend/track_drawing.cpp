@@ -13,8 +13,8 @@ TrackDrawer::TrackDrawer(const StereoRigCalibration& rig, int trail_frames)
     : rig_(rig), trail_frames_(std::max(1, trail_frames)) {}
 
 namespace {
-cv::Point2f px(const CameraModel& cam, const Eigen::Vector2d& xy) {
-  const Eigen::Vector2d uv = cam.normalizedToPixel(xy);
+cv::Point2f px(const CameraModel& cam, const Eigen::Vector3d& ray) {
+  const Eigen::Vector2d uv = cam.project(ray).value_or(Eigen::Vector2d(-1.0, -1.0));
   return {static_cast<float>(uv.x()), static_cast<float>(uv.y())};
 }
 // Young tracks red, old ones green.
@@ -38,8 +38,8 @@ cv::Mat TrackDrawer::draw(const StereoImages& images, const FeatureMeasurements&
   std::map<std::uint64_t, int> ages;
   for (const auto& f : m.features) {
     auto trail = trails_.count(f.id) ? trails_[f.id] : std::deque<cv::Point2f>{};
-    const cv::Point2f p0 = px(cam0, f.xy0);
-    const cv::Point2f p1 = px(cam1, f.xy1) + cv::Point2f(static_cast<float>(w), 0.0f);
+    const cv::Point2f p0 = px(cam0, f.ray0);
+    const cv::Point2f p1 = px(cam1, f.ray1) + cv::Point2f(static_cast<float>(w), 0.0f);
     trail.push_back(p0);
     while (static_cast<int>(trail.size()) > trail_frames_) trail.pop_front();
     const int age = (age_.count(f.id) ? age_[f.id] : 0) + 1;

@@ -6,6 +6,7 @@
 #include <iterator>
 #include <map>
 
+#include "core/feature_ray.hpp"
 #include "core/pose_interpolation.hpp"
 #include "frontend/stereo_geometry.hpp"
 
@@ -82,9 +83,10 @@ void scoreEpipolar(const std::vector<FeatureMeasurements>& measurements,
   std::vector<EpipolarSample> samples;
   for (const auto& m : measurements) {
     for (const auto& f : m.features) {
-      const double e = stereo.signedEpipolarErrorPx(f.xy0, f.xy1);
+      const double e = stereo.signedEpipolarErrorPx(f.ray0, f.ray1);
       score.epipolar_px.push_back(std::abs(e));
-      if (std::isfinite(e)) samples.push_back({f.xy0, e});
+      // The field is fitted over the normalized plane.
+      if (std::isfinite(e) && onNormalizedPlane(f.ray0)) samples.push_back({planePoint(f.ray0), e});
     }
   }
   score.epipolar_field = fitEpipolarField(samples);
@@ -116,10 +118,13 @@ TrackScore scoreTracks(const std::vector<FeatureMeasurements>& measurements,
     const Eigen::Isometry3d T_C0toG = T_ItoG * rig.T_C0toI, T_C1toG = T_ItoG * rig.T_C1toI;
     for (const auto& f : measurements[k].features) {
       auto& obs = tracks[f.id];
-      if (!have_pose) continue;
+      // Scored on the normalized plane: rays off it do not count.
+      if (!have_pose || !onNormalizedPlane(f.ray0) || !onNormalizedPlane(f.ray1)) continue;
       ++frames_seen[f.id];
-      obs.push_back({{T_C0toG.linear().transpose(), T_C0toG.translation(), f.xy0}, &cam0});
-      obs.push_back({{T_C1toG.linear().transpose(), T_C1toG.translation(), f.xy1}, &cam1});
+      obs.push_back(
+          {{T_C0toG.linear().transpose(), T_C0toG.translation(), planePoint(f.ray0)}, &cam0});
+      obs.push_back(
+          {{T_C1toG.linear().transpose(), T_C1toG.translation(), planePoint(f.ray1)}, &cam1});
     }
   }
   score.tracks_total = tracks.size();

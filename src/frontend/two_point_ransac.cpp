@@ -5,18 +5,32 @@
 #include <cmath>
 #include <random>
 
+#include "core/feature_ray.hpp"
+
 namespace dsvio::frontend {
 
 namespace {
 struct Match {
-  Eigen::Vector3d Rx_prev;  // R * [x_prev; 1]
-  Eigen::Vector3d x_cur;    // [x_cur; 1]
+  Eigen::Vector3d Rx_prev;  // R * ray_prev
+  Eigen::Vector3d x_cur;    // ray_cur, unit when off the plane
   Eigen::Vector3d a;        // Rx_prev × x_cur: the constraint is t · a = 0
+  bool on_plane = true;     // x_cur's chart
 };
+
+Match makeMatch(const Eigen::Vector3d& ray_prev, const Eigen::Vector3d& ray_cur,
+                const Eigen::Matrix3d& R_prevToCur) {
+  Match m;
+  m.Rx_prev = R_prevToCur * ray_prev;
+  m.on_plane = onNormalizedPlane(ray_cur);
+  m.x_cur = m.on_plane ? ray_cur : ray_cur.normalized();
+  m.a = m.Rx_prev.cross(m.x_cur);
+  return m;
+}
 
 double residual(const Match& m, const Eigen::Vector3d& t) {
   const Eigen::Vector3d line = t.cross(m.Rx_prev);  // epipolar line of x_prev in the current image
-  const double n = line.head<2>().norm();
+  // Off the plane: x_cur · line / |line| is the sine of the angle to the epipolar plane.
+  const double n = m.on_plane ? line.head<2>().norm() : line.norm();
   const double num = std::abs(t.dot(m.a));
   if (n < 1e-12) return num < 1e-12 ? 0.0 : std::numeric_limits<double>::infinity();
   return num / n;
@@ -51,30 +65,22 @@ Eigen::Vector3d refineDirection(const std::vector<Match>& matches,
 }
 }  // namespace
 
-double epipolarDistance(const Eigen::Vector2d& xy_prev, const Eigen::Vector2d& xy_cur,
+double epipolarDistance(const Eigen::Vector3d& ray_prev, const Eigen::Vector3d& ray_cur,
                         const Eigen::Matrix3d& R_prevToCur, const Eigen::Vector3d& t_dir) {
-  Match m;
-  m.Rx_prev = R_prevToCur * xy_prev.homogeneous();
-  m.x_cur = xy_cur.homogeneous();
-  m.a = m.Rx_prev.cross(m.x_cur);
-  return residual(m, t_dir.normalized());
+  return residual(makeMatch(ray_prev, ray_cur, R_prevToCur), t_dir.normalized());
 }
 
-RansacResult twoPointRansac(const std::vector<Eigen::Vector2d>& xy_prev,
-                            const std::vector<Eigen::Vector2d>& xy_cur,
+RansacResult twoPointRansac(const std::vector<Eigen::Vector3d>& ray_prev,
+                            const std::vector<Eigen::Vector3d>& ray_cur,
                             const Eigen::Matrix3d& R_prevToCur, const RansacOptions& options) {
   RansacResult result;
-  const size_t n = std::min(xy_prev.size(), xy_cur.size());
+  const size_t n = std::min(ray_prev.size(), ray_cur.size());
   result.inlier.assign(n, 1);
   result.num_inliers = static_cast<int>(n);
   if (n < static_cast<size_t>(std::max(options.min_points, 2))) return result;
 
   std::vector<Match> matches(n);
-  for (size_t i = 0; i < n; ++i) {
-    matches[i].Rx_prev = R_prevToCur * xy_prev[i].homogeneous();
-    matches[i].x_cur = xy_cur[i].homogeneous();
-    matches[i].a = matches[i].Rx_prev.cross(matches[i].x_cur);
-  }
+  for (size_t i = 0; i < n; ++i) matches[i] = makeMatch(ray_prev[i], ray_cur[i], R_prevToCur);
 
   std::mt19937_64 rng(options.seed);
   Eigen::Vector3d best_t = Eigen::Vector3d::UnitZ();

@@ -11,7 +11,7 @@
 namespace dsvio::frontend {
 
 struct RansacOptions {
-  double threshold = 1.5 / 450.0;  // epipolar distance on the normalized plane
+  double threshold = 1.5 / 450.0;  // epipolar distance on the normalized plane [rad off it]
   int max_iterations = 100;
   double confidence = 0.995;
   std::uint64_t seed = 42;
@@ -25,15 +25,15 @@ struct RansacResult {
   int num_inliers = 0;
 };
 
-// xy_prev[i] ↔ xy_cur[i] are normalized undistorted coordinates; R_prevToCur rotates previous
-// camera coordinates into the current camera.
-RansacResult twoPointRansac(const std::vector<Eigen::Vector2d>& xy_prev,
-                            const std::vector<Eigen::Vector2d>& xy_cur,
+// ray_prev[i] ↔ ray_cur[i] are undistorted rays (core/feature_ray.hpp); R_prevToCur rotates
+// previous camera coordinates into the current camera.
+RansacResult twoPointRansac(const std::vector<Eigen::Vector3d>& ray_prev,
+                            const std::vector<Eigen::Vector3d>& ray_cur,
                             const Eigen::Matrix3d& R_prevToCur, const RansacOptions& options);
 
-// Distance of xy_cur to the epipolar line of xy_prev for the motion (R_prevToCur, t_dir), on the
-// normalized plane.
-double epipolarDistance(const Eigen::Vector2d& xy_prev, const Eigen::Vector2d& xy_cur,
+// Distance of ray_cur to the epipolar line of ray_prev for the motion (R_prevToCur, t_dir): on the
+// normalized plane, or for ray_cur off it the angle to the epipolar plane.
+double epipolarDistance(const Eigen::Vector3d& ray_prev, const Eigen::Vector3d& ray_cur,
                         const Eigen::Matrix3d& R_prevToCur, const Eigen::Vector3d& t_dir);
 
 }  // namespace dsvio::frontend

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "core/feature_ray.hpp"
+
 namespace dsvio::pipeline {
 namespace {
 
@@ -19,7 +21,9 @@ void VisualStillness::addFrame(const FeatureMeasurements& frame) {
   Points points;
   points.reserve(frame.features.size());
   for (const FeatureObservation& f : frame.features) {
-    if (f.xy0.allFinite()) points.emplace_back(f.id, f.xy0);
+    // Image motion on the normalized plane; rays off it do not count.
+    if (f.ray0.allFinite() && onNormalizedPlane(f.ray0))
+      points.emplace_back(f.id, planePoint(f.ray0));
   }
   std::sort(points.begin(), points.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });

@@ -201,12 +201,14 @@ SimData simulate(const SimConfig& cfg) {
       ++t.age;
       FeatureObservation o;
       o.id = t.id;
-      o.xy0 = xy[j].head<2>() + sigma_n * Eigen::Vector2d(gauss(rng), gauss(rng));
-      o.xy1 = xy[j].tail<2>() + sigma_n * Eigen::Vector2d(gauss(rng), gauss(rng));
+      Eigen::Vector2d xy0 = xy[j].head<2>() + sigma_n * Eigen::Vector2d(gauss(rng), gauss(rng));
+      Eigen::Vector2d xy1 = xy[j].tail<2>() + sigma_n * Eigen::Vector2d(gauss(rng), gauss(rng));
       if (lens_errors) {
-        o.xy0 = throughLens(xy[j].head<2>(), cfg.cam0_dk) + (o.xy0 - xy[j].head<2>());
-        o.xy1 = throughLens(xy[j].tail<2>(), cfg.cam1_dk) + (o.xy1 - xy[j].tail<2>());
+        xy0 = throughLens(xy[j].head<2>(), cfg.cam0_dk) + (xy0 - xy[j].head<2>());
+        xy1 = throughLens(xy[j].tail<2>(), cfg.cam1_dk) + (xy1 - xy[j].tail<2>());
       }
+      o.ray0 = xy0.homogeneous();
+      o.ray1 = xy1.homogeneous();
       fm.features.push_back(o);
     }
     sim.frames.push_back(std::move(fm));

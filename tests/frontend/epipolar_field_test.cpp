@@ -86,13 +86,13 @@ TEST(EpipolarField, TooFewOrNonFiniteSamplesAreNotFitted) {
 TEST(EpipolarField, SignedErrorIsTheDistanceAlongTheLineNormal) {
   const StereoRigCalibration rig = test::syntheticRig(true);
   const StereoGeometry stereo(rig);
-  const Eigen::Vector2d xy0(0.1, -0.2);
-  const Eigen::Vector2d xy1 = *stereo.rightNormalized(xy0, 4.0);
+  const Eigen::Vector3d xy0(0.1, -0.2, 1.0);
+  const Eigen::Vector3d xy1 = stereo.rightPoint(xy0, 4.0).hnormalized().homogeneous();
   EXPECT_NEAR(stereo.signedEpipolarErrorPx(xy0, xy1), 0.0, 1e-9);
-  const Eigen::Vector3d line = stereo.essential() * xy0.homogeneous();
-  const Eigen::Vector2d normal = line.head<2>().normalized();
+  const Eigen::Vector3d line = stereo.essential() * xy0;
+  const Eigen::Vector3d normal(line.head<2>().normalized().x(), line.head<2>().normalized().y(), 0);
   const double f1 = 0.5 * (rig.cam1.fx + rig.cam1.fy);
-  const Eigen::Vector2d moved = xy1 + (0.7 / f1) * normal;  // 0.7 px along the normal
+  const Eigen::Vector3d moved = xy1 + (0.7 / f1) * normal;  // 0.7 px along the normal
   EXPECT_NEAR(stereo.signedEpipolarErrorPx(xy0, moved), 0.7, 1e-9);
   EXPECT_NEAR(stereo.signedEpipolarErrorPx(xy0, xy1 - (0.7 / f1) * normal), -0.7, 1e-9);
   EXPECT_NEAR(stereo.epipolarErrorPx(xy0, moved), 0.7, 1e-9);

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "common/numeric_jacobian.hpp"
+#include "core/feature_ray.hpp"
 #include "core/rotation.hpp"
 #include "frontend/motion_refinement.hpp"
 #include "frontend/stereo_geometry.hpp"
@@ -18,16 +19,17 @@ TEST(StereoGeometry, EpipolarErrorIsZeroForTrueMatchesAndMeasuresOffsets) {
   const StereoGeometry g(rig);
   const Eigen::Isometry3d T = rig.T_C0toC1();
   const Eigen::Vector3d p_C0(0.4, -0.3, 3.0);
-  const Eigen::Vector2d xy0 = p_C0.hnormalized();
-  const Eigen::Vector2d xy1 = (T * p_C0).hnormalized();
+  const Eigen::Vector3d xy0 = p_C0 / p_C0.z();
+  const Eigen::Vector3d xy1 = (T * p_C0).hnormalized().homogeneous();
   EXPECT_LT(g.epipolarErrorPx(xy0, xy1), 1e-9);
   // Moving the right point along the line normal by 2 px gives 2 px.
-  const Eigen::Vector3d line = g.essential() * xy0.homogeneous();
-  const Eigen::Vector2d n = line.head<2>().normalized();
+  const Eigen::Vector3d line = g.essential() * xy0;
+  const Eigen::Vector2d n2 = line.head<2>().normalized();
+  const Eigen::Vector3d n(n2.x(), n2.y(), 0.0);
   const double f1 = 0.5 * (rig.cam1.fx + rig.cam1.fy);
   EXPECT_NEAR(g.epipolarErrorPx(xy0, xy1 + n * (2.0 / f1)), 2.0, 1e-6);
   // Along the line: no error.
-  const Eigen::Vector2d along(-n.y(), n.x());
+  const Eigen::Vector3d along(-n.y(), n.x(), 0.0);
   EXPECT_NEAR(g.epipolarErrorPx(xy0, xy1 + along * 0.05), 0.0, 1e-9);
 }
 
@@ -35,17 +37,16 @@ TEST(StereoGeometry, DepthAndRightPredictionInvertEachOther) {
   const auto rig = test::syntheticRig();
   const StereoGeometry g(rig);
   for (const double z : {0.5, 2.0, 10.0, 40.0}) {
-    const Eigen::Vector2d xy0(0.1, -0.2);
-    const auto xy1 = g.rightNormalized(xy0, z);
-    ASSERT_TRUE(xy1);
-    const auto depth = g.depthInC0(xy0, *xy1);
+    const Eigen::Vector3d xy0(0.1, -0.2, 1.0);
+    const Eigen::Vector3d xy1 = rayFromDirection(g.rightPoint(xy0, z));
+    const auto depth = g.depthInC0(xy0, xy1);
     ASSERT_TRUE(depth);
     EXPECT_NEAR(*depth, z, 1e-9 * z * z);
   }
   // Rays that diverge (right point on the wrong side): no positive depth.
-  const Eigen::Vector2d xy0(0.0, 0.0);
-  const Eigen::Vector2d far = *g.rightNormalized(xy0, 1e6);
-  EXPECT_FALSE(g.depthInC0(xy0, far + Eigen::Vector2d(0.05, 0.0)));
+  const Eigen::Vector3d xy0(0.0, 0.0, 1.0);
+  const Eigen::Vector3d far = rayFromDirection(g.rightPoint(xy0, 1e6));
+  EXPECT_FALSE(g.depthInC0(xy0, far + Eigen::Vector3d(0.05, 0.0, 0.0)));
 }
 
 TEST(MotionRefinement, ResidualJacobianMatchesFiniteDifferences) {

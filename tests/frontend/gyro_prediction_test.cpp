@@ -60,11 +60,12 @@ TEST(GyroPrediction, PredictedPixelIsTheProjectionOfAFarPointAfterRotation) {
   const Eigen::Vector3d p_Iprev = R_CtoI * p_Cprev;
   const Eigen::Vector3d p_Icur = R_IcurToIprev.transpose() * p_Iprev;
   const Eigen::Vector2d truth = *cam.project(R_CtoI.transpose() * p_Icur);
-  const auto predicted = predictPixel(cam, R_C, p_Cprev.hnormalized());
+  const auto predicted =
+      predictPixel(cam, R_C, Eigen::Vector3d(p_Cprev.hnormalized().homogeneous()));
   ASSERT_TRUE(predicted);
   EXPECT_LT((*predicted - truth).norm(), 1e-6);
   // A point rotated behind the camera has no prediction.
-  EXPECT_FALSE(predictPixel(cam, expSO3(Eigen::Vector3d(0, 3.0, 0)), Eigen::Vector2d(0, 0)));
+  EXPECT_FALSE(predictPixel(cam, expSO3(Eigen::Vector3d(0, 3.0, 0)), Eigen::Vector3d(0, 0, 1)));
 }
 
 }  // namespace

@@ -66,8 +66,8 @@ TEST(FrontendRealData, Mh01TrackingIsDeterministic) {
     ASSERT_EQ(a[k].features.size(), b[k].features.size()) << "frame " << k;
     for (size_t i = 0; i < a[k].features.size(); ++i) {
       ASSERT_EQ(a[k].features[i].id, b[k].features[i].id);
-      ASSERT_EQ(a[k].features[i].xy0, b[k].features[i].xy0);
-      ASSERT_EQ(a[k].features[i].xy1, b[k].features[i].xy1);
+      ASSERT_EQ(a[k].features[i].ray0, b[k].features[i].ray0);
+      ASSERT_EQ(a[k].features[i].ray1, b[k].features[i].ray1);
     }
   }
 }

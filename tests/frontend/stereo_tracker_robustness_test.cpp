@@ -2,6 +2,7 @@
 // frames (black, white, wrong size, a camera missing, time going backwards).
 #include <gtest/gtest.h>
 
+#include "core/feature_ray.hpp"
 #include "frontend/stereo_tracker.hpp"
 #include "synthetic_views.hpp"
 
@@ -58,8 +59,9 @@ StereoResult stereoRun(const test::PlaneSequence& s, const TrackerConfig& config
     attempted += tracker->lastStats().stereo_attempted;
     matched += tracker->lastStats().stereo_matched;
     for (const auto& f : m->features) {
-      const auto xy1 = test::transferThroughPlane(s.plane, s.T_C0toW(k), f.xy0, s.T_C1toW(k));
-      if (xy1) err.push_back((*xy1 - f.xy1).norm() * s.rig.cam1.fx);
+      const auto xy1 =
+          test::transferThroughPlane(s.plane, s.T_C0toW(k), planePoint(f.ray0), s.T_C1toW(k));
+      if (xy1) err.push_back((*xy1 - planePoint(f.ray1)).norm() * s.rig.cam1.fx);
     }
   }
   StereoResult r;
@@ -134,7 +136,7 @@ TEST(StereoTrackerRobustness, BadFramesGiveEmptyMeasurementsOrClearErrors) {
   no_right.right = ImageU8{};
   r = tracker->track(no_right, {});  // cam1 absent: a monocular frame, not an error
   ASSERT_TRUE(r.isOk()) << r.message();
-  for (const FeatureObservation& f : r->features) EXPECT_FALSE(f.has_xy1);
+  for (const FeatureObservation& f : r->features) EXPECT_FALSE(f.has_ray1);
   EXPECT_EQ(tracker->lastStats().right_image, RightImageState::kAbsent);
   t = no_right.t_ns;
 
@@ -194,7 +196,7 @@ TEST(StereoTrackerRobustness, UnusableRightImageGivesMonocularFramesUntilItIsBac
   ASSERT_GT(mono->features.size(), 100u);
   int continued = 0;
   for (const FeatureObservation& f : mono->features) {
-    EXPECT_FALSE(f.has_xy1);
+    EXPECT_FALSE(f.has_ray1);
     continued += f.id < first->features.back().id + 1 ? 1 : 0;
   }
   EXPECT_GT(continued, 100);
@@ -211,7 +213,7 @@ TEST(StereoTrackerRobustness, UnusableRightImageGivesMonocularFramesUntilItIsBac
   ASSERT_TRUE(back.isOk()) << back.message();
   EXPECT_EQ(tracker->lastStats().right_image, RightImageState::kUsable);
   int stereo = 0;
-  for (const FeatureObservation& f : back->features) stereo += f.has_xy1 ? 1 : 0;
+  for (const FeatureObservation& f : back->features) stereo += f.has_ray1 ? 1 : 0;
   EXPECT_GT(stereo, 100);
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <map>
 
+#include "core/feature_ray.hpp"
 #include "frontend/stereo_tracker.hpp"
 #include "synthetic_views.hpp"
 
@@ -45,15 +46,15 @@ TrackErrors runAndCompare(const PlaneSequence& s, const TrackerConfig& config = 
     if (!m) return e;
     if (k == 0) e.first_frame_features = m->features.size();
     for (const auto& f : m->features) {
-      const auto it = first.emplace(f.id, std::make_pair(k, f.xy0)).first;
+      const auto it = first.emplace(f.id, std::make_pair(k, planePoint(f.ray0))).first;
       const auto T_ref = s.T_C0toW(it->second.first);
       const auto xy0 = test::transferThroughPlane(s.plane, T_ref, it->second.second, s.T_C0toW(k));
       const auto xy1 = test::transferThroughPlane(s.plane, T_ref, it->second.second, s.T_C1toW(k));
       EXPECT_TRUE(xy0 && xy1);
       if (!xy0 || !xy1) continue;
-      e.right_px.push_back((*xy1 - f.xy1).norm() * s.rig.cam1.fx);
+      e.right_px.push_back((*xy1 - planePoint(f.ray1)).norm() * s.rig.cam1.fx);
       if (it->second.first == k) continue;
-      const double left = (*xy0 - f.xy0).norm() * s.rig.cam0.fx;
+      const double left = (*xy0 - planePoint(f.ray0)).norm() * s.rig.cam0.fx;
       e.left_px.push_back(left);
       if (it->second.first + 1 == k) e.one_step_px.push_back(left);
     }
@@ -140,8 +141,8 @@ TEST(StereoTracker, SameInputGivesBitIdenticalOutput) {
     EXPECT_EQ(a[k].t_ns, b[k].t_ns);
     for (size_t i = 0; i < a[k].features.size(); ++i) {
       EXPECT_EQ(a[k].features[i].id, b[k].features[i].id);
-      EXPECT_EQ(a[k].features[i].xy0, b[k].features[i].xy0);  // exact, not near
-      EXPECT_EQ(a[k].features[i].xy1, b[k].features[i].xy1);
+      EXPECT_EQ(a[k].features[i].ray0, b[k].features[i].ray0);  // exact, not near
+      EXPECT_EQ(a[k].features[i].ray1, b[k].features[i].ray1);
     }
   }
 }

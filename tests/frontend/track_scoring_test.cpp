@@ -41,8 +41,8 @@ SyntheticRun makeRun(double noise_px, std::uint64_t seed = 1) {
     for (size_t i = 0; i < points.size(); ++i) {
       FeatureObservation f;
       f.id = i;
-      f.xy0 = (T0 * points[i]).hnormalized() + Eigen::Vector2d(n(rng), n(rng));
-      f.xy1 = (T1 * points[i]).hnormalized() + Eigen::Vector2d(n(rng), n(rng));
+      f.ray0 = ((T0 * points[i]).hnormalized() + Eigen::Vector2d(n(rng), n(rng))).homogeneous();
+      f.ray1 = ((T1 * points[i]).hnormalized() + Eigen::Vector2d(n(rng), n(rng))).homogeneous();
       m.features.push_back(f);
     }
     run.measurements.push_back(m);
@@ -92,7 +92,7 @@ TEST(TrackScoring, DriftAndMissingPosesAndShortTracks) {
   // Track 3 drifts by 1 px per frame in the left image, across the (roughly horizontal) epipolar
   // lines.
   for (size_t k = 0; k < run.measurements.size(); ++k) {
-    run.measurements[k].features[3].xy0.y() += static_cast<double>(k) / 458.0;
+    run.measurements[k].features[3].ray0.y() += static_cast<double>(k) / 458.0;
   }
   // Track 5 only appears in frame 0: a single stereo pair is not scored.
   for (size_t k = 1; k < run.measurements.size(); ++k) {
@@ -116,7 +116,7 @@ TEST(TrackScoring, DriftShowsInTheLongTracksBucket) {
   for (size_t k = 0; k < run.measurements.size(); ++k) {
     auto& f = run.measurements[k].features;
     for (auto& o : f) {
-      if (o.id >= 20) o.xy0.y() += 0.3 * static_cast<double>(k) / 458.0;
+      if (o.id >= 20) o.ray0.y() += 0.3 * static_cast<double>(k) / 458.0;
     }
     if (k >= 3) f.erase(f.begin(), f.begin() + 20);
   }
@@ -162,7 +162,7 @@ TEST(TrackStatistics, CountsFeaturesLengthsRatesAndTimes) {
   for (size_t k = 0; k < ids.size(); ++k) {
     FeatureMeasurements m;
     for (auto id : ids[k])
-      m.features.push_back({id, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()});
+      m.features.push_back({id, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ()});
     acc.add(m, st, times[k]);
   }
   const TrackStatistics s = acc.summary();

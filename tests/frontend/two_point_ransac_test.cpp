@@ -10,7 +10,7 @@ namespace dsvio::frontend {
 namespace {
 
 struct Correspondences {
-  std::vector<Eigen::Vector2d> prev, cur;
+  std::vector<Eigen::Vector3d> prev, cur;
   std::vector<bool> outlier;
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
@@ -30,11 +30,11 @@ Correspondences makeCorrespondences(int n, double outlier_fraction, double noise
     const Eigen::Vector3d p = Eigen::Vector3d(u(rng), u(rng), 1.0) * depth(rng);
     const Eigen::Vector3d q = c.R * p + t;
     if (q.z() < 0.5) continue;
-    c.prev.push_back(p.hnormalized());
+    c.prev.push_back(p.hnormalized().homogeneous());
     Eigen::Vector2d xy = q.hnormalized() + Eigen::Vector2d(noise(rng), noise(rng));
     const bool out = static_cast<double>(c.prev.size()) <= outlier_fraction * n;
     if (out) xy += Eigen::Vector2d(u(rng), u(rng)) * 0.1 + Eigen::Vector2d(0.03, -0.03);
-    c.cur.push_back(xy);
+    c.cur.push_back(xy.homogeneous());
     c.outlier.push_back(out);
   }
   return c;
@@ -68,7 +68,7 @@ TEST(TwoPointRansac, PureRotationKeepsInliersRejectsOutliers) {
   const RansacResult r = twoPointRansac(c.prev, c.cur, c.R, opt);
   int kept_out = 0, lost_in = 0;
   for (size_t i = 0; i < c.prev.size(); ++i) {
-    const double moved = (c.cur[i] - (c.R * c.prev[i].homogeneous()).hnormalized()).norm();
+    const double moved = (c.cur[i].hnormalized() - (c.R * c.prev[i]).hnormalized()).norm();
     if (moved > 3.0 * opt.threshold && r.inlier[i]) ++kept_out;
     if (!c.outlier[i] && !r.inlier[i]) ++lost_in;
   }
@@ -83,8 +83,8 @@ TEST(TwoPointRansac, DeterministicForASeedAndKeepsAllWhenTooFew) {
   const RansacResult b = twoPointRansac(c.prev, c.cur, c.R, opt);
   EXPECT_EQ(a.inlier, b.inlier);
   EXPECT_EQ(a.t_dir, b.t_dir);
-  const std::vector<Eigen::Vector2d> few(c.prev.begin(), c.prev.begin() + 4);
-  const std::vector<Eigen::Vector2d> few_cur(c.cur.begin(), c.cur.begin() + 4);
+  const std::vector<Eigen::Vector3d> few(c.prev.begin(), c.prev.begin() + 4);
+  const std::vector<Eigen::Vector3d> few_cur(c.cur.begin(), c.cur.begin() + 4);
   const RansacResult r = twoPointRansac(few, few_cur, c.R, opt);
   EXPECT_EQ(r.num_inliers, 4);
   EXPECT_EQ(r.inlier, std::vector<std::uint8_t>(4, 1));

@@ -24,8 +24,8 @@ void feed(VisualStillness* v, int frames, int n, double drift_px, double jitter_
       FeatureObservation o;
       o.id = static_cast<std::uint64_t>(i);
       const Eigen::Vector2d px(10.0 * (i % 10) + k * drift_px + u(rng), 10.0 * (i / 10) + u(rng));
-      o.xy0 = px / kFocal;
-      o.xy1 = o.xy0;
+      o.ray0 = Eigen::Vector2d(px / kFocal).homogeneous();
+      o.ray1 = o.ray0;
       f.features.push_back(o);
     }
     v->addFrame(f);

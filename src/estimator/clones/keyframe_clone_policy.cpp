@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/feature_ray.hpp"
 #include "core/rotation.hpp"
 
 namespace dsvio::estimator {
@@ -41,9 +42,12 @@ void KeyframeClonePolicy::onFrameAdded(const CloneWindowView& window) {
     if (key == nullptr) continue;
     const auto then = track.observations.find(key->id);
     if (then == track.observations.end()) continue;
-    const Eigen::Vector3d b = R_keyToNew * then->second.xy0.homogeneous();
+    // Parallax as image distance on the normalized plane: rays off it do not count.
+    const Eigen::Vector3d& ray_now = now->second.ray0;
+    if (!onNormalizedPlane(ray_now) || !onNormalizedPlane(then->second.ray0)) continue;
+    const Eigen::Vector3d b = R_keyToNew * then->second.ray0;
     if (b.z() <= 1e-6) continue;  // rotated behind the camera: no meaningful image distance
-    parallax_sum += (now->second.xy0 - b.hnormalized()).norm();
+    parallax_sum += (planePoint(ray_now) - b.hnormalized()).norm();
     ++parallax_count;
   }
   last_parallax_ = parallax_count > 0 ? parallax_sum / parallax_count : -1.0;

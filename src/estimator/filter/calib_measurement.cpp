@@ -24,33 +24,35 @@ Eigen::MatrixXd intrinsicJacobian(const CameraModel& lens, const Eigen::Vector2d
   return J_uv_xy.inverse() * B;
 }
 
-CalibRows calibRows(const MeasurementCalib& calib, const Eigen::Vector3d& p_C0, bool has_xy1) {
+CalibRows calibRows(const MeasurementCalib& calib, const Eigen::Vector3d& p_C0,
+                    const Eigen::Vector3d& ray0, const Eigen::Vector3d& ray1, bool has_ray1) {
   CalibRows out;
   const Eigen::Vector3d Rp = calib.T_C0toC1.linear() * p_C0;
   const Eigen::Vector3d p1 = Rp + calib.T_C0toC1.translation();
   const Eigen::Vector2d xy0 = p_C0.head<2>() / p_C0.z(), xy1 = p1.head<2>() / p1.z();
-  out.H_c = Eigen::MatrixXd::Zero(has_xy1 ? 4 : 2, calib.cols());
+  out.H_c = Eigen::MatrixXd::Zero(has_ray1 ? 4 : 2, calib.cols());
   out.shift.setZero();
   int col = 0;
-  if (calib.dim0 > 0) {
+  if (calib.dim0 > 0 && onNormalizedPlane(ray0)) {
     const Eigen::MatrixXd A0 = intrinsicJacobian(*calib.cam0, xy0, calib.dim0);
     out.H_c.block(0, col, 2, calib.dim0) = A0;
     out.shift.head<2>() = A0 * calib.dk0;
-    col += calib.dim0;
   }
+  col += calib.dim0;
   if (calib.dim1 > 0) {
-    if (has_xy1) {
+    if (has_ray1 && onNormalizedPlane(ray1)) {
       const Eigen::MatrixXd A1 = intrinsicJacobian(*calib.cam1, xy1, calib.dim1);
       out.H_c.block(2, col, 2, calib.dim1) = A1;
       out.shift.tail<2>() = A1 * calib.dk1;
     }
     col += calib.dim1;
   }
-  if (calib.stereo && has_xy1) {
+  if (calib.stereo && has_ray1) {
     Eigen::Matrix<double, 3, 6> dp1;
     dp1.leftCols<3>() = skew(Rp);
     dp1.rightCols<3>().setIdentity();
-    out.H_c.block<2, 6>(2, col) = normalizedProjectionJacobian(p1) * dp1;
+    Eigen::Matrix<double, 2, 3> H_p1;
+    if (rayResidual(ray1, p1, &H_p1)) out.H_c.block<2, 6>(2, col) = H_p1 * dp1;
   }
   return out;
 }

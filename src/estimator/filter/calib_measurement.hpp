@@ -14,7 +14,8 @@
 // The stereo rows use the estimated T_C0toC1: p_C1 = R̂ p_C0 + p̂ with
 //   ∂p_C1/∂δθ_s = [R̂ p_C0]×,  ∂p_C1/∂p̃ = I.
 // None of these variables moves under a global translation or yaw, so the OC-EKF modification
-// (stereo_measurement.hpp) leaves their columns alone.
+// (stereo_measurement.hpp) leaves their columns alone. Rays beyond the normalized plane
+// (core/feature_ray.hpp) take the intrinsics as known (A = 0): the model above is the plane's.
 #pragma once
 
 #include <Eigen/Core>
@@ -43,12 +44,14 @@ struct MeasurementCalib {
 // A (2 × dim, dim 4 or 8) at the normalized undistorted observation xy of `lens` (radtan for 8).
 Eigen::MatrixXd intrinsicJacobian(const CameraModel& lens, const Eigen::Vector2d& xy, int dim);
 
-// One observation's calibration columns (2 rows for cam0, 2 more for cam1 when `has_xy1`) and
-// the shift of its prediction A δk, at p_C0 (the point in cam0; A at its projections).
+// One observation's calibration columns (2 rows for cam0, 2 more for cam1 when `has_ray1`) and
+// the shift of its prediction A δk, at p_C0 (the point in cam0; A at its projections), in the
+// charts of the observed rays.
 struct CalibRows {
   Eigen::MatrixXd H_c;    // (2 or 4) × calib.cols()
   Eigen::Vector4d shift;  // A0 δk0, A1 δk1 (the second half 0 without cam1)
 };
-CalibRows calibRows(const MeasurementCalib& calib, const Eigen::Vector3d& p_C0, bool has_xy1);
+CalibRows calibRows(const MeasurementCalib& calib, const Eigen::Vector3d& p_C0,
+                    const Eigen::Vector3d& ray0, const Eigen::Vector3d& ray1, bool has_ray1);
 
 }  // namespace dsvio::estimator

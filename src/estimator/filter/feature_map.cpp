@@ -5,7 +5,7 @@ namespace dsvio::estimator {
 FrameAddResult FeatureMap::addFrame(CloneId clone, const FeatureMeasurements& frame) {
   FrameAddResult res;
   for (const FeatureObservation& f : frame.features) {
-    if (!f.xy0.allFinite() || (f.has_xy1 && !f.xy1.allFinite())) {
+    if (!f.ray0.allFinite() || (f.has_ray1 && !f.ray1.allFinite())) {
       ++res.rejected;
       continue;
     }
@@ -20,7 +20,7 @@ FrameAddResult FeatureMap::addFrame(CloneId clone, const FeatureMeasurements& fr
     } else {
       ++res.continued;
     }
-    it->second.observations[clone] = StereoObservation{f.xy0, f.xy1, f.has_xy1};
+    it->second.observations[clone] = StereoObservation{f.ray0, f.ray1, f.has_ray1};
     ++res.added;
   }
   res.tracking_rate = res.added > 0 ? static_cast<double>(res.continued) / res.added : 0.0;

@@ -17,9 +17,9 @@ namespace dsvio::estimator {
 using FeatureId = std::uint64_t;
 
 struct StereoObservation {
-  Eigen::Vector2d xy0 = Eigen::Vector2d::Zero();
-  Eigen::Vector2d xy1 = Eigen::Vector2d::Zero();
-  bool has_xy1 = true;  // false: a cam0-only (monocular) observation
+  Eigen::Vector3d ray0 = Eigen::Vector3d::UnitZ();  // core/feature_ray.hpp
+  Eigen::Vector3d ray1 = Eigen::Vector3d::UnitZ();
+  bool has_ray1 = true;  // false: a cam0-only (monocular) observation
 };
 
 struct FeatureTrack {

@@ -22,7 +22,7 @@ bool featureSystem(const MsckfState& state, const FeatureTrack& track,
   for (int i = 0; i < m; ++i) {
     const auto obs = track.observations.find(clones[i]);
     if (obs == track.observations.end()) return false;
-    rows += obs->second.has_xy1 ? 4 : 2;
+    rows += obs->second.has_ray1 ? 4 : 2;
   }
   Eigen::MatrixXd H_x = Eigen::MatrixXd::Zero(rows, 6 * m);
   Eigen::MatrixXd H_f(rows, 3);
@@ -37,17 +37,18 @@ bool featureSystem(const MsckfState& state, const FeatureTrack& track,
     if (clone == nullptr) return false;
     // With calibration states the prediction is π(p) + A δk: the residual of the observation
     // less A δk (calib_measurement.hpp).
-    Eigen::Vector2d xy0 = obs.xy0, xy1 = obs.xy1;
+    Eigen::Vector3d ray0 = obs.ray0, ray1 = obs.ray1;
     if (calib != nullptr) {
       const Eigen::Vector3d p_C0 = jplToRot(clone->q_GtoC0) * (p_FinG - clone->p_C0inG);
-      const CalibRows c = calibRows(*calib, p_C0, obs.has_xy1);
+      const CalibRows c = calibRows(*calib, p_C0, obs.ray0, obs.ray1, obs.has_ray1);
       H_c.middleRows(row, c.H_c.rows()) = c.H_c;
-      xy0 -= c.shift.head<2>();
-      xy1 -= c.shift.tail<2>();
+      // The shift is on the plane (z = 1) and zero for rays off it.
+      ray0.head<2>() -= c.shift.head<2>();
+      ray1.head<2>() -= c.shift.tail<2>();
     }
-    if (!obs.has_xy1) {
+    if (!obs.has_ray1) {
       MonoJacobians J;
-      if (!monoJacobians(*clone, p_FinG, xy0, &J)) return false;
+      if (!monoJacobians(*clone, p_FinG, ray0, &J)) return false;
       if (options.observability_constraint) {
         constrainMonoJacobian(*clone, p_FinG, options.g_G, &J);
       }
@@ -58,7 +59,7 @@ bool featureSystem(const MsckfState& state, const FeatureTrack& track,
       continue;
     }
     StereoJacobians J;
-    if (!stereoJacobians(*clone, p_FinG, xy0, xy1, options.T_C0toC1, &J)) {
+    if (!stereoJacobians(*clone, p_FinG, ray0, ray1, options.T_C0toC1, &J)) {
       return false;
     }
     if (options.observability_constraint) {

@@ -1,23 +1,23 @@
 #include "estimator/filter/mono_measurement.hpp"
 
+#include "core/feature_ray.hpp"
 #include "core/rotation.hpp"
 
 namespace dsvio::estimator {
 
 bool monoJacobians(const CloneState& clone, const Eigen::Vector3d& p_FinG,
-                   const Eigen::Vector2d& xy0, MonoJacobians* out, double min_depth_m) {
+                   const Eigen::Vector3d& ray0, MonoJacobians* out, double min_depth_m) {
   const Eigen::Matrix3d R_GtoC0 = jplToRot(clone.q_GtoC0);
   const Eigen::Vector3d p0 = R_GtoC0 * (p_FinG - clone.p_C0inG);
-  if (!(p0.z() > min_depth_m)) return false;
-  const double iz = 1.0 / p0.z();
   Eigen::Matrix<double, 2, 3> J0;
-  J0 << iz, 0.0, -p0.x() * iz * iz, 0.0, iz, -p0.y() * iz * iz;
+  const auto r0 = rayResidual(ray0, p0, &J0, min_depth_m);
+  if (!r0) return false;
   Eigen::Matrix<double, 3, 6> dp0_dx;
   dp0_dx.leftCols<3>() = skew(p0);
   dp0_dx.rightCols<3>() = -R_GtoC0;
   out->H_x = J0 * dp0_dx;
   out->H_f = J0 * R_GtoC0;
-  out->residual = xy0 - p0.head<2>() / p0.z();
+  out->residual = *r0;
   return true;
 }
 

@@ -2,7 +2,8 @@
 // the left half of the stereo model (stereo_measurement.hpp), used when the right camera gave no
 // observation of the frame (image absent, black, saturated or frozen).
 //
-//   p_C0 = R_GtoC0 (p_FinG - p_C0inG),  z = π(p_C0) = (X/Z, Y/Z),
+//   p_C0 = R_GtoC0 (p_FinG - p_C0inG),  z = π(p_C0) = (X/Z, Y/Z) (or its tangent-plane chart,
+//   core/feature_ray.hpp),
 //   ∂p_C0/∂δθ = [p_C0]×,  ∂p_C0/∂p̃_C0inG = -R_GtoC0,  ∂p_C0/∂p_FinG = R_GtoC0.
 #pragma once
 
@@ -19,9 +20,9 @@ struct MonoJacobians {
 };
 
 // Residual and Jacobians at the clone's current estimate; false when the point is not in front
-// of the left camera (depth <= min_depth_m).
+// of the left camera (depthAlongRay <= min_depth_m).
 bool monoJacobians(const CloneState& clone, const Eigen::Vector3d& p_FinG,
-                   const Eigen::Vector2d& xy0, MonoJacobians* out, double min_depth_m = 1e-3);
+                   const Eigen::Vector3d& ray0, MonoJacobians* out, double min_depth_m = 1e-3);
 
 // The OC-EKF modification of constrainMeasurementJacobian (stereo_measurement.hpp) for the two
 // rows: H_x <- H_x - (H_x u)(uᵀu)⁻¹uᵀ with u = [R_null g; [p_F - p_null]× g], then H_f = -H_x,p.

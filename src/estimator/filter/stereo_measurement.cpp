@@ -2,13 +2,6 @@
 
 namespace dsvio::estimator {
 
-Eigen::Matrix<double, 2, 3> normalizedProjectionJacobian(const Eigen::Vector3d& p) {
-  const double iz = 1.0 / p.z();
-  Eigen::Matrix<double, 2, 3> J;
-  J << iz, 0.0, -p.x() * iz * iz, 0.0, iz, -p.y() * iz * iz;
-  return J;
-}
-
 std::optional<Eigen::Vector4d> predictStereo(const QuatJpl& q_GtoC0, const Eigen::Vector3d& p_C0inG,
                                              const Eigen::Vector3d& p_FinG,
                                              const Eigen::Isometry3d& T_C0toC1) {
@@ -19,24 +12,26 @@ std::optional<Eigen::Vector4d> predictStereo(const QuatJpl& q_GtoC0, const Eigen
 }
 
 bool stereoJacobians(const CloneState& clone, const Eigen::Vector3d& p_FinG,
-                     const Eigen::Vector2d& xy0, const Eigen::Vector2d& xy1,
+                     const Eigen::Vector3d& ray0, const Eigen::Vector3d& ray1,
                      const Eigen::Isometry3d& T_C0toC1, StereoJacobians* out, double min_depth_m) {
   const Eigen::Matrix3d R_GtoC0 = jplToRot(clone.q_GtoC0);
   const Eigen::Matrix3d R_C0toC1 = T_C0toC1.linear();
   const Eigen::Vector3d p0 = R_GtoC0 * (p_FinG - clone.p_C0inG);
   const Eigen::Vector3d p1 = R_C0toC1 * p0 + T_C0toC1.translation();
-  if (!(p0.z() > min_depth_m) || !(p1.z() > min_depth_m)) return false;
+  Eigen::Matrix<double, 2, 3> J0, J1;
+  const auto r0 = rayResidual(ray0, p0, &J0, min_depth_m);
+  const auto r1 = rayResidual(ray1, p1, &J1, min_depth_m);
+  if (!r0 || !r1) return false;
+  J1 = J1 * R_C0toC1;
 
   Eigen::Matrix<double, 3, 6> dp0_dx;
   dp0_dx.leftCols<3>() = skew(p0);
   dp0_dx.rightCols<3>() = -R_GtoC0;
-  const Eigen::Matrix<double, 2, 3> J0 = normalizedProjectionJacobian(p0);
-  const Eigen::Matrix<double, 2, 3> J1 = normalizedProjectionJacobian(p1) * R_C0toC1;
   out->H_x.topRows<2>() = J0 * dp0_dx;
   out->H_x.bottomRows<2>() = J1 * dp0_dx;
   out->H_f.topRows<2>() = J0 * R_GtoC0;
   out->H_f.bottomRows<2>() = J1 * R_GtoC0;
-  out->residual << xy0 - p0.head<2>() / p0.z(), xy1 - p1.head<2>() / p1.z();
+  out->residual << *r0, *r1;
   return true;
 }
 

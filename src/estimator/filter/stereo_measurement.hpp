@@ -2,16 +2,17 @@
 //
 //   p_C0 = R_GtoC0 (p_FinG - p_C0inG),  p_C1 = R_C0toC1 p_C0 + p_C0inC1,  z = [π(p_C0); π(p_C1)],
 //   π(p) = (X/Z, Y/Z)   (normalized undistorted coordinates; DESIGN.md §4: a quotient, not a
-//   product).
+//   product), or its tangent-plane chart for rays beyond 60° off the axis (core/feature_ray.hpp).
 // With the clone error R_GtoC0 = (I - [δθ]×) R̂_GtoC0, p_C0inG = p̂ + p̃:
 //   ∂p_C0/∂δθ = [p_C0]×,  ∂p_C0/∂p̃_C0inG = -R_GtoC0,  ∂p_C0/∂p_FinG = R_GtoC0,
-// and ∂p_C1 = R_C0toC1 ∂p_C0; Jπ(p) = [1/Z 0 -X/Z²; 0 1/Z -Y/Z²].
+// and ∂p_C1 = R_C0toC1 ∂p_C0; Jπ(p) = [1/Z 0 -X/Z²; 0 1/Z -Y/Z²] on the plane.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <optional>
 
+#include "core/feature_ray.hpp"
 #include "estimator/state/msckf_types.hpp"
 
 namespace dsvio::estimator {
@@ -22,18 +23,15 @@ struct StereoJacobians {
   Eigen::Matrix<double, 4, 3> H_f = Eigen::Matrix<double, 4, 3>::Zero();  // p_FinG
 };
 
-// Jπ(p), the projection onto the normalized plane differentiated at p (Z > 0).
-Eigen::Matrix<double, 2, 3> normalizedProjectionJacobian(const Eigen::Vector3d& p);
-
-// h(x): predicted [xy0; xy1], nullopt when the point is not in front of both cameras.
+// h(x): predicted normalized [xy0; xy1], nullopt when the point is not in front of both cameras.
 std::optional<Eigen::Vector4d> predictStereo(const QuatJpl& q_GtoC0, const Eigen::Vector3d& p_C0inG,
                                              const Eigen::Vector3d& p_FinG,
                                              const Eigen::Isometry3d& T_C0toC1);
 
 // Residual and Jacobians at the clone's current estimate; false when the point is not in front
-// of both cameras (depth <= min_depth_m).
+// of both cameras (depthAlongRay <= min_depth_m).
 bool stereoJacobians(const CloneState& clone, const Eigen::Vector3d& p_FinG,
-                     const Eigen::Vector2d& xy0, const Eigen::Vector2d& xy1,
+                     const Eigen::Vector3d& ray0, const Eigen::Vector3d& ray1,
                      const Eigen::Isometry3d& T_C0toC1, StereoJacobians* out,
                      double min_depth_m = 1e-3);
 

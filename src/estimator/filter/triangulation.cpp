@@ -2,8 +2,11 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+
+#include "core/feature_ray.hpp"
 
 namespace dsvio::estimator {
 namespace {
@@ -12,7 +15,7 @@ namespace {
 struct View {
   Eigen::Matrix3d R_GtoC;
   Eigen::Vector3d p_CinG;
-  Eigen::Vector2d xy;
+  Eigen::Vector3d ray;
 };
 
 std::vector<View> makeViews(const std::vector<TrackObservation>& obs,
@@ -22,16 +25,23 @@ std::vector<View> makeViews(const std::vector<TrackObservation>& obs,
   for (const TrackObservation& o : obs) {
     const Eigen::Matrix3d R_GtoC0 = jplToRot(o.q_GtoC0);
     const Eigen::Matrix3d R_GtoC1 = T_C0toC1.linear() * R_GtoC0;
-    views.push_back({R_GtoC0, o.p_C0inG, o.xy0});
-    if (!o.has_xy1) continue;  // a monocular observation: one ray
-    views.push_back({R_GtoC1, o.p_C0inG - R_GtoC1.transpose() * T_C0toC1.translation(), o.xy1});
+    views.push_back({R_GtoC0, o.p_C0inG, o.ray0});
+    if (!o.has_ray1) continue;  // a monocular observation: one ray
+    views.push_back({R_GtoC1, o.p_C0inG - R_GtoC1.transpose() * T_C0toC1.translation(), o.ray1});
+  }
+  // The inverse depth needs the anchor's ray in front of its plane: beyond, turn the anchor's
+  // frame to look along the ray.
+  if (!views.empty() && !onNormalizedPlane(views.front().ray)) {
+    View& a = views.front();
+    const Eigen::Matrix3d R_AtoA =
+        Eigen::Quaterniond::FromTwoVectors(a.ray, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    a.R_GtoC = R_AtoA * a.R_GtoC;
+    a.ray = rayFromDirection(R_AtoA * a.ray);
   }
   return views;
 }
 
-Eigen::Vector3d rayInG(const View& v) {
-  return (v.R_GtoC.transpose() * Eigen::Vector3d(v.xy.x(), v.xy.y(), 1.0)).normalized();
-}
+Eigen::Vector3d rayInG(const View& v) { return (v.R_GtoC.transpose() * v.ray).normalized(); }
 
 double maxParallax(const std::vector<View>& views) {
   double min_cos = 1.0;
@@ -64,17 +74,18 @@ bool linearTriangulation(const std::vector<View>& views, Eigen::Vector3d* p_FinG
 struct InverseDepthProblem {
   std::vector<Eigen::Matrix3d> R_AtoC;
   std::vector<Eigen::Vector3d> t_AinC;  // p_C = R_AtoC p_A + t_AinC
-  std::vector<Eigen::Vector2d> xy;
+  std::vector<Eigen::Vector3d> ray;
 
   // Sum of squared residuals; false when the point is behind a camera.
   bool cost(const Eigen::Vector3d& abr, double* c, double* max_err) const {
     *c = 0.0;
     *max_err = 0.0;
     const Eigen::Vector3d m(abr.x(), abr.y(), 1.0);
-    for (size_t i = 0; i < xy.size(); ++i) {
+    for (size_t i = 0; i < ray.size(); ++i) {
       const Eigen::Vector3d h = R_AtoC[i] * m + abr.z() * t_AinC[i];
-      if (!(h.z() > 0)) return false;
-      const Eigen::Vector2d e = xy[i] - h.head<2>() / h.z();
+      const auto r = rayResidual(ray[i], h);
+      if (!r) return false;
+      const Eigen::Vector2d e = *r;
       *c += e.squaredNorm();
       *max_err = std::max(*max_err, e.norm());
     }
@@ -86,15 +97,20 @@ struct InverseDepthProblem {
     JtJ->setZero();
     Jte->setZero();
     const Eigen::Vector3d m(abr.x(), abr.y(), 1.0);
-    for (size_t i = 0; i < xy.size(); ++i) {
+    for (size_t i = 0; i < ray.size(); ++i) {
       const Eigen::Vector3d h = R_AtoC[i] * m + abr.z() * t_AinC[i];
-      const double iz = 1.0 / h.z();
       Eigen::Matrix<double, 2, 3> Jpi;
-      Jpi << iz, 0.0, -h.x() * iz * iz, 0.0, iz, -h.y() * iz * iz;
+      Eigen::Vector2d e;
+      if (onNormalizedPlane(ray[i])) {
+        const double iz = 1.0 / h.z();
+        Jpi << iz, 0.0, -h.x() * iz * iz, 0.0, iz, -h.y() * iz * iz;
+        e = planePoint(ray[i]) - h.head<2>() * iz;
+      } else {
+        e = rayResidual(ray[i], h, &Jpi).value_or(Eigen::Vector2d::Zero());
+      }
       Eigen::Matrix3d dh;
       dh << R_AtoC[i].col(0), R_AtoC[i].col(1), t_AinC[i];
       const Eigen::Matrix<double, 2, 3> J = Jpi * dh;
-      const Eigen::Vector2d e = xy[i] - h.head<2>() * iz;
       *JtJ += J.transpose() * J;
       *Jte += J.transpose() * e;
     }
@@ -161,7 +177,7 @@ TriangulationResult triangulateTrack(const std::vector<TrackObservation>& obs,
     const Eigen::Matrix3d R_AtoC = v.R_GtoC * anchor.R_GtoC.transpose();
     prob.R_AtoC.push_back(R_AtoC);
     prob.t_AinC.push_back(v.R_GtoC * (anchor.p_CinG - v.p_CinG));
-    prob.xy.push_back(v.xy);
+    prob.ray.push_back(v.ray);
   }
   Eigen::Vector3d abr(p_A.x() / p_A.z(), p_A.y() / p_A.z(), 1.0 / p_A.z());
   double cost = 0.0, max_err = 0.0;
@@ -203,7 +219,8 @@ TriangulationResult triangulateTrack(const std::vector<TrackObservation>& obs,
   const Eigen::Vector3d m(abr.x(), abr.y(), 1.0);
   res.p_FinG = anchor.R_GtoC.transpose() * (m / abr.z()) + anchor.p_CinG;
   for (size_t i = 0; i < views.size(); ++i) {
-    const double depth = (prob.R_AtoC[i] * m + abr.z() * prob.t_AinC[i]).z() / abr.z();
+    const double depth =
+        depthAlongRay(prob.ray[i], prob.R_AtoC[i] * m + abr.z() * prob.t_AinC[i]) / abr.z();
     if (!(depth > config.min_depth_m)) {
       res.status = TriangulationStatus::kBehindCamera;
       return res;

@@ -2,11 +2,12 @@
 //
 // Every clone observation gives two rays (C0, and C1 through T_C0toC1). The point is initialized
 // by the linear midpoint least squares over all rays (min Σ |(I - b bᵀ)(p - c)|²) or from a given
-// guess, then refined by Levenberg-Marquardt on the reprojection error in inverse-depth form
-// (α, β, ρ) = (X/Z, Y/Z, 1/Z) in the first observation's C0 frame (as msckf_vio's
-// initializePosition), which is well behaved for distant points. The result is rejected with a
-// reason when observations are too few, rays too parallel, the point behind or too close to a
-// camera, too far, or its reprojection error too large.
+// guess, then refined by Levenberg-Marquardt on the reprojection error (in each ray's chart,
+// core/feature_ray.hpp) in inverse-depth form (α, β, ρ) = (X/Z, Y/Z, 1/Z) in the first
+// observation's C0 frame (as msckf_vio's initializePosition), which is well behaved for distant
+// points; for a first ray beyond the normalized plane, in that frame turned to look along it. The
+// result is rejected with a reason when observations are too few, rays too parallel, the point
+// behind or too close to a camera, too far, or its reprojection error too large.
 #pragma once
 
 #include <Eigen/Core>
@@ -20,9 +21,9 @@ namespace dsvio::estimator {
 struct TrackObservation {
   QuatJpl q_GtoC0 = QuatJpl(0, 0, 0, 1);
   Eigen::Vector3d p_C0inG = Eigen::Vector3d::Zero();
-  Eigen::Vector2d xy0 = Eigen::Vector2d::Zero();  // normalized, left camera
-  Eigen::Vector2d xy1 = Eigen::Vector2d::Zero();  // normalized, right camera, when has_xy1
-  bool has_xy1 = true;                            // false: seen by the left camera only
+  Eigen::Vector3d ray0 = Eigen::Vector3d::UnitZ();  // left camera (core/feature_ray.hpp)
+  Eigen::Vector3d ray1 = Eigen::Vector3d::UnitZ();  // right camera, when has_ray1
+  bool has_ray1 = true;                             // false: seen by the left camera only
 };
 
 struct TriangulationConfig {

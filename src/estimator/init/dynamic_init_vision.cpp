@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "core/feature_ray.hpp"
 #include "core/rotation.hpp"
 
 namespace dsvio::estimator {
@@ -209,10 +210,13 @@ StereoFrame triangulateStereo(const FeatureMeasurements& frame, const Eigen::Iso
   const Eigen::Matrix3d R = T_C0toC1.linear();
   const Eigen::Vector3d t = T_C0toC1.translation();
   for (const FeatureObservation& f : frame.features) {
-    if (!f.has_xy1 || !f.xy0.allFinite() || !f.xy1.allFinite()) continue;
+    // The start works on the normalized plane: rays beyond it are left to the filter.
+    if (!f.has_ray1 || !f.ray0.allFinite() || !f.ray1.allFinite()) continue;
+    if (!onNormalizedPlane(f.ray0) || !onNormalizedPlane(f.ray1)) continue;
     // Depth d along b0 with R (d b0) + t ∥ b1: least squares on b1 × (R b0 d + t) = 0.
-    const Eigen::Vector3d b0(f.xy0.x(), f.xy0.y(), 1.0);
-    const Eigen::Vector3d b1(f.xy1.x(), f.xy1.y(), 1.0);
+    const Eigen::Vector2d xy0 = planePoint(f.ray0), xy1 = planePoint(f.ray1);
+    const Eigen::Vector3d b0(xy0.x(), xy0.y(), 1.0);
+    const Eigen::Vector3d b1(xy1.x(), xy1.y(), 1.0);
     const Eigen::Vector3d A = b1.cross(R * b0);
     const Eigen::Vector3d c = b1.cross(t);
     const double aa = A.squaredNorm();
@@ -221,8 +225,8 @@ StereoFrame triangulateStereo(const FeatureMeasurements& frame, const Eigen::Iso
     if (!(d >= config.min_depth_m && d <= config.max_depth_m)) continue;
     const Eigen::Vector3d X = d * b0;
     const Eigen::Vector3d X1 = R * X + t;
-    if (X1.z() <= 0 || (project(X1) - f.xy1).norm() > config.max_stereo_error) continue;
-    out.points.push_back({f.id, X, f.xy0, f.xy1});
+    if (X1.z() <= 0 || (project(X1) - xy1).norm() > config.max_stereo_error) continue;
+    out.points.push_back({f.id, X, xy0, xy1});
   }
   std::sort(out.points.begin(), out.points.end(),
             [](const StereoPoint& p, const StereoPoint& q) { return p.id < q.id; });

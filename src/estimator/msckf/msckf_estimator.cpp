@@ -286,7 +286,7 @@ bool MsckfEstimator::triangulate(FeatureTrack* track) const {
   for (const auto& [cid, o] : track->observations) {
     const CloneState* c = state_.findClone(cid);
     if (c == nullptr) continue;
-    obs.push_back({c->q_GtoC0, c->p_C0inG, o.xy0, o.xy1, o.has_xy1});
+    obs.push_back({c->q_GtoC0, c->p_C0inG, o.ray0, o.ray1, o.has_ray1});
   }
   const Eigen::Vector3d* guess = track->p_FinG ? &*track->p_FinG : nullptr;
   const TriangulationResult tri =

@@ -33,8 +33,8 @@ bool landmarkInitSystem(const MsckfState& state, const FeatureTrack& track,
 bool landmarkJacobians(const CloneState& clone, const LandmarkState& landmark,
                        const StereoObservation& obs, const FeatureJacobianOptions& options,
                        StereoJacobians* out) {
-  if (!obs.has_xy1) return false;  // landmarks are updated from stereo observations only
-  if (!stereoJacobians(clone, landmark.p_FinG, obs.xy0, obs.xy1, options.T_C0toC1, out)) {
+  if (!obs.has_ray1) return false;  // landmarks are updated from stereo observations only
+  if (!stereoJacobians(clone, landmark.p_FinG, obs.ray0, obs.ray1, options.T_C0toC1, out)) {
     return false;
   }
   if (options.observability_constraint) {

@@ -37,7 +37,8 @@ struct Harness {
       const Eigen::Vector2d base(-0.3 + 0.6 * (id % 10) / 9.0, -0.2 + 0.4 * ((id / 10) % 10) / 9.0);
       // Bearing fixed in G: seen through R_GtoC0 (pure rotation) plus an image shift.
       const Eigen::Vector3d b = R_GtoC0 * base.homogeneous();
-      m.features.push_back({id, b.hnormalized() + shift, b.hnormalized() + shift});
+      const Eigen::Vector3d ray = (b.hnormalized() + shift).homogeneous();
+      m.features.push_back({id, ray, ray});
     }
     const FrameAddResult added = features.addFrame(c.id, m);
     const CloneWindowView view{clones, features, added.tracking_rate, max};

@@ -80,7 +80,7 @@ TEST(CalibMeasurement, StereoColumnsMatchFiniteDifferences) {
   MeasurementCalib calib;
   calib.stereo = true;
   calib.T_C0toC1 = T01;
-  const CalibRows rows = calibRows(calib, p_C0, true);
+  const CalibRows rows = calibRows(calib, p_C0, p_C0, p_C0, true);
   ASSERT_EQ(rows.H_c.rows(), 4);
   ASSERT_EQ(rows.H_c.cols(), 6);
   const auto f = [&](const Vec6& d) -> Eigen::Vector4d {
@@ -104,7 +104,8 @@ TEST(CalibMeasurement, MonoObservationHasCam0ColumnsOnly) {
   calib.dk1 = Eigen::Vector4d(0.3, 0.0, 0.0, 0.0);
   calib.stereo = true;
   const Eigen::Vector2d xy0(0.2, -0.1);  // the projection of the point below
-  const CalibRows rows = calibRows(calib, Eigen::Vector3d(0.8, -0.4, 4.0), false);
+  const CalibRows rows = calibRows(calib, Eigen::Vector3d(0.8, -0.4, 4.0), xy0.homogeneous(),
+                                   xy0.homogeneous(), false);
   ASSERT_EQ(rows.H_c.rows(), 2);
   ASSERT_EQ(rows.H_c.cols(), 14);
   EXPECT_MATRIX_NEAR(rows.H_c.leftCols<4>(), intrinsicJacobian(lens, xy0, 4), 0.0);
@@ -130,9 +131,9 @@ TEST(CalibMeasurement, FeatureSystemWithCalibrationKeepsTheCloneColumns) {
     const CloneState& c = *state.findClone(id);
     const Eigen::Vector4d z = *predictStereo(c.q_GtoC0, c.p_C0inG, p_F, T01);
     StereoObservation o;
-    o.xy0 = z.head<2>() + Eigen::Vector2d(1e-3, -2e-3);
-    o.xy1 = z.tail<2>() + Eigen::Vector2d(-1e-3, 1e-3);
-    o.has_xy1 = true;
+    o.ray0 = (z.head<2>() + Eigen::Vector2d(1e-3, -2e-3)).homogeneous();
+    o.ray1 = (z.tail<2>() + Eigen::Vector2d(-1e-3, 1e-3)).homogeneous();
+    o.has_ray1 = true;
     track.observations[id] = o;
   }
   FeatureJacobianOptions plain;

@@ -12,8 +12,8 @@ FeatureMeasurements frame(std::initializer_list<std::uint64_t> ids) {
   for (std::uint64_t id : ids) {
     FeatureObservation o;
     o.id = id;
-    o.xy0 = Eigen::Vector2d(0.01 * id, 0.0);
-    o.xy1 = Eigen::Vector2d(0.01 * id - 0.02, 0.0);
+    o.ray0 = Eigen::Vector3d(0.01 * id, 0.0, 1.0);
+    o.ray1 = Eigen::Vector3d(0.01 * id - 0.02, 0.0, 1.0);
     m.features.push_back(o);
   }
   return m;
@@ -36,7 +36,7 @@ TEST(FeatureMap, TracksObservationsAndTrackingRate) {
 TEST(FeatureMap, SkipsBadObservations) {
   FeatureMap map;
   FeatureMeasurements m = frame({1, 2, 2});
-  m.features[0].xy0.x() = std::nan("");
+  m.features[0].ray0.x() = std::nan("");
   const FrameAddResult r = map.addFrame(1, m);
   EXPECT_EQ(r.added, 1);
   EXPECT_EQ(r.rejected, 2);

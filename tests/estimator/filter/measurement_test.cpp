@@ -22,7 +22,7 @@ TEST(StereoMeasurement, JacobiansMatchFiniteDifferences) {
   const Eigen::Vector3d p_F = pointInFront(c);
   const Eigen::Vector2d xy0(0.1, -0.05), xy1(0.08, -0.05);
   StereoJacobians J;
-  ASSERT_TRUE(stereoJacobians(c, p_F, xy0, xy1, T01, &J));
+  ASSERT_TRUE(stereoJacobians(c, p_F, xy0.homogeneous(), xy1.homogeneous(), T01, &J));
   const Eigen::Vector4d h = *predictStereo(c.q_GtoC0, c.p_C0inG, p_F, T01);
   EXPECT_MATRIX_NEAR(J.residual, Eigen::Vector4d(xy0.x(), xy0.y(), xy1.x(), xy1.y()) - h, 1e-15);
 
@@ -45,7 +45,7 @@ TEST(StereoMeasurement, PointBehindIsRejected) {
   const Eigen::Vector3d p_behind =
       jplToRot(c.q_GtoC0).transpose() * Eigen::Vector3d(0.1, 0.1, -3.0) + c.p_C0inG;
   StereoJacobians J;
-  EXPECT_FALSE(stereoJacobians(c, p_behind, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+  EXPECT_FALSE(stereoJacobians(c, p_behind, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ(),
                                test::eurocT_C0toC1(), &J));
   EXPECT_FALSE(predictStereo(c.q_GtoC0, c.p_C0inG, p_behind, test::eurocT_C0toC1()).has_value());
 }
@@ -70,7 +70,7 @@ TEST(StereoMeasurement, ObservabilityConstraintZeroesTheNullspace) {
   c.p_C0inG += Eigen::Vector3d(0.05, 0.02, -0.04);
   const Eigen::Vector3d p_F = pointInFront(c);
   StereoJacobians J;
-  ASSERT_TRUE(stereoJacobians(c, p_F, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+  ASSERT_TRUE(stereoJacobians(c, p_F, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ(),
                               test::eurocT_C0toC1(), &J));
   const auto N = cloneFeatureNullspace(c, p_F, g);
   Eigen::Matrix<double, 4, 9> H;
@@ -87,7 +87,7 @@ TEST(StereoMeasurement, ObservabilityConstraintZeroesTheNullspace) {
   // At the first estimate the true Jacobian already respects the nullspace.
   const CloneState c0 = sampleClone();
   const Eigen::Vector3d p_F0 = pointInFront(c0);
-  ASSERT_TRUE(stereoJacobians(c0, p_F0, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+  ASSERT_TRUE(stereoJacobians(c0, p_F0, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ(),
                               test::eurocT_C0toC1(), &J));
   H << J.H_x, J.H_f;
   EXPECT_LT((H * cloneFeatureNullspace(c0, p_F0, g)).cwiseAbs().maxCoeff(), 1e-12);
@@ -119,7 +119,8 @@ TEST(StereoMeasurement, ProjectedJacobianKeepsTheSystemNullspace) {
   std::vector<CloneId> ids;
   for (const CloneState& c : s.clones()) {
     const auto z = *predictStereo(c.q_GtoC0, c.p_C0inG, p_F, test::eurocT_C0toC1());
-    track.observations[c.id] = StereoObservation{z.head<2>(), z.tail<2>()};
+    track.observations[c.id] =
+        StereoObservation{z.head<2>().homogeneous(), z.tail<2>().homogeneous()};
     ids.push_back(c.id);
   }
   Eigen::MatrixXd N(18, 4);  // the clones' part of the system nullspace
@@ -161,7 +162,8 @@ TEST(FeatureUpdate, ProjectionRemovesTheFeatureError) {
   for (const CloneState& c : s.clones()) {
     const auto z = *predictStereo(c.q_GtoC0, c.p_C0inG, p_F, test::eurocT_C0toC1());
     const Eigen::Vector2d noise(1e-3 * std::sin(k), 1e-3 * std::cos(3 * k));
-    track.observations[c.id] = StereoObservation{z.head<2>() + noise, z.tail<2>() - noise};
+    track.observations[c.id] =
+        StereoObservation{(z.head<2>() + noise).homogeneous(), (z.tail<2>() - noise).homogeneous()};
     ids.push_back(c.id);
     ++k;
   }
@@ -176,8 +178,8 @@ TEST(FeatureUpdate, ProjectionRemovesTheFeatureError) {
   const double change = std::abs(a.r.norm() - b.r.norm());
   EXPECT_LT(change, 1e-6);
   StereoJacobians J;
-  ASSERT_TRUE(stereoJacobians(s.clones()[0], p_F, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
-                              opt.T_C0toC1, &J));
+  ASSERT_TRUE(stereoJacobians(s.clones()[0], p_F, Eigen::Vector3d::UnitZ(),
+                              Eigen::Vector3d::UnitZ(), opt.T_C0toC1, &J));
   EXPECT_GT((J.H_f * dp).norm(), 10 * change);  // unprojected, the same shift is much larger
 }
 

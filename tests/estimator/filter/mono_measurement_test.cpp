@@ -27,7 +27,7 @@ TEST(MonoMeasurement, JacobiansMatchFiniteDifferences) {
   const Eigen::Vector3d p_F = pointInFront(c);
   const Eigen::Vector2d xy0(0.1, -0.05);
   MonoJacobians J;
-  ASSERT_TRUE(monoJacobians(c, p_F, xy0, &J));
+  ASSERT_TRUE(monoJacobians(c, p_F, xy0.homogeneous(), &J));
   EXPECT_MATRIX_NEAR(J.residual, xy0 - monoPredictLeft(c.q_GtoC0, c.p_C0inG, p_F), 1e-15);
   const auto f_x = [&](const Vec6& d) -> Eigen::Vector2d {
     return monoPredictLeft(test::perturbQuat(c.q_GtoC0, d.head<3>()), c.p_C0inG + d.tail<3>(), p_F);
@@ -39,7 +39,8 @@ TEST(MonoMeasurement, JacobiansMatchFiniteDifferences) {
   EXPECT_MATRIX_NEAR(J.H_f, (dsvio::test::numericJacobian<2, 3>(f_f, p_F, 1e-7)), 1e-8);
   // The same rows as the stereo model's left half.
   StereoJacobians S;
-  ASSERT_TRUE(stereoJacobians(c, p_F, xy0, Eigen::Vector2d::Zero(), test::eurocT_C0toC1(), &S));
+  ASSERT_TRUE(stereoJacobians(c, p_F, xy0.homogeneous(), Eigen::Vector3d::UnitZ(),
+                              test::eurocT_C0toC1(), &S));
   EXPECT_MATRIX_NEAR(J.H_x, S.H_x.topRows<2>(), 1e-15);
 }
 
@@ -48,7 +49,7 @@ TEST(MonoMeasurement, PointBehindIsRejected) {
   const Eigen::Vector3d p_behind =
       jplToRot(c.q_GtoC0).transpose() * Eigen::Vector3d(0.1, 0.1, -3.0) + c.p_C0inG;
   MonoJacobians J;
-  EXPECT_FALSE(monoJacobians(c, p_behind, Eigen::Vector2d::Zero(), &J));
+  EXPECT_FALSE(monoJacobians(c, p_behind, Eigen::Vector3d::UnitZ(), &J));
 }
 
 TEST(MonoMeasurement, ObservabilityConstraintZeroesTheNullspace) {
@@ -58,7 +59,7 @@ TEST(MonoMeasurement, ObservabilityConstraintZeroesTheNullspace) {
   c.p_C0inG += Eigen::Vector3d(0.05, 0.02, -0.04);
   const Eigen::Vector3d p_F = pointInFront(c);
   MonoJacobians J;
-  ASSERT_TRUE(monoJacobians(c, p_F, Eigen::Vector2d::Zero(), &J));
+  ASSERT_TRUE(monoJacobians(c, p_F, Eigen::Vector3d::UnitZ(), &J));
   Eigen::Matrix<double, 9, 4> N = Eigen::Matrix<double, 9, 4>::Zero();
   N.block<3, 3>(3, 0) = Eigen::Matrix3d::Identity();
   N.block<3, 3>(6, 0) = Eigen::Matrix3d::Identity();
@@ -93,9 +94,11 @@ TEST(MonoMeasurement, MixedTrackTriangulatesAndProjects) {
   for (const CloneState& c : s.clones()) {
     const auto z = *predictStereo(c.q_GtoC0, c.p_C0inG, p_F, T01);
     const bool stereo = c.id == 1;
-    track.observations[c.id] = StereoObservation{z.head<2>(), z.tail<2>(), stereo};
-    obs.push_back({c.q_GtoC0, c.p_C0inG, z.head<2>(),
-                   stereo ? Eigen::Vector2d(z.tail<2>()) : Eigen::Vector2d(9.0, 9.0), stereo});
+    track.observations[c.id] =
+        StereoObservation{z.head<2>().homogeneous(), z.tail<2>().homogeneous(), stereo};
+    obs.push_back({c.q_GtoC0, c.p_C0inG, z.head<2>().homogeneous(),
+                   stereo ? Eigen::Vector3d(z.tail<2>().homogeneous()) : Eigen::Vector3d(9, 9, 1),
+                   stereo});
     ids.push_back(c.id);
   }
   // A wrong xy1 on the monocular observations is never used.

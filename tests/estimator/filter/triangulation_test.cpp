@@ -41,8 +41,8 @@ std::vector<TrackObservation> observe(const std::vector<CloneState>& clones,
     TrackObservation o;
     o.q_GtoC0 = c.q_GtoC0;
     o.p_C0inG = c.p_C0inG;
-    o.xy0 = z->head<2>() + sigma * Eigen::Vector2d(n(*rng), n(*rng));
-    o.xy1 = z->tail<2>() + sigma * Eigen::Vector2d(n(*rng), n(*rng));
+    o.ray0 = (z->head<2>() + sigma * Eigen::Vector2d(n(*rng), n(*rng))).homogeneous();
+    o.ray1 = (z->tail<2>() + sigma * Eigen::Vector2d(n(*rng), n(*rng))).homogeneous();
     obs.push_back(o);
   }
   return obs;
@@ -76,7 +76,7 @@ TEST(Triangulation, ErrorsAreConsistentWithTheMeasurementNoise) {
     Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
     for (const CloneState& c : clones) {
       StereoJacobians J;
-      ASSERT_TRUE(stereoJacobians(c, p_F, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+      ASSERT_TRUE(stereoJacobians(c, p_F, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ(),
                                   test::eurocT_C0toC1(), &J));
       info += J.H_f.transpose() * J.H_f / (sigma * sigma);
     }
@@ -113,8 +113,8 @@ TEST(Triangulation, RejectsPointsBehindTheCameras) {
     TrackObservation o;
     o.q_GtoC0 = c.q_GtoC0;
     o.p_C0inG = c.p_C0inG;
-    o.xy0 = p0.head<2>() / p0.z();
-    o.xy1 = p1.head<2>() / p1.z();
+    o.ray0 = Eigen::Vector2d(p0.head<2>() / p0.z()).homogeneous();
+    o.ray1 = Eigen::Vector2d(p1.head<2>() / p1.z()).homogeneous();
     obs.push_back(o);
   }
   const TriangulationResult r = triangulateTrack(obs, test::eurocT_C0toC1(), {}, kFocal_px);
@@ -126,7 +126,7 @@ TEST(Triangulation, RejectsOutliersAndShortTracks) {
   const auto clones = cameraPath(5, 0.1);
   auto obs = observe(clones, Eigen::Vector3d(5.0, 0.2, 1.0), 0.0, &rng);
   auto bad = obs;
-  bad[2].xy0.x() += 20.0 / test::kEurocFocalPx;
+  bad[2].ray0.x() += 20.0 / test::kEurocFocalPx;
   EXPECT_EQ(triangulateTrack(bad, test::eurocT_C0toC1(), {}, kFocal_px).status,
             TriangulationStatus::kLargeReprojectionError);
   const std::vector<TrackObservation> one(obs.begin(), obs.begin() + 1);

@@ -42,8 +42,8 @@ TEST(UpdateBudget, SortsTracksIntoEndedTooShortAndLive) {
     for (std::uint64_t id : feature_ids) {
       FeatureObservation o;
       o.id = id;
-      o.xy0 = Eigen::Vector2d(0.1, 0.2);
-      o.xy1 = Eigen::Vector2d(0.05, 0.2);
+      o.ray0 = Eigen::Vector3d(0.1, 0.2, 1.0);
+      o.ray1 = Eigen::Vector3d(0.05, 0.2, 1.0);
       m.features.push_back(o);
     }
     return m;

@@ -91,8 +91,8 @@ int plantOutliers(test::SimData* sim, int count) {
         if (o.id != id) continue;
         o.id = new_id;
         if (i == frames.size() / 2) {
-          o.xy0.x() += jump;
-          o.xy1.x() += jump;
+          o.ray0.x() += jump;
+          o.ray1.x() += jump;
         }
         sim->frames[frames[i]].features.push_back(o);
         break;
@@ -145,7 +145,7 @@ TEST(MsckfEstimator, RefusesBadInputWithoutCorruptingTheState) {
 
   FeatureMeasurements frame = sim.frames[2];
   ASSERT_EQ(frame.t_ns, sim.imu[20].t_ns);
-  frame.features[3].xy1.x() = std::numeric_limits<double>::infinity();
+  frame.features[3].ray1.x() = std::numeric_limits<double>::infinity();
   frame.features.push_back(frame.features[0]);  // duplicate id
   EXPECT_TRUE(est.processFrame(frame).isOk());
   EXPECT_EQ(est.stats().observations_rejected, 2u);

@@ -23,8 +23,8 @@ test::SimData withOutage(test::SimData sim, double from_s, double to_s, Outage k
       continue;
     }
     for (FeatureObservation& o : f.features) {
-      o.has_xy1 = false;
-      o.xy1 = Eigen::Vector2d(1e9, -1e9);  // never read
+      o.has_ray1 = false;
+      o.ray1 = Eigen::Vector3d(1e9, -1e9, 1.0);  // never read
     }
   }
   return sim;

@@ -60,7 +60,7 @@ TEST(SlamLandmarks, ObservationJacobiansMatchFiniteDifferences) {
   l.p_FinG = pointInFront(c);
   l.p_FinG_first = l.p_FinG;
   const Eigen::Isometry3d T01 = test::eurocT_C0toC1();
-  const StereoObservation obs{Eigen::Vector2d(0.1, -0.07), Eigen::Vector2d(0.02, -0.07)};
+  const StereoObservation obs{Eigen::Vector3d(0.1, -0.07, 1.0), Eigen::Vector3d(0.02, -0.07, 1.0)};
   StereoJacobians J;
   ASSERT_TRUE(landmarkJacobians(c, l, obs, options(false), &J));
   const Eigen::Vector4d h = *predictStereo(c.q_GtoC0, c.p_C0inG, l.p_FinG, T01);
@@ -97,7 +97,7 @@ TEST(SlamLandmarks, ConstrainedJacobianKeepsTheNullspaceAtTheFirstEstimates) {
   N.block<3, 1>(3, 3) = -skew(c.p_C0inG_null) * kG;
   N.block<3, 3>(6, 0).setIdentity();
   N.block<3, 1>(6, 3) = -skew(l.p_FinG_first) * kG;
-  const StereoObservation obs{Eigen::Vector2d(0.1, -0.07), Eigen::Vector2d(0.02, -0.07)};
+  const StereoObservation obs{Eigen::Vector3d(0.1, -0.07, 1.0), Eigen::Vector3d(0.02, -0.07, 1.0)};
   for (bool oc : {false, true}) {
     StereoJacobians J;
     ASSERT_TRUE(landmarkJacobians(c, l, obs, options(oc), &J));
@@ -119,7 +119,7 @@ FeatureTrack trackOf(const MsckfState& s, const Eigen::Vector3d& p_F, double noi
   for (const CloneState& c : s.clones()) {
     Eigen::Vector4d z = *predictStereo(c.q_GtoC0, c.p_C0inG, p_F, test::eurocT_C0toC1());
     for (int i = 0; i < 4; ++i) z(i) += noise * std::sin(1.7 * (4 * k + i) + 0.3);
-    t.observations[c.id] = StereoObservation{z.head<2>(), z.tail<2>()};
+    t.observations[c.id] = StereoObservation{z.head<2>().homogeneous(), z.tail<2>().homogeneous()};
     ++k;
   }
   return t;
@@ -136,8 +136,8 @@ void jointSystem(const MsckfState& s, const FeatureTrack& track, const Eigen::Ve
   for (int i = 0; i < static_cast<int>(s.clones().size()); ++i) {
     const CloneState& c = s.clones()[i];
     StereoJacobians J;
-    EXPECT_TRUE(stereoJacobians(c, p_F, track.observations.at(c.id).xy0,
-                                track.observations.at(c.id).xy1, test::eurocT_C0toC1(), &J));
+    EXPECT_TRUE(stereoJacobians(c, p_F, track.observations.at(c.id).ray0,
+                                track.observations.at(c.id).ray1, test::eurocT_C0toC1(), &J));
     H->block<4, 6>(4 * i, 15 + 6 * i) = J.H_x;
     H->block<4, 3>(4 * i, n) = J.H_f;
     r->segment<4>(4 * i) = J.residual;
