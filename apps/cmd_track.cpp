@@ -57,8 +57,11 @@ nlohmann::ordered_json toJson(const frontend::TrackStatistics& s,
                               const std::vector<FeatureMeasurements>& measurements) {
   nlohmann::ordered_json j;
   j["frames"] = s.frames;
-  j["features_per_frame"] = {
-      {"median", s.features_median}, {"mean", s.features_mean}, {"min", s.features_min}};
+  j["features_per_frame"] = {{"median", s.features_median},
+                             {"mean", s.features_mean},
+                             {"min", s.features_min},
+                             {"beyond_60deg_mean", s.features_beyond_60deg},
+                             {"beyond_90deg_mean", s.features_beyond_90deg}};
   j["tracks"] = s.tracks;
   j["track_length"] = {{"median", s.track_length_median}, {"mean", s.track_length_mean}};
   j["stereo_match_rate"] = s.stereo_match_rate;
@@ -115,7 +118,9 @@ std::string summaryText(const frontend::TrackStatistics& s,
   std::ostringstream os;
   os << "frames           " << s.frames << "\n";
   os << "features/frame   median " << fmt("%.1f", s.features_median) << ", min " << s.features_min
-     << ", mean " << fmt("%.1f", s.features_mean) << "\n";
+     << ", mean " << fmt("%.1f", s.features_mean) << " (beyond 60° off the axis "
+     << fmt("%.1f", s.features_beyond_60deg) << ", beyond 90° "
+     << fmt("%.1f", s.features_beyond_90deg) << ")\n";
   os << "tracks           " << s.tracks << ", length median " << fmt("%.1f", s.track_length_median)
      << ", mean " << fmt("%.2f", s.track_length_mean) << " frames\n";
   os << "stereo matches   " << fmt("%.1f", 100.0 * s.stereo_match_rate) << " % of attempts\n";

@@ -122,8 +122,11 @@ std::optional<Eigen::Vector3d> CameraModel::unproject(const Eigen::Vector2d& uv)
 }
 
 std::optional<Eigen::Vector3d> CameraModel::pixelToRay(const Eigen::Vector2d& uv) const {
-  // Through pixelToNormalized where it holds, so pinhole points stay exactly (x, y, 1).
-  if (const auto xy = pixelToNormalized(uv)) return Eigen::Vector3d(xy->x(), xy->y(), 1.0);
+  // Through pixelToNormalized where it holds, so pinhole points stay exactly (x, y, 1) (and a
+  // wide pinhole's beyond 60° become unit bearings).
+  if (const auto xy = pixelToNormalized(uv)) {
+    return rayFromDirection(Eigen::Vector3d(xy->x(), xy->y(), 1.0));
+  }
   if (K_.projection == ProjectionModel::kPinhole && !wideEquidistant()) return std::nullopt;
   const auto b = unproject(uv);
   if (!b) return std::nullopt;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "core/feature_ray.hpp"
+
 namespace dsvio::frontend {
 
 namespace {
@@ -29,7 +31,11 @@ void TrackStatisticsAccumulator::add(const FeatureMeasurements& m, const FrameSt
   features_.push_back(static_cast<int>(m.features.size()));
   times_ms_.push_back(time_ms);
   cpu_ms_.push_back(cpu_ms);
-  for (const auto& f : m.features) ++track_length_[f.id];
+  for (const auto& f : m.features) {
+    ++track_length_[f.id];
+    if (!onNormalizedPlane(f.ray0)) ++beyond_60_;
+    if (f.ray0.z() < 0.0) ++beyond_90_;
+  }
   stereo_attempted_ += stats.stereo_attempted;
   stereo_matched_ += stats.stereo_matched;
   klt_ += stats.klt_lost;
@@ -48,6 +54,8 @@ TrackStatistics TrackStatisticsAccumulator::summary() const {
   s.features_median = quantile(features_, 0.5);
   s.features_mean = mean(features_);
   s.features_min = *std::min_element(features_.begin(), features_.end());
+  s.features_beyond_60deg = static_cast<double>(beyond_60_) / static_cast<double>(s.frames);
+  s.features_beyond_90deg = static_cast<double>(beyond_90_) / static_cast<double>(s.frames);
   std::vector<int> lengths;
   lengths.reserve(track_length_.size());
   for (const auto& [id, n] : track_length_) lengths.push_back(n);

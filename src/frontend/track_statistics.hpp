@@ -19,6 +19,9 @@ struct TrackStatistics {
   double features_median = 0.0;  // output features per frame
   double features_mean = 0.0;
   int features_min = 0;
+  // Features per frame (mean) whose left ray is more than 60° / 90° off the optical axis (wide
+  // lenses: off the normalized plane / behind the image plane).
+  double features_beyond_60deg = 0.0, features_beyond_90deg = 0.0;
   std::size_t tracks = 0;            // distinct ids
   double track_length_median = 0.0;  // frames per id
   double track_length_mean = 0.0;
@@ -52,7 +55,7 @@ class TrackStatisticsAccumulator {
   std::vector<double> times_ms_;
   std::vector<double> cpu_ms_;
   std::map<std::uint64_t, int> track_length_;
-  long long stereo_attempted_ = 0, stereo_matched_ = 0;
+  long long stereo_attempted_ = 0, stereo_matched_ = 0, beyond_60_ = 0, beyond_90_ = 0;
   long long klt_ = 0, outside_ = 0, fb_ = 0, stereo_lost_ = 0, ransac_ = 0, pruned_ = 0,
             renewed_ = 0;
 };

@@ -9,6 +9,7 @@
 
 #include "camera/camera_model.hpp"
 #include "common/numeric_jacobian.hpp"
+#include "core/feature_ray.hpp"
 
 namespace dsvio {
 namespace {
@@ -153,6 +154,28 @@ TEST_P(CameraFamilies, BearingsRoundTripInsideTheFieldOfView) {
       const auto back = cam.unproject(*uv);
       ASSERT_TRUE(back.has_value()) << th;
       EXPECT_LT((*back - b).norm(), 1e-9) << th;
+    }
+  }
+}
+
+TEST_P(CameraFamilies, PixelToRayKeepsThePlaneAndReachesTheRim) {
+  const CameraModel cam(GetParam().K);
+  for (double th = 0.0; th < std::min(cam.maxAngleFromAxis() - 0.02, 1.75); th += 0.05) {
+    for (const Eigen::Vector3d& b : ring(th)) {
+      const auto uv = cam.project(b);
+      if (!uv || !cam.inImage(*uv)) continue;
+      const auto ray = cam.pixelToRay(*uv);
+      ASSERT_TRUE(ray.has_value()) << th;
+      // The seam's ray (core/feature_ray.hpp): z = 1 on the plane, unit beyond.
+      if (onNormalizedPlane(*ray)) {
+        EXPECT_EQ(ray->z(), 1.0) << th;
+      } else {
+        EXPECT_NEAR(ray->norm(), 1.0, 1e-12) << th;
+      }
+      EXPECT_LT((ray->normalized() - b).norm(), 1e-9) << th;
+      const auto back = cam.project(*ray);
+      ASSERT_TRUE(back.has_value()) << th;
+      EXPECT_LT((*back - *uv).norm(), 1e-6) << th;
     }
   }
 }

@@ -10,6 +10,7 @@ dsvio_test(frontend_test
     epipolar_field_test.cpp
     stereo_tracker_test.cpp
     stereo_tracker_robustness_test.cpp
+    wide_ray_geometry_test.cpp
   DEPS dsvio_frontend
   LABELS unit)
 
