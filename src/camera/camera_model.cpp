@@ -122,15 +122,14 @@ std::optional<Eigen::Vector3d> CameraModel::unproject(const Eigen::Vector2d& uv)
 }
 
 std::optional<Eigen::Vector3d> CameraModel::pixelToRay(const Eigen::Vector2d& uv) const {
-  // Through pixelToNormalized where it holds, so pinhole points stay exactly (x, y, 1) (and a
-  // wide pinhole's beyond 60° become unit bearings).
-  if (const auto xy = pixelToNormalized(uv)) {
+  // A pinhole lens on its normalized plane (exactly (x, y, 1); a wide pinhole's rays beyond 60°
+  // as unit bearings), the wide lenses as unit bearings.
+  if (K_.projection == ProjectionModel::kPinhole && !wideEquidistant()) {
+    const auto xy = pinhole::pixelToNormalized(K_, uv);
+    if (!xy) return std::nullopt;
     return rayFromDirection(Eigen::Vector3d(xy->x(), xy->y(), 1.0));
   }
-  if (K_.projection == ProjectionModel::kPinhole && !wideEquidistant()) return std::nullopt;
-  const auto b = unproject(uv);
-  if (!b) return std::nullopt;
-  return rayFromDirection(*b);
+  return unproject(uv);
 }
 
 bool CameraModel::inFieldOfView(const Eigen::Vector3d& p) const {

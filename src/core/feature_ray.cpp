@@ -5,9 +5,18 @@
 
 namespace dsvio {
 
+namespace {
+bool withinPlane(const Eigen::Vector3d& d) { return d.z() >= kRayPlaneMinZ * d.norm(); }
+}  // namespace
+
 Eigen::Vector3d rayFromDirection(const Eigen::Vector3d& d) {
-  if (onNormalizedPlane(d)) return Eigen::Vector3d(d.x() / d.z(), d.y() / d.z(), 1.0);
+  if (withinPlane(d)) return Eigen::Vector3d(d.x() / d.z(), d.y() / d.z(), 1.0);
   return d.normalized();
+}
+
+std::optional<Eigen::Vector2d> planeCoordinates(const Eigen::Vector3d& ray) {
+  if (!withinPlane(ray)) return std::nullopt;
+  return Eigen::Vector2d(ray.head<2>() / ray.z());
 }
 
 Eigen::Matrix<double, 2, 3> normalizedProjectionJacobian(const Eigen::Vector3d& p) {
@@ -32,17 +41,17 @@ Eigen::Matrix<double, 3, 2> tangentBasis(const Eigen::Vector3d& b) {
 }
 
 double depthAlongRay(const Eigen::Vector3d& ray, const Eigen::Vector3d& p_inC) {
-  if (onNormalizedPlane(ray)) return p_inC.z();
+  if (isPlaneRay(ray)) return p_inC.z();
   return p_inC.dot(ray.normalized());
 }
 
 std::optional<Eigen::Vector2d> rayResidual(const Eigen::Vector3d& ray,
                                            const Eigen::Vector3d& p_inC,
                                            Eigen::Matrix<double, 2, 3>* H_wrt_p, double min_depth) {
-  if (onNormalizedPlane(ray)) {
+  if (isPlaneRay(ray)) {
     if (!(p_inC.z() > min_depth)) return std::nullopt;
     if (H_wrt_p != nullptr) *H_wrt_p = normalizedProjectionJacobian(p_inC);
-    return Eigen::Vector2d(planePoint(ray) - p_inC.head<2>() / p_inC.z());
+    return Eigen::Vector2d(ray.head<2>() - p_inC.head<2>() / p_inC.z());
   }
   const Eigen::Vector3d b = ray.normalized();
   if (!(p_inC.dot(b) > min_depth)) return std::nullopt;

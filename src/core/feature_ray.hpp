@@ -1,15 +1,16 @@
 // A feature's direction in a camera frame: the unit of observation between the frontend and the
 // estimator, for every lens up to and beyond 90° off the optical axis.
 //
-// Within 60° of the axis a ray is kept on the normalized plane, (x, y, 1), and measured there:
+// The producer picks where a ray is measured, by how it writes it. A point of the normalized
+// plane, (x, y, 1), is measured there:
 //   z - h(p) = (x, y) - (X/Z, Y/Z),
-// the pinhole's own coordinates, where a pixel's noise is nearly uniform. Beyond (fisheye,
-// double-sphere, ... rims) the plane stretches a pixel's noise by 1/cos²θ radially and ends at
-// 90°, so the ray is a unit bearing b measured on its tangent plane:
+// the pinhole's own coordinates, where its pixels' noise is nearly uniform (pinhole lenses within
+// 60° of the axis). A unit bearing b (z < 1) is measured on its tangent plane:
 //   z - h(p) = Bᵀ b - Bᵀ p/|p| = -Bᵀ p/|p|,   B an orthonormal basis of b's tangent plane,
-// in radians (the plane's units at the axis; for an equidistant lens exact radially). The chart
-// is chosen from the measured ray alone, so a prediction, its Jacobian and every relinearization
-// of the same observation use the same one.
+// in radians (the plane's units at the axis): the chart of the wide lenses (fisheye, omni, double
+// sphere, eucm), whose pixels are nearly uniform in angle while the plane stretches their noise
+// by 1/cos²θ and ends at 90°. The chart goes with the observation, so a prediction, its Jacobian
+// and every relinearization of it use the same one.
 #pragma once
 
 #include <Eigen/Core>
@@ -17,18 +18,19 @@
 
 namespace dsvio {
 
-// cos 60°: the smallest z of a unit ray kept on the normalized plane.
+// cos 60°: the plane holds directions with z >= kRayPlaneMinZ |d|.
 inline constexpr double kRayPlaneMinZ = 0.5;
 
-inline bool onNormalizedPlane(const Eigen::Vector3d& ray) {
-  return ray.z() >= kRayPlaneMinZ * ray.norm();
-}
+// The ray is measured on the normalized plane (written as (x, y, 1)).
+inline bool isPlaneRay(const Eigen::Vector3d& ray) { return ray.z() == 1.0; }
 
-// The seam's ray for a direction d (any positive scale): (x/z, y/z, 1) on the plane, else d/|d|.
+// A pinhole lens's ray for a direction d (any positive scale): (x/z, y/z, 1) within 60° of the
+// axis, d/|d| beyond.
 Eigen::Vector3d rayFromDirection(const Eigen::Vector3d& d);
 
-// The normalized-plane coordinates of a ray on the plane.
-inline Eigen::Vector2d planePoint(const Eigen::Vector3d& ray) { return ray.head<2>() / ray.z(); }
+// (X/Z, Y/Z) of a ray within 60° of the axis, whichever its chart: for the parts that work on the
+// normalized plane (the start, stillness, keyframe parallax, the frontend's motion check).
+std::optional<Eigen::Vector2d> planeCoordinates(const Eigen::Vector3d& ray);
 
 // Jπ(p) of π(p) = (X/Z, Y/Z) at p (Z > 0).
 Eigen::Matrix<double, 2, 3> normalizedProjectionJacobian(const Eigen::Vector3d& p);

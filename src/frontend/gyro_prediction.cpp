@@ -54,7 +54,7 @@ namespace {
 // projected wherever the lens sees it.
 std::optional<Eigen::Vector2d> seedPixel(const CameraModel& camera, const Eigen::Vector3d& ray_prev,
                                          const Eigen::Vector3d& p_inCcur) {
-  if (!onNormalizedPlane(ray_prev)) {
+  if (!isPlaneRay(ray_prev)) {
     if (!camera.inFieldOfView(p_inCcur)) return std::nullopt;
     return camera.project(p_inCcur);
   }

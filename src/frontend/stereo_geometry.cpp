@@ -18,7 +18,7 @@ StereoGeometry::StereoGeometry(const StereoRigCalibration& rig) {
 double StereoGeometry::signedEpipolarErrorPx(const Eigen::Vector3d& ray0,
                                              const Eigen::Vector3d& ray1) const {
   const Eigen::Vector3d line = E_ * ray0;
-  if (!onNormalizedPlane(ray1)) {
+  if (!isPlaneRay(ray1)) {
     const double n = line.norm();
     if (!(n > 0.0)) return std::numeric_limits<double>::infinity();
     return ray1.normalized().dot(line) / n * f1_px_;

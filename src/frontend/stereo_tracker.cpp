@@ -193,8 +193,9 @@ Eigen::Matrix3d StereoTracker::measureRotation(const std::vector<Track>& tracks,
   matches.reserve(tracks.size());
   for (const Track& t : tracks) {
     // The refinement works on the normalized plane: rays off it do not take part.
-    if (t.prev_depth_m <= 0.0 || !onNormalizedPlane(t.ray0) || !onNormalizedPlane(t.ray1)) continue;
-    matches.push_back({t.prev_depth_m * t.prev_ray0, planePoint(t.ray0), planePoint(t.ray1)});
+    const auto xy0 = planeCoordinates(t.ray0), xy1 = planeCoordinates(t.ray1);
+    if (t.prev_depth_m <= 0.0 || !xy0 || !xy1) continue;
+    matches.push_back({t.prev_depth_m * t.prev_ray0, *xy0, *xy1});
   }
   MotionRefinementOptions options;
   options.cauchy_scale = 1.0 / (0.5 * (rig_.cam0.fx + rig_.cam0.fy));

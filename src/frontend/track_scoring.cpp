@@ -86,7 +86,8 @@ void scoreEpipolar(const std::vector<FeatureMeasurements>& measurements,
       const double e = stereo.signedEpipolarErrorPx(f.ray0, f.ray1);
       score.epipolar_px.push_back(std::abs(e));
       // The field is fitted over the normalized plane.
-      if (std::isfinite(e) && onNormalizedPlane(f.ray0)) samples.push_back({planePoint(f.ray0), e});
+      const auto xy0 = planeCoordinates(f.ray0);
+      if (std::isfinite(e) && xy0) samples.push_back({*xy0, e});
     }
   }
   score.epipolar_field = fitEpipolarField(samples);
@@ -119,12 +120,13 @@ TrackScore scoreTracks(const std::vector<FeatureMeasurements>& measurements,
     for (const auto& f : measurements[k].features) {
       auto& obs = tracks[f.id];
       // Scored on the normalized plane: rays off it do not count.
-      if (!have_pose || !onNormalizedPlane(f.ray0) || !onNormalizedPlane(f.ray1)) continue;
+      const auto xy0 = planeCoordinates(f.ray0), xy1 = planeCoordinates(f.ray1);
+      if (!have_pose || !xy0 || !xy1) continue;
       ++frames_seen[f.id];
       obs.push_back(
-          {{T_C0toG.linear().transpose(), T_C0toG.translation(), planePoint(f.ray0)}, &cam0});
+          {{T_C0toG.linear().transpose(), T_C0toG.translation(), *xy0}, &cam0});
       obs.push_back(
-          {{T_C1toG.linear().transpose(), T_C1toG.translation(), planePoint(f.ray1)}, &cam1});
+          {{T_C1toG.linear().transpose(), T_C1toG.translation(), *xy1}, &cam1});
     }
   }
   score.tracks_total = tracks.size();

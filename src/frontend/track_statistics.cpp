@@ -33,7 +33,7 @@ void TrackStatisticsAccumulator::add(const FeatureMeasurements& m, const FrameSt
   cpu_ms_.push_back(cpu_ms);
   for (const auto& f : m.features) {
     ++track_length_[f.id];
-    if (!onNormalizedPlane(f.ray0)) ++beyond_60_;
+    if (!planeCoordinates(f.ray0)) ++beyond_60_;
     if (f.ray0.z() < 0.0) ++beyond_90_;
   }
   stereo_attempted_ += stats.stereo_attempted;

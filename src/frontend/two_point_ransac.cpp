@@ -21,7 +21,7 @@ Match makeMatch(const Eigen::Vector3d& ray_prev, const Eigen::Vector3d& ray_cur,
                 const Eigen::Matrix3d& R_prevToCur) {
   Match m;
   m.Rx_prev = R_prevToCur * ray_prev;
-  m.on_plane = onNormalizedPlane(ray_cur);
+  m.on_plane = isPlaneRay(ray_cur);
   m.x_cur = m.on_plane ? ray_cur : ray_cur.normalized();
   m.a = m.Rx_prev.cross(m.x_cur);
   return m;

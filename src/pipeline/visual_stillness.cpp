@@ -22,8 +22,8 @@ void VisualStillness::addFrame(const FeatureMeasurements& frame) {
   points.reserve(frame.features.size());
   for (const FeatureObservation& f : frame.features) {
     // Image motion on the normalized plane; rays off it do not count.
-    if (f.ray0.allFinite() && onNormalizedPlane(f.ray0))
-      points.emplace_back(f.id, planePoint(f.ray0));
+    const auto xy0 = planeCoordinates(f.ray0);
+    if (f.ray0.allFinite() && xy0) points.emplace_back(f.id, *xy0);
   }
   std::sort(points.begin(), points.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });

@@ -166,12 +166,14 @@ TEST_P(CameraFamilies, PixelToRayKeepsThePlaneAndReachesTheRim) {
       if (!uv || !cam.inImage(*uv)) continue;
       const auto ray = cam.pixelToRay(*uv);
       ASSERT_TRUE(ray.has_value()) << th;
-      // The seam's ray (core/feature_ray.hpp): z = 1 on the plane, unit beyond.
-      if (onNormalizedPlane(*ray)) {
-        EXPECT_EQ(ray->z(), 1.0) << th;
-      } else {
-        EXPECT_NEAR(ray->norm(), 1.0, 1e-12) << th;
-      }
+      // The seam's ray (core/feature_ray.hpp): a pinhole lens's (x, y, 1) within 60°, unit
+      // bearings beyond and for the wide lenses (the axis itself is both).
+      const CameraIntrinsics& K = GetParam().K;
+      const bool pinhole_lens = K.projection == ProjectionModel::kPinhole &&
+                                K.distortion != DistortionModel::kEquidistant;
+      const bool plane = pinhole_lens && b.z() >= 0.5 + 1e-9;
+      if (th > 0.0) EXPECT_EQ(isPlaneRay(*ray), plane) << th;
+      if (!plane) EXPECT_NEAR(ray->norm(), 1.0, 1e-12) << th;
       EXPECT_LT((ray->normalized() - b).norm(), 1e-9) << th;
       const auto back = cam.project(*ray);
       ASSERT_TRUE(back.has_value()) << th;

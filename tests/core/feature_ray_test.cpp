@@ -20,13 +20,16 @@ constexpr double kDeg = M_PI / 180.0;
 
 TEST(FeatureRay, PlaneWithinSixtyDegreesUnitBeyond) {
   const Eigen::Vector3d in = rayFromDirection(3.0 * direction(59.0 * kDeg, 0.4));
-  EXPECT_TRUE(onNormalizedPlane(in));
+  EXPECT_TRUE(isPlaneRay(in));
   EXPECT_EQ(in.z(), 1.0);
   const Eigen::Vector3d d = direction(59.0 * kDeg, 0.4);
   EXPECT_NEAR((in.head<2>() - d.head<2>() / d.z()).norm(), 0.0, 1e-15);
+  // Plane coordinates of any ray within 60°, a unit one included; none beyond.
+  EXPECT_NEAR((*planeCoordinates(d) - in.head<2>()).norm(), 0.0, 1e-15);
+  EXPECT_FALSE(planeCoordinates(direction(61.0 * kDeg, 0.4)));
   for (const double theta_deg : {61.0, 90.0, 120.0, 175.0}) {
     const Eigen::Vector3d out = rayFromDirection(2.0 * direction(theta_deg * kDeg, -1.1));
-    EXPECT_FALSE(onNormalizedPlane(out)) << theta_deg;
+    EXPECT_FALSE(isPlaneRay(out)) << theta_deg;
     EXPECT_NEAR(out.norm(), 1.0, 1e-15);
     EXPECT_NEAR(std::acos(out.z()), theta_deg * kDeg, 1e-12);
   }

@@ -75,8 +75,8 @@ TEST(SimWorld, MeasurementsMatchTheGeometry) {
       for (const Eigen::Vector3d& L : sim.landmarks_G) {
         const auto z = predictStereo(q_GtoC0, p_C0inG, L, sim.T_C0toC1);
         if (!z) continue;
-        best = std::min(best, (z->head<2>() - planePoint(fm.features[i].ray0)).norm() +
-                                  (z->tail<2>() - planePoint(fm.features[i].ray1)).norm());
+        best = std::min(best, (z->head<2>() - *planeCoordinates(fm.features[i].ray0)).norm() +
+                                  (z->tail<2>() - *planeCoordinates(fm.features[i].ray1)).norm());
       }
       EXPECT_LT(best, 1e-12);
     }

@@ -60,8 +60,8 @@ StereoResult stereoRun(const test::PlaneSequence& s, const TrackerConfig& config
     matched += tracker->lastStats().stereo_matched;
     for (const auto& f : m->features) {
       const auto xy1 =
-          test::transferThroughPlane(s.plane, s.T_C0toW(k), planePoint(f.ray0), s.T_C1toW(k));
-      if (xy1) err.push_back((*xy1 - planePoint(f.ray1)).norm() * s.rig.cam1.fx);
+          test::transferThroughPlane(s.plane, s.T_C0toW(k), *planeCoordinates(f.ray0), s.T_C1toW(k));
+      if (xy1) err.push_back((*xy1 - *planeCoordinates(f.ray1)).norm() * s.rig.cam1.fx);
     }
   }
   StereoResult r;

@@ -46,15 +46,15 @@ TrackErrors runAndCompare(const PlaneSequence& s, const TrackerConfig& config = 
     if (!m) return e;
     if (k == 0) e.first_frame_features = m->features.size();
     for (const auto& f : m->features) {
-      const auto it = first.emplace(f.id, std::make_pair(k, planePoint(f.ray0))).first;
+      const auto it = first.emplace(f.id, std::make_pair(k, *planeCoordinates(f.ray0))).first;
       const auto T_ref = s.T_C0toW(it->second.first);
       const auto xy0 = test::transferThroughPlane(s.plane, T_ref, it->second.second, s.T_C0toW(k));
       const auto xy1 = test::transferThroughPlane(s.plane, T_ref, it->second.second, s.T_C1toW(k));
       EXPECT_TRUE(xy0 && xy1);
       if (!xy0 || !xy1) continue;
-      e.right_px.push_back((*xy1 - planePoint(f.ray1)).norm() * s.rig.cam1.fx);
+      e.right_px.push_back((*xy1 - *planeCoordinates(f.ray1)).norm() * s.rig.cam1.fx);
       if (it->second.first == k) continue;
-      const double left = (*xy0 - planePoint(f.ray0)).norm() * s.rig.cam0.fx;
+      const double left = (*xy0 - *planeCoordinates(f.ray0)).norm() * s.rig.cam0.fx;
       e.left_px.push_back(left);
       if (it->second.first + 1 == k) e.one_step_px.push_back(left);
     }

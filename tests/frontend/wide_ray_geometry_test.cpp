@@ -30,7 +30,7 @@ TEST(WideRayGeometry, StereoDepthAndEpipolarErrorBeyondNinetyDegrees) {
     const Eigen::Vector3d p_C0 = 3.0 * direction(theta_deg * kDeg, 0.2);
     const Eigen::Vector3d ray0 = rayFromDirection(p_C0);
     const Eigen::Vector3d ray1 = rayFromDirection(g.rightPoint(ray0, 3.0));
-    ASSERT_FALSE(onNormalizedPlane(ray1));
+    ASSERT_FALSE(isPlaneRay(ray1));
     EXPECT_LT(g.epipolarErrorPx(ray0, ray1), 1e-9);
     const auto depth = g.depthInC0(ray0, ray1);
     ASSERT_TRUE(depth) << theta_deg;

@@ -42,12 +42,12 @@ void KeyframeClonePolicy::onFrameAdded(const CloneWindowView& window) {
     if (key == nullptr) continue;
     const auto then = track.observations.find(key->id);
     if (then == track.observations.end()) continue;
-    // Parallax as image distance on the normalized plane: rays off it do not count.
-    const Eigen::Vector3d& ray_now = now->second.ray0;
-    if (!onNormalizedPlane(ray_now) || !onNormalizedPlane(then->second.ray0)) continue;
+    // Parallax as image distance on the normalized plane: rays beyond it do not count.
+    const auto xy_now = planeCoordinates(now->second.ray0);
+    if (!xy_now || !planeCoordinates(then->second.ray0)) continue;
     const Eigen::Vector3d b = R_keyToNew * then->second.ray0;
     if (b.z() <= 1e-6) continue;  // rotated behind the camera: no meaningful image distance
-    parallax_sum += (planePoint(ray_now) - b.hnormalized()).norm();
+    parallax_sum += (*xy_now - b.hnormalized()).norm();
     ++parallax_count;
   }
   last_parallax_ = parallax_count > 0 ? parallax_sum / parallax_count : -1.0;

@@ -33,14 +33,14 @@ CalibRows calibRows(const MeasurementCalib& calib, const Eigen::Vector3d& p_C0,
   out.H_c = Eigen::MatrixXd::Zero(has_ray1 ? 4 : 2, calib.cols());
   out.shift.setZero();
   int col = 0;
-  if (calib.dim0 > 0 && onNormalizedPlane(ray0)) {
+  if (calib.dim0 > 0 && isPlaneRay(ray0)) {
     const Eigen::MatrixXd A0 = intrinsicJacobian(*calib.cam0, xy0, calib.dim0);
     out.H_c.block(0, col, 2, calib.dim0) = A0;
     out.shift.head<2>() = A0 * calib.dk0;
   }
   col += calib.dim0;
   if (calib.dim1 > 0) {
-    if (has_ray1 && onNormalizedPlane(ray1)) {
+    if (has_ray1 && isPlaneRay(ray1)) {
       const Eigen::MatrixXd A1 = intrinsicJacobian(*calib.cam1, xy1, calib.dim1);
       out.H_c.block(2, col, 2, calib.dim1) = A1;
       out.shift.tail<2>() = A1 * calib.dk1;

@@ -14,8 +14,9 @@
 // The stereo rows use the estimated T_C0toC1: p_C1 = R̂ p_C0 + p̂ with
 //   ∂p_C1/∂δθ_s = [R̂ p_C0]×,  ∂p_C1/∂p̃ = I.
 // None of these variables moves under a global translation or yaw, so the OC-EKF modification
-// (stereo_measurement.hpp) leaves their columns alone. Rays beyond the normalized plane
-// (core/feature_ray.hpp) take the intrinsics as known (A = 0): the model above is the plane's.
+// (stereo_measurement.hpp) leaves their columns alone. Rays measured on their tangent
+// plane (core/feature_ray.hpp: the wide lenses) take the intrinsics as known (A = 0): the model
+// above is the plane's.
 #pragma once
 
 #include <Eigen/Core>

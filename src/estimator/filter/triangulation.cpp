@@ -31,12 +31,12 @@ std::vector<View> makeViews(const std::vector<TrackObservation>& obs,
   }
   // The inverse depth needs the anchor's ray in front of its plane: beyond, turn the anchor's
   // frame to look along the ray.
-  if (!views.empty() && !onNormalizedPlane(views.front().ray)) {
+  if (!views.empty() && !isPlaneRay(views.front().ray)) {
     View& a = views.front();
     const Eigen::Matrix3d R_AtoA =
         Eigen::Quaterniond::FromTwoVectors(a.ray, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     a.R_GtoC = R_AtoA * a.R_GtoC;
-    a.ray = rayFromDirection(R_AtoA * a.ray);
+    a.ray = R_AtoA * a.ray;
   }
   return views;
 }
@@ -101,10 +101,10 @@ struct InverseDepthProblem {
       const Eigen::Vector3d h = R_AtoC[i] * m + abr.z() * t_AinC[i];
       Eigen::Matrix<double, 2, 3> Jpi;
       Eigen::Vector2d e;
-      if (onNormalizedPlane(ray[i])) {
+      if (isPlaneRay(ray[i])) {
         const double iz = 1.0 / h.z();
         Jpi << iz, 0.0, -h.x() * iz * iz, 0.0, iz, -h.y() * iz * iz;
-        e = planePoint(ray[i]) - h.head<2>() * iz;
+        e = ray[i].head<2>() - h.head<2>() * iz;
       } else {
         e = rayResidual(ray[i], h, &Jpi).value_or(Eigen::Vector2d::Zero());
       }

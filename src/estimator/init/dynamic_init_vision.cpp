@@ -212,9 +212,10 @@ StereoFrame triangulateStereo(const FeatureMeasurements& frame, const Eigen::Iso
   for (const FeatureObservation& f : frame.features) {
     // The start works on the normalized plane: rays beyond it are left to the filter.
     if (!f.has_ray1 || !f.ray0.allFinite() || !f.ray1.allFinite()) continue;
-    if (!onNormalizedPlane(f.ray0) || !onNormalizedPlane(f.ray1)) continue;
+    const auto p0 = planeCoordinates(f.ray0), p1 = planeCoordinates(f.ray1);
+    if (!p0 || !p1) continue;
     // Depth d along b0 with R (d b0) + t ∥ b1: least squares on b1 × (R b0 d + t) = 0.
-    const Eigen::Vector2d xy0 = planePoint(f.ray0), xy1 = planePoint(f.ray1);
+    const Eigen::Vector2d xy0 = *p0, xy1 = *p1;
     const Eigen::Vector3d b0(xy0.x(), xy0.y(), 1.0);
     const Eigen::Vector3d b1(xy1.x(), xy1.y(), 1.0);
     const Eigen::Vector3d A = b1.cross(R * b0);

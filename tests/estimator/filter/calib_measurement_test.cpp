@@ -80,7 +80,7 @@ TEST(CalibMeasurement, StereoColumnsMatchFiniteDifferences) {
   MeasurementCalib calib;
   calib.stereo = true;
   calib.T_C0toC1 = T01;
-  const CalibRows rows = calibRows(calib, p_C0, p_C0, p_C0, true);
+  const CalibRows rows = calibRows(calib, p_C0, p_C0 / p_C0.z(), p_C0 / p_C0.z(), true);
   ASSERT_EQ(rows.H_c.rows(), 4);
   ASSERT_EQ(rows.H_c.cols(), 6);
   const auto f = [&](const Vec6& d) -> Eigen::Vector4d {

@@ -35,7 +35,7 @@ TEST(WideRayMeasurement, StereoJacobiansMatchFiniteDifferencesBeyondNinetyDegree
     // Observations a little off the true rays, as noisy ones are.
     const Eigen::Vector3d ray0 = rayFromDirection(p_C0 + Eigen::Vector3d(0.01, -0.02, 0.0));
     const Eigen::Vector3d ray1 = rayFromDirection(T01 * p_C0 + Eigen::Vector3d(0.0, 0.01, 0.02));
-    ASSERT_FALSE(onNormalizedPlane(ray0));
+    ASSERT_FALSE(isPlaneRay(ray0));
     StereoJacobians J;
     ASSERT_TRUE(stereoJacobians(c, p_F, ray0, ray1, T01, &J)) << theta_deg;
     const auto minus_r_x = [&](const Vec6& d) -> Eigen::Vector4d {
