@@ -4,10 +4,11 @@
 // double_sphere_camera, eucm_camera); this class picks the family from the intrinsics.
 //
 // Coordinates: a 3D point p_inC in the camera frame; its unit bearing b = p/|p|; its pixel uv.
-// The frontend and the estimator's measurement seam use rays (core/feature_ray.hpp): points
-// (x, y, 1) of the normalized plane xy = (X/Z, Y/Z) within 60° of the axis, unit bearings beyond.
-// pixelToRay / project convert to and from them at every angle the model covers (beyond 90° for
-// the wide ones); normalizedToPixel / pixelToNormalized go through the plane only. Jacobians are
+// The frontend and the estimator's measurement seam use rays (core/feature_ray.hpp): a pinhole
+// lens's points (x, y, 1) of the normalized plane xy = (X/Z, Y/Z) within 60° of the axis, unit
+// bearings beyond and for the wide lenses. pixelToRay / project convert to and from them at every
+// angle the model covers (beyond 90° for the wide ones); normalizedToPixel / pixelToNormalized go
+// through the plane only. Jacobians are
 // optional outputs (pass a pointer), checked against finite differences in tests/camera.
 #pragma once
 
@@ -40,7 +41,10 @@ class CameraModel {
                                          double min_depth = 1e-6) const;
   // Pixel -> unit bearing vector in the camera frame.
   std::optional<Eigen::Vector3d> unproject(const Eigen::Vector2d& uv) const;
-  // Pixel -> the seam's ray: (x, y, 1) on the normalized plane, the unit bearing beyond.
+  // Pixel -> the seam's ray: for the pinhole family with radtan, fov or no distortion (x, y, 1)
+  // within 60° of the axis and the unit bearing beyond; for the wide models (equidistant, omni,
+  // ds, eucm) the unit bearing, measured on its tangent plane (their pixels are nearly uniform in
+  // angle).
   std::optional<Eigen::Vector3d> pixelToRay(const Eigen::Vector2d& uv) const;
 
   // The point lies where the model projects one to one (the direction only counts).
@@ -51,8 +55,7 @@ class CameraModel {
   bool inImage(const Eigen::Vector2d& uv, double border_px = 0.0) const;
 
   // The wide models give normalized points only for bearings with z >= kMinPlaneZ |b| (60° off
-  // the axis, where the seam's rays leave the plane): a pixel's noise grows on the plane as
-  // 1/cos²θ radially, so the far field would be over-trusted there.
+  // the axis): a pixel's noise grows on the plane as 1/cos²θ radially.
   static constexpr double kMinPlaneZ = kRayPlaneMinZ;
 
  private:
