@@ -1,6 +1,7 @@
 #include "sim_runner.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <utility>
@@ -20,6 +21,30 @@ double FrameError::neesPosition() const {
 double FrameError::neesCalib() const {
   if (calib_error.size() == 0) return 0.0;
   return calib_error.dot(calib_P.ldlt().solve(calib_error));
+}
+
+double FrameError::neesCalibBlock(int start, int n) const {
+  const Eigen::VectorXd e = calib_error.segment(start, n);
+  return e.dot(calib_P.block(start, start, n, n).ldlt().solve(e));
+}
+
+void AneesAccumulator::add(const RunResult& r) {
+  const size_t n = r.errors.size();
+  orientation_.resize(std::max(orientation_.size(), n), 0.0);
+  position_.resize(orientation_.size(), 0.0);
+  calib_.resize(orientation_.size(), 0.0);
+  for (size_t f = 0; f < n; ++f) {
+    orientation_[f] += r.errors[f].neesOrientation() / runs_;
+    position_[f] += r.errors[f].neesPosition() / runs_;
+    calib_[f] += r.errors[f].neesCalib() / runs_;
+  }
+}
+
+double AneesAccumulator::overFrames(const std::vector<double>& per_frame) const {
+  if (per_frame.empty()) return 0.0;
+  double sum = 0.0;
+  for (const double v : per_frame) sum += v;
+  return sum / static_cast<double>(per_frame.size());
 }
 
 namespace {

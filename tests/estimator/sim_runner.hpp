@@ -29,6 +29,8 @@ struct FrameError {
   double neesOrientation() const;
   double neesPosition() const;
   double neesCalib() const;  // 0 without calibration states
+  // NEES of the calibration block [start, start + n) alone.
+  double neesCalibBlock(int start, int n) const;
 };
 
 struct RunResult {
@@ -38,6 +40,22 @@ struct RunResult {
   int failed_frames = 0;
   double ate_rmse_m = 0.0;  // without alignment (the filter starts at the truth)
   double final_position_error_m = 0.0;
+};
+
+// Monte-Carlo ANEES over runs of equal length: each frame's NEES averaged over the runs, then
+// over the frames.
+class AneesAccumulator {
+ public:
+  explicit AneesAccumulator(int runs) : runs_(runs) {}
+  void add(const RunResult& r);
+  double orientation() const { return overFrames(orientation_); }
+  double position() const { return overFrames(position_); }
+  double calib() const { return overFrames(calib_); }
+
+ private:
+  double overFrames(const std::vector<double>& per_frame) const;
+  int runs_;
+  std::vector<double> orientation_, position_, calib_;
 };
 
 // The simulated rig: its IMU noise, extrinsics (the prior, with calibration errors simulated) and

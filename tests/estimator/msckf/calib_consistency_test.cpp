@@ -42,7 +42,7 @@ TEST(CalibConsistency, MonteCarloNeesInsideTheBandWithCalibrationStates) {
                hi3 = chi2Quantile(0.975, 3 * runs) / runs;
   const double lo7 = chi2Quantile(0.025, 7 * runs) / runs,
                hi7 = chi2Quantile(0.975, 7 * runs) / runs;
-  std::vector<double> o_per_frame, p_per_frame, c_per_frame;
+  test::AneesAccumulator anees(runs);
   // Per block of the calibration state: time (1 dof), rotation (3), translation (3).
   double nees_time = 0, nees_rot = 0, nees_trans = 0;
   int block_frames = 0;
@@ -62,19 +62,12 @@ TEST(CalibConsistency, MonteCarloNeesInsideTheBandWithCalibrationStates) {
     const test::RunResult r = test::runOnSim(sim, cfg, test::smallInitialCovariance(), 1000 + i);
     EXPECT_EQ(r.failed_frames, 0);
     ASSERT_FALSE(r.errors.empty());
-    o_per_frame.resize(r.errors.size(), 0.0);
-    p_per_frame.resize(r.errors.size(), 0.0);
-    c_per_frame.resize(r.errors.size(), 0.0);
-    for (size_t f = 0; f < r.errors.size(); ++f) {
-      ASSERT_EQ(r.errors[f].calib_error.size(), 7);
-      o_per_frame[f] += r.errors[f].neesOrientation() / runs;
-      p_per_frame[f] += r.errors[f].neesPosition() / runs;
-      c_per_frame[f] += r.errors[f].neesCalib() / runs;
-      const Eigen::VectorXd& e = r.errors[f].calib_error;
-      const Eigen::MatrixXd& P = r.errors[f].calib_P;
-      nees_time += e(0) * e(0) / P(0, 0);
-      nees_rot += e.segment<3>(1).dot(P.block<3, 3>(1, 1).ldlt().solve(e.segment<3>(1)));
-      nees_trans += e.segment<3>(4).dot(P.block<3, 3>(4, 4).ldlt().solve(e.segment<3>(4)));
+    anees.add(r);
+    for (const test::FrameError& f : r.errors) {
+      ASSERT_EQ(f.calib_error.size(), 7);
+      nees_time += f.neesCalibBlock(0, 1);
+      nees_rot += f.neesCalibBlock(1, 3);
+      nees_trans += f.neesCalibBlock(4, 3);
       ++block_frames;
     }
     const Eigen::VectorXd& e = r.errors.back().calib_error;
@@ -83,13 +76,7 @@ TEST(CalibConsistency, MonteCarloNeesInsideTheBandWithCalibrationStates) {
     final_pos_err = std::max(final_pos_err, e.segment<3>(4).norm());
     mean_ate += r.ate_rmse_m / runs;
   }
-  double anees_o = 0, anees_p = 0, anees_c = 0;
-  const double nf = static_cast<double>(o_per_frame.size());
-  for (size_t f = 0; f < o_per_frame.size(); ++f) {
-    anees_o += o_per_frame[f] / nf;
-    anees_p += p_per_frame[f] / nf;
-    anees_c += c_per_frame[f] / nf;
-  }
+  const double anees_o = anees.orientation(), anees_p = anees.position(), anees_c = anees.calib();
   std::cout << runs << " runs x " << seconds << " s, calibration all: ANEES orientation " << anees_o
             << " position " << anees_p << " (band " << lo3 << " .. " << hi3 << "), calibration "
             << anees_c << " (band " << lo7 << " .. " << hi7 << "); worst final error: time "

@@ -26,7 +26,7 @@ TEST(CameraCalibConsistency, MonteCarloNeesInsideTheBand) {
                hi3 = chi2Quantile(0.975, 3 * runs) / runs;
   const double lo14 = chi2Quantile(0.025, 14 * runs) / runs,
                hi14 = chi2Quantile(0.975, 14 * runs) / runs;
-  std::vector<double> o_per_frame, p_per_frame, c_per_frame;
+  test::AneesAccumulator anees(runs);
   double prior_norm = 0, final_norm = 0;
   double nees_intrinsics = 0, nees_stereo = 0;  // per block, over all frames and runs
   int block_frames = 0;
@@ -43,50 +43,24 @@ TEST(CameraCalibConsistency, MonteCarloNeesInsideTheBand) {
     for (int k = 0; k < 3; ++k)
       sc.stereo_dtheta(k) = prior.sigma_stereo_rotation_deg * deg * n(rng);
     for (int k = 0; k < 3; ++k) sc.stereo_dp(k) = prior.sigma_stereo_translation_m * n(rng);
-    if (test::envInt("DSVIO_CAMCAL_ZERO", 0) != 0) {
-      sc.cam0_dk.setZero();
-      sc.cam1_dk.setZero();
-      sc.stereo_dtheta.setZero();
-      sc.stereo_dp.setZero();
-    }
     const test::SimData sim = test::simulate(sc);
     MsckfConfig cfg = test::configFor(sim);
     cfg.calib = prior;
-    if (test::envInt("DSVIO_CAMCAL_NOOC", 0) != 0) cfg.observability_constraint = false;
-    if (test::envInt("DSVIO_CAMCAL_NOSTEREO", 0) != 0) cfg.calib.stereo_extrinsic = false;
     const test::RunResult r = test::runOnSim(sim, cfg, test::smallInitialCovariance(), 1000 + i);
     EXPECT_EQ(r.failed_frames, 0);
     ASSERT_FALSE(r.errors.empty());
-    o_per_frame.resize(r.errors.size(), 0.0);
-    p_per_frame.resize(r.errors.size(), 0.0);
-    c_per_frame.resize(r.errors.size(), 0.0);
-    for (size_t f = 0; f < r.errors.size(); ++f) {
-      ASSERT_EQ(r.errors[f].calib_error.size(), 14);
-      o_per_frame[f] += r.errors[f].neesOrientation() / runs;
-      p_per_frame[f] += r.errors[f].neesPosition() / runs;
-      c_per_frame[f] += r.errors[f].neesCalib() / runs;
-      const Eigen::VectorXd& e = r.errors[f].calib_error;
-      const Eigen::MatrixXd& P = r.errors[f].calib_P;
-      nees_intrinsics += e.head<8>().dot(P.topLeftCorner<8, 8>().ldlt().solve(e.head<8>()));
-      nees_stereo += e.tail<6>().dot(P.bottomRightCorner<6, 6>().ldlt().solve(e.tail<6>()));
+    anees.add(r);
+    for (const test::FrameError& e : r.errors) {
+      ASSERT_EQ(e.calib_error.size(), 14);
+      nees_intrinsics += e.neesCalibBlock(0, 8);
+      nees_stereo += e.neesCalibBlock(8, 6);
       ++block_frames;
     }
     // The intrinsic errors in pixels, at the start (the drawn truth) and at the end.
-    if (test::envInt("DSVIO_CAMCAL_VERBOSE", 0) != 0) {
-      for (size_t f = 0; f < r.errors.size(); f += 40) {
-        std::cout << "frame " << f << " error " << r.errors[f].calib_error.transpose() << "\n";
-      }
-    }
     prior_norm += r.errors.front().calib_error.head<8>().norm() / runs;
     final_norm += r.errors.back().calib_error.head<8>().norm() / runs;
   }
-  double anees_o = 0, anees_p = 0, anees_c = 0;
-  const double nf = static_cast<double>(o_per_frame.size());
-  for (size_t f = 0; f < o_per_frame.size(); ++f) {
-    anees_o += o_per_frame[f] / nf;
-    anees_p += p_per_frame[f] / nf;
-    anees_c += c_per_frame[f] / nf;
-  }
+  const double anees_o = anees.orientation(), anees_p = anees.position(), anees_c = anees.calib();
   std::cout << runs << " runs x " << seconds << " s, calibration intrinsics: ANEES orientation "
             << anees_o << " position " << anees_p << " (band " << lo3 << " .. " << hi3
             << "), calibration " << anees_c << " (band " << lo14 << " .. " << hi14
