@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "odometry_fixture.hpp"
 #include "pipeline/odometry.hpp"
 #include "sim/simulate.hpp"
 
@@ -113,16 +114,7 @@ ImuSample turningImu(TimeNs t) {
   return s;
 }
 
-StereoImages blankFrame(const StereoRigCalibration& rig, TimeNs t) {
-  StereoImages f;
-  f.t_ns = t;
-  for (ImageU8* im : {&f.left, &f.right}) {
-    im->width = rig.cam0.width;
-    im->height = rig.cam0.height;
-    im->pixels.assign(static_cast<size_t>(im->width) * im->height, 128);
-  }
-  return f;
-}
+using odometry_fixture::blankFrame;
 
 double headingOf(const Pose& p) {
   const Eigen::Matrix3d R = p.q_ItoG.toRotationMatrix();
