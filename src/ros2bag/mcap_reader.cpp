@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <future>
+#include <optional>
 
 #include "ros2bag/mcap_format.hpp"
 
@@ -139,9 +141,16 @@ Status McapReader::addChannel(const std::uint8_t* data, std::size_t size, std::u
   return Status::ok();
 }
 
-Expected<std::vector<std::uint8_t>> McapReader::decompress(const Chunk& chunk) const {
+Expected<std::vector<std::uint8_t>> McapReader::decompress(const Chunk& chunk,
+                                                           bool check_crc) const {
   std::vector<std::uint8_t> packed;
   DSVIO_RETURN_IF_ERROR(readAt(chunk.records_offset, chunk.compressed_bytes, &packed));
+  return unpack(chunk, std::move(packed), check_crc);
+}
+
+Expected<std::vector<std::uint8_t>> McapReader::unpack(const Chunk& chunk,
+                                                       std::vector<std::uint8_t> packed,
+                                                       bool check_crc) const {
   const std::uint64_t at = chunk.records_offset;
   std::vector<std::uint8_t> out;
   if (chunk.compression.empty()) {
@@ -183,7 +192,7 @@ Expected<std::vector<std::uint8_t>> McapReader::decompress(const Chunk& chunk) c
     return errorAt(at, "chunk decompresses to " + std::to_string(out.size()) +
                            " bytes, its record says " + std::to_string(chunk.uncompressed_bytes));
   }
-  if (chunk.crc != 0) {
+  if (check_crc && chunk.crc != 0) {
     const std::uint32_t crc =
         static_cast<std::uint32_t>(crc32_z(crc32_z(0, nullptr, 0), out.data(), out.size()));
     if (crc != chunk.crc) return errorAt(at, "chunk CRC mismatch: the chunk is corrupt");
@@ -250,6 +259,26 @@ Status McapReader::scan(const MessageCallback& on_message) {
   std::uint64_t pos = sizeof(kMcapMagic);
   std::vector<std::uint8_t> head, content;
   bool footer_seen = false;
+  // A chunk is decompressed on a second thread while the one before it is indexed (the records
+  // are still indexed in file order).
+  struct Pending {
+    std::uint32_t index;
+    std::future<Expected<std::vector<std::uint8_t>>> records;
+  };
+  std::optional<Pending> pending;
+  const auto finishPending = [&]() -> Status {
+    if (!pending) return Status::ok();
+    auto records = pending->records.get();
+    const std::uint32_t index = pending->index;
+    pending.reset();
+    if (!records) return records.error();
+    DSVIO_RETURN_IF_ERROR(scanRecords(records->data(), records->size(),
+                                      chunks_[index].records_offset, true, index, on_message,
+                                      &footer_seen));
+    cached_chunk_ = index;
+    cached_records_ = std::move(*records);
+    return Status::ok();
+  };
   while (pos < end && !footer_seen) {
     if (end - pos < kRecordHead) return errorAt(pos, "truncated record header");
     DSVIO_RETURN_IF_ERROR(readAt(pos, kRecordHead, &head));
@@ -279,21 +308,25 @@ Status McapReader::scan(const MessageCallback& on_message) {
         return errorAt(pos, "uncompressed chunk of " + std::to_string(records_bytes) +
                                 " bytes claims " + std::to_string(chunk.uncompressed_bytes));
       }
-      auto records = decompress(chunk);
-      if (!records) return records.error();
+      std::vector<std::uint8_t> packed;
+      DSVIO_RETURN_IF_ERROR(readAt(chunk.records_offset, chunk.compressed_bytes, &packed));
       const auto index = static_cast<std::uint32_t>(chunks_.size());
       chunks_.push_back(chunk);
-      DSVIO_RETURN_IF_ERROR(scanRecords(records->data(), records->size(), chunk.records_offset,
-                                        true, index, on_message, &footer_seen));
-      cached_chunk_ = index;
-      cached_records_ = std::move(*records);
+      Pending next{index,
+                   std::async(std::launch::async, [this, chunk, p = std::move(packed)]() mutable {
+                     return unpack(chunk, std::move(p), true);
+                   })};
+      DSVIO_RETURN_IF_ERROR(finishPending());
+      pending = std::move(next);
     } else if (op == kSchema || op == kChannel || op == kMessage || op == kFooter) {
+      DSVIO_RETURN_IF_ERROR(finishPending());
       DSVIO_RETURN_IF_ERROR(readAt(pos, kRecordHead + length, &content));
       DSVIO_RETURN_IF_ERROR(
           scanRecords(content.data(), content.size(), pos, false, 0, on_message, &footer_seen));
     }
     pos = content_at + length;
   }
+  DSVIO_RETURN_IF_ERROR(finishPending());
   if (!footer_seen) return errorAt(pos, "truncated MCAP (no Footer record)");
   return Status::ok();
 }
@@ -307,7 +340,8 @@ Expected<std::vector<std::uint8_t>> McapReader::read(const McapMessageRef& ref) 
   if (ref.chunk >= chunks_.size()) return makeError(path_.string(), "no such MCAP chunk");
   if (cached_chunk_ != ref.chunk) {
     cached_chunk_ = McapMessageRef::kNoChunk;
-    auto records = decompress(chunks_[ref.chunk]);
+    // The scan checked every chunk's CRC.
+    auto records = decompress(chunks_[ref.chunk], false);
     if (!records) return records.error();
     cached_records_ = std::move(*records);
     cached_chunk_ = ref.chunk;

@@ -77,7 +77,11 @@ class McapReader {
   };
   McapReader() = default;
   Status readAt(std::uint64_t offset, std::uint64_t bytes, std::vector<std::uint8_t>* out) const;
-  Expected<std::vector<std::uint8_t>> decompress(const Chunk& chunk) const;
+  Expected<std::vector<std::uint8_t>> decompress(const Chunk& chunk, bool check_crc) const;
+  // The chunk's records from its packed bytes (decompressed; CRC checked when asked). Touches no
+  // member: the scan runs it on a second thread.
+  Expected<std::vector<std::uint8_t>> unpack(const Chunk& chunk, std::vector<std::uint8_t> packed,
+                                             bool check_crc) const;
   Status scanRecords(const std::uint8_t* data, std::size_t size, std::uint64_t base, bool in_chunk,
                      std::uint32_t chunk_index, const MessageCallback& on_message,
                      bool* footer_seen);
