@@ -121,6 +121,17 @@ std::optional<Eigen::Vector3d> CameraModel::unproject(const Eigen::Vector2d& uv)
   return Eigen::Vector3d(xy->x(), xy->y(), 1.0).normalized();
 }
 
+std::optional<Eigen::Vector3d> CameraModel::pixelToRay(const Eigen::Vector2d& uv) const {
+  // A pinhole lens on its normalized plane (exactly (x, y, 1); a wide pinhole's rays beyond 60°
+  // as unit bearings), the wide lenses as unit bearings.
+  if (K_.projection == ProjectionModel::kPinhole && !wideEquidistant()) {
+    const auto xy = pinhole::pixelToNormalized(K_, uv);
+    if (!xy) return std::nullopt;
+    return rayFromDirection(Eigen::Vector3d(xy->x(), xy->y(), 1.0));
+  }
+  return unproject(uv);
+}
+
 bool CameraModel::inFieldOfView(const Eigen::Vector3d& p) const {
   switch (K_.projection) {
     case ProjectionModel::kOmni:

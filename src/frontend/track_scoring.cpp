@@ -6,6 +6,7 @@
 #include <iterator>
 #include <map>
 
+#include "core/feature_ray.hpp"
 #include "core/pose_interpolation.hpp"
 #include "frontend/stereo_geometry.hpp"
 
@@ -82,9 +83,11 @@ void scoreEpipolar(const std::vector<FeatureMeasurements>& measurements,
   std::vector<EpipolarSample> samples;
   for (const auto& m : measurements) {
     for (const auto& f : m.features) {
-      const double e = stereo.signedEpipolarErrorPx(f.xy0, f.xy1);
+      const double e = stereo.signedEpipolarErrorPx(f.ray0, f.ray1);
       score.epipolar_px.push_back(std::abs(e));
-      if (std::isfinite(e)) samples.push_back({f.xy0, e});
+      // The field is fitted over the normalized plane.
+      const auto xy0 = planeCoordinates(f.ray0);
+      if (std::isfinite(e) && xy0) samples.push_back({*xy0, e});
     }
   }
   score.epipolar_field = fitEpipolarField(samples);
@@ -116,10 +119,14 @@ TrackScore scoreTracks(const std::vector<FeatureMeasurements>& measurements,
     const Eigen::Isometry3d T_C0toG = T_ItoG * rig.T_C0toI, T_C1toG = T_ItoG * rig.T_C1toI;
     for (const auto& f : measurements[k].features) {
       auto& obs = tracks[f.id];
-      if (!have_pose) continue;
+      // Scored on the normalized plane: rays off it do not count.
+      const auto xy0 = planeCoordinates(f.ray0), xy1 = planeCoordinates(f.ray1);
+      if (!have_pose || !xy0 || !xy1) continue;
       ++frames_seen[f.id];
-      obs.push_back({{T_C0toG.linear().transpose(), T_C0toG.translation(), f.xy0}, &cam0});
-      obs.push_back({{T_C1toG.linear().transpose(), T_C1toG.translation(), f.xy1}, &cam1});
+      obs.push_back(
+          {{T_C0toG.linear().transpose(), T_C0toG.translation(), *xy0}, &cam0});
+      obs.push_back(
+          {{T_C1toG.linear().transpose(), T_C1toG.translation(), *xy1}, &cam1});
     }
   }
   score.tracks_total = tracks.size();
