@@ -1,6 +1,6 @@
 // The seam between frontend and estimator (DESIGN.md §2): per stereo frame, the tracked features as
-// rays (core/feature_ray.hpp: (x, y, 1) on the normalized plane within 60° of the axis, unit
-// bearings beyond) in the left (C0) and right (C1) cameras. The frontend produces it from images;
+// rays (core/feature_ray.hpp: a pinhole lens's (x, y, 1) on the normalized plane within 60° of the
+// axis, unit bearings beyond and for the wide lenses) in the left (C0) and right (C1) cameras. The frontend produces it from images;
 // tests produce it from simulated geometry; the estimator consumes it.
 // A frame whose right image is absent or unusable carries left-only observations (has_ray1 false:
 // ray1 is meaningless), which the estimator uses as monocular cam0 measurements.
