@@ -101,12 +101,16 @@ struct InverseDepthProblem {
       const Eigen::Vector3d h = R_AtoC[i] * m + abr.z() * t_AinC[i];
       Eigen::Matrix<double, 2, 3> Jpi;
       Eigen::Vector2d e;
+      // The plane's rows by the reciprocal, as the refinement always computed them (rayResidual
+      // divides), so pinhole tracks triangulate exactly as before.
       if (isPlaneRay(ray[i])) {
         const double iz = 1.0 / h.z();
         Jpi << iz, 0.0, -h.x() * iz * iz, 0.0, iz, -h.y() * iz * iz;
         e = ray[i].head<2>() - h.head<2>() * iz;
+      } else if (const auto r = rayResidual(ray[i], h, &Jpi)) {
+        e = *r;
       } else {
-        e = rayResidual(ray[i], h, &Jpi).value_or(Eigen::Vector2d::Zero());
+        continue;  // behind the ray: cost() has already refused this estimate
       }
       Eigen::Matrix3d dh;
       dh << R_AtoC[i].col(0), R_AtoC[i].col(1), t_AinC[i];
