@@ -237,7 +237,8 @@ std::string footer() {
       "fitted to the real MH_01 IMU. --clean: exact calibration, no vibration, clean images.\n"
       "\n--replay DIR: a EuRoC ASL recording (no images needed: imu0, ground truth,\n"
       "cam0/cam1 data.csv, sensor.yaml). The rig flies DIR's ground truth (spline, 15 ms\n"
-      "knots); OUT holds DIR's IMU and ground-truth rows byte for byte, images at DIR's\n"
+      "knots); OUT holds DIR's IMU rows byte for byte, its ground-truth rows with the\n"
+      "--truth-error added to their poses (other columns as they are), images at DIR's\n"
       "camera stamps and DIR's calibration, inside the ground truth's span and the\n"
       "--start/--duration window (counted from the first ground-truth row).\n"
       "\n--photometric OPTIONS: ";
@@ -289,8 +290,9 @@ void addSimCommand(CLI::App& app, CommandAction& action) {
                   "DEG,MM: written camera-IMU extrinsics off by DEG degrees and MM mm (axis from "
                   "the seed; stereo extrinsics unchanged)");
   cmd->add_option("--truth-error", args->truth_error,
-                  "DEG,MM: a replay's rig flies its ground truth + a smooth error of this RMS per "
-                  "axis, as real ground truth has (default 0.05,1; 0,0: exactly the ground truth)");
+                  "DEG,MM: a replay's written ground truth = the rig's path + a smooth error of "
+                  "this RMS per axis, as real ground truth has (default 0.05,1; 0,0: DIR's rows "
+                  "byte for byte)");
   cmd->add_flag("--clean", args->clean,
                 "The clean world: exact calibration, no IMU vibration, and the old clean images "
                 "(busy texture everywhere, fixed exposure, no blur, additive noise)");

@@ -11,6 +11,7 @@ cameras on the ground-truth body frame, so φ and τ are part of the camera-IMU 
 IMU sees, beyond what simulation.txt records as the truth.
 """
 import argparse
+import bisect
 import math
 import os
 
@@ -54,7 +55,8 @@ def solve(A, y):
 def fit(folder):
     """(phi [rad] x3, tau [s], gyro bias x3, samples used) for a EuRoC folder."""
     gt = rows(os.path.join(folder, "mav0", "state_groundtruth_estimate0", "data.csv"))
-    imu = {int(r[0]): r for r in rows(os.path.join(folder, "mav0", "imu0", "data.csv"))}
+    imu = rows(os.path.join(folder, "mav0", "imu0", "data.csv"))
+    imu_t = [int(r[0]) for r in imu]
     rates = []
     for k in range(1, len(gt) - 1):
         q0 = (gt[k - 1][4], -gt[k - 1][5], -gt[k - 1][6], -gt[k - 1][7])  # inverse
@@ -68,11 +70,14 @@ def fit(folder):
     used = 0
     for k in range(1, len(rates) - 1):
         t, w = rates[k]
-        if t not in imu:
+        # The nearest IMU sample within 0.1 ms: real EuRoC truth is stamped a few µs off the IMU.
+        j = bisect.bisect_left(imu_t, t)
+        j = min((i for i in (j - 1, j) if 0 <= i < len(imu_t)), key=lambda i: abs(imu_t[i] - t))
+        if abs(imu_t[j] - t) > 100000:
             continue
         dt = (rates[k + 1][0] - rates[k - 1][0]) * 1e-9
         wd = [(rates[k + 1][1][i] - rates[k - 1][1][i]) / dt for i in range(3)]
-        m = imu[t][1:4]
+        m = imu[j][1:4]
         # m - w = -[w]x φ + τ ẇ + b  ->  rows of the design matrix per axis
         Wx = [[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]]
         for i in range(3):

@@ -8,10 +8,8 @@ namespace {
 
 constexpr int kSettleIterations = 8;
 
-Pose poseAt(const Trajectory& trajectory, TimeNs t_ns, const CaptureOptions& options) {
-  const TimeNs t = std::clamp(t_ns, trajectory.startNs(), trajectory.endNs());
-  const KinematicState truth = trajectory.evaluate(t);
-  return options.truth_error ? options.truth_error->apply(t, truth) : truth.pose;
+Pose poseAt(const Trajectory& trajectory, TimeNs t_ns) {
+  return trajectory.evaluate(std::clamp(t_ns, trajectory.startNs(), trajectory.endNs())).pose;
 }
 
 }  // namespace
@@ -52,7 +50,7 @@ void RealisticCamera::settle(const std::vector<float>& radiance, const CaptureOp
 ImageU8 RealisticCamera::capture(const RenderScene& scene, const Trajectory& trajectory,
                                  TimeNs t_ns, const CaptureOptions& options,
                                  std::uint64_t noise_key) {
-  if (!settled_) settle(renderer_->render(scene, poseAt(trajectory, t_ns, options)), options);
+  if (!settled_) settle(renderer_->render(scene, poseAt(trajectory, t_ns)), options);
   ExposureSetting setting = ae_.setting();
   if (options.fixed_exposure_s > 0.0) {
     setting.exposure_s = options.fixed_exposure_s;
@@ -61,8 +59,7 @@ ImageU8 RealisticCamera::capture(const RenderScene& scene, const Trajectory& tra
   }
   // Motion over the exposure decides how finely it is integrated.
   const TimeNs half_ns = static_cast<TimeNs>(std::llround(0.5e9 * setting.exposure_s));
-  const Pose a = poseAt(trajectory, t_ns - half_ns, options),
-             b = poseAt(trajectory, t_ns + half_ns, options);
+  const Pose a = poseAt(trajectory, t_ns - half_ns), b = poseAt(trajectory, t_ns + half_ns);
   const double rotation = a.q_ItoG.angularDistance(b.q_ItoG);
   const double translation = (b.p_IinG - a.p_IinG).norm();
   SensorLook plan_look = look_;
@@ -74,7 +71,7 @@ ImageU8 RealisticCamera::capture(const RenderScene& scene, const Trajectory& tra
       planSubframes(t_ns, setting.exposure_s, rotation, translation, focal_px_, plan_look);
   radiance_.assign(static_cast<size_t>(renderer_->width()) * renderer_->height(), 0.0f);
   for (TimeNs ts : sub.t_ns) {
-    renderer_->accumulate(scene, poseAt(trajectory, ts, options), sub.weight, &radiance_);
+    renderer_->accumulate(scene, poseAt(trajectory, ts), sub.weight, &radiance_);
   }
   ExposureSetting develop_setting = setting;
   develop_setting.gain *= options.camera_gain;

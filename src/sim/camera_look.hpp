@@ -11,7 +11,6 @@
 #include "sim/renderer.hpp"
 #include "sim/sensor_model.hpp"
 #include "sim/trajectory.hpp"
-#include "sim/truth_error.hpp"
 
 namespace dsvio::sim {
 
@@ -21,8 +20,6 @@ struct CaptureOptions {
   double noise_scale = 1.0;       // × the sensor's noise standard deviations
   double fixed_exposure_s = 0.0;  // > 0: this exposure time, the automatic control sets the gain
   int fixed_subframes = 0;        // > 0: this many sub-frames whatever the motion
-  // The rig flies trajectory ⊕ this (a replay: the ground truth is not the true pose); null: none.
-  const TruthError* truth_error = nullptr;
 };
 
 class RealisticCamera {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include "core/log.hpp"
@@ -76,8 +77,8 @@ std::string formatNotes(const SimConfig& c, const SimSummary& s, const SequenceP
   return "generator: dsvio sim\n" + plan.notes + buf + calibration_notes;
 }
 
-// A replay's ground truth is a measurement, not the true pose (truth_error.hpp): the rig flies it
-// ⊕ a smooth error. Synthetic sequences' ground truth is the truth.
+// A replay's ground truth is a measurement, not the true pose (truth_error.hpp): it is written as
+// the rig's path ⊕ a smooth error. Synthetic sequences' ground truth is the truth.
 TruthErrorConfig replayTruthError(const SimConfig& c, const SequencePlan& plan) {
   TruthErrorConfig t;
   if (c.clean || c.replay_dir.empty()) return t;
@@ -93,8 +94,8 @@ std::string truthErrorNotes(const TruthErrorConfig& t) {
   char buf[384];
   std::snprintf(buf, sizeof buf,
                 "ground_truth_error: position_rms_mm=%.9g rotation_rms_deg=%.9g band_hz=%.9g-%.9g "
-                "full_from_speed_mps=%.9g full_from_rate_radps=%.9g (rendered rig = ground truth "
-                "+ error, in proportion below those; ground truth written unchanged)\n",
+                "full_from_speed_mps=%.9g full_from_rate_radps=%.9g (written ground truth = the "
+                "rendered rig's path + error, in proportion below those)\n",
                 1e3 * t.position_rms_m, t.rotation_rms_rad * 180.0 / 3.14159265358979323846,
                 t.min_frequency_hz, t.max_frequency_hz, t.reference_speed_mps,
                 t.reference_rate_radps);
@@ -129,8 +130,7 @@ Expected<std::vector<StampedPose>> loadPoses(const SimConfig& c) {
 Status renderRealistic(const SimConfig& c, const StereoRigCalibration& true_rig,
                        const SequencePlan& plan, TimeNs shift_ns, const Trajectory& traj,
                        const RenderScene& scene, const CameraRenderer* const (&cams)[2],
-                       const TruthError& truth_error, double duration_s, AslWriter* writer,
-                       const SimProgress& progress) {
+                       double duration_s, AslWriter* writer, const SimProgress& progress) {
   const PhotometricConfig& photo = c.photometric;
   RealisticCamera look_cams[2] = {RealisticCamera(*cams[0], true_rig.cam0.fx, 0, c.look.sensor),
                                   RealisticCamera(*cams[1], true_rig.cam1.fx, 1, c.look.sensor)};
@@ -138,7 +138,6 @@ Status renderRealistic(const SimConfig& c, const StereoRigCalibration& true_rig,
   options.noise_scale = photo.noise_sigma / PhotometricConfig{}.noise_sigma;
   options.fixed_exposure_s = photo.blur_exposure_s;
   options.fixed_subframes = photo.blur_samples;
-  if (truth_error.active()) options.truth_error = &truth_error;
   for (std::size_t j = 0; j < plan.frames.size(); ++j) {
     const TimeNs t = plan.frames[j].t_ns;
     options.scene_brightness = brightnessFactor(photo, nsToSec(t - plan.t0_ns), duration_s);
@@ -411,10 +410,12 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
   const double exposure_ns = photo.blur_exposure_s * 1e9;
   std::vector<float> radiance;
   const TruthErrorConfig truth_error_cfg = replayTruthError(c, plan);
+  auto truth_csv =
+      perturbTruthRows(plan.truth_csv, traj, TruthError(truth_error_cfg), c.replay_dir.string());
+  if (!truth_csv) return truth_csv.error();
   if (!c.clean) {
     DSVIO_RETURN_IF_ERROR(renderRealistic(c, true_rig, plan, shift_ns, traj, render_scene, cams,
-                                          TruthError(truth_error_cfg), summary.duration_s, &*writer,
-                                          progress));
+                                          summary.duration_s, &*writer, progress));
   }
   for (std::size_t j = 0; c.clean && j < plan.frames.size(); ++j) {
     const TimeNs t = plan.frames[j].t_ns;
@@ -436,7 +437,7 @@ Expected<SimSummary> simulate(const SimConfig& c, const std::filesystem::path& o
     }
     if (progress) progress(j + 1, summary.frames);
   }
-  if (!plan.imu_csv.empty()) writer->setVerbatimCsv(plan.imu_csv, plan.truth_csv);
+  if (!plan.imu_csv.empty()) writer->setVerbatimCsv(plan.imu_csv, std::move(*truth_csv));
   // The rig the images were really taken with, as a Kalibr camchain (true time shift included).
   DSVIO_RETURN_IF_ERROR(io::writeKalibrCamchain(
       writer->partialDir() / "simulation_true_camchain-imucam.yaml", rigs->truth));

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
 
 #include "core/rotation.hpp"
 #include "sim/calibration_error.hpp"
@@ -72,6 +75,66 @@ Pose TruthError::apply(TimeNs t_ns, const KinematicState& truth) const {
   p.q_ItoG =
       (truth.pose.q_ItoG * Eigen::Quaterniond(expSO3(s_r * rotationError(t_ns)))).normalized();
   return p;
+}
+
+namespace {
+
+// Replaces fields 1..7 of one data row (no line end) by the pose moved by the error; the problem
+// if the row does not parse, empty otherwise.
+std::string perturbRow(std::string* row, const Trajectory& traj, const TruthError& error) {
+  std::vector<std::size_t> commas;
+  for (std::size_t i = 0; i < row->size() && commas.size() < 8; ++i) {
+    if ((*row)[i] == ',') commas.push_back(i);
+  }
+  if (commas.size() < 7) return "fewer than 8 columns";
+  double v[8];
+  for (int k = 0; k < 8; ++k) {
+    const std::size_t b = k == 0 ? 0 : commas[k - 1] + 1;
+    const std::size_t e = k < static_cast<int>(commas.size()) ? commas[k] : row->size();
+    const std::string field = row->substr(b, e - b);
+    char* end = nullptr;
+    v[k] = std::strtod(field.c_str(), &end);
+    if (end == field.c_str() || !std::isfinite(v[k])) return "bad number '" + field + "'";
+  }
+  const TimeNs t_ns = std::strtoll(row->c_str(), nullptr, 10);
+  KinematicState truth = traj.evaluate(std::clamp(t_ns, traj.startNs(), traj.endNs()));
+  truth.pose.p_IinG = Eigen::Vector3d(v[1], v[2], v[3]);
+  truth.pose.q_ItoG = Eigen::Quaterniond(v[4], v[5], v[6], v[7]).normalized();
+  const Pose moved = error.apply(t_ns, truth);
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", moved.p_IinG.x(),
+                moved.p_IinG.y(), moved.p_IinG.z(), moved.q_ItoG.w(), moved.q_ItoG.x(),
+                moved.q_ItoG.y(), moved.q_ItoG.z());
+  const std::size_t tail = commas.size() > 7 ? commas[7] : row->size();
+  *row = row->substr(0, commas[0] + 1) + buf + row->substr(tail);
+  return "";
+}
+
+}  // namespace
+
+Expected<std::string> perturbTruthRows(const std::string& csv, const Trajectory& traj,
+                                       const TruthError& error, const std::string& file) {
+  std::string out;
+  out.reserve(csv.size() + csv.size() / 4);
+  std::size_t line_no = 0;
+  for (std::size_t b = 0; b < csv.size();) {
+    std::size_t e = csv.find('\n', b);
+    e = e == std::string::npos ? csv.size() : e + 1;
+    std::string line = csv.substr(b, e - b);
+    b = e;
+    ++line_no;
+    std::size_t body = line.size();
+    while (body > 0 && (line[body - 1] == '\n' || line[body - 1] == '\r')) --body;
+    if (body == 0 || line[0] == '#' || !error.active()) {
+      out += line;
+      continue;
+    }
+    std::string row = line.substr(0, body);
+    const std::string problem = perturbRow(&row, traj, error);
+    if (!problem.empty()) return makeError(file, problem, static_cast<long>(line_no));
+    out += row + line.substr(body);
+  }
+  return out;
 }
 
 Status parseTruthError(const std::string& text, double* deg, double* mm) {

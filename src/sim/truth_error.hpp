@@ -5,10 +5,13 @@
 // against its ground truth holds the ground truth's own error on top of the tracker's, while a
 // replay rendered exactly along the ground truth does not.
 //
-// A replay therefore renders the rig at ground truth ⊕ a smooth perturbation (this module): per
-// axis a sum of sinusoids with frequencies log-uniform in a band and random phases, drawn from the
-// seed and scaled to a given RMS. The written ground truth stays the real rows; the perturbation's
-// size is recorded in simulation.txt.
+// A replay therefore writes its ground truth as the rendered path ⊕ a smooth perturbation (this
+// module): per axis a sum of sinusoids with frequencies log-uniform in a band and random phases,
+// drawn from the seed and scaled to a given RMS; its size is recorded in simulation.txt. The rig
+// itself flies the real ground truth, because the real IMU it is paired with followed the true
+// motion, which the real ground truth approximates best: moving the rendered rig off it instead
+// made the images disagree with the real accelerometer by the error's acceleration (about
+// 0.05 m/s² at 1 mm, 0.1–2 Hz), which the filter takes as tilt.
 //
 // The size follows the motion: the position error is scaled by min(1, speed / 0.1 m/s),
 // the rotation error by min(1, rate / 0.1 rad/s). A ground truth at rest is nearly exact (a still
@@ -52,8 +55,8 @@ class TruthError {
   // Position error [m] in G and rotation error [rad] (rotation vector in I) at t_ns.
   Eigen::Vector3d positionError(TimeNs t_ns) const;
   Eigen::Vector3d rotationError(TimeNs t_ns) const;
-  // The pose the rig really had when the ground truth says `truth` (its pose, velocity and body
-  // rate): p + s_p δp, q · exp(s_r δθ), with the motion scales above.
+  // The pose a ground-truth system reports when the rig is at `truth` (its pose, velocity and
+  // body rate): p + s_p δp, q · exp(s_r δθ), with the motion scales above.
   Pose apply(TimeNs t_ns, const KinematicState& truth) const;
 
  private:
@@ -66,6 +69,13 @@ class TruthError {
   double reference_speed_mps_ = 0.0, reference_rate_radps_ = 0.0;
   std::array<Axis, 3> position_{}, rotation_{};
 };
+
+// EuRoC ground-truth rows (header lines, then "t_ns,px,py,pz,qw,qx,qy,qz[,...]") as a tracking
+// system with this error would have written them: each row's position and orientation moved by
+// apply() at its stamp, the motion taken from `traj`; the header, further columns and line ends
+// kept byte for byte. A row that does not parse is an error naming `file`.
+Expected<std::string> perturbTruthRows(const std::string& csv, const Trajectory& traj,
+                                       const TruthError& error, const std::string& file);
 
 // "DEG,MM" of --truth-error (two numbers >= 0); a one-line error otherwise.
 Status parseTruthError(const std::string& text, double* deg, double* mm);

@@ -22,8 +22,9 @@ namespace fs = std::filesystem;
 TEST(AblationSuiteCli, ReplayDirAndEstimatesGiveThePaperTable) {
   const fs::path dir = scratchDir("ablation_suite_cli");
   const fs::path set = makeStraightLineSensorSet(dir / "sets", "line", 1.0, 0.25);
-  // The replay keeps the sensor set's ground-truth rows (replay_test.cpp), so the other system's
-  // trajectory can be made from the set itself.
+  // The other system's trajectory is made from the sensor set's ground truth; the replay writes
+  // those rows with its ground-truth error (1 mm RMS per axis), which adds at most about
+  // |e|²/(2·0.02 m) ≈ 1e-4 m to the 0.02 m offset.
   auto gt = io::readTrajectory(set / "mav0" / "state_groundtruth_estimate0" / "data.csv");
   ASSERT_TRUE(gt.isOk()) << gt.message();
   fs::create_directories(dir / "ov");
@@ -45,8 +46,8 @@ TEST(AblationSuiteCli, ReplayDirAndEstimatesGiveThePaperTable) {
   const auto& seq = j.at("sequences").at(0);
   EXPECT_EQ(seq.at("name").get<std::string>(), "line");
   EXPECT_EQ(seq.at("kind").get<std::string>(), "replay");
-  EXPECT_NEAR(seq.at("estimates").at("ov").at("ate_se3_m").get<double>(), 0.02, 1e-6);
-  EXPECT_NEAR(seq.at("estimates").at("ov").at("ate_posyaw_m").get<double>(), 0.02, 1e-6);
+  EXPECT_NEAR(seq.at("estimates").at("ov").at("ate_se3_m").get<double>(), 0.02, 1.5e-4);
+  EXPECT_NEAR(seq.at("estimates").at("ov").at("ate_posyaw_m").get<double>(), 0.02, 1.5e-4);
   EXPECT_EQ(j.at("estimates").at(0).at("name").get<std::string>(), "ov");
 }
 

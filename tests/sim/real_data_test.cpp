@@ -116,7 +116,8 @@ TEST(ImuVibration, SyntheticImuMatchesTheRealMh01ClipSampleToSample) {
   }
 }
 
-// The real whole-sequence streams: a short replay keeps EuRoC's own IMU rows (CRLF and all).
+// The real whole-sequence streams: a short replay keeps EuRoC's own IMU rows (CRLF and all), and
+// its ground-truth rows when no ground-truth error is asked.
 TEST(Replay, RealV201RowsAreCopiedUnchanged) {
   const auto shared = test::sharedDataDir();
   if (!shared || !fs::exists(*shared / "euroc_sensors/V2_01_easy/mav0/imu0/data.csv")) {
@@ -129,6 +130,8 @@ TEST(Replay, RealV201RowsAreCopiedUnchanged) {
   c.start_s = 10.0;
   c.duration_s = 0.5;
   c.resolution_scale = 0.25;
+  c.truth_error_deg = 0.0;
+  c.truth_error_mm = 0.0;
   auto r = simulate(c, root / "out");
   ASSERT_TRUE(r.isOk()) << r.message();
   const std::string gt_src = readFile(rec / "mav0/state_groundtruth_estimate0/data.csv");

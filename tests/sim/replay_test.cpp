@@ -1,12 +1,16 @@
 // `dsvio sim --replay`: the replayed IMU rows, ground-truth rows and camera stamps are the
 // recording's own (bytes compared with the source file's lines, selected here independently of
-// the code under test), the rendered poses follow the ground truth, one seed gives identical
+// the code under test; the ground truth's when no truth error is asked), a truth error moves the
+// written ground-truth poses and not the images, the rendered poses follow the ground truth, one
+// seed gives identical
 // bytes, and a recording without IMU, ground truth or camera stamps, or with spans that do not
 // overlap, is a one-line error naming the file. The recording is made by the simulator itself
 // (tiny images) and then roughened the way real files are: CRLF line ends, long decimals, camera
 // gaps and a frame only one camera has.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +18,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "common/file_tree.hpp"
 #include "common/test_data.hpp"
@@ -85,7 +91,10 @@ TEST(Replay, CopiesRealRowsAndStampsByteForByte) {
   const fs::path root = test::scratchDir("replay_bytes");
   const fs::path rec = makeRecording(root);
   const fs::path out = root / "out";
-  auto summary = simulate(replayConfig(rec, 3), out);
+  SimConfig c = replayConfig(rec, 3);
+  c.truth_error_deg = 0.0;
+  c.truth_error_mm = 0.0;
+  auto summary = simulate(c, out);
   ASSERT_TRUE(summary.isOk()) << summary.message();
 
   const std::string gt_src = readFile(rec / "mav0/state_groundtruth_estimate0/data.csv");
@@ -129,7 +138,19 @@ TEST(Replay, SameSeedSameBytesOtherSeedOtherImages) {
   EXPECT_EQ(a.at("mav0/imu0/data.csv"), other.at("mav0/imu0/data.csv"));  // the real IMU
 }
 
-TEST(Replay, GroundTruthErrorMovesTheImagesNotTheRows) {
+std::vector<std::string> fields(const std::string& line) {
+  std::vector<std::string> out(1);
+  for (char ch : line) {
+    if (ch == ',') {
+      out.emplace_back();
+    } else if (ch != '\r' && ch != '\n') {
+      out.back() += ch;
+    }
+  }
+  return out;
+}
+
+TEST(Replay, GroundTruthErrorMovesTheRowsNotTheImages) {
   const fs::path root = test::scratchDir("replay_truth_error");
   const fs::path rec = makeRecording(root);
   SimConfig c = replayConfig(rec, 5);
@@ -139,14 +160,41 @@ TEST(Replay, GroundTruthErrorMovesTheImagesNotTheRows) {
   c.truth_error_mm = 0.0;
   ASSERT_TRUE(simulate(c, root / "without").isOk());
   const auto with = readTree(root / "with"), without = readTree(root / "without");
-  EXPECT_EQ(with.at("mav0/imu0/data.csv"), without.at("mav0/imu0/data.csv"));
-  EXPECT_EQ(with.at("mav0/state_groundtruth_estimate0/data.csv"),
-            without.at("mav0/state_groundtruth_estimate0/data.csv"));
-  int differ = 0;
+  // The rig flies the recording's ground truth either way: same images, same IMU.
   for (const auto& [name, bytes] : with) {
-    if (name.find("/data/") != std::string::npos) differ += bytes != without.at(name);
+    if (name != "simulation.txt" && name.find("groundtruth") == std::string::npos) {
+      EXPECT_EQ(bytes, without.at(name)) << name;
+    }
   }
-  EXPECT_GT(differ, 0);
+  // The written poses carry an error of the asked size (1 mm, 0.05° RMS per axis: a sum of 8
+  // sinusoids stays within sqrt(2·8) RMS); stamps and the other columns are the source's.
+  const auto rows_with = lines(with.at("mav0/state_groundtruth_estimate0/data.csv"));
+  const auto rows_without = lines(without.at("mav0/state_groundtruth_estimate0/data.csv"));
+  ASSERT_EQ(rows_with.size(), rows_without.size());
+  double max_dp = 0.0, max_dq_deg = 0.0;
+  int data_rows = 0;
+  for (std::size_t k = 0; k < rows_with.size(); ++k) {
+    if (rows_with[k][0] == '#') {
+      EXPECT_EQ(rows_with[k], rows_without[k]);
+      continue;
+    }
+    ++data_rows;
+    const auto a = fields(rows_with[k]), b = fields(rows_without[k]);
+    ASSERT_EQ(a.size(), 17u);
+    ASSERT_EQ(b.size(), 17u);
+    EXPECT_EQ(a[0], b[0]);
+    for (std::size_t i = 8; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << k << " column " << i;
+    for (int i = 1; i <= 3; ++i)
+      max_dp = std::max(max_dp, std::abs(std::stod(a[i]) - std::stod(b[i])));
+    const Eigen::Quaterniond qa(std::stod(a[4]), std::stod(a[5]), std::stod(a[6]), std::stod(a[7]));
+    const Eigen::Quaterniond qb(std::stod(b[4]), std::stod(b[5]), std::stod(b[6]), std::stod(b[7]));
+    max_dq_deg = std::max(max_dq_deg, qa.angularDistance(qb) * 180.0 / 3.14159265358979323846);
+  }
+  EXPECT_GT(data_rows, 90);
+  EXPECT_GT(max_dp, 2e-4);
+  EXPECT_LT(max_dp, 4e-3 + 1e-9);
+  EXPECT_GT(max_dq_deg, 0.01);
+  EXPECT_LT(max_dq_deg, std::sqrt(3.0) * 4.0 * 0.05);
   EXPECT_NE(with.at("simulation.txt").find("ground_truth_error: position_rms_mm=1 "),
             std::string::npos);
   EXPECT_EQ(without.at("simulation.txt").find("ground_truth_error:"), std::string::npos);

@@ -1,10 +1,13 @@
 // The smooth ground-truth error of replays (truth_error.hpp) against its closed forms: RMS, band
-// (bounded rate), composition with the pose, determinism; and a replay rendered along it.
+// (bounded rate), composition with the pose, determinism; and the ground-truth rows it moves.
 #include "sim/truth_error.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
 
 #include "core/rotation.hpp"
 
@@ -116,6 +119,50 @@ TEST(TruthError, FollowsTheMotionAndVanishesAtRest) {
   s.v_IinG.setZero();
   EXPECT_LT((TruthError(always).apply(t, s).p_IinG - s.pose.p_IinG - e.positionError(t)).norm(),
             1e-15);
+}
+
+// A straight line at 0.5 m/s, turning at 0.3 rad/s: fast enough for the full error.
+Trajectory movingLine(TimeNs t0_ns) {
+  std::vector<StampedPose> poses;
+  for (int k = 0; k <= 40; ++k) {
+    StampedPose s;
+    s.t_ns = t0_ns + k * 50'000'000LL;
+    s.pose.p_IinG = Eigen::Vector3d(0.025 * k, 0.0, 1.0);
+    s.pose.q_ItoG = Eigen::Quaterniond(Eigen::AngleAxisd(0.015 * k, Eigen::Vector3d::UnitZ()));
+    poses.push_back(s);
+  }
+  return *Trajectory::fit(poses, 0.1);
+}
+
+TEST(TruthError, MovesTheWrittenPosesAndKeepsEverythingElse) {
+  const TruthErrorConfig c = config(8);
+  const TruthError e(c);
+  const Trajectory traj = movingLine(c.t0_ns);
+  const TimeNs t = c.t0_ns + 1'000'000'000;
+  const std::string header = "#timestamp, p_RS_R_x [m], ...\r\n";
+  const std::string row = std::to_string(t) + ",1.5,-2.25,0.75,1,0,0,0,0.5,0.0001,x\r\n";
+  auto out = perturbTruthRows(header + row, traj, e, "gt.csv");
+  ASSERT_TRUE(out.isOk()) << out.message();
+  ASSERT_EQ(out->substr(0, header.size()), header);
+  const std::string moved = out->substr(header.size());
+  ASSERT_EQ(moved.substr(0, moved.find(',')), std::to_string(t));
+  const std::string tail = ",0.5,0.0001,x\r\n";  // further columns, CRLF
+  ASSERT_EQ(moved.substr(moved.size() - tail.size()), tail);
+  double v[7];
+  ASSERT_EQ(std::sscanf(moved.c_str() + moved.find(',') + 1, "%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0],
+                        &v[1], &v[2], &v[3], &v[4], &v[5], &v[6]),
+            7);
+  EXPECT_LT(
+      (Eigen::Vector3d(v[0], v[1], v[2]) - Eigen::Vector3d(1.5, -2.25, 0.75) - e.positionError(t))
+          .norm(),
+      1e-6);  // written to the micrometre, as EuRoC's rows are
+  const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+  EXPECT_LT((logSO3(q.toRotationMatrix()) - e.rotationError(t)).norm(), 3e-6);
+  // No error asked: the bytes as they were; a row that does not parse names the file and line.
+  EXPECT_EQ(*perturbTruthRows(header + row, traj, TruthError(), "gt.csv"), header + row);
+  auto bad = perturbTruthRows(header + row + "123,4,5\n", traj, e, "gt.csv");
+  ASSERT_FALSE(bad.isOk());
+  EXPECT_NE(bad.message().find("gt.csv:3"), std::string::npos) << bad.message();
 }
 
 TEST(TruthError, ParsesDegMm) {
