@@ -33,11 +33,13 @@ std::vector<PresetSetting> smsckfSettings() {
 //   the accelerometer's tilt (from motion) is far worse than the gyro's drift over seconds, so
 //   stage 1 cannot pay when the images fail.
 // - Auto initialization starts at rest like smsckf and in motion where smsckf cannot start.
-// - No online calibration: on well-calibrated data it costs accuracy somewhere whatever is
-//   estimated; on faulted rigs `time_extrinsics` recovers the accuracy, so turn it on for rigs
-//   that are not calibrated like EuRoC. The intrinsic states gain on the real clip and on
-//   replays whose intrinsics are off, but cost up to 8 % on an exactly calibrated rig and lose
-//   on one of the replays (docs/online_calibration.md), so they stay opt-in too.
+// - Both cameras' linear intrinsics (fx, fy, cx, cy) as filter states: a calibration a fraction
+//   of a pixel off is the field's normal case, and at 5-15 m a few tenths of a pixel of disparity
+//   become scale; the states pay on real-IMU replays whose written intrinsics are off and on the
+//   real clip, and cost little where the calibration is exact (docs/preset_choices.md). The
+//   time shift and camera-IMU extrinsics stay off: on the real clip they cost accuracy, and on
+//   faulted rigs `time_extrinsics` recovers it, so turn them on for rigs not calibrated like
+//   EuRoC.
 // - IMU noise measured from the data (estimator/imu_noise_meter.hpp): the real EuRoC IMU vibrates
 //   far above its datasheet densities in flight, and propagating with the measured noise improves
 //   the whole real-IMU replays markedly; where the IMU reads its datasheet level nothing changes.
@@ -49,7 +51,7 @@ std::vector<PresetSetting> smsckfSettings() {
 //   at long range more); it does not pay on real data.
 std::vector<PresetSetting> dsvioSettings() {
   std::vector<PresetSetting> s = structure(AttitudeMode::kOff, ClonePolicyKind::kKeyframe,
-                                           InitMode::kAuto, OnlineCalib::kNone);
+                                           InitMode::kAuto, OnlineCalib::kIntrinsics);
   s.push_back(
       {"imu.noise_from_data", [](OdometryConfig* c) { c->msckf.noise_from_data.enabled = true; }});
   return s;

@@ -75,7 +75,7 @@ TEST(Presets, DsvioAndPaperHoldTheirChoices) {
   EXPECT_EQ(dsvio.attitude.mode, AttitudeMode::kOff);
   EXPECT_EQ(dsvio.msckf.clone_policy, estimator::ClonePolicyKind::kKeyframe);
   EXPECT_EQ(dsvio.init, InitMode::kAuto);
-  EXPECT_EQ(dsvio.msckf.calib.mode, estimator::OnlineCalib::kNone);
+  EXPECT_EQ(dsvio.msckf.calib.mode, estimator::OnlineCalib::kIntrinsics);
   EXPECT_TRUE(dsvio.msckf.noise_from_data.enabled);
   EXPECT_FALSE(dsvio.msckf.feature_noise_from_data.enabled);
   EXPECT_EQ(dsvio.msckf.slam_features, 0);
