@@ -3,6 +3,10 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <utility>
+
+#include "core/rotation.hpp"
+#include "estimator/filter/calib_measurement.hpp"
 
 namespace dsvio::estimator {
 
@@ -19,11 +23,13 @@ bool landmarkInitSystem(const MsckfState& state, const FeatureTrack& track,
   out->msckf.clones = clones;
   out->msckf.H_x = sys.H_x.bottomRows(rows);
   out->msckf.r = sys.r.tail(rows);
-  if (options.calib != nullptr) {  // the landmark's own rows treat the calibration as known
+  out->H_x = sys.H_x.topRows<3>();
+  if (options.calib != nullptr) {
     out->msckf.H_c = sys.H_c.bottomRows(rows);
     out->msckf.calib_vars = options.calib->vars;
+    out->H_x.conservativeResize(Eigen::NoChange, sys.H_x.cols() + sys.H_c.cols());
+    out->H_x.rightCols(sys.H_c.cols()) = sys.H_c.topRows<3>();
   }
-  out->H_x = sys.H_x.topRows<3>();
   out->H_f = sys.R_f;
   out->r = sys.r.head<3>();
   out->p_FinG = p_FinG;
@@ -32,11 +38,17 @@ bool landmarkInitSystem(const MsckfState& state, const FeatureTrack& track,
 
 bool landmarkJacobians(const CloneState& clone, const LandmarkState& landmark,
                        const StereoObservation& obs, const FeatureJacobianOptions& options,
-                       StereoJacobians* out) {
+                       StereoJacobians* out, Eigen::MatrixXd* H_c) {
   if (!obs.has_ray1) return false;  // landmarks are updated from stereo observations only
-  if (!stereoJacobians(clone, landmark.p_FinG, obs.ray0, obs.ray1, options.T_C0toC1, out)) {
-    return false;
+  Eigen::Vector3d ray0 = obs.ray0, ray1 = obs.ray1;
+  if (options.calib != nullptr) {
+    const Eigen::Vector3d p_C0 = jplToRot(clone.q_GtoC0) * (landmark.p_FinG - clone.p_C0inG);
+    const CalibRows c = calibRows(*options.calib, p_C0, obs.ray0, obs.ray1, true);
+    if (H_c != nullptr) *H_c = c.H_c;
+    ray0.head<2>() -= c.shift.head<2>();  // the shift is on the plane, zero off it
+    ray1.head<2>() -= c.shift.tail<2>();
   }
+  if (!stereoJacobians(clone, landmark.p_FinG, ray0, ray1, options.T_C0toC1, out)) return false;
   if (options.observability_constraint) {
     constrainMeasurementJacobian(clone, landmark.p_FinG_first, options.g_G, out);
   }
@@ -115,19 +127,27 @@ Status SlamLandmarks::finishFrame(MsckfState* state, CloneId current,
   std::vector<LandmarkId> drop;
   std::vector<const LandmarkVariable*> used;
   std::vector<StereoJacobians> jac;
+  std::vector<Eigen::MatrixXd> jac_c;
+  const VariableList calib_vars = options.calib != nullptr ? options.calib->vars : VariableList{};
+  const int calib_cols = options.calib != nullptr ? options.calib->cols() : 0;
   for (const LandmarkVariable* var : in_state_) {
     const LandmarkState& l = var->value;
     const auto it = seen_.find(l.id);
     StereoJacobians J;
+    Eigen::MatrixXd H_c;
     if (clone == nullptr || it == seen_.end() ||
-        !landmarkJacobians(*clone, l, it->second, options, &J)) {
+        !landmarkJacobians(*clone, l, it->second, options, &J, &H_c)) {
       drop.push_back(l.id);
       continue;
     }
     if (gating) {
-      const Eigen::MatrixXd P = state->marginalCovariance({clone_var, var});
-      Eigen::Matrix<double, 4, 9> H;
-      H << J.H_x, J.H_f;
+      VariableList gate_vars{clone_var, var};
+      gate_vars.insert(gate_vars.end(), calib_vars.begin(), calib_vars.end());
+      const Eigen::MatrixXd P = state->marginalCovariance(gate_vars);
+      Eigen::MatrixXd H(4, kCloneErrorDim + kLandmarkErrorDim + calib_cols);
+      H.leftCols<kCloneErrorDim>() = J.H_x;
+      H.middleCols<kLandmarkErrorDim>(kCloneErrorDim) = J.H_f;
+      if (calib_cols > 0) H.rightCols(calib_cols) = H_c;
       Eigen::Matrix4d S = H * P * H.transpose();
       S.diagonal().array() += sigma2;
       const double gamma = J.residual.dot(S.ldlt().solve(J.residual));
@@ -140,18 +160,22 @@ Status SlamLandmarks::finishFrame(MsckfState* state, CloneId current,
     gated_.erase(l.id);
     used.push_back(var);
     jac.push_back(J);
+    jac_c.push_back(std::move(H_c));
   }
   if (!used.empty()) {
     const int k = static_cast<int>(used.size());
     VariableList vars{clone_var};
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(4 * k, kCloneErrorDim + kLandmarkErrorDim * k);
+    const int landmark_cols = kCloneErrorDim + kLandmarkErrorDim * k;
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(4 * k, landmark_cols + calib_cols);
     Eigen::VectorXd r(4 * k);
     for (int i = 0; i < k; ++i) {
       vars.push_back(used[i]);
       H.block<4, 6>(4 * i, 0) = jac[i].H_x;
       H.block<4, 3>(4 * i, kCloneErrorDim + kLandmarkErrorDim * i) = jac[i].H_f;
+      if (calib_cols > 0) H.block(4 * i, landmark_cols, 4, calib_cols) = jac_c[i];
       r.segment<4>(4 * i) = jac[i].residual;
     }
+    vars.insert(vars.end(), calib_vars.begin(), calib_vars.end());
     status = state->ekfUpdate(vars, H, r, sigma2);
     if (status.isOk()) {
       stats_.observations_used += used.size();
@@ -170,8 +194,10 @@ Status SlamLandmarks::finishFrame(MsckfState* state, CloneId current,
     l.id = p.track.id;
     l.p_FinG = p.p_FinG;
     l.p_FinG_first = p.p_FinG;
-    const Expected<LandmarkVariable*> added = initializeLandmark(
-        state, l, state->cloneVariables(p.clones), sys.H_x, sys.H_f, sys.r, sigma2);
+    VariableList from = state->cloneVariables(p.clones);
+    from.insert(from.end(), sys.msckf.calib_vars.begin(), sys.msckf.calib_vars.end());
+    const Expected<LandmarkVariable*> added =
+        initializeLandmark(state, l, from, sys.H_x, sys.H_f, sys.r, sigma2);
     if (added) {
       in_state_.push_back(*added);
       listLandmarks();

@@ -26,6 +26,10 @@
 // augmentation-time pose and the landmark's FIRST estimate, so that H_x N_clone + H_f N_F = 0 for
 // translation and yaw with N_F = [I | -[p_F,first]× g] fixed over the landmark's life; the
 // initialization maps the clones' nullspace onto exactly that N_F.
+// With the cameras' calibration in the state (options.calib), the landmark rows carry its columns
+// as the MSCKF rows do (calib_measurement.hpp): the initializing rows over [clones | calibration],
+// each update over [clone | landmarks | calibration]; rows that took the calibration as known
+// made the landmarks and the calibration states pull against each other.
 // Row budget: the promoted tracks' MSCKF rows are inside it (they are due live tracks); the
 // landmark update (≤ 4 max_landmarks rows) is not: its observations cannot wait (the clone they
 // relate to may leave the window this frame) and its size is bounded by construction.
@@ -51,7 +55,7 @@ namespace dsvio::estimator {
 // A track's linearized stereo system split for a delayed landmark initialization.
 struct LandmarkInitSystem {
   ProjectedFeature msckf;  // rows orthogonal to H_f: the MSCKF update
-  Eigen::MatrixXd H_x;     // 3 × 6M over msckf.clones, the initializing rows
+  Eigen::MatrixXd H_x;     // 3 × (6M + calibration) over msckf.clones, msckf.calib_vars
   Eigen::Matrix3d H_f = Eigen::Matrix3d::Zero();  // upper triangular
   Eigen::Vector3d r = Eigen::Vector3d::Zero();
   Eigen::Vector3d p_FinG = Eigen::Vector3d::Zero();  // linearization point (first estimate)
@@ -74,9 +78,11 @@ Expected<LandmarkVariable*> initializeLandmark(MsckfState* state, const Landmark
                                                const Eigen::Matrix3d& H_f, const Eigen::Vector3d& r,
                                                double sigma2);
 
+// With options.calib, H_c (4 × calib.cols()) gets the calibration's columns and the residual is
+// taken against the prediction π(p) + A δk; H_c may be null without calibration states.
 bool landmarkJacobians(const CloneState& clone, const LandmarkState& landmark,
                        const StereoObservation& obs, const FeatureJacobianOptions& options,
-                       StereoJacobians* out);
+                       StereoJacobians* out, Eigen::MatrixXd* H_c = nullptr);
 
 struct SlamStats {
   std::uint64_t promoted = 0;

@@ -1,7 +1,7 @@
-// SLAM landmarks in the MSCKF state (slam_landmarks.hpp): observation Jacobians against finite
-// differences and the OC nullspace, the delayed initialization against the closed-form
-// linear-Gaussian posterior, the hooks idle when no track is promoted, and a short synthetic run
-// with landmarks on (trajectory error and NEES).
+// SLAM landmarks in the MSCKF state (slam_landmarks.hpp): observation Jacobians (the
+// calibration's columns too) against finite differences and the OC nullspace, the delayed
+// initialization against the closed-form linear-Gaussian posterior, the hooks idle when no track is
+// promoted, and a short synthetic run with landmarks on (trajectory error and NEES).
 #include "estimator/slam/slam_landmarks.hpp"
 
 #include <gtest/gtest.h>
@@ -13,6 +13,7 @@
 
 #include "common/numeric_jacobian.hpp"
 #include "error_state.hpp"
+#include "estimator/filter/calib_measurement.hpp"
 #include "estimator/msckf/msckf_estimator.hpp"
 #include "euroc_rig.hpp"
 #include "sim_runner.hpp"
@@ -76,6 +77,58 @@ TEST(SlamLandmarks, ObservationJacobiansMatchFiniteDifferences) {
   };
   const auto H_f_num = dsvio::test::numericJacobian<4, 3>(f_f, l.p_FinG, 1e-7);
   EXPECT_MATRIX_NEAR(J.H_f, H_f_num, 1e-8);
+}
+
+// With both cameras' intrinsics in the state, a landmark observation's prediction moves with the
+// corrections' estimate as its calibration columns say: d(residual)/d(δk̂) = -H_c.
+TEST(SlamLandmarks, CalibrationColumnsMatchFiniteDifferences) {
+  MsckfState s;
+  stateWithClones(&s);
+  const CloneState& c = s.clones()[1];
+  LandmarkState l;
+  l.id = 9;
+  l.p_FinG = pointInFront(c);
+  l.p_FinG_first = l.p_FinG;
+  CameraIntrinsics K;
+  K.width = 752;
+  K.height = 480;
+  K.fx = 458.654;
+  K.fy = 457.296;
+  K.cx = 367.215;
+  K.cy = 248.375;
+  K.distortion = DistortionModel::kRadtan;
+  K.coeffs = {-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05};
+  MeasurementCalib calib;
+  calib.cam0.emplace(K);
+  calib.cam1.emplace(K);
+  calib.dim0 = calib.dim1 = 4;
+  calib.T_C0toC1 = test::eurocT_C0toC1();
+  using Vec8 = Eigen::Matrix<double, 8, 1>;
+  const Vec8 dk = (Vec8() << 0.4, -0.2, 0.3, 0.1, -0.5, 0.2, 0.0, -0.3).finished();
+  FeatureJacobianOptions o = options(false);
+  o.calib = &calib;
+  const StereoObservation obs{Eigen::Vector3d(0.1, -0.07, 1.0), Eigen::Vector3d(0.02, -0.07, 1.0)};
+  const auto residual = [&](const Vec8& d) -> Eigen::Vector4d {
+    calib.dk0 = d.head<4>();
+    calib.dk1 = d.tail<4>();
+    StereoJacobians J;
+    EXPECT_TRUE(landmarkJacobians(c, l, obs, o, &J));
+    return J.residual;
+  };
+  StereoJacobians J, J_known;
+  Eigen::MatrixXd H_c;
+  calib.dk0 = dk.head<4>();
+  calib.dk1 = dk.tail<4>();
+  ASSERT_TRUE(landmarkJacobians(c, l, obs, o, &J, &H_c));
+  ASSERT_EQ(H_c.rows(), 4);
+  ASSERT_EQ(H_c.cols(), 8);
+  const auto num = dsvio::test::numericJacobian<4, 8>(residual, dk, 1e-4);
+  EXPECT_MATRIX_NEAR(H_c, -num, 1e-9);
+  EXPECT_GT(H_c.cwiseAbs().maxCoeff(), 1e-4);  // the columns are not empty
+  // Clone and landmark columns are those of the plain model at the shifted observation.
+  ASSERT_TRUE(landmarkJacobians(c, l, obs, options(false), &J_known));
+  EXPECT_MATRIX_NEAR(J.H_x, J_known.H_x, 1e-12);
+  EXPECT_MATRIX_NEAR(J.H_f, J_known.H_f, 1e-12);
 }
 
 TEST(SlamLandmarks, ConstrainedJacobianKeepsTheNullspaceAtTheFirstEstimates) {
