@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <vector>
 
 #include "core/rotation.hpp"
+#include "io/csv.hpp"
 #include "sim/calibration_error.hpp"
 #include "sim/texture.hpp"
 
@@ -82,31 +82,29 @@ namespace {
 // Replaces fields 1..7 of one data row (no line end) by the pose moved by the error; the problem
 // if the row does not parse, empty otherwise.
 std::string perturbRow(std::string* row, const Trajectory& traj, const TruthError& error) {
-  std::vector<std::size_t> commas;
-  for (std::size_t i = 0; i < row->size() && commas.size() < 8; ++i) {
-    if ((*row)[i] == ',') commas.push_back(i);
+  const std::vector<std::string> f = io::splitCsvLine(*row, io::CsvSeparator::kComma);
+  if (f.size() < 8) return "fewer than 8 columns";
+  long long t_ns = 0;
+  if (!io::parseInt64(f[0], &t_ns)) return "bad timestamp '" + f[0] + "'";
+  double v[7];
+  for (int k = 0; k < 7; ++k) {
+    if (!io::parseDouble(f[k + 1], &v[k]) || !std::isfinite(v[k])) {
+      return "bad number '" + f[k + 1] + "'";
+    }
   }
-  if (commas.size() < 7) return "fewer than 8 columns";
-  double v[8];
-  for (int k = 0; k < 8; ++k) {
-    const std::size_t b = k == 0 ? 0 : commas[k - 1] + 1;
-    const std::size_t e = k < static_cast<int>(commas.size()) ? commas[k] : row->size();
-    const std::string field = row->substr(b, e - b);
-    char* end = nullptr;
-    v[k] = std::strtod(field.c_str(), &end);
-    if (end == field.c_str() || !std::isfinite(v[k])) return "bad number '" + field + "'";
-  }
-  const TimeNs t_ns = std::strtoll(row->c_str(), nullptr, 10);
-  KinematicState truth = traj.evaluate(std::clamp(t_ns, traj.startNs(), traj.endNs()));
-  truth.pose.p_IinG = Eigen::Vector3d(v[1], v[2], v[3]);
-  truth.pose.q_ItoG = Eigen::Quaterniond(v[4], v[5], v[6], v[7]).normalized();
+  KinematicState truth = traj.evaluate(std::clamp<TimeNs>(t_ns, traj.startNs(), traj.endNs()));
+  truth.pose.p_IinG = Eigen::Vector3d(v[0], v[1], v[2]);
+  truth.pose.q_ItoG = Eigen::Quaterniond(v[3], v[4], v[5], v[6]).normalized();
   const Pose moved = error.apply(t_ns, truth);
   char buf[256];
   std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", moved.p_IinG.x(),
                 moved.p_IinG.y(), moved.p_IinG.z(), moved.q_ItoG.w(), moved.q_ItoG.x(),
                 moved.q_ItoG.y(), moved.q_ItoG.z());
-  const std::size_t tail = commas.size() > 7 ? commas[7] : row->size();
-  *row = row->substr(0, commas[0] + 1) + buf + row->substr(tail);
+  // The stamp and the columns after the pose stay byte for byte.
+  const std::size_t first = row->find(',');
+  std::size_t tail = first;
+  for (int c = 1; c < 8 && tail != std::string::npos; ++c) tail = row->find(',', tail + 1);
+  *row = row->substr(0, first + 1) + buf + (tail == std::string::npos ? "" : row->substr(tail));
   return "";
 }
 

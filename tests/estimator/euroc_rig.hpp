@@ -4,6 +4,8 @@
 
 #include <Eigen/Geometry>
 
+#include "camera/camera_intrinsics.hpp"
+
 namespace dsvio::estimator::test {
 
 inline Eigen::Isometry3d isometryFromRowMajor(const double (&m)[12]) {
@@ -35,6 +37,20 @@ inline Eigen::Isometry3d eurocT_C1toI() {
 }
 
 inline Eigen::Isometry3d eurocT_C0toC1() { return eurocT_C1toI().inverse() * eurocT_C0toI(); }
+
+// EuRoC's cam0 lens (mav0/cam0/sensor.yaml): pinhole with radtan distortion.
+inline CameraIntrinsics eurocCam0() {
+  CameraIntrinsics K;
+  K.width = 752;
+  K.height = 480;
+  K.fx = 458.654;
+  K.fy = 457.296;
+  K.cx = 367.215;
+  K.cy = 248.375;
+  K.distortion = DistortionModel::kRadtan;
+  K.coeffs = {-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05};
+  return K;
+}
 
 inline constexpr double kEurocFocalPx = 458.0;
 inline constexpr int kEurocWidth = 752;

@@ -23,6 +23,7 @@
 
 #include "common/file_tree.hpp"
 #include "common/test_data.hpp"
+#include "io/csv.hpp"
 #include "io/trajectory_io.hpp"
 #include "sim/csv_lines.hpp"
 #include "sim/replay.hpp"
@@ -138,16 +139,10 @@ TEST(Replay, SameSeedSameBytesOtherSeedOtherImages) {
   EXPECT_EQ(a.at("mav0/imu0/data.csv"), other.at("mav0/imu0/data.csv"));  // the real IMU
 }
 
+// The fields of one line (its line end dropped), as the readers split them.
 std::vector<std::string> fields(const std::string& line) {
-  std::vector<std::string> out(1);
-  for (char ch : line) {
-    if (ch == ',') {
-      out.emplace_back();
-    } else if (ch != '\r' && ch != '\n') {
-      out.back() += ch;
-    }
-  }
-  return out;
+  return io::splitCsvLine(line.substr(0, line.find_last_not_of("\r\n") + 1),
+                          io::CsvSeparator::kComma);
 }
 
 TEST(Replay, GroundTruthErrorMovesTheRowsNotTheImages) {

@@ -20,19 +20,6 @@ namespace {
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Vec8 = Eigen::Matrix<double, 8, 1>;
 
-CameraIntrinsics eurocCam0() {
-  CameraIntrinsics K;
-  K.width = 752;
-  K.height = 480;
-  K.fx = 458.654;
-  K.fy = 457.296;
-  K.cx = 367.215;
-  K.cy = 248.375;
-  K.distortion = DistortionModel::kRadtan;
-  K.coeffs = {-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05};
-  return K;
-}
-
 CameraIntrinsics plus(const CameraIntrinsics& K, const Eigen::VectorXd& dk) {
   CameraIntrinsics out = K;
   out.fx += dk(0);
@@ -51,7 +38,7 @@ Eigen::Vector2d observed(const CameraIntrinsics& written, const Eigen::VectorXd&
 }
 
 TEST(CalibMeasurement, IntrinsicColumnsMatchTheFrontendPipeline) {
-  const CameraIntrinsics K = eurocCam0();
+  const CameraIntrinsics K = test::eurocCam0();
   const CameraModel lens(K);
   // Near the centre and near a corner, where distortion is strong.
   for (const Eigen::Vector2d& xy : {Eigen::Vector2d(0.05, -0.03), Eigen::Vector2d(-0.6, 0.45)}) {
@@ -95,10 +82,10 @@ TEST(CalibMeasurement, StereoColumnsMatchFiniteDifferences) {
 }
 
 TEST(CalibMeasurement, MonoObservationHasCam0ColumnsOnly) {
-  const CameraModel lens(eurocCam0());
+  const CameraModel lens(test::eurocCam0());
   MeasurementCalib calib;
-  calib.cam0.emplace(eurocCam0());
-  calib.cam1.emplace(eurocCam0());
+  calib.cam0.emplace(test::eurocCam0());
+  calib.cam1.emplace(test::eurocCam0());
   calib.dim0 = calib.dim1 = 4;
   calib.dk0 = Eigen::Vector4d(0.1, 0.1, -0.2, 0.05);
   calib.dk1 = Eigen::Vector4d(0.3, 0.0, 0.0, 0.0);
@@ -141,8 +128,8 @@ TEST(CalibMeasurement, FeatureSystemWithCalibrationKeepsTheCloneColumns) {
   FeatureSystem without;
   ASSERT_TRUE(featureSystem(state, track, {1, 2}, p_F, plain, &without));
   MeasurementCalib calib;
-  calib.cam0.emplace(eurocCam0());
-  calib.cam1.emplace(eurocCam0());
+  calib.cam0.emplace(test::eurocCam0());
+  calib.cam1.emplace(test::eurocCam0());
   calib.dim0 = calib.dim1 = 0;
   calib.stereo = true;
   calib.T_C0toC1 = T01;
