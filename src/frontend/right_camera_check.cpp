@@ -19,14 +19,13 @@ const char* toString(RightImageState state) {
   return "?";
 }
 
-std::uint64_t imageHash(const ImageU8& image) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (const std::uint8_t p : image.pixels) {
-    h ^= p;
-    h *= 1099511628211ull;
-  }
-  return h;
+namespace {
+
+bool samePixels(const ImageU8& a, const ImageU8& b) {
+  return a.width == b.width && a.height == b.height && a.pixels == b.pixels;
 }
+
+}  // namespace
 
 double subsampledIntensityStd(const ImageU8& image) {
   constexpr int kStep = 7;
@@ -51,11 +50,10 @@ RightImageState RightCameraCheck::check(const ImageU8& left, const ImageU8& righ
     has_prev_ = false;
     return RightImageState::kAbsent;
   }
-  const std::uint64_t left_hash = imageHash(left), right_hash = imageHash(right);
-  const bool frozen = has_prev_ && right_hash == prev_right_hash_ && left_hash != prev_left_hash_;
+  const bool frozen = has_prev_ && samePixels(right, prev_right_) && !samePixels(left, prev_left_);
   has_prev_ = true;
-  prev_left_hash_ = left_hash;
-  prev_right_hash_ = right_hash;
+  prev_left_ = left;
+  prev_right_ = right;
   if (frozen) return RightImageState::kFrozen;
   if (subsampledIntensityStd(right) < kMinIntensityStd) return RightImageState::kUniform;
   return RightImageState::kUsable;

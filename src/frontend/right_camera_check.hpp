@@ -4,8 +4,6 @@
 // failing it is tracked on cam0 alone (monocular) until the right camera delivers again.
 #pragma once
 
-#include <cstdint>
-
 #include "core/types.hpp"
 
 namespace dsvio::frontend {
@@ -13,8 +11,6 @@ namespace dsvio::frontend {
 enum class RightImageState { kUsable, kAbsent, kUniform, kFrozen };
 const char* toString(RightImageState state);
 
-// FNV-1a of the pixels (exact change detection, not a similarity measure).
-std::uint64_t imageHash(const ImageU8& image);
 // Standard deviation of the intensity over a regular subsample of pixels.
 double subsampledIntensityStd(const ImageU8& image);
 
@@ -26,8 +22,10 @@ class RightCameraCheck {
   RightImageState check(const ImageU8& left, const ImageU8& right);
 
  private:
+  // The previous pair's pixels, compared exactly: a live camera's image differs from its
+  // predecessor within the first bytes, so the comparison costs next to nothing.
   bool has_prev_ = false;
-  std::uint64_t prev_left_hash_ = 0, prev_right_hash_ = 0;
+  ImageU8 prev_left_, prev_right_;
 };
 
 }  // namespace dsvio::frontend

@@ -122,17 +122,21 @@ double mahalanobisDistance(const Eigen::MatrixXd& HPHt, const Eigen::VectorXd& r
 
 namespace {
 
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 // Folds one feature's rows (its columns scattered into `Hf`, which spans the global columns
 // first_col.. onwards) into the upper-triangular R and its right-hand side z by Householder
 // reflections, one per column from first_col on: [R; Hf] = Q [R'; 0], z' the matching part of
 // Qᵀ [z; rf]. Only the feature's rows and R's rows from first_col on are touched, so a feature
 // costs rows × (columns it spans)², not the whole stack's rows × all columns² of a dense QR.
-void foldRows(Eigen::MatrixXd& Hf, Eigen::VectorXd& rf, int first_col,
-              Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& R,
-              Eigen::VectorXd& z) {
+// Row-major, so that each reflection is a few long row operations rather than a dot product
+// per column over the feature's few rows.
+void foldRows(RowMatrix& Hf, Eigen::VectorXd& rf, int first_col, RowMatrix& R, Eigen::VectorXd& z) {
   const int cols = static_cast<int>(R.cols());
+  Eigen::RowVectorXd w;
   for (int j = first_col; j < cols; ++j) {
     const int c = j - first_col;  // column of Hf
+    const int rest = cols - j - 1;
     const double x0 = R(j, j);
     const double tail2 = Hf.col(c).squaredNorm();
     if (tail2 == 0.0) continue;
@@ -140,14 +144,15 @@ void foldRows(Eigen::MatrixXd& Hf, Eigen::VectorXd& rf, int first_col,
     const double tau = (beta - x0) / beta;
     Hf.col(c) /= (x0 - beta);  // the reflector's essential part v (its first entry is 1)
     R(j, j) = beta;
-    for (int l = j + 1; l < cols; ++l) {
-      const double w = tau * (R(j, l) + Hf.col(c).dot(Hf.col(l - first_col)));
-      R(j, l) -= w;
-      Hf.col(l - first_col) -= w * Hf.col(c);
+    if (rest > 0) {
+      w.noalias() = Hf.col(c).transpose() * Hf.rightCols(rest);
+      w = tau * (w + R.row(j).tail(rest));
+      R.row(j).tail(rest) -= w;
+      Hf.rightCols(rest).noalias() -= Hf.col(c) * w;
     }
-    const double w = tau * (z(j) + Hf.col(c).dot(rf));
-    z(j) -= w;
-    rf -= w * Hf.col(c);
+    const double wz = tau * (z(j) + Hf.col(c).dot(rf));
+    z(j) -= wz;
+    rf -= wz * Hf.col(c);
   }
 }
 
@@ -190,10 +195,9 @@ StackedMeasurement stackAndCompress(const std::vector<ProjectedFeature>& feature
   }
   // H = Q [R; 0]: the update with (R, Q1ᵀ r) carries the same information. Built feature by
   // feature (each spans a few clones; a dense QR of the whole stack made the heavy frames').
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> R =
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>::Zero(cols, cols);
+  RowMatrix R = RowMatrix::Zero(cols, cols);
   Eigen::VectorXd z = Eigen::VectorXd::Zero(cols);
-  Eigen::MatrixXd Hf;
+  RowMatrix Hf;
   Eigen::VectorXd rf;
   for (const ProjectedFeature& f : features) {
     int first = cols;
