@@ -17,6 +17,13 @@ option(DSVIO_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuz
 # work on data those layers checked). scripts/test_sanitizers.sh uses it to leave UBSan's costliest
 # pointer checks off there, which halves their sanitizer build.
 set(DSVIO_INNER_CXX_FLAGS "" CACHE STRING "Extra compile flags for the layers behind the parsers")
+# Instruction set to compile for (-march=VALUE), e.g. x86-64-v3 (AVX2 and FMA: Eigen's products
+# run about 1.4x faster) or native. Empty, the default: the compiler's portable baseline, so the
+# binary runs on any x86-64 and gives the same trajectory wherever it is built (docs/build.md).
+set(DSVIO_MARCH "" CACHE STRING "Instruction set to compile for (-march=VALUE); empty: portable")
+if(DSVIO_MARCH)
+  add_compile_options(-march=${DSVIO_MARCH})
+endif()
 
 # Warnings apply to our targets only (not to the Debian-packaged headers, which are SYSTEM).
 add_library(dsvio_warnings INTERFACE)

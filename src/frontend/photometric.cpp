@@ -1,21 +1,24 @@
 #include "frontend/photometric.hpp"
 
 #include <array>
+#include <cstdint>
 #include <opencv2/imgproc.hpp>
 
 namespace dsvio::frontend {
 
 namespace {
 std::array<double, 256> cumulativeHistogram(const cv::Mat& image, int stride) {
-  std::array<double, 256> cdf{};
+  // Integer counts: a double increment per pixel waits on the previous one to the same bin.
+  std::array<std::uint32_t, 256> count{};
   for (int y = 0; y < image.rows; y += stride) {
     const auto* row = image.ptr<std::uint8_t>(y);
-    for (int x = 0; x < image.cols; x += stride) cdf[row[x]] += 1.0;
+    for (int x = 0; x < image.cols; x += stride) ++count[row[x]];
   }
+  std::array<double, 256> cdf{};
   double total = 0.0;
-  for (double& c : cdf) {
-    total += c;
-    c = total;
+  for (int i = 0; i < 256; ++i) {
+    total += count[i];
+    cdf[i] = total;
   }
   if (total > 0) {
     for (double& c : cdf) c /= total;

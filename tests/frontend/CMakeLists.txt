@@ -5,6 +5,7 @@ dsvio_test(frontend_test
     gyro_prediction_test.cpp
     geometry_test.cpp
     photometric_test.cpp
+    right_camera_check_test.cpp
     grid_detector_test.cpp
     track_scoring_test.cpp
     epipolar_field_test.cpp
