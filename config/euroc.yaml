@@ -63,9 +63,9 @@ estimator:
     intrinsic_distortion: false  # intrinsics: radtan k1 k2 p1 p2 estimated too
     sigma_radial: 0.0005  # prior 1-sigma of k1, k2
     sigma_tangential: 5e-05  # of p1, p2
-    stereo_extrinsic: false  # intrinsics: cam1 relative to cam0 estimated too (off: it did not pay)
-    sigma_stereo_rotation_deg: 0.05
-    sigma_stereo_translation_m: 0.001
+    stereo_extrinsic: false  # intrinsics: cam1 relative to cam0 estimated too (--mode dsvio: on)
+    sigma_stereo_rotation_deg: 0.01
+    sigma_stereo_translation_m: 0.0001
 health:
   max_position_std_m: 2.0  # largest 1-sigma
   max_frames_without_update: 0  # starvation reset; 0: off (outages run on the IMU)

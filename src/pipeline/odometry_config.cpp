@@ -108,7 +108,7 @@ void addEstimator(io::ConfigSchema& s, estimator::MsckfConfig* m) {
   s.add(p + "calib.sigma_radial", &k2->sigma_radial, "prior 1-sigma of k1, k2");
   s.add(p + "calib.sigma_tangential", &k2->sigma_tangential, "of p1, p2");
   s.add(p + "calib.stereo_extrinsic", &k2->stereo_extrinsic,
-        "intrinsics: cam1 relative to cam0 estimated too (off: it did not pay)");
+        "intrinsics: cam1 relative to cam0 estimated too (--mode dsvio: on)");
   s.add(p + "calib.sigma_stereo_rotation_deg", &k2->sigma_stereo_rotation_deg);
   s.add(p + "calib.sigma_stereo_translation_m", &k2->sigma_stereo_translation_m);
 }

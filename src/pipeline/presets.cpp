@@ -36,10 +36,14 @@ std::vector<PresetSetting> smsckfSettings() {
 // - Both cameras' linear intrinsics (fx, fy, cx, cy) as filter states: a calibration a fraction
 //   of a pixel off is the field's normal case, and at 5-15 m a few tenths of a pixel of disparity
 //   become scale; the states pay on real-IMU replays whose written intrinsics are off and on the
-//   real clip, and cost little where the calibration is exact (docs/preset_choices.md). The
-//   time shift and camera-IMU extrinsics stay off: on the real clip they cost accuracy, and on
-//   faulted rigs `time_extrinsics` recovers it, so turn them on for rigs not calibrated like
-//   EuRoC.
+//   real clip, and cost little where the calibration is exact (docs/preset_choices.md).
+// - cam1 relative to cam0 (the stereo extrinsic) as a state too, with Kalibr-sized priors: what
+//   the linear intrinsics cannot absorb of a stereo error is a disparity bias, which the machine
+//   hall's far features turn into scale. It pays there; on the Vicon rooms and the real clip it
+//   moves the position both ways by little and the real clip's rotation improves
+//   (docs/preset_choices.md). The time shift and camera-IMU extrinsics stay off: on the real clip
+//   they cost accuracy, and on faulted rigs `time_extrinsics` recovers it, so turn them on for rigs
+//   not calibrated like EuRoC.
 // - IMU noise measured from the data (estimator/imu_noise_meter.hpp): the real EuRoC IMU vibrates
 //   far above its datasheet densities in flight, and propagating with the measured noise improves
 //   the whole real-IMU replays markedly; where the IMU reads its datasheet level nothing changes.
@@ -52,6 +56,8 @@ std::vector<PresetSetting> smsckfSettings() {
 std::vector<PresetSetting> dsvioSettings() {
   std::vector<PresetSetting> s = structure(AttitudeMode::kOff, ClonePolicyKind::kKeyframe,
                                            InitMode::kAuto, OnlineCalib::kIntrinsics);
+  s.push_back({"estimator.calib.stereo_extrinsic",
+               [](OdometryConfig* c) { c->msckf.calib.stereo_extrinsic = true; }});
   s.push_back(
       {"imu.noise_from_data", [](OdometryConfig* c) { c->msckf.noise_from_data.enabled = true; }});
   return s;

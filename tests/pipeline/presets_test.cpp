@@ -32,6 +32,7 @@ TEST(Presets, EachSettingChangesOnlyTheKeyItNames) {
   perturbed.msckf.calib.mode = estimator::OnlineCalib::kAll;
   perturbed.init = InitMode::kDynamic;
   perturbed.msckf.noise_from_data.enabled = false;
+  perturbed.msckf.calib.stereo_extrinsic = false;
   perturbed.msckf.min_track_length = 7;
   perturbed.msckf.keyframe.min_parallax_px = 3.0;
   perturbed.msckf.keyframe.min_tracked_features = 3;
@@ -76,6 +77,7 @@ TEST(Presets, DsvioAndPaperHoldTheirChoices) {
   EXPECT_EQ(dsvio.msckf.clone_policy, estimator::ClonePolicyKind::kKeyframe);
   EXPECT_EQ(dsvio.init, InitMode::kAuto);
   EXPECT_EQ(dsvio.msckf.calib.mode, estimator::OnlineCalib::kIntrinsics);
+  EXPECT_TRUE(dsvio.msckf.calib.stereo_extrinsic);
   EXPECT_TRUE(dsvio.msckf.noise_from_data.enabled);
   EXPECT_FALSE(dsvio.msckf.feature_noise_from_data.enabled);
   EXPECT_EQ(dsvio.msckf.slam_features, 0);

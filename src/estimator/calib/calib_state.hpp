@@ -70,11 +70,12 @@ struct CalibConfig {
   bool intrinsic_distortion = false;  // radtan k1 k2 p1 p2 too (8 per camera instead of 4)
   double sigma_radial = 5e-4;         // k1, k2
   double sigma_tangential = 5e-5;     // p1, p2
-  // cam1 relative to cam0 too: off by default, as it costs on exactly calibrated rigs and on the
-  // real clip (docs/online_calibration.md).
+  // cam1 relative to cam0 too (`--mode dsvio` turns it on). Its prior is what a stereo
+  // calibration is good to: a looser one lets the state take up other errors of the rig and
+  // wander on exactly calibrated ones (docs/online_calibration.md).
   bool stereo_extrinsic = false;
-  double sigma_stereo_rotation_deg = 0.05;
-  double sigma_stereo_translation_m = 0.001;
+  double sigma_stereo_rotation_deg = 0.01;
+  double sigma_stereo_translation_m = 0.0001;
   // The prior time shift and the span the input supports are the rig's (msckf/rig_model.hpp).
   double sigmaRotationRad() const { return sigma_rotation_deg * 0.017453292519943295; }
   Status validate() const;
