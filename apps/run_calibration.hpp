@@ -15,6 +15,7 @@
 #include "core/text_file.hpp"
 #include "estimator/calib/calib_state.hpp"
 #include "io/calibration_yaml.hpp"
+#include "pipeline/calibration_warnings.hpp"
 #include "pipeline/odometry_config.hpp"
 #include "pipeline/refined_calibration.hpp"
 
@@ -40,12 +41,11 @@ inline nlohmann::ordered_json vecJson(const Eigen::VectorXd& v) {
 }
 
 // The cameras' intrinsics and stereo extrinsic (intrinsics modes): estimate, correction to the
-// written calibration and σ, and a warning for each part whose correction exceeds its prior σ
-// (the written calibration is off by more than the filter was told).
+// written calibration and σ, and a warning for each part corrected beyond its prior (the written
+// calibration is off by more than the filter was told; pipeline/calibration_warnings.hpp).
 inline nlohmann::ordered_json cameraCalibrationJson(const StereoRigCalibration& prior_rig,
                                                     const estimator::CameraCalibEstimate& e,
                                                     std::vector<std::string>* warnings) {
-  static const char* const kNames[] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2"};
   nlohmann::ordered_json j;
   j["intrinsics_estimated"] = e.intrinsics_estimated;
   j["stereo_estimated"] = e.stereo_estimated;
@@ -60,41 +60,26 @@ inline nlohmann::ordered_json cameraCalibrationJson(const StereoRigCalibration& 
     nlohmann::ordered_json cam;
     const int n = static_cast<int>(dk.size());
     cam["parameters"] = nlohmann::ordered_json::array();
-    for (int i = 0; i < n; ++i) cam["parameters"].push_back(kNames[i]);
+    for (int i = 0; i < n; ++i) cam["parameters"].push_back(pipeline::intrinsicName(i));
     cam["written"] = vecJson(written.head(n));
     cam["estimate"] = vecJson(written.head(n) + dk);
     cam["correction"] = vecJson(dk);
     cam["std"] = vecJson(*sigmas[c]);
     cam["prior_std"] = vecJson(e.prior_sigma_dk);
-    const std::string name = c == 0 ? "cam0" : "cam1";
-    for (int i = 0; e.intrinsics_estimated && i < n; ++i) {
-      if (std::abs(dk(i)) > e.prior_sigma_dk(i)) {
-        warnings->push_back(name + " " + kNames[i] + " corrected by " + std::to_string(dk(i)) +
-                            ", beyond its prior std " + std::to_string(e.prior_sigma_dk(i)));
-      }
-    }
-    j[name + "_intrinsics"] = cam;
+    j[c == 0 ? "cam0_intrinsics" : "cam1_intrinsics"] = cam;
   }
-  const Eigen::Isometry3d prior = prior_rig.T_C0toC1();
-  const Eigen::Isometry3d d = prior.inverse() * e.T_C0toC1;
-  const double rot_deg = kRadToDegCalib * logSO3(d.linear()).norm();
-  const double trans_m = (e.T_C0toC1.translation() - prior.translation()).norm();
+  const pipeline::StereoChange change = pipeline::stereoChange(prior_rig, e);
   nlohmann::ordered_json st;
   st["T_cn_cnm1"] = rowMajor16(e.T_C0toC1.matrix());
-  st["T_cn_cnm1_prior"] = rowMajor16(prior.matrix());
-  st["change_rotation_deg"] = rot_deg;
-  st["change_translation_m"] = trans_m;
+  st["T_cn_cnm1_prior"] = rowMajor16(prior_rig.T_C0toC1().matrix());
+  st["change_rotation_deg"] = change.rotation_deg;
+  st["change_translation_m"] = change.translation_m;
   st["rotation_std_deg"] = vec3Json(kRadToDegCalib * e.sigma_stereo_rotation_rad);
   st["translation_std_m"] = vec3Json(e.sigma_stereo_translation_m);
-  if (e.stereo_estimated && rot_deg > kRadToDegCalib * e.prior_sigma_stereo_rotation_rad) {
-    warnings->push_back("stereo rotation corrected by " + std::to_string(rot_deg) +
-                        " deg, beyond its prior std");
-  }
-  if (e.stereo_estimated && trans_m > e.prior_sigma_stereo_translation_m) {
-    warnings->push_back("stereo translation corrected by " + std::to_string(trans_m * 1e3) +
-                        " mm, beyond its prior std");
-  }
   j["stereo"] = st;
+  for (std::string& w : pipeline::cameraCalibrationWarnings(prior_rig, e)) {
+    warnings->push_back(std::move(w));
+  }
   return j;
 }
 

@@ -1,6 +1,6 @@
 dsvio_test(pipeline_test
   SOURCES odometry_test.cpp odometry_outputs_test.cpp reset_anchor_test.cpp config_test.cpp groundtruth_init_test.cpp visual_stillness_test.cpp
-          refined_calibration_test.cpp presets_test.cpp run_config_test.cpp output_continuity_test.cpp
+          refined_calibration_test.cpp calibration_warnings_test.cpp presets_test.cpp run_config_test.cpp output_continuity_test.cpp
   DEPS dsvio_pipeline dsvio_sim dsvio_eval dsvio_io
   LABELS unit)
 # config_test reads the shipped config/euroc.yaml.
