@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/rotation.hpp"
 #include "core/text_file.hpp"
 #include "estimator/calib/calib_state.hpp"
 #include "io/calibration_yaml.hpp"
@@ -20,8 +21,6 @@
 #include "pipeline/refined_calibration.hpp"
 
 namespace dsvio::app {
-
-inline constexpr double kRadToDegCalib = 57.29577951308232;
 
 inline nlohmann::ordered_json rowMajor16(const Eigen::Matrix4d& T) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
@@ -74,7 +73,7 @@ inline nlohmann::ordered_json cameraCalibrationJson(const StereoRigCalibration& 
   st["T_cn_cnm1_prior"] = rowMajor16(prior_rig.T_C0toC1().matrix());
   st["change_rotation_deg"] = change.rotation_deg;
   st["change_translation_m"] = change.translation_m;
-  st["rotation_std_deg"] = vec3Json(kRadToDegCalib * e.sigma_stereo_rotation_rad);
+  st["rotation_std_deg"] = vec3Json(kRadToDeg * e.sigma_stereo_rotation_rad);
   st["translation_std_m"] = vec3Json(e.sigma_stereo_translation_m);
   j["stereo"] = st;
   for (std::string& w : pipeline::cameraCalibrationWarnings(prior_rig, e)) {
@@ -96,11 +95,11 @@ inline nlohmann::ordered_json calibrationJson(const std::string& source,
   j["timeshift_cam_imu_prior_s"] = nsToSec(prior_rig.timeshift_cam_imu_ns);
   nlohmann::ordered_json cam0;
   cam0["T_cam_imu"] = rowMajor16(e.T_cam_imu());
-  cam0["rotation_std_deg"] = vec3Json(kRadToDegCalib * e.sigma_rotation_rad);
+  cam0["rotation_std_deg"] = vec3Json(kRadToDeg * e.sigma_rotation_rad);
   cam0["translation_std_m"] = vec3Json(e.sigma_p_IinC0_m);
   cam0["T_cam_imu_prior"] = rowMajor16(prior_rig.T_C0toI.inverse().matrix());
   const Eigen::Isometry3d d = prior_rig.T_C0toI.inverse() * e.T_C0toI;
-  cam0["change_rotation_deg"] = kRadToDegCalib * logSO3(d.linear()).norm();
+  cam0["change_rotation_deg"] = kRadToDeg * logSO3(d.linear()).norm();
   cam0["change_translation_m"] = (e.T_C0toI.translation() - prior_rig.T_C0toI.translation()).norm();
   j["cam0"] = cam0;
   j["estimated"] = {{"timeshift", e.time_estimated},
@@ -152,7 +151,7 @@ inline std::string calibLogCsv(
   for (const auto& [t_ns, e] : rows) {
     const Eigen::Matrix4d T = e.T_cam_imu();
     const Eigen::Quaterniond q(Eigen::Matrix3d(T.topLeftCorner<3, 3>()));
-    const Eigen::Vector3d sr = kRadToDegCalib * e.sigma_rotation_rad;
+    const Eigen::Vector3d sr = kRadToDeg * e.sigma_rotation_rad;
     std::snprintf(buf, sizeof buf,
                   "%s,%.9f,%.3e,%.9f,%.9f,%.9f,%.9f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f\n",
                   formatNsAsSeconds(t_ns).c_str(), e.timeshift_cam_imu_s, e.sigma_dt_s, q.x(),

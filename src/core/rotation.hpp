@@ -19,6 +19,9 @@ namespace dsvio {
 
 using QuatJpl = Eigen::Vector4d;  // [x, y, z, w]
 
+inline constexpr double kRadToDeg = 57.29577951308232;  // 180 / pi
+inline constexpr double kDegToRad = 0.017453292519943295;
+
 // [v]× with skew(a) * b == a.cross(b).
 Eigen::Matrix3d skew(const Eigen::Vector3d& v);
 

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/rotation.hpp"
+
 namespace dsvio::eval {
 namespace {
-
-constexpr double kRadToDeg = 57.295779513082320876798;  // 180 / pi
 
 // Angle of R_a^T R_b in degrees, from the quaternion (accurate near 0, unlike acos of the trace).
 double rotationAngleDeg(const Eigen::Quaterniond& q_a, const Eigen::Quaterniond& q_b) {

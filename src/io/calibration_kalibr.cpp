@@ -12,7 +12,6 @@ namespace {
 
 constexpr double kMaxInconsistency_m = 1e-3;
 constexpr double kMaxInconsistency_deg = 0.1;
-constexpr double kRadToDeg = 57.295779513082323;
 
 Eigen::Isometry3d toIsometry(const Eigen::Matrix4d& T) {
   Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();

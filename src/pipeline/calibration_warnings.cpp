@@ -6,10 +6,6 @@
 #include "core/rotation.hpp"
 
 namespace dsvio::pipeline {
-namespace {
-constexpr double kRadToDeg = 57.29577951308232;
-}  // namespace
-
 const char* intrinsicName(int i) {
   static const char* const kNames[] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2"};
   return i >= 0 && i < 8 ? kNames[i] : "?";

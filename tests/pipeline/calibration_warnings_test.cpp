@@ -9,8 +9,6 @@
 namespace dsvio::pipeline {
 namespace {
 
-constexpr double kDegToRad = 0.017453292519943295;
-
 StereoRigCalibration rig() {
   StereoRigCalibration r;
   r.T_C1toI.translation() = Eigen::Vector3d(0.11, 0.0, 0.0);

@@ -2,10 +2,10 @@
 
 #include <memory>
 
+#include "core/rotation.hpp"
+
 namespace dsvio::estimator {
 namespace {
-
-constexpr double kDegToRad = 0.017453292519943295;
 
 Eigen::MatrixXd diagonal(const Eigen::VectorXd& sigma) {
   return sigma.cwiseProduct(sigma).asDiagonal();
