@@ -44,6 +44,20 @@ Eigen::Vector3d pointInFront(const CloneState& c) {
   return jplToRot(c.q_GtoC0).transpose() * Eigen::Vector3d(0.4, -0.3, 4.0) + c.p_C0inG;
 }
 
+// A landmark at pointInFront(c), its first estimate where it is.
+LandmarkState landmarkInFrontOf(const CloneState& c, LandmarkId id) {
+  LandmarkState l;
+  l.id = id;
+  l.p_FinG = pointInFront(c);
+  l.p_FinG_first = l.p_FinG;
+  return l;
+}
+
+// A stereo observation near the image centre (rays on the z = 1 plane).
+StereoObservation centreObservation() {
+  return {Eigen::Vector3d(0.1, -0.07, 1.0), Eigen::Vector3d(0.02, -0.07, 1.0)};
+}
+
 FeatureJacobianOptions options(bool oc) {
   FeatureJacobianOptions o;
   o.T_C0toC1 = test::eurocT_C0toC1();
@@ -56,12 +70,9 @@ TEST(SlamLandmarks, ObservationJacobiansMatchFiniteDifferences) {
   MsckfState s;
   stateWithClones(&s);
   const CloneState& c = s.clones()[1];
-  LandmarkState l;
-  l.id = 7;
-  l.p_FinG = pointInFront(c);
-  l.p_FinG_first = l.p_FinG;
+  const LandmarkState l = landmarkInFrontOf(c, 7);
   const Eigen::Isometry3d T01 = test::eurocT_C0toC1();
-  const StereoObservation obs{Eigen::Vector3d(0.1, -0.07, 1.0), Eigen::Vector3d(0.02, -0.07, 1.0)};
+  const StereoObservation obs = centreObservation();
   StereoJacobians J;
   ASSERT_TRUE(landmarkJacobians(c, l, obs, options(false), &J));
   const Eigen::Vector4d h = *predictStereo(c.q_GtoC0, c.p_C0inG, l.p_FinG, T01);
@@ -85,10 +96,7 @@ TEST(SlamLandmarks, CalibrationColumnsMatchFiniteDifferences) {
   MsckfState s;
   stateWithClones(&s);
   const CloneState& c = s.clones()[1];
-  LandmarkState l;
-  l.id = 9;
-  l.p_FinG = pointInFront(c);
-  l.p_FinG_first = l.p_FinG;
+  const LandmarkState l = landmarkInFrontOf(c, 9);
   MeasurementCalib calib;
   calib.cam0.emplace(test::eurocCam0());
   calib.cam1.emplace(test::eurocCam0());
@@ -98,7 +106,7 @@ TEST(SlamLandmarks, CalibrationColumnsMatchFiniteDifferences) {
   const Vec8 dk = (Vec8() << 0.4, -0.2, 0.3, 0.1, -0.5, 0.2, 0.0, -0.3).finished();
   FeatureJacobianOptions o = options(false);
   o.calib = &calib;
-  const StereoObservation obs{Eigen::Vector3d(0.1, -0.07, 1.0), Eigen::Vector3d(0.02, -0.07, 1.0)};
+  const StereoObservation obs = centreObservation();
   const auto residual = [&](const Vec8& d) -> Eigen::Vector4d {
     calib.dk0 = d.head<4>();
     calib.dk1 = d.tail<4>();
@@ -141,7 +149,7 @@ TEST(SlamLandmarks, ConstrainedJacobianKeepsTheNullspaceAtTheFirstEstimates) {
   N.block<3, 1>(3, 3) = -skew(c.p_C0inG_null) * kG;
   N.block<3, 3>(6, 0).setIdentity();
   N.block<3, 1>(6, 3) = -skew(l.p_FinG_first) * kG;
-  const StereoObservation obs{Eigen::Vector3d(0.1, -0.07, 1.0), Eigen::Vector3d(0.02, -0.07, 1.0)};
+  const StereoObservation obs = centreObservation();
   for (bool oc : {false, true}) {
     StereoJacobians J;
     ASSERT_TRUE(landmarkJacobians(c, l, obs, options(oc), &J));
