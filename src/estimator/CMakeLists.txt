@@ -25,7 +25,7 @@ dsvio_estimator_part(calib
   DEPS dsvio_estimator_state)
 dsvio_estimator_part(filter
   SOURCES propagator.cpp stereo_measurement.cpp mono_measurement.cpp triangulation.cpp feature_map.cpp feature_update.cpp
-    update_budget.cpp chi2.cpp health.cpp calib_measurement.cpp
+    innovation_covariance.cpp update_budget.cpp chi2.cpp health.cpp calib_measurement.cpp
   DEPS dsvio_estimator_state dsvio_camera)
 dsvio_estimator_part(noise
   SOURCES imu_noise_meter.cpp feature_noise_meter.cpp

@@ -18,13 +18,16 @@ bool featureSystem(const MsckfState& state, const FeatureTrack& track,
   const int m = static_cast<int>(clones.size());
   if (m < 2) return false;
   // 4 rows per stereo observation, 2 per monocular (cam0-only) one.
+  UnprojectedFeature u;
+  u.obs_rows.resize(m);
   int rows = 0;
   for (int i = 0; i < m; ++i) {
     const auto obs = track.observations.find(clones[i]);
     if (obs == track.observations.end()) return false;
-    rows += obs->second.has_ray1 ? 4 : 2;
+    u.obs_rows[i] = obs->second.has_ray1 ? 4 : 2;
+    rows += u.obs_rows[i];
   }
-  Eigen::MatrixXd H_x = Eigen::MatrixXd::Zero(rows, 6 * m);
+  u.H_clone.resize(rows, kCloneErrorDim);
   Eigen::MatrixXd H_f(rows, 3);
   Eigen::VectorXd r(rows);
   const MeasurementCalib* calib = options.calib;
@@ -52,7 +55,7 @@ bool featureSystem(const MsckfState& state, const FeatureTrack& track,
       if (options.observability_constraint) {
         constrainMonoJacobian(*clone, p_FinG, options.g_G, &J);
       }
-      H_x.block<2, 6>(row, 6 * i) = J.H_x;
+      u.H_clone.middleRows<2>(row) = J.H_x;
       H_f.middleRows<2>(row) = J.H_f;
       r.segment<2>(row) = J.residual;
       row += 2;
@@ -65,22 +68,29 @@ bool featureSystem(const MsckfState& state, const FeatureTrack& track,
     if (options.observability_constraint) {
       constrainMeasurementJacobian(*clone, p_FinG, options.g_G, &J);
     }
-    H_x.block<4, 6>(row, 6 * i) = J.H_x;
+    u.H_clone.middleRows<4>(row) = J.H_x;
     H_f.middleRows<4>(row) = J.H_f;
     r.segment<4>(row) = J.residual;
     row += 4;
   }
+  Eigen::MatrixXd H_x = Eigen::MatrixXd::Zero(rows, 6 * m);
+  for (int i = 0, a = 0; i < m; a += u.obs_rows[i], ++i) {
+    H_x.block(a, 6 * i, u.obs_rows[i], 6) = u.H_clone.middleRows(a, u.obs_rows[i]);
+  }
+  u.H_c = H_c;
   // With H_f = Q [R; 0], the last rows-3 columns of Q span its left nullspace. Apply Qᵀ by its 3
   // Householder reflectors (never forming Q).
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(H_f);
-  H_x.applyOnTheLeft(qr.householderQ().adjoint());
-  r.applyOnTheLeft(qr.householderQ().adjoint());
-  if (calib != nullptr) H_c.applyOnTheLeft(qr.householderQ().adjoint());
+  u.H_f.compute(H_f);
+  const auto Qt = u.H_f.householderQ().adjoint();
+  H_x.applyOnTheLeft(Qt);
+  r.applyOnTheLeft(Qt);
+  if (calib != nullptr) H_c.applyOnTheLeft(Qt);
   out->clones = clones;
   out->H_x = std::move(H_x);
   out->r = std::move(r);
   out->H_c = std::move(H_c);
-  out->R_f = qr.matrixQR().topRows<3>().triangularView<Eigen::Upper>();
+  out->R_f = u.H_f.matrixQR().topRows<3>().triangularView<Eigen::Upper>();
+  out->unprojected = std::move(u);
   return true;
 }
 
@@ -98,20 +108,8 @@ bool projectFeature(const MsckfState& state, const FeatureTrack& track,
     out->H_c = sys.H_c.bottomRows(rows);
     out->calib_vars = options.calib->vars;
   }
+  out->unprojected = std::move(sys.unprojected);
   return true;
-}
-
-Eigen::MatrixXd innovationCovarianceWithoutNoise(const MsckfState& state,
-                                                 const ProjectedFeature& f) {
-  if (f.calib_vars.empty()) {
-    const Eigen::MatrixXd P = state.marginalCovariance(state.cloneVariables(f.clones));
-    return f.H_x * P * f.H_x.transpose();
-  }
-  VariableList vars = state.cloneVariables(f.clones);
-  vars.insert(vars.end(), f.calib_vars.begin(), f.calib_vars.end());
-  Eigen::MatrixXd H(f.H_x.rows(), f.H_x.cols() + f.H_c.cols());
-  H << f.H_x, f.H_c;
-  return H * state.marginalCovariance(vars) * H.transpose();
 }
 
 double mahalanobisDistance(const Eigen::MatrixXd& HPHt, const Eigen::VectorXd& r, double sigma2) {

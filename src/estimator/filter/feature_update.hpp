@@ -1,7 +1,8 @@
 // From feature tracks to one EKF update: per feature, stack its stereo residuals and Jacobians over
 // the clones that observed it, project onto the left nullspace of H_f (Householder QR of H_f; the
 // feature position drops out), gate by the Mahalanobis distance at the χ² quantile with
-// dof = rows after projection; then stack all accepted features and compress by QR when the rows
+// dof = rows after projection (its H P Hᵀ from the system before the projection:
+// innovation_covariance.hpp); then stack all accepted features and compress by QR when the rows
 // exceed the columns (Mourikis & Roumeliotis 2007).
 #pragma once
 
@@ -11,6 +12,7 @@
 
 #include "estimator/filter/calib_measurement.hpp"
 #include "estimator/filter/feature_map.hpp"
+#include "estimator/filter/innovation_covariance.hpp"
 #include "estimator/state/msckf_state.hpp"
 
 namespace dsvio::estimator {
@@ -23,6 +25,7 @@ struct ProjectedFeature {
   // With camera calibration states: their columns (rows × calib.cols()) and variables; else empty.
   Eigen::MatrixXd H_c;
   VariableList calib_vars;
+  UnprojectedFeature unprojected;  // the same rows before the projection, for the gate
 };
 
 struct FeatureJacobianOptions {
@@ -42,7 +45,8 @@ struct FeatureSystem {
   Eigen::MatrixXd H_x;          // 4M × 6M
   Eigen::VectorXd r;            // 4M
   Eigen::Matrix3d R_f = Eigen::Matrix3d::Zero();
-  Eigen::MatrixXd H_c;  // 4M × calib.cols() with calibration states, else empty
+  Eigen::MatrixXd H_c;             // 4M × calib.cols() with calibration states, else empty
+  UnprojectedFeature unprojected;  // the system before the rotation and the QR of H_f
 };
 bool featureSystem(const MsckfState& state, const FeatureTrack& track,
                    const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
@@ -54,10 +58,6 @@ bool projectFeature(const MsckfState& state, const FeatureTrack& track,
                     const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
                     const FeatureJacobianOptions& options, ProjectedFeature* out);
 
-// H P Hᵀ of the feature's rows over its clones (and calibration states): its innovation covariance
-// without image noise.
-Eigen::MatrixXd innovationCovarianceWithoutNoise(const MsckfState& state,
-                                                 const ProjectedFeature& f);
 // rᵀ (HPHt + σ² I)⁻¹ r.
 double mahalanobisDistance(const Eigen::MatrixXd& HPHt, const Eigen::VectorXd& r, double sigma2);
 

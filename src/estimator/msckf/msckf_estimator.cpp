@@ -303,7 +303,8 @@ bool MsckfEstimator::passesGate(const ProjectedFeature& f) {
     if (measure) feature_noise_.addFeature(f.r.squaredNorm(), rows);
     return true;
   }
-  const Eigen::MatrixXd HPHt = innovationCovarianceWithoutNoise(state_, f);
+  const Eigen::MatrixXd HPHt =
+      innovationCovarianceWithoutNoise(state_, f.clones, f.calib_vars, f.unprojected);
   const double quantile = chi2_.quantile(rows);
   // The meter's sample passes a gate at the configured σ, not at its own estimate: gated by its
   // own estimate, it keeps only the residuals that agree with it and shrinks (feature_noise_meter).

@@ -30,6 +30,7 @@ bool landmarkInitSystem(const MsckfState& state, const FeatureTrack& track,
     out->H_x.conservativeResize(Eigen::NoChange, sys.H_x.cols() + sys.H_c.cols());
     out->H_x.rightCols(sys.H_c.cols()) = sys.H_c.topRows<3>();
   }
+  out->msckf.unprojected = std::move(sys.unprojected);
   out->H_f = sys.R_f;
   out->r = sys.r.head<3>();
   out->p_FinG = p_FinG;

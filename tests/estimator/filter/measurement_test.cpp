@@ -183,31 +183,17 @@ TEST(FeatureUpdate, ProjectionRemovesTheFeatureError) {
   EXPECT_GT((J.H_f * dp).norm(), 10 * change);  // unprojected, the same shift is much larger
 }
 
-// The gating distance is rᵀ (H P Hᵀ + σ² I)⁻¹ r over the feature's clones, however formed.
+// The gating distance is rᵀ (H P Hᵀ + σ² I)⁻¹ r (the gate's H P Hᵀ against the dense product:
+// innovation_covariance_test.cpp).
 TEST(FeatureUpdate, MahalanobisDistanceIsTheDenseQuadraticForm) {
-  MsckfState s;
-  ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(6)).isOk());
-  for (CloneId id : {1, 2, 3}) {
-    ASSERT_TRUE(s.augmentClone(id, test::eurocT_C0toI()).isOk());
-    ImuState next = s.imu();
-    next.p_IinG += 0.1 * next.v_IinG;
-    s.propagate(next, Mat15::Identity(), 1e-3 * Mat15::Identity());
-  }
-  ProjectedFeature f;
-  f.clones = {1, 3};
-  f.H_x = Eigen::MatrixXd::Random(5, 12);
-  f.r = 0.01 * Eigen::VectorXd::Random(5);
+  const Mat15 P = test::randomSpd15(6);
+  const Eigen::MatrixXd H = Eigen::MatrixXd::Random(5, 15);
+  const Eigen::VectorXd r = 0.01 * Eigen::VectorXd::Random(5);
   const double sigma2 = 1e-4;
-  const Eigen::MatrixXd& P = s.covariance();
-  Eigen::MatrixXd P_ff(12, 12);  // clones 1 and 3: the first and third after the IMU block
-  const int o1 = 15, o3 = 15 + 12;
-  P_ff << P.block(o1, o1, 6, 6), P.block(o1, o3, 6, 6), P.block(o3, o1, 6, 6),
-      P.block(o3, o3, 6, 6);
-  const Eigen::MatrixXd S =
-      f.H_x * P_ff * f.H_x.transpose() + sigma2 * Eigen::MatrixXd::Identity(5, 5);
-  const double expected = f.r.dot(S.inverse() * f.r);
-  EXPECT_NEAR(mahalanobisDistance(innovationCovarianceWithoutNoise(s, f), f.r, sigma2), expected,
-              1e-9 * expected);
+  const Eigen::MatrixXd HPHt = H * P * H.transpose();
+  const Eigen::MatrixXd S = HPHt + sigma2 * Eigen::MatrixXd::Identity(5, 5);
+  const double expected = r.dot(S.inverse() * r);
+  EXPECT_NEAR(mahalanobisDistance(HPHt, r, sigma2), expected, 1e-9 * expected);
 }
 
 // Compression keeps the information: the compressed (H, r) has the stacked system's Hᵀ H and
