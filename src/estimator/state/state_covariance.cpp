@@ -100,16 +100,26 @@ Eigen::MatrixXd StateCovariance::marginal(const VariableList& vars) const {
   std::vector<int> offsets;
   int m = 0;
   if (!offsetsOf(vars, &offsets, &m).isOk()) return Eigen::MatrixXd();
-  Eigen::MatrixXd out(m, m);
-  int r = 0;
+  // Variables that follow each other in P as in `vars` (a feature's clones, usually) are copied
+  // as one run: a block per pair of runs, not per pair of variables.
+  struct Run {
+    int in_P, in_out, dim;
+  };
+  std::vector<Run> runs;
+  int at = 0;
   for (size_t i = 0; i < vars.size(); ++i) {
-    int c = 0;
-    for (size_t j = 0; j < vars.size(); ++j) {
-      out.block(r, c, vars[i]->dim(), vars[j]->dim()) =
-          P_.block(offsets[i], offsets[j], vars[i]->dim(), vars[j]->dim());
-      c += vars[j]->dim();
+    if (!runs.empty() && runs.back().in_P + runs.back().dim == offsets[i]) {
+      runs.back().dim += vars[i]->dim();
+    } else {
+      runs.push_back({offsets[i], at, vars[i]->dim()});
     }
-    r += vars[i]->dim();
+    at += vars[i]->dim();
+  }
+  Eigen::MatrixXd out(m, m);
+  for (const Run& a : runs) {
+    for (const Run& b : runs) {
+      out.block(a.in_out, b.in_out, a.dim, b.dim) = P_.block(a.in_P, b.in_P, a.dim, b.dim);
+    }
   }
   return out;
 }
