@@ -69,7 +69,7 @@ Eigen::MatrixXd innovationCovarianceWithoutNoise(const MsckfState& state,
     }
   }
   // The calibration's part, H_x P_xc H_cᵀ + H_c P_cx H_xᵀ + H_c P_cc H_cᵀ = Z H_cᵀ + H_c Zᵀ with
-  // Z = H_x P_xc + ½ H_c P_cc: two products with the dense H_c instead of four.
+  // Z = H_x P_xc + ½ H_c P_cc: one product with the dense H_c instead of three.
   if (k > 0) {
     Eigen::MatrixXd Z(n, k);
     Z.noalias() = 0.5 * f.H_c * P.bottomRightCorner(k, k);
@@ -78,8 +78,8 @@ Eigen::MatrixXd innovationCovarianceWithoutNoise(const MsckfState& state,
       Z.middleRows(a, f.obs_rows[i]).noalias() +=
           J_i * P.block(kCloneErrorDim * i, calib0, kCloneErrorDim, k);
     }
-    A.triangularView<Eigen::Lower>() += Z * f.H_c.transpose();
-    A.triangularView<Eigen::Lower>() += f.H_c * Z.transpose();
+    const Eigen::MatrixXd G = Z * f.H_c.transpose();
+    A.triangularView<Eigen::Lower>() += G + G.transpose();
   }
   // Qᵀ A Q with Q = H_0 H_1 H_2, reflector h acting on rows and columns h..: the rows above it
   // stay the feature's and are dropped, so only the block it touches is carried.
