@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <utility>
 
 #include "common/numeric_jacobian.hpp"
 #include "error_state.hpp"
@@ -225,6 +226,30 @@ TEST(MsckfState, RemoveCloneDropsItsRowsAndColumns) {
   ASSERT_TRUE(s.removeClone(12).isOk());
   ASSERT_TRUE(s.removeClone(10).isOk());
   EXPECT_EQ(s.dim(), 15);
+}
+
+// The marginal stacks the listed variables in the given order, whether or not they follow each
+// other in P (clones 11 and 12 do; they are copied as one run).
+TEST(MsckfState, MarginalCovarianceIsTheListedBlocksInTheirOrder) {
+  MsckfState s;
+  ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(5)).isOk());
+  for (CloneId id : {10, 11, 12}) {
+    ASSERT_TRUE(s.augmentClone(id, test::eurocT_C0toI()).isOk());
+    ImuState next = s.imu();
+    next.p_IinG += Eigen::Vector3d(0.1, 0.0, 0.0);
+    s.propagate(next, Mat15::Identity(), 1e-4 * Mat15::Identity());
+  }
+  const Eigen::MatrixXd& P = s.covariance();
+  std::vector<int> rows;  // clone 11 at 21, clone 12 at 27, the IMU at 0, clone 10 at 15
+  for (const auto& [from, dim] : {std::pair{21, 12}, std::pair{0, 15}, std::pair{15, 6}}) {
+    for (int i = from; i < from + dim; ++i) rows.push_back(i);
+  }
+  Eigen::MatrixXd expected(33, 33);
+  for (int i = 0; i < 33; ++i)
+    for (int j = 0; j < 33; ++j) expected(i, j) = P(rows[i], rows[j]);
+  EXPECT_MATRIX_NEAR(s.marginalCovariance({s.cloneVariable(11), s.cloneVariable(12),
+                                           s.imuVariable(), s.cloneVariable(10)}),
+                     expected, 0.0);
 }
 
 TEST(MsckfState, InitializeRejectsBadCovariance) {
