@@ -65,8 +65,7 @@ FeatureTrack sampleTrack(const MsckfState& s, Eigen::Vector3d* p_FinG) {
   std::mt19937_64 rng(11);
   std::normal_distribution<double> n(0.0, 1e-3);
   for (const CloneState& c : s.clones()) {
-    const Eigen::Vector4d z =
-        *predictStereo(c.q_GtoC0, c.p_C0inG, *p_FinG, test::eurocT_C0toC1());
+    const Eigen::Vector4d z = *predictStereo(c.q_GtoC0, c.p_C0inG, *p_FinG, test::eurocT_C0toC1());
     StereoObservation o;
     o.ray0 = (z.head<2>() + Eigen::Vector2d(n(rng), n(rng))).homogeneous();
     o.has_ray1 = c.id != 2 && c.id != 4;
