@@ -115,7 +115,11 @@ bool projectFeature(const MsckfState& state, const FeatureTrack& track,
 double mahalanobisDistance(const Eigen::MatrixXd& HPHt, const Eigen::VectorXd& r, double sigma2) {
   Eigen::MatrixXd S = HPHt;
   S.diagonal().array() += sigma2;
-  return r.dot(S.ldlt().solve(r));
+  // S is positive definite (σ² on the diagonal): |L⁻¹ r|² by Cholesky, blocked and unpivoted, is
+  // cheaper than LDLᵀ; LDLᵀ only if rounding made S fail it.
+  const Eigen::LLT<Eigen::MatrixXd> llt(S);
+  if (llt.info() != Eigen::Success) return r.dot(S.ldlt().solve(r));
+  return llt.matrixL().solve(r).squaredNorm();
 }
 
 namespace {
