@@ -8,16 +8,24 @@ namespace dsvio::frontend {
 
 namespace {
 std::array<double, 256> cumulativeHistogram(const cv::Mat& image, int stride) {
-  // Integer counts: a double increment per pixel waits on the previous one to the same bin.
-  std::array<std::uint32_t, 256> count{};
+  // Integer counts in four tables, one per pixel of every four: an increment need not wait on the
+  // previous one to the same bin (neighbouring pixels mostly share it). The sum is the same count.
+  std::array<std::array<std::uint32_t, 256>, 4> count{};
   for (int y = 0; y < image.rows; y += stride) {
     const auto* row = image.ptr<std::uint8_t>(y);
-    for (int x = 0; x < image.cols; x += stride) ++count[row[x]];
+    int x = 0, k = 0;
+    for (; x + 3 * stride < image.cols; x += 4 * stride) {
+      ++count[0][row[x]];
+      ++count[1][row[x + stride]];
+      ++count[2][row[x + 2 * stride]];
+      ++count[3][row[x + 3 * stride]];
+    }
+    for (; x < image.cols; x += stride, ++k) ++count[k][row[x]];
   }
   std::array<double, 256> cdf{};
   double total = 0.0;
   for (int i = 0; i < 256; ++i) {
-    total += count[i];
+    total += count[0][i] + count[1][i] + count[2][i] + count[3][i];
     cdf[i] = total;
   }
   if (total > 0) {
