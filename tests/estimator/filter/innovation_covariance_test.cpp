@@ -100,7 +100,8 @@ TEST(InnovationCovariance, EqualsTheDenseProductOfTheProjectedJacobian) {
       VariableList vars = s.cloneVariables(ids);
       vars.insert(vars.end(), f.calib_vars.begin(), f.calib_vars.end());
       Eigen::MatrixXd H(f.H_x.rows(), f.H_x.cols() + f.H_c.cols());
-      H << f.H_x, f.H_c;
+      H.leftCols(f.H_x.cols()) = f.H_x;
+      if (with_calib) H.rightCols(f.H_c.cols()) = f.H_c;  // H_c is 0 × 0 without the states
       ASSERT_EQ(H.cols(), 6 * static_cast<int>(ids.size()) + (with_calib ? kCalibDim : 0));
       const Eigen::MatrixXd dense = H * s.marginalCovariance(vars) * H.transpose();
       const Eigen::MatrixXd S =
