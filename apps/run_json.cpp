@@ -44,8 +44,8 @@ nlohmann::ordered_json handoverJson(const pipeline::ResetHandover& h) {
     j["gap_s"] = nsToSec(h.t_ns - h.anchor_t_ns);
   }
   j["position_std_m"] = {std::sqrt(P(3, 3)), std::sqrt(P(4, 4)), std::sqrt(P(5, 5))};
-  j["orientation_std_deg"] = {std::sqrt(P(0, 0)) * 180.0 / M_PI, std::sqrt(P(1, 1)) * 180.0 / M_PI,
-                              std::sqrt(P(2, 2)) * 180.0 / M_PI};
+  j["orientation_std_deg"] = {std::sqrt(P(0, 0)) * kRadToDeg, std::sqrt(P(1, 1)) * kRadToDeg,
+                              std::sqrt(P(2, 2)) * kRadToDeg};
   j["pose_covariance"] = rows;
   j["pose_covariance_note"] = "[rotation error in I (rad), position in G (m)]";
   return j;

@@ -14,8 +14,6 @@
 namespace dsvio::sim {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
 // Ranges of the Kalibr-like errors (written - true); magnitudes uniform in [lo, hi].
 struct Range {
   double lo, hi;
@@ -51,12 +49,12 @@ Eigen::Isometry3d drawError(Draw& draw, double deg, double mm) {
   const Eigen::Vector3d axis = draw.direction();
   const Eigen::Vector3d dir = draw.direction();
   Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
-  D.linear() = expSO3(deg * kDeg * axis);
+  D.linear() = expSO3(deg * kDegToRad * axis);
   D.translation() = 1e-3 * mm * dir;
   return D;
 }
 
-double angleDeg(const Eigen::Matrix3d& R) { return logSO3(R).norm() / kDeg; }
+double angleDeg(const Eigen::Matrix3d& R) { return logSO3(R).norm() / kDegToRad; }
 
 // Pixel differences between the true and the written model of one camera: each pixel of a grid
 // unprojected with the truth and projected with the written intrinsics.

@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "core/log.hpp"
+#include "core/rotation.hpp"
 #include "io/calibration_yaml.hpp"
 #include "io/csv.hpp"
 #include "io/trajectory_io.hpp"
@@ -105,7 +106,7 @@ Expected<std::vector<TimeNs>> readCameraStamps(const fs::path& csv) {
 }
 
 double rotationDeg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  return Eigen::AngleAxisd(a.normalized().conjugate() * b.normalized()).angle() * 180.0 / M_PI;
+  return Eigen::AngleAxisd(a.normalized().conjugate() * b.normalized()).angle() * kRadToDeg;
 }
 
 }  // namespace

@@ -77,7 +77,7 @@ struct CalibConfig {
   double sigma_stereo_rotation_deg = 0.01;
   double sigma_stereo_translation_m = 0.0001;
   // The prior time shift and the span the input supports are the rig's (msckf/rig_model.hpp).
-  double sigmaRotationRad() const { return sigma_rotation_deg * 0.017453292519943295; }
+  double sigmaRotationRad() const { return sigma_rotation_deg * kDegToRad; }
   Status validate() const;
 };
 

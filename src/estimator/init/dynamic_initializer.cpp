@@ -228,7 +228,7 @@ Expected<DynamicInitResult> DynamicInitializer::tryInitialize() {
       "{} frames over {:.2f} s, travel {:.2f} m, speed {:.2f} m/s, |g| fit {:.3f} m/s², χ²/dof "
       "{:.2f} (gyro {:.2f}), tilt σ {:.2f}°, b_g [{:.4f} {:.4f} {:.4f}] rad/s",
       n, r.window_s, travel, r.v_IinG.norm(), g_free, a->chi2_per_dof, a->gyro_chi2_per_dof,
-      tilt_sigma * 180.0 / M_PI, r.b_g.x(), r.b_g.y(), r.b_g.z());
+      tilt_sigma * kRadToDeg, r.b_g.x(), r.b_g.y(), r.b_g.z());
   return r;
 }
 

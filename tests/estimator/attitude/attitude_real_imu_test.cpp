@@ -20,8 +20,6 @@
 namespace dsvio::estimator {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
 struct TiltStats {
   double anees = 0, rms_deg = 0, max_deg = 0;
   std::uint64_t updates = 0;
@@ -40,7 +38,7 @@ TiltStats runStageOne(const std::filesystem::path& seq, const GravityUpdateConfi
   AttitudeFilter f(cfg);
   const GroundTruthState& g0 = gt->front();
   Mat6 P = Mat6::Zero();
-  P.topLeftCorner<3, 3>() = std::pow(1.0 * kDeg, 2) * Eigen::Matrix3d::Identity();
+  P.topLeftCorner<3, 3>() = std::pow(1.0 * kDegToRad, 2) * Eigen::Matrix3d::Identity();
   P.bottomRightCorner<3, 3>() = std::pow(0.005, 2) * Eigen::Matrix3d::Identity();
   EXPECT_TRUE(f.initialize(g0.t_ns, hamiltonToJpl(g0.pose.q_ItoG), *g0.b_g, P).isOk());
   f.setAccelBias(*g0.b_a);
@@ -69,11 +67,11 @@ TiltStats runStageOne(const std::filesystem::path& seq, const GravityUpdateConfi
     nees += e.dot(Pt.ldlt().solve(e));
     const double tilt = std::acos(std::clamp(R_true.col(2).dot(up), -1.0, 1.0));
     se += tilt * tilt;
-    out.max_deg = std::max(out.max_deg, tilt / kDeg);
+    out.max_deg = std::max(out.max_deg, tilt / kDegToRad);
     ++n;
   }
   out.anees = n ? nees / static_cast<double>(n) : 0.0;
-  out.rms_deg = n ? std::sqrt(se / static_cast<double>(n)) / kDeg : 0.0;
+  out.rms_deg = n ? std::sqrt(se / static_cast<double>(n)) / kDegToRad : 0.0;
   out.updates = f.stats().updates;
   return out;
 }
