@@ -31,10 +31,11 @@ std::string formatAteLines(const RunResult& r) {
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "ATE RMSE (se3 alignment):    %.4f m over %zu poses (max %.4f m, rot %.2f deg)\n"
-                "ATE RMSE (posyaw alignment): %.4f m\n",
+                "ATE RMSE (posyaw alignment): %.4f m (rot %.2f deg; tilt %.2f deg, no alignment)\n",
                 r.ate_se3->report.ate_rmse_m, r.ate_se3->report.matched,
                 r.ate_se3->report.ate_max_m, r.ate_se3->report.rot_rmse_deg,
-                r.ate_posyaw->report.ate_rmse_m);
+                r.ate_posyaw->report.ate_rmse_m, r.ate_posyaw->report.rot_rmse_deg,
+                r.ate_posyaw->report.tilt_rmse_deg);
   return buf;
 }
 

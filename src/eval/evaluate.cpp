@@ -29,6 +29,7 @@ Expected<EvalResult> evaluate(const std::vector<StampedPose>& estimate,
   rep.ate_median_m = ate.position_m.median;
   rep.ate_max_m = ate.position_m.max;
   rep.rot_rmse_deg = ate.rot_rmse_deg;
+  rep.tilt_rmse_deg = tiltRmseDeg(*pairs);
   rep.rpe = computeRpe(r.aligned, segments);
   return r;
 }

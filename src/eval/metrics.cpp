@@ -52,6 +52,18 @@ AteResult computeAte(const std::vector<PosePair>& aligned_pairs) {
   return r;
 }
 
+double tiltRmseDeg(const std::vector<PosePair>& pairs) {
+  std::vector<double> errors;
+  errors.reserve(pairs.size());
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  for (const PosePair& p : pairs) {
+    const Eigen::Vector3d a = p.groundtruth.q_ItoG.normalized().conjugate() * up;
+    const Eigen::Vector3d b = p.estimate.q_ItoG.normalized().conjugate() * up;
+    errors.push_back(std::atan2(a.cross(b).norm(), a.dot(b)) * kRadToDeg);
+  }
+  return rms(errors);
+}
+
 double groundTruthPathLength(const std::vector<PosePair>& pairs) {
   double length = 0.0;
   for (size_t k = 1; k < pairs.size(); ++k) {

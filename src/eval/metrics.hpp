@@ -38,6 +38,14 @@ struct AteResult {
 
 AteResult computeAte(const std::vector<PosePair>& aligned_pairs);
 
+// Roll and pitch error without any alignment: per pair the angle between the world's up axis
+// as the true and as the estimated body frame see it (R_gtᵀ e_z against R_estᵀ e_z), RMS in
+// degrees. Unchanged by any translation and yaw between the two world frames, so unlike the
+// rotation error after se3 it holds no tilt of the fitted alignment (which a short or level
+// path lets millimetres of position error set). Meaningful when both world frames have z along
+// gravity, as a VIO's output and EuRoC's ground truth do.
+double tiltRmseDeg(const std::vector<PosePair>& pairs);
+
 struct RpeSegment {
   double segment_m = 0.0;
   size_t count = 0;  // number of (i, j) comparisons

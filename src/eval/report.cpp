@@ -11,6 +11,7 @@ nlohmann::json EvalReport::toJson() const {
   j["ate_median_m"] = ate_median_m;
   j["ate_max_m"] = ate_max_m;
   j["rot_rmse_deg"] = rot_rmse_deg;
+  j["tilt_rmse_deg"] = tilt_rmse_deg;
   nlohmann::json segments = nlohmann::json::array();
   for (const RpeSegment& s : rpe) {
     segments.push_back({{"segment_m", s.segment_m},
@@ -32,7 +33,7 @@ nlohmann::json EvalReport::toJson() const {
 
 std::string formatReportTable(const EvalReport& r) {
   std::string out;
-  char line[160];
+  char line[256];
   std::snprintf(line, sizeof(line), "poses      estimate %zu, ground truth %zu, matched %zu\n",
                 r.estimate_poses, r.groundtruth_poses, r.matched);
   out += line;
@@ -45,8 +46,10 @@ std::string formatReportTable(const EvalReport& r) {
   out += "\n";
   std::snprintf(line, sizeof(line),
                 "ATE [m]    rmse %.4f  mean %.4f  median %.4f  max %.4f\n"
-                "rot [deg]  rmse %.3f\n",
-                r.ate_rmse_m, r.ate_mean_m, r.ate_median_m, r.ate_max_m, r.rot_rmse_deg);
+                "rot [deg]  rmse %.3f\n"
+                "tilt [deg] rmse %.3f  (roll and pitch, before alignment)\n",
+                r.ate_rmse_m, r.ate_mean_m, r.ate_median_m, r.ate_max_m, r.rot_rmse_deg,
+                r.tilt_rmse_deg);
   out += line;
   if (r.rpe.empty()) return out;
   out += "RPE  segment[m]  count  rmse[m]  mean[m]  median[m]  drift[%]  rot[deg]\n";

@@ -23,10 +23,11 @@ struct EvalReport {
   double ate_median_m = 0.0;
   double ate_max_m = 0.0;
   double rot_rmse_deg = 0.0;
+  double tilt_rmse_deg = 0.0;  // before alignment (tiltRmseDeg)
   std::vector<RpeSegment> rpe;
 
-  // Keys: ate_rmse_m, ate_mean_m, ate_median_m, ate_max_m, rot_rmse_deg, rpe (array of
-  // {segment_m, count, trans_rmse_m, trans_mean_m, trans_median_m, trans_pct, rot_rmse_deg}),
+  // Keys: ate_rmse_m, ate_mean_m, ate_median_m, ate_max_m, rot_rmse_deg, tilt_rmse_deg, rpe (array
+  // of {segment_m, count, trans_rmse_m, trans_mean_m, trans_median_m, trans_pct, rot_rmse_deg}),
   // matched, align, scale (sim3 only), estimate_poses, groundtruth_poses.
   nlohmann::json toJson() const;
 };

@@ -56,6 +56,50 @@ TEST(Metrics, AteOfKnownOffsets) {
   EXPECT_NEAR(ate.rot_rmse_deg, std::sqrt((0.0 + 1 + 4 + 9) / 4.0), 1e-9);
 }
 
+TEST(Metrics, TiltIgnoresYawAndTranslationAndMeasuresRollAndPitch) {
+  const auto traj = test::sample(test::wavyPose, 400, 50'000'000);
+  const Eigen::Vector3d t(1.0, -2.0, 0.5);
+  std::vector<PosePair> yawed, world_tilted;
+  for (const StampedPose& s : traj) {
+    // The same trajectory in a world turned 40° about the vertical and moved: no tilt error.
+    yawed.push_back({s.t_ns, test::transformPose(s.pose, test::rotZ(0.7), t), s.pose});
+    // In a world tilted 0.5° about x: every pose's up axis is 0.5° off.
+    world_tilted.push_back(
+        {s.t_ns, test::transformPose(s.pose, test::rotX(0.5 * kPi / 180.0), t), s.pose});
+  }
+  EXPECT_LT(tiltRmseDeg(yawed), 1e-9);
+  EXPECT_GT(computeAte(yawed).rot_rmse_deg, 30.0);  // unaligned, the rotation error is the yaw
+  EXPECT_NEAR(tiltRmseDeg(world_tilted), 0.5, 1e-9);
+
+  // A body frame rolled by k·0.1° about its own x axis while the body only yaws (so x is level):
+  // the tilt error of pose k is k·0.1°.
+  std::vector<PosePair> rolled;
+  double sum_sq = 0.0;
+  for (int k = 0; k < 10; ++k) {
+    Pose g;
+    g.q_ItoG = Eigen::Quaterniond(test::rotZ(0.3 * k));
+    Pose e = g;
+    e.q_ItoG = g.q_ItoG * Eigen::Quaterniond(test::rotX(0.1 * k * kPi / 180.0));
+    rolled.push_back({static_cast<TimeNs>(k), e, g});
+    sum_sq += 0.01 * k * k;
+  }
+  EXPECT_NEAR(tiltRmseDeg(rolled), std::sqrt(sum_sq / 10.0), 1e-9);
+}
+
+TEST(Metrics, EvaluateReportsTheTiltBeforeAlignment) {
+  // An estimate in a world tilted 1° about y: se3 aligns the tilt away, the tilt error keeps it
+  // (it is the estimate's roll and pitch against gravity, which no alignment may fix).
+  const auto gt = test::sample(test::wavyPose, 600, 50'000'000);
+  std::vector<StampedPose> est = gt;
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(kPi / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  for (StampedPose& s : est) s.pose = test::transformPose(s.pose, R, Eigen::Vector3d::Zero());
+  const auto r = evaluate(est, gt);
+  ASSERT_TRUE(r.isOk()) << r.message();
+  EXPECT_LT(r->report.rot_rmse_deg, 1e-6);
+  EXPECT_NEAR(r->report.tilt_rmse_deg, 1.0, 1e-9);
+}
+
 TEST(Metrics, TrajectoryAgainstItselfIsZeroForEveryAlignment) {
   const auto traj = test::sample(test::wavyPose, 600, 50'000'000);
   for (AlignMode m : {AlignMode::kNone, AlignMode::kSe3, AlignMode::kPosYaw, AlignMode::kSim3}) {

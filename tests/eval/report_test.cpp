@@ -19,6 +19,7 @@ EvalReport sampleReport(AlignMode mode) {
   r.ate_median_m = 0.08;
   r.ate_max_m = 0.3;
   r.rot_rmse_deg = 1.5;
+  r.tilt_rmse_deg = 0.25;
   RpeSegment s;
   s.segment_m = 1.0;
   s.count = 150;
@@ -40,11 +41,12 @@ std::set<std::string> keys(const nlohmann::json& j) {
 TEST(Report, JsonHasExactlyTheDocumentedKeys) {
   const nlohmann::json j = sampleReport(AlignMode::kSe3).toJson();
   EXPECT_EQ(keys(j), (std::set<std::string>{"ate_rmse_m", "ate_mean_m", "ate_median_m", "ate_max_m",
-                                            "rot_rmse_deg", "rpe", "matched", "align",
-                                            "estimate_poses", "groundtruth_poses"}));
+                                            "rot_rmse_deg", "tilt_rmse_deg", "rpe", "matched",
+                                            "align", "estimate_poses", "groundtruth_poses"}));
   EXPECT_EQ(j["align"], "se3");
   EXPECT_EQ(j["matched"], 199);
   EXPECT_DOUBLE_EQ(j["ate_rmse_m"].get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(j["tilt_rmse_deg"].get<double>(), 0.25);
   ASSERT_EQ(j["rpe"].size(), 1u);
   EXPECT_EQ(keys(j["rpe"][0]),
             (std::set<std::string>{"segment_m", "count", "trans_rmse_m", "trans_mean_m",
