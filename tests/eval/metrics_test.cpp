@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/rotation.hpp"
 #include "eval/evaluate.hpp"
 #include "trajectory_fixtures.hpp"
 
@@ -65,7 +66,7 @@ TEST(Metrics, TiltIgnoresYawAndTranslationAndMeasuresRollAndPitch) {
     yawed.push_back({s.t_ns, test::transformPose(s.pose, test::rotZ(0.7), t), s.pose});
     // In a world tilted 0.5° about x: every pose's up axis is 0.5° off.
     world_tilted.push_back(
-        {s.t_ns, test::transformPose(s.pose, test::rotX(0.5 * kPi / 180.0), t), s.pose});
+        {s.t_ns, test::transformPose(s.pose, test::rotX(0.5 * kDegToRad), t), s.pose});
   }
   EXPECT_LT(tiltRmseDeg(yawed), 1e-9);
   EXPECT_GT(computeAte(yawed).rot_rmse_deg, 30.0);  // unaligned, the rotation error is the yaw
@@ -79,7 +80,7 @@ TEST(Metrics, TiltIgnoresYawAndTranslationAndMeasuresRollAndPitch) {
     Pose g;
     g.q_ItoG = Eigen::Quaterniond(test::rotZ(0.3 * k));
     Pose e = g;
-    e.q_ItoG = g.q_ItoG * Eigen::Quaterniond(test::rotX(0.1 * k * kPi / 180.0));
+    e.q_ItoG = g.q_ItoG * Eigen::Quaterniond(test::rotX(0.1 * k * kDegToRad));
     rolled.push_back({static_cast<TimeNs>(k), e, g});
     sum_sq += 0.01 * k * k;
   }
@@ -92,7 +93,7 @@ TEST(Metrics, EvaluateReportsTheTiltBeforeAlignment) {
   const auto gt = test::sample(test::wavyPose, 600, 50'000'000);
   std::vector<StampedPose> est = gt;
   const Eigen::Matrix3d R =
-      Eigen::AngleAxisd(kPi / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      Eigen::AngleAxisd(kDegToRad, Eigen::Vector3d::UnitY()).toRotationMatrix();
   for (StampedPose& s : est) s.pose = test::transformPose(s.pose, R, Eigen::Vector3d::Zero());
   const auto r = evaluate(est, gt);
   ASSERT_TRUE(r.isOk()) << r.message();
