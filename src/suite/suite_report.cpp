@@ -37,6 +37,7 @@ json cellJson(const Cell& c, bool ours) {
             {"ate_posyaw_m", number(c.ate_posyaw)},
             {"ate_max_m", number(c.ate_max_m)},
             {"rot_rmse_deg", number(c.rot_rmse_deg)},
+            {"tilt_rmse_deg", number(c.tilt_rmse_deg)},
             {"rpe_10m_m", number(c.rpe_m)},
             {"poses", c.poses},
             {"diverged", c.diverged}};
@@ -167,14 +168,15 @@ std::string paperTable(const SuiteResult& r, AteMetric metric) {
 
 std::string detailsTable(const SuiteResult& r) {
   std::string md =
-      "| sequence | system | ATE se3 [m] | ATE posyaw [m] | RPE 10 m [m] | rot RMSE [deg] | ms "
-      "mean / p99 | CPU ms mean / p99 | init [s] | init by | poses | resets | diverged | note |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "| sequence | system | ATE se3 [m] | ATE posyaw [m] | RPE 10 m [m] | rot RMSE [deg] | tilt "
+      "RMSE [deg] | ms mean / p99 | CPU ms mean / p99 | init [s] | init by | poses | resets | "
+      "diverged | note |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   const auto row = [&](const std::string& seq, const std::string& system, const Cell& c,
                        bool ours) {
     md += "| " + seq + " | " + system + " | " + text(c.ate_se3, "%.4f") + " | " +
           text(c.ate_posyaw, "%.4f") + " | " + text(c.rpe_m, "%.4f") + " | " +
-          text(c.rot_rmse_deg, "%.2f") + " | ";
+          text(c.rot_rmse_deg, "%.2f") + " | " + text(c.tilt_rmse_deg, "%.2f") + " | ";
     if (ours) {
       const auto pair = [&](const TimingSummary& t) {
         return t.count > 0 ? text(t.mean_ms, "%.2f") + " / " + text(t.p99_ms, "%.2f") : "n/a";

@@ -31,6 +31,7 @@ void scoreInto(const TrajectoryScore& a, Cell* cell) {
   cell->ate_posyaw = a.posyaw->report.ate_rmse_m;
   cell->ate_max_m = r.ate_max_m;
   cell->rot_rmse_deg = r.rot_rmse_deg;
+  cell->tilt_rmse_deg = r.tilt_rmse_deg;
   for (const eval::RpeSegment& s : r.rpe) {
     if (s.segment_m == kRpeSegmentM && s.count > 0) cell->rpe_m = s.trans_rmse_m;
   }

@@ -57,9 +57,10 @@ struct EstimateSource {
 // Figures of one trajectory on one sequence (NaN where there are none; `note` says why).
 struct Cell {
   double ate_se3 = kNaN, ate_posyaw = kNaN;
-  double ate_max_m = kNaN;     // se3-aligned
-  double rot_rmse_deg = kNaN;  // se3-aligned
-  double rpe_m = kNaN;         // translation RMSE over kRpeSegmentM, se3-aligned pairs
+  double ate_max_m = kNaN;      // se3-aligned
+  double rot_rmse_deg = kNaN;   // se3-aligned
+  double tilt_rmse_deg = kNaN;  // roll and pitch, before any alignment (eval::tiltRmseDeg)
+  double rpe_m = kNaN;          // translation RMSE over kRpeSegmentM, se3-aligned pairs
   size_t poses = 0;
   double poses_fraction = kNaN;  // poses / stereo frames of the sequence
   // Ours only:

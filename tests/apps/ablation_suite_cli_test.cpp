@@ -48,6 +48,9 @@ TEST(AblationSuiteCli, ReplayDirAndEstimatesGiveThePaperTable) {
   EXPECT_EQ(seq.at("kind").get<std::string>(), "replay");
   EXPECT_NEAR(seq.at("estimates").at("ov").at("ate_se3_m").get<double>(), 0.02, 1.5e-4);
   EXPECT_NEAR(seq.at("estimates").at("ov").at("ate_posyaw_m").get<double>(), 0.02, 1.5e-4);
+  // Its orientation is the sensor set's: the tilt is the replay's ground-truth error alone
+  // (0.05° RMS per axis).
+  EXPECT_LT(seq.at("estimates").at("ov").at("tilt_rmse_deg").get<double>(), 0.2);
   EXPECT_EQ(j.at("estimates").at(0).at("name").get<std::string>(), "ov");
 }
 
@@ -78,6 +81,8 @@ TEST(AblationSuiteCli, ReplayColumnIsWhatDsvioRunGives) {
             r.at("ate").at("se3").at("ate_rmse_m").get<double>());
   EXPECT_EQ(cell.at("ate_posyaw_m").get<double>(),
             r.at("ate").at("posyaw").at("ate_rmse_m").get<double>());
+  EXPECT_EQ(cell.at("tilt_rmse_deg").get<double>(),
+            r.at("ate").at("se3").at("tilt_rmse_deg").get<double>());
   EXPECT_EQ(cell.at("poses").get<int>(), r.at("poses_written").get<int>());
 }
 
