@@ -42,8 +42,9 @@ AteResult computeAte(const std::vector<PosePair>& aligned_pairs);
 // as the true and as the estimated body frame see it (R_gtᵀ e_z against R_estᵀ e_z), RMS in
 // degrees. Unchanged by any translation and yaw between the two world frames, so unlike the
 // rotation error after se3 it holds no tilt of the fitted alignment (which a short or level
-// path lets millimetres of position error set). Meaningful when both world frames have z along
-// gravity, as a VIO's output and EuRoC's ground truth do.
+// path lets millimetres of position error set). Both world frames' z must be along gravity,
+// as a VIO's is; a ground-truth frame that is not level (a motion-capture room's, by a fraction
+// of a degree) adds its tilt to every pose's figure, where se3 alignment would remove it.
 double tiltRmseDeg(const std::vector<PosePair>& pairs);
 
 struct RpeSegment {
