@@ -126,35 +126,65 @@ namespace {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-// Folds one feature's rows (its columns scattered into `Hf`, which spans the global columns
-// first_col.. onwards) into the upper-triangular R and its right-hand side z by Householder
-// reflections, one per column from first_col on: [R; Hf] = Q [R'; 0], z' the matching part of
-// Qᵀ [z; rf]. Only the feature's rows and R's rows from first_col on are touched, so a feature
-// costs rows × (columns it spans)², not the whole stack's rows × all columns² of a dense QR.
-// Row-major, so that each reflection is a few long row operations rather than a dot product
-// per column over the feature's few rows.
-void foldRows(RowMatrix& Hf, Eigen::VectorXd& rf, int first_col, RowMatrix& R, Eigen::VectorXd& z) {
-  const int cols = static_cast<int>(R.cols());
-  Eigen::RowVectorXd w;
-  for (int j = first_col; j < cols; ++j) {
-    const int c = j - first_col;  // column of Hf
-    const int rest = cols - j - 1;
-    const double x0 = R(j, j);
-    const double tail2 = Hf.col(c).squaredNorm();
-    if (tail2 == 0.0) continue;
-    const double beta = x0 >= 0.0 ? -std::sqrt(x0 * x0 + tail2) : std::sqrt(x0 * x0 + tail2);
-    const double tau = (beta - x0) / beta;
-    Hf.col(c) /= (x0 - beta);  // the reflector's essential part v (its first entry is 1)
-    R(j, j) = beta;
-    if (rest > 0) {
-      w.noalias() = Hf.col(c).transpose() * Hf.rightCols(rest);
-      w = tau * (w + R.row(j).tail(rest));
-      R.row(j).tail(rest) -= w;
-      Hf.rightCols(rest).noalias() -= Hf.col(c) * w;
+// A pivot of the normal equations at or below this fraction of its column's own HᵀH entry carries
+// no information above rounding: the stack's exact nullspace (a common translation of all clones,
+// and yaw with the observability constraint) leaves such pivots, of either sign.
+constexpr double kRankTolerance = 1e-10;
+
+// Adds one feature's Hᵀ H and Hᵀ r to the stack's upper triangle G and g. Its columns are its
+// clones' blocks (6 each, at `col` in the stack) then the calibration's (at the end, in order), so
+// a feature costs rows × (its own columns)² / 2.
+void addNormalEquations(const ProjectedFeature& f, const std::vector<int>& col, int calib_col,
+                        Eigen::MatrixXd& A, Eigen::MatrixXd& Gf, Eigen::MatrixXd& G,
+                        Eigen::VectorXd& g) {
+  const int blocks = static_cast<int>(f.clones.size());
+  const int calib_cols = static_cast<int>(f.H_c.cols());
+  const int span = kCloneErrorDim * blocks + calib_cols;
+  A.resize(f.r.size(), span);
+  A.leftCols(kCloneErrorDim * blocks) = f.H_x;
+  if (calib_cols > 0) A.rightCols(calib_cols) = f.H_c;
+  Gf.setZero(span, span);
+  Gf.selfadjointView<Eigen::Upper>().rankUpdate(A.transpose());
+  const Eigen::VectorXd gf = A.transpose() * f.r;
+  const auto global = [&](int b) { return b < blocks ? col[b] : calib_col; };
+  const auto width = [&](int b) { return b < blocks ? kCloneErrorDim : calib_cols; };
+  const int all = calib_cols > 0 ? blocks + 1 : blocks;
+  for (int a = 0; a < all; ++a) {
+    const int la = kCloneErrorDim * a;
+    g.segment(global(a), width(a)) += gf.segment(la, width(a));
+    // Gf's diagonal blocks hold their upper triangle only (zeros below), which is all G needs.
+    G.block(global(a), global(a), width(a), width(a)) += Gf.block(la, la, width(a), width(a));
+    for (int b = a + 1; b < all; ++b) {
+      const int lb = kCloneErrorDim * b;
+      if (global(a) < global(b)) {
+        G.block(global(a), global(b), width(a), width(b)) += Gf.block(la, lb, width(a), width(b));
+      } else {
+        G.block(global(b), global(a), width(b), width(a)) +=
+            Gf.block(la, lb, width(a), width(b)).transpose();
+      }
     }
-    const double wz = tau * (z(j) + Hf.col(c).dot(rf));
-    z(j) -= wz;
-    rf -= wz * Hf.col(c);
+  }
+}
+
+// Upper-triangular R with Rᵀ R = G (G's upper triangle is read) and z with Rᵀ z = g, row by row;
+// a pivot without information (kRankTolerance) leaves its row of R and its z zero, as a QR of the
+// stack leaves a zero row there, so a rank-deficient stack gains no information from rounding.
+void choleskyOfNormalEquations(const Eigen::MatrixXd& G, const Eigen::VectorXd& g, RowMatrix& R,
+                               Eigen::VectorXd& z) {
+  const int n = static_cast<int>(G.cols());
+  R.setZero(n, n);
+  z.setZero(n);
+  for (int k = 0; k < n; ++k) {
+    const double pivot = G(k, k) - R.col(k).head(k).squaredNorm();
+    if (!(pivot > kRankTolerance * G(k, k))) continue;
+    const double rkk = std::sqrt(pivot);
+    R(k, k) = rkk;
+    z(k) = (g(k) - R.col(k).head(k).dot(z.head(k))) / rkk;
+    const int rest = n - k - 1;
+    if (rest == 0) continue;
+    R.row(k).tail(rest) = G.row(k).tail(rest);
+    R.row(k).tail(rest).noalias() -= R.col(k).head(k).transpose() * R.topRightCorner(k, rest);
+    R.row(k).tail(rest) /= rkk;
   }
 }
 
@@ -195,25 +225,23 @@ StackedMeasurement stackAndCompress(const std::vector<ProjectedFeature>& feature
     }
     return out;
   }
-  // H = Q [R; 0]: the update with (R, Q1ᵀ r) carries the same information. Built feature by
-  // feature (each spans a few clones; a dense QR of the whole stack made the heavy frames').
-  RowMatrix R = RowMatrix::Zero(cols, cols);
-  Eigen::VectorXd z = Eigen::VectorXd::Zero(cols);
-  RowMatrix Hf;
-  Eigen::VectorXd rf;
+  // H = Q [R; 0] carries the information of (R, Q1ᵀ r): R is the Cholesky factor of Hᵀ H and
+  // Q1ᵀ r solves Rᵀ z = Hᵀ r. Built from the normal equations feature by feature, each touching its
+  // own clones' and the calibration's blocks; a QR of the stack (even folded feature by feature)
+  // spans every column after a feature's first.
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(cols, cols);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(cols);
+  Eigen::MatrixXd A;
+  Eigen::MatrixXd Gf;
+  std::vector<int> col;
   for (const ProjectedFeature& f : features) {
-    int first = cols;
-    for (CloneId id : f.clones) first = std::min(first, col_of[id]);
-    const int fr = static_cast<int>(f.r.size());
-    Hf.setZero(fr, cols - first);
-    for (size_t i = 0; i < f.clones.size(); ++i) {
-      Hf.middleCols(col_of[f.clones[i]] - first, kCloneErrorDim) =
-          f.H_x.middleCols(kCloneErrorDim * static_cast<int>(i), kCloneErrorDim);
-    }
-    if (calib_cols > 0) Hf.rightCols(calib_cols) = f.H_c;
-    rf = f.r;
-    foldRows(Hf, rf, first, R, z);
+    col.clear();
+    for (CloneId id : f.clones) col.push_back(col_of[id]);
+    addNormalEquations(f, col, clone_cols, A, Gf, G, g);
   }
+  RowMatrix R;
+  Eigen::VectorXd z;
+  choleskyOfNormalEquations(G, g, R, z);
   out.H = R;
   out.r = z;
   return out;

@@ -240,5 +240,42 @@ TEST(FeatureUpdate, StackAndCompressKeepsTheNormalEquations) {
                      Eigen::MatrixXd::Zero(36, 36), 0.0);
 }
 
+// A stack with an exact nullspace (as a common translation of all clones is for the MSCKF's
+// projected rows) gains no information there from rounding: the compressed rows see it as a QR of
+// the stack would, at rounding of H, not at the square root of rounding of Hᵀ H.
+TEST(FeatureUpdate, StackAndCompressAddsNoInformationInTheNullspace) {
+  const std::vector<std::vector<CloneId>> spans = {{1, 2, 3}, {2, 3, 4, 5}, {1, 5}, {3, 4},
+                                                   {1, 2, 3, 4, 5}, {4, 5}, {2, 4}};
+  constexpr int kClones = 5;
+  // Null directions: each translation axis moved by the same amount in every clone.
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(6 * kClones, 3);
+  for (int c = 0; c < kClones; ++c) N.block(6 * c + 3, 0, 3, 3).setIdentity();
+  std::srand(5);
+  std::vector<ProjectedFeature> features;
+  Eigen::MatrixXd HtH = Eigen::MatrixXd::Zero(6 * kClones, 6 * kClones);
+  for (int rep = 0; rep < 4; ++rep) {
+    for (const auto& span : spans) {
+      ProjectedFeature f;
+      f.clones = span;
+      const int m = static_cast<int>(span.size());
+      Eigen::MatrixXd N_f(6 * m, 3);
+      for (int i = 0; i < m; ++i) {
+        N_f.middleRows(6 * i, 6) = N.middleRows(6 * static_cast<int>(span[i] - 1), 6);
+      }
+      const Eigen::MatrixXd H = 100.0 * Eigen::MatrixXd::Random(4 * m - 3, 6 * m);
+      // Remove the rows' component along the null directions (N_f has orthogonal columns).
+      f.H_x = H - H * N_f * (N_f.transpose() * N_f).inverse() * N_f.transpose();
+      f.r = Eigen::VectorXd::Random(4 * m - 3);
+      features.push_back(f);
+    }
+  }
+  const StackedMeasurement m = stackAndCompress(features);
+  ASSERT_EQ(m.H.cols(), 6 * kClones);
+  ASSERT_TRUE(m.H.allFinite() && m.r.allFinite());
+  const double scale = m.H.norm();
+  ASSERT_GT(scale, 100.0);
+  EXPECT_LT((m.H * N).norm(), 1e-12 * scale) << "information in the nullspace from rounding";
+}
+
 }  // namespace
 }  // namespace dsvio::estimator
