@@ -244,8 +244,8 @@ TEST(FeatureUpdate, StackAndCompressKeepsTheNormalEquations) {
 // projected rows) gains no information there from rounding: the compressed rows see it as a QR of
 // the stack would, at rounding of H, not at the square root of rounding of Hᵀ H.
 TEST(FeatureUpdate, StackAndCompressAddsNoInformationInTheNullspace) {
-  const std::vector<std::vector<CloneId>> spans = {{1, 2, 3}, {2, 3, 4, 5}, {1, 5}, {3, 4},
-                                                   {1, 2, 3, 4, 5}, {4, 5}, {2, 4}};
+  const std::vector<std::vector<CloneId>> spans = {{1, 2, 3},       {2, 3, 4, 5}, {1, 5}, {3, 4},
+                                                   {1, 2, 3, 4, 5}, {4, 5},       {2, 4}};
   constexpr int kClones = 5;
   // Null directions: each translation axis moved by the same amount in every clone.
   Eigen::MatrixXd N = Eigen::MatrixXd::Zero(6 * kClones, 3);
