@@ -25,6 +25,7 @@ dsvio_estimator_test(filter
   SOURCES propagator_test.cpp chi2_test.cpp measurement_test.cpp triangulation_test.cpp
     feature_map_test.cpp health_test.cpp update_budget_test.cpp mono_measurement_test.cpp
     calib_measurement_test.cpp wide_ray_test.cpp innovation_covariance_test.cpp
+    stack_compress_test.cpp
   LABELS unit)
 dsvio_estimator_test(noise SOURCES imu_noise_meter_test.cpp feature_noise_meter_test.cpp LABELS unit)
 dsvio_estimator_test(init SOURCES dynamic_init_test.cpp dynamic_init_filter_test.cpp LABELS unit)

@@ -94,21 +94,34 @@ bool featureSystem(const MsckfState& state, const FeatureTrack& track,
   return true;
 }
 
+void splitProjection(FeatureId id, const FeatureJacobianOptions& options, FeatureSystem& sys,
+                     ProjectedFeature* out) {
+  const int rows = static_cast<int>(sys.r.size()) - 3;
+  const int clone_cols = static_cast<int>(sys.H_x.cols());
+  const int calib_cols = options.calib != nullptr ? static_cast<int>(sys.H_c.cols()) : 0;
+  out->id = id;
+  out->clones = sys.clones;
+  out->H_x = sys.H_x.bottomRows(rows);
+  out->r = sys.r.tail(rows);
+  out->removed.resize(3, clone_cols + calib_cols);
+  out->removed.leftCols(clone_cols) = sys.H_x.topRows<3>();
+  if (options.calib != nullptr) {
+    out->H_c = sys.H_c.bottomRows(rows);
+    out->calib_vars = options.calib->vars;
+    out->removed.rightCols(calib_cols) = sys.H_c.topRows<3>();
+  } else {
+    out->H_c.resize(0, 0);
+    out->calib_vars.clear();
+  }
+  out->unprojected = std::move(sys.unprojected);
+}
+
 bool projectFeature(const MsckfState& state, const FeatureTrack& track,
                     const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
                     const FeatureJacobianOptions& options, ProjectedFeature* out) {
   FeatureSystem sys;
   if (!featureSystem(state, track, clones, p_FinG, options, &sys)) return false;
-  const int rows = static_cast<int>(sys.r.size()) - 3;
-  out->id = track.id;
-  out->clones = std::move(sys.clones);
-  out->H_x = sys.H_x.bottomRows(rows);
-  out->r = sys.r.tail(rows);
-  if (options.calib != nullptr) {
-    out->H_c = sys.H_c.bottomRows(rows);
-    out->calib_vars = options.calib->vars;
-  }
-  out->unprojected = std::move(sys.unprojected);
+  splitProjection(track.id, options, sys, out);
   return true;
 }
 
@@ -131,28 +144,39 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 // and yaw with the observability constraint) leaves such pivots, of either sign.
 constexpr double kRankTolerance = 1e-10;
 
-// Adds one feature's Hᵀ H and Hᵀ r to the stack's upper triangle G and g. Its columns are its
-// clones' blocks (6 each, at `col` in the stack) then the calibration's (at the end, in order), so
-// a feature costs rows × (its own columns)² / 2.
+// Adds one feature's Hᵀ H and Hᵀ r (its projected rows) to the stack's upper triangle G and g.
+// Its columns are its clones' blocks (6 each, at `col` in the stack) then the calibration's (at
+// the end, in order). Hᵀ H is the unprojected system's, whose rows each touch one clone's block
+// and the calibration's, less that of the 3 rows the projection removed: a few times fewer
+// products than Hᵀ H of the projected rows, which are dense over all the feature's columns.
 void addNormalEquations(const ProjectedFeature& f, const std::vector<int>& col, int calib_col,
-                        Eigen::MatrixXd& A, Eigen::MatrixXd& Gf, Eigen::MatrixXd& G,
-                        Eigen::VectorXd& g) {
+                        Eigen::MatrixXd& Gf, Eigen::MatrixXd& G, Eigen::VectorXd& g) {
+  const UnprojectedFeature& u = f.unprojected;
   const int blocks = static_cast<int>(f.clones.size());
+  const int clone_cols = kCloneErrorDim * blocks;
   const int calib_cols = static_cast<int>(f.H_c.cols());
-  const int span = kCloneErrorDim * blocks + calib_cols;
-  A.resize(f.r.size(), span);
-  A.leftCols(kCloneErrorDim * blocks) = f.H_x;
-  if (calib_cols > 0) A.rightCols(calib_cols) = f.H_c;
-  Gf.setZero(span, span);
-  Gf.selfadjointView<Eigen::Upper>().rankUpdate(A.transpose());
-  const Eigen::VectorXd gf = A.transpose() * f.r;
+  Gf.noalias() = -f.removed.transpose() * f.removed;
+  for (int i = 0, row = 0; i < blocks; row += u.obs_rows[i], ++i) {
+    const auto H_i = u.H_clone.middleRows(row, u.obs_rows[i]);
+    Gf.block<kCloneErrorDim, kCloneErrorDim>(kCloneErrorDim * i, kCloneErrorDim * i).noalias() +=
+        H_i.transpose() * H_i;
+    if (calib_cols > 0) {
+      Gf.block(kCloneErrorDim * i, clone_cols, kCloneErrorDim, calib_cols).noalias() +=
+          H_i.transpose() * u.H_c.middleRows(row, u.obs_rows[i]);
+    }
+  }
+  Eigen::VectorXd gf(clone_cols + calib_cols);
+  gf.head(clone_cols).noalias() = f.H_x.transpose() * f.r;
+  if (calib_cols > 0) {
+    Gf.bottomRightCorner(calib_cols, calib_cols).noalias() += u.H_c.transpose() * u.H_c;
+    gf.tail(calib_cols).noalias() = f.H_c.transpose() * f.r;
+  }
   const auto global = [&](int b) { return b < blocks ? col[b] : calib_col; };
   const auto width = [&](int b) { return b < blocks ? kCloneErrorDim : calib_cols; };
   const int all = calib_cols > 0 ? blocks + 1 : blocks;
   for (int a = 0; a < all; ++a) {
     const int la = kCloneErrorDim * a;
     g.segment(global(a), width(a)) += gf.segment(la, width(a));
-    // Gf's diagonal blocks hold their upper triangle only (zeros below), which is all G needs.
     G.block(global(a), global(a), width(a), width(a)) += Gf.block(la, la, width(a), width(a));
     for (int b = a + 1; b < all; ++b) {
       const int lb = kCloneErrorDim * b;
@@ -231,13 +255,12 @@ StackedMeasurement stackAndCompress(const std::vector<ProjectedFeature>& feature
   // spans every column after a feature's first.
   Eigen::MatrixXd G = Eigen::MatrixXd::Zero(cols, cols);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(cols);
-  Eigen::MatrixXd A;
   Eigen::MatrixXd Gf;
   std::vector<int> col;
   for (const ProjectedFeature& f : features) {
     col.clear();
     for (CloneId id : f.clones) col.push_back(col_of[id]);
-    addNormalEquations(f, col, clone_cols, A, Gf, G, g);
+    addNormalEquations(f, col, clone_cols, Gf, G, g);
   }
   RowMatrix R;
   Eigen::VectorXd z;

@@ -26,6 +26,9 @@ struct ProjectedFeature {
   Eigen::MatrixXd H_c;
   VariableList calib_vars;
   UnprojectedFeature unprojected;  // the same rows before the projection, for the gate
+  // The 3 rows the projection drops (the feature's: Q1ᵀ of the system), over the columns of
+  // [H_x H_c]: the projected rows' Hᵀ H is the unprojected system's less theirs (Q orthogonal).
+  Eigen::MatrixXd removed;  // 3 × (6M + calib columns)
 };
 
 struct FeatureJacobianOptions {
@@ -51,6 +54,11 @@ struct FeatureSystem {
 bool featureSystem(const MsckfState& state, const FeatureTrack& track,
                    const std::vector<CloneId>& clones, const Eigen::Vector3d& p_FinG,
                    const FeatureJacobianOptions& options, FeatureSystem* out);
+
+// The feature's rows after the projection (the last 4M - 3 of sys) and what it removed; moves
+// sys.unprojected.
+void splitProjection(FeatureId id, const FeatureJacobianOptions& options, FeatureSystem& sys,
+                     ProjectedFeature* out);
 
 // Uses the track's observations in `clones` (all must be in the state and in the track) at the
 // feature position p_FinG. False when a point is behind a camera or fewer than 2 clones remain.

@@ -18,19 +18,8 @@ bool landmarkInitSystem(const MsckfState& state, const FeatureTrack& track,
   // A near-singular R_f (rays almost parallel) would make the initial covariance meaningless.
   const Eigen::Vector3d t = sys.R_f.diagonal().cwiseAbs();
   if (!(t.minCoeff() > 1e-9 * t.maxCoeff())) return false;
-  const int rows = static_cast<int>(sys.r.size()) - 3;
-  out->msckf.id = track.id;
-  out->msckf.clones = clones;
-  out->msckf.H_x = sys.H_x.bottomRows(rows);
-  out->msckf.r = sys.r.tail(rows);
-  out->H_x = sys.H_x.topRows<3>();
-  if (options.calib != nullptr) {
-    out->msckf.H_c = sys.H_c.bottomRows(rows);
-    out->msckf.calib_vars = options.calib->vars;
-    out->H_x.conservativeResize(Eigen::NoChange, sys.H_x.cols() + sys.H_c.cols());
-    out->H_x.rightCols(sys.H_c.cols()) = sys.H_c.topRows<3>();
-  }
-  out->msckf.unprojected = std::move(sys.unprojected);
+  splitProjection(track.id, options, sys, &out->msckf);
+  out->H_x = out->msckf.removed;
   out->H_f = sys.R_f;
   out->r = sys.r.head<3>();
   out->p_FinG = p_FinG;
