@@ -69,6 +69,7 @@ estimator:
 health:
   max_position_std_m: 2.0  # largest 1-sigma
   max_frames_without_update: 0  # starvation reset; 0: off (outages run on the IMU)
+  definiteness_every_frames: 4  # full semidefiniteness test every N frames; 1: every frame
 init:
   mode: static  # first state; groundtruth: the dataset's (evaluation only)
   static:

@@ -206,6 +206,8 @@ class Odometry {
   InitMode current_init_ = InitMode::kStatic;  // the method that gave the current state
   std::optional<TrustedPose> trusted_;         // the last frame that passed the health check
   std::optional<TrustedPose> anchor_;          // after a reset: where the next start continues
+  std::uint64_t health_checks_ = 0;
+  std::uint64_t updates_failed_seen_ = 0;  // the estimator's count at the last health check
 
   std::deque<ImuSample> imu_;  // pushed, not yet consumed
   std::deque<PendingFrame> frames_;

@@ -232,6 +232,9 @@ io::ConfigSchema configSchema(OdometryConfig* c) {
   s.add("health.max_position_std_m", &c->health.max_position_std_m, "largest 1-sigma");
   s.add("health.max_frames_without_update", &c->health.max_frames_without_update,
         "starvation reset; 0: off (outages run on the IMU)");
+  s.add("health.definiteness_every_frames", &c->health.definiteness_every_frames,
+        "full covariance semidefiniteness test every N frames (and after a failed update); "
+        "1: every frame");
   addInit(s, c);
   s.add("attitude.mode", enumChoice(&c->attitude.mode, {"off", "cascade", "joint"}),
         "DS-VIO stage-1 coupling");
@@ -261,6 +264,9 @@ Status checkOdometryConfig(const OdometryConfig& config, const std::string& wher
   if (!(config.msckf.feature_sigma_px > 0) ||
       !(config.msckf.triangulation.max_reprojection_px > 0)) {
     return makeError(where, "estimator.feature_sigma_px and max_reprojection_px must be positive");
+  }
+  if (config.health.definiteness_every_frames < 1) {
+    return makeError(where, "health.definiteness_every_frames must be at least 1");
   }
   if (!(config.buffer.max_imu_buffer_s > 0) || config.buffer.max_pending_frames < 1) {
     return makeError(where, "buffer.max_imu_buffer_s and max_pending_frames must be positive");

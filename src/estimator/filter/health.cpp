@@ -41,7 +41,7 @@ const char* toString(HealthIssue issue) {
 }
 
 HealthReport checkHealth(const MsckfState& state, const HealthConfig& config,
-                         int frames_without_update) {
+                         int frames_without_update, bool test_definiteness) {
   if (!state.initialized()) return fail(HealthIssue::kNonFiniteState, "not initialized");
   if (!state.finite()) return fail(HealthIssue::kNonFiniteState, "non-finite state estimate");
   const Eigen::MatrixXd& P = state.covariance();
@@ -63,8 +63,13 @@ HealthReport checkHealth(const MsckfState& state, const HealthConfig& config,
   // when no eigenvalue of C is below -ε.
   const Eigen::VectorXd inv_sd = P.diagonal().cwiseSqrt().cwiseInverse();
   Eigen::MatrixXd C = inv_sd.asDiagonal() * P * inv_sd.asDiagonal();
+  // A correlation beyond ±(1 + ε) is a 2 × 2 minor with an eigenvalue below -ε.
+  const double max_correlation = (C - Eigen::MatrixXd::Identity(C.rows(), C.cols()))
+                                     .cwiseAbs()
+                                     .maxCoeff();
   C.diagonal().array() += kCorrelationEigenTolerance;
-  if (Eigen::LLT<Eigen::MatrixXd>(C).info() != Eigen::Success) {
+  if (max_correlation > 1.0 + kCorrelationEigenTolerance ||
+      (test_definiteness && Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>>(C).info() != Eigen::Success)) {
     return fail(HealthIssue::kCovarianceNotPd,
                 fmt::format("covariance is not positive semidefinite (its correlation matrix has "
                             "an eigenvalue below -{:.0e}; scale {:.2e})",

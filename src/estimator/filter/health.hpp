@@ -15,6 +15,10 @@ namespace dsvio::estimator {
 struct HealthConfig {
   double max_position_std_m = 2.0;    // largest 1σ of the position (largest eigenvalue)
   int max_frames_without_update = 0;  // starvation check; 0: off
+  // The pipeline runs the full semidefiniteness test (a Cholesky of the covariance's correlation
+  // matrix: most of the check's cost) on every this many-th frame and after a failed update; the
+  // frames between test finiteness, symmetry, variances and correlations. 1: every frame.
+  int definiteness_every_frames = 4;
 };
 
 enum class HealthIssue {
@@ -35,7 +39,9 @@ struct HealthReport {
 };
 
 // frames_without_update: EstimatorStats::frames_without_update (pass 0 to skip that check).
+// test_definiteness false: only the correlations' bound |ρ| ≤ 1 of the semidefiniteness test
+// (every 2 × 2 principal minor), not the Cholesky.
 HealthReport checkHealth(const MsckfState& state, const HealthConfig& config,
-                         int frames_without_update = 0);
+                         int frames_without_update = 0, bool test_definiteness = true);
 
 }  // namespace dsvio::estimator

@@ -77,6 +77,28 @@ TEST(Health, DetectsIndefiniteCovarianceWithPositiveVariances) {
   EXPECT_EQ(checkHealth(s, {}).issue, HealthIssue::kCovarianceNotPd);
 }
 
+// Between the full tests (HealthConfig::definiteness_every_frames) only the correlations are
+// bounded: three velocity axes correlated +0.9, +0.9 and -0.9 are indefinite (an eigenvalue of
+// -0.8 in the correlation matrix) with every correlation inside ±1, so only the Cholesky sees it;
+// a correlation of 1.5 fails either way.
+TEST(Health, BetweenFullTestsOnlyTheCorrelationsAreBounded) {
+  MsckfState s;
+  healthyState(&s);
+  Mat15 Q = Mat15::Zero();
+  Q(6, 7) = Q(7, 6) = Q(6, 8) = Q(8, 6) = 0.9e-4;
+  Q(7, 8) = Q(8, 7) = -0.9e-4;
+  s.propagate(s.imu(), Mat15::Identity(), Q);
+  EXPECT_EQ(checkHealth(s, {}, 0, true).issue, HealthIssue::kCovarianceNotPd);
+  EXPECT_TRUE(checkHealth(s, {}, 0, false).healthy());
+
+  MsckfState t;
+  healthyState(&t);
+  Q.setZero();
+  Q(6, 7) = Q(7, 6) = 1.5e-4;
+  t.propagate(t.imu(), Mat15::Identity(), Q);
+  EXPECT_EQ(checkHealth(t, {}, 0, false).issue, HealthIssue::kCovarianceNotPd);
+}
+
 TEST(Health, SemidefiniteWithCalibrationStatesOfSmallVariance) {
   // Clones that are exact functions of the IMU state and of well-converged calibration states
   // (0.1 ms, 0.04 deg, 2 mm): semidefinite, healthy.
