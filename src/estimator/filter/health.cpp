@@ -64,9 +64,8 @@ HealthReport checkHealth(const MsckfState& state, const HealthConfig& config,
   const Eigen::VectorXd inv_sd = P.diagonal().cwiseSqrt().cwiseInverse();
   Eigen::MatrixXd C = inv_sd.asDiagonal() * P * inv_sd.asDiagonal();
   // A correlation beyond ±(1 + ε) is a 2 × 2 minor with an eigenvalue below -ε.
-  const double max_correlation = (C - Eigen::MatrixXd::Identity(C.rows(), C.cols()))
-                                     .cwiseAbs()
-                                     .maxCoeff();
+  const double max_correlation =
+      (C - Eigen::MatrixXd::Identity(C.rows(), C.cols())).cwiseAbs().maxCoeff();
   C.diagonal().array() += kCorrelationEigenTolerance;
   if (max_correlation > 1.0 + kCorrelationEigenTolerance ||
       (test_definiteness && Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>>(C).info() != Eigen::Success)) {

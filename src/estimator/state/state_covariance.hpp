@@ -70,10 +70,27 @@ void StateCovariance::propagateFirst(const Eigen::Matrix<double, N, N>& Phi,
   const MatN P_00 = P_.topLeftCorner<N, N>();
   P_.topLeftCorner<N, N>() = Phi * P_00 * Phi.transpose() + Q;
   if (n > N) {
+    // Φ P_0x by 3 × 3 blocks: an IMU error state's Φ is mostly zero and identity blocks (the
+    // biases' rows, the velocity's and position's own columns), which this skips and adds.
+    static_assert(N % 3 == 0, "Φ in 3 × 3 blocks");
     const int nc = n - N;
-    const Eigen::MatrixXd P_0x = Phi * P_.topRightCorner(N, nc);
-    P_.topRightCorner(N, nc) = P_0x;
-    P_.bottomLeftCorner(nc, N) = P_0x.transpose();
+    const auto P_0x = P_.topRightCorner(N, nc);
+    Eigen::Matrix<double, N, Eigen::Dynamic> out(N, nc);
+    for (int bi = 0; bi < N / 3; ++bi) {
+      auto row = out.template middleRows<3>(3 * bi);
+      row.setZero();
+      for (int bj = 0; bj < N / 3; ++bj) {
+        const Eigen::Matrix3d B = Phi.template block<3, 3>(3 * bi, 3 * bj);
+        if (B.isZero(0.0)) continue;
+        if (B.isIdentity(0.0)) {
+          row += P_0x.template middleRows<3>(3 * bj);
+        } else {
+          row.noalias() += B * P_0x.template middleRows<3>(3 * bj);
+        }
+      }
+    }
+    P_.topRightCorner(N, nc) = out;
+    P_.bottomLeftCorner(nc, N) = out.transpose();
   }
   // Keep P exactly symmetric (Φ P Φᵀ rounding).
   const MatN P_00_new = P_.topLeftCorner<N, N>();

@@ -193,6 +193,40 @@ TEST(MsckfState, EkfUpdateRejectsBadInput) {
   EXPECT_MATRIX_NEAR(s.covariance(), P, 0.0);
 }
 
+// Propagation with clones in the state is [Φ 0; 0 I] P [Φ 0; 0 I]ᵀ + [Q 0; 0 0], for a Φ of zero,
+// identity and general 3 × 3 blocks (taken block by block) as for a dense one.
+TEST(MsckfState, PropagationIsTheDenseProductWithTheClones) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Mat15 dense;
+  for (int i = 0; i < 15; ++i)
+    for (int j = 0; j < 15; ++j) dense(i, j) = 0.1 * n(rng);
+  Mat15 blocks = Mat15::Identity();
+  blocks.block<3, 3>(0, 0) = dense.block<3, 3>(0, 0);  // rotation by rotation
+  blocks.block<3, 3>(6, 0) = dense.block<3, 3>(6, 0);  // velocity by rotation
+  blocks.block<3, 3>(12, 6) = dense.block<3, 3>(12, 6);
+  blocks.block<3, 3>(12, 9) = dense.block<3, 3>(12, 9);
+  for (const Mat15& Phi : {dense, blocks}) {
+    MsckfState s;
+    ASSERT_TRUE(s.initialize(test::sampleImuState(), test::randomSpd15(6)).isOk());
+    for (CloneId id : {1, 2}) {
+      ASSERT_TRUE(s.augmentClone(id, test::eurocT_C0toI()).isOk());
+      s.propagate(s.imu(), dense, 1e-3 * Mat15::Identity());  // IMU-clone correlations
+    }
+    const Eigen::MatrixXd P = s.covariance();
+    ASSERT_GT(P.topRightCorner(15, 12).cwiseAbs().minCoeff(), 1e-6);
+    Eigen::MatrixXd F = Eigen::MatrixXd::Identity(P.rows(), P.cols());
+    F.topLeftCorner<15, 15>() = Phi;
+    Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(P.rows(), P.cols());
+    const Mat15 Q_imu = test::randomSpd15(7);
+    Q.topLeftCorner<15, 15>() = Q_imu;
+    s.propagate(s.imu(), Phi, Q_imu);
+    const Eigen::MatrixXd expected = F * P * F.transpose() + Q;
+    EXPECT_LT((s.covariance() - expected).norm(), 1e-14 * expected.norm());
+    EXPECT_EQ(s.covariance(), s.covariance().transpose());
+  }
+}
+
 TEST(MsckfState, RemoveCloneDropsItsRowsAndColumns) {
   const Eigen::Isometry3d T_C0toI = test::eurocT_C0toI();
   MsckfState s;
