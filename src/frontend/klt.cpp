@@ -22,11 +22,12 @@ void trackKlt(const Pyramid& prev, const Pyramid& next, const std::vector<cv::Po
               const TrackerConfig& config, const cv::Size& image_size, int max_level) {
   ok.assign(from.size(), 0);
   if (from.empty() || prev.empty() || next.empty()) return;
-  std::vector<float> err;
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
                                   config.klt_max_iterations, config.klt_epsilon);
   const int level = std::max(0, std::min(max_level, config.pyramid_levels));
-  cv::calcOpticalFlowPyrLK(prev, next, from, to, ok, err, window(config), level, criteria,
+  // No error output: OpenCV then skips a pass over each point's window, and its one use of that
+  // pass (dropping points far outside the image) is within the border check below.
+  cv::calcOpticalFlowPyrLK(prev, next, from, to, ok, cv::noArray(), window(config), level, criteria,
                            cv::OPTFLOW_USE_INITIAL_FLOW);
   const float b = static_cast<float>(config.border_px);
   const float x_max = static_cast<float>(image_size.width - 1) - b;

@@ -46,13 +46,25 @@ HealthReport checkHealth(const MsckfState& state, const HealthConfig& config,
   if (!state.finite()) return fail(HealthIssue::kNonFiniteState, "non-finite state estimate");
   const Eigen::MatrixXd& P = state.covariance();
   if (!P.allFinite()) return fail(HealthIssue::kNonFiniteCovariance, "non-finite covariance");
-  const double asym = (P - P.transpose()).cwiseAbs().maxCoeff();
   const double scale = std::max(1e-300, P.diagonal().cwiseAbs().maxCoeff());
-  if (asym > 1e-9 * scale || P.diagonal().minCoeff() <= 0.0) {
+  const double min_variance = P.diagonal().minCoeff();
+  // One pass over the strict lower triangle: the asymmetry and the largest correlation (a
+  // correlation beyond ±(1 + ε) is a 2 × 2 minor with an eigenvalue below -ε).
+  const int n = static_cast<int>(P.rows());
+  const Eigen::VectorXd inv_sd = P.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  double asym = 0.0;
+  double max_correlation = 0.0;
+  for (int j = 0; j < n; ++j) {
+    for (int i = j + 1; i < n; ++i) {
+      asym = std::max(asym, std::abs(P(i, j) - P(j, i)));
+      max_correlation = std::max(max_correlation, std::abs(P(i, j)) * inv_sd(i) * inv_sd(j));
+    }
+  }
+  if (asym > 1e-9 * scale || min_variance <= 0.0) {
     return fail(HealthIssue::kCovarianceNotPd,
                 fmt::format("covariance is not symmetric positive semidefinite (asym {:.2e}, "
                             "min variance {:.2e}, scale {:.2e})",
-                            asym, P.diagonal().minCoeff(), scale));
+                            asym, min_variance, scale));
   }
   // Right after augmentation P is only semidefinite (a clone is a function of the IMU state and
   // the calibration). The pivots of an LDLᵀ of such a matrix are not a usable test: after a pivot
@@ -61,14 +73,14 @@ HealthReport checkHealth(const MsckfState& state, const HealthConfig& config,
   // smallest eigenvalue was -3e-20. So test the correlation matrix C = D^-1/2 P D^-1/2 (unit
   // diagonal, unit-free): C + ε I is positive definite, which Cholesky decides stably, exactly
   // when no eigenvalue of C is below -ε.
-  const Eigen::VectorXd inv_sd = P.diagonal().cwiseSqrt().cwiseInverse();
-  Eigen::MatrixXd C = inv_sd.asDiagonal() * P * inv_sd.asDiagonal();
-  // A correlation beyond ±(1 + ε) is a 2 × 2 minor with an eigenvalue below -ε.
-  const double max_correlation =
-      (C - Eigen::MatrixXd::Identity(C.rows(), C.cols())).cwiseAbs().maxCoeff();
-  C.diagonal().array() += kCorrelationEigenTolerance;
-  if (max_correlation > 1.0 + kCorrelationEigenTolerance ||
-      (test_definiteness && Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>>(C).info() != Eigen::Success)) {
+  const bool indefinite = [&] {
+    if (max_correlation > 1.0 + kCorrelationEigenTolerance) return true;
+    if (!test_definiteness) return false;
+    Eigen::MatrixXd C = inv_sd.asDiagonal() * P * inv_sd.asDiagonal();
+    C.diagonal().array() += kCorrelationEigenTolerance;
+    return Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>>(C).info() != Eigen::Success;
+  }();
+  if (indefinite) {
     return fail(HealthIssue::kCovarianceNotPd,
                 fmt::format("covariance is not positive semidefinite (its correlation matrix has "
                             "an eigenvalue below -{:.0e}; scale {:.2e})",
