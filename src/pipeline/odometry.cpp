@@ -422,10 +422,12 @@ Status Odometry::initializeFromGroundTruth(TimeNs t_ns, TimeNs* t_state) {
 void Odometry::checkHealthAndReset(TimeNs t_ns) {
   if (!estimator_.initialized()) return;
   // The full semidefiniteness test every few frames and after a failed update (HealthConfig).
+  ++health_checks_;
+  const auto every =
+      static_cast<std::uint64_t>(std::max(1, config_.health.definiteness_every_frames));
   const std::uint64_t updates_failed = estimator_.stats().updates_failed;
   const bool test_definiteness =
-      updates_failed != updates_failed_seen_ ||
-      ++health_checks_ % std::max(1, config_.health.definiteness_every_frames) == 0;
+      updates_failed != updates_failed_seen_ || health_checks_ % every == 0;
   updates_failed_seen_ = updates_failed;
   const estimator::HealthReport report =
       estimator::checkHealth(estimator_.state(), config_.health,

@@ -94,6 +94,11 @@ TEST(PipelineConfig, UnknownKeysAndBadValuesFailByName) {
       << typo.message();
   std::ofstream(dir / "neg.yaml") << "estimator:\n  feature_sigma_px: -1\n";
   EXPECT_FALSE(loadOdometryConfig((dir / "neg.yaml").string()).isOk());
+  std::ofstream(dir / "never.yaml") << "health:\n  definiteness_every_frames: 0\n";
+  const auto never = loadOdometryConfig((dir / "never.yaml").string());
+  ASSERT_FALSE(never.isOk());
+  EXPECT_NE(never.message().find("definiteness_every_frames"), std::string::npos)
+      << never.message();
   std::ofstream(dir / "partial.yaml") << "tracker:\n  grid_rows: 6\n";
   const auto partial = loadOdometryConfig((dir / "partial.yaml").string());
   ASSERT_TRUE(partial.isOk()) << partial.message();

@@ -2,8 +2,8 @@
 // the clones that observed it, project onto the left nullspace of H_f (Householder QR of H_f; the
 // feature position drops out), gate by the Mahalanobis distance at the χ² quantile with
 // dof = rows after projection (its H P Hᵀ from the system before the projection:
-// innovation_covariance.hpp); then stack all accepted features and compress by QR when the rows
-// exceed the columns (Mourikis & Roumeliotis 2007).
+// innovation_covariance.hpp); then stack all accepted features and, when the rows exceed the
+// columns, compress them to the information a QR of the stack keeps (Mourikis & Roumeliotis 2007).
 #pragma once
 
 #include <Eigen/Core>
@@ -76,9 +76,10 @@ struct StackedMeasurement {
   Eigen::VectorXd r;
 };
 
-// All features in one system over the union of their clones (then the calibration states);
-// QR-compressed to at most (its columns) rows. With R = σ² I before, R stays σ² I (orthonormal
-// projections).
+// All features in one system over the union of their clones (then the calibration states). With
+// more rows than columns, compressed to a square upper-triangular H' and r' with H'ᵀ H' = Hᵀ H and
+// H'ᵀ r' = Hᵀ r (the R and Q1ᵀ r of a QR of the stack; zero rows where it has no information), so
+// noise σ² I before is σ² I after.
 StackedMeasurement stackAndCompress(const std::vector<ProjectedFeature>& features);
 
 }  // namespace dsvio::estimator
