@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <map>
 #include <utility>
@@ -155,6 +156,8 @@ void addNormalEquations(const ProjectedFeature& f, const std::vector<int>& col, 
   const int blocks = static_cast<int>(f.clones.size());
   const int clone_cols = kCloneErrorDim * blocks;
   const int calib_cols = static_cast<int>(f.H_c.cols());
+  assert(f.removed.rows() == 3 && f.removed.cols() == clone_cols + calib_cols &&
+         u.H_clone.rows() == f.r.size() + 3 && "a feature from projectFeature / splitProjection");
   Gf.noalias() = -f.removed.transpose() * f.removed;
   for (int i = 0, row = 0; i < blocks; row += u.obs_rows[i], ++i) {
     const auto H_i = u.H_clone.middleRows(row, u.obs_rows[i]);

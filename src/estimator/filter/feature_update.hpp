@@ -79,7 +79,8 @@ struct StackedMeasurement {
 // All features in one system over the union of their clones (then the calibration states). With
 // more rows than columns, compressed to a square upper-triangular H' and r' with H'ᵀ H' = Hᵀ H and
 // H'ᵀ r' = Hᵀ r (the R and Q1ᵀ r of a QR of the stack; zero rows where it has no information), so
-// noise σ² I before is σ² I after.
+// noise σ² I before is σ² I after. The features are projectFeature's or splitProjection's (their
+// rows before the projection and the removed rows are read).
 StackedMeasurement stackAndCompress(const std::vector<ProjectedFeature>& features);
 
 }  // namespace dsvio::estimator
