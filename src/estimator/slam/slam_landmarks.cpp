@@ -19,7 +19,6 @@ bool landmarkInitSystem(const MsckfState& state, const FeatureTrack& track,
   const Eigen::Vector3d t = sys.R_f.diagonal().cwiseAbs();
   if (!(t.minCoeff() > 1e-9 * t.maxCoeff())) return false;
   splitProjection(track.id, options, sys, &out->msckf);
-  out->H_x = out->msckf.removed;
   out->H_f = sys.R_f;
   out->r = sys.r.head<3>();
   out->p_FinG = p_FinG;
@@ -187,7 +186,7 @@ Status SlamLandmarks::finishFrame(MsckfState* state, CloneId current,
     VariableList from = state->cloneVariables(p.clones);
     from.insert(from.end(), sys.msckf.calib_vars.begin(), sys.msckf.calib_vars.end());
     const Expected<LandmarkVariable*> added =
-        initializeLandmark(state, l, from, sys.H_x, sys.H_f, sys.r, sigma2);
+        initializeLandmark(state, l, from, sys.msckf.removed, sys.H_f, sys.r, sigma2);
     if (added) {
       in_state_.push_back(*added);
       listLandmarks();

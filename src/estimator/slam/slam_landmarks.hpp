@@ -54,8 +54,9 @@ namespace dsvio::estimator {
 
 // A track's linearized stereo system split for a delayed landmark initialization.
 struct LandmarkInitSystem {
-  ProjectedFeature msckf;  // rows orthogonal to H_f: the MSCKF update
-  Eigen::MatrixXd H_x;     // 3 × (6M + calibration) over msckf.clones, msckf.calib_vars
+  // Rows orthogonal to H_f: the MSCKF update; its `removed` rows (3 × (6M + calibration) over
+  // msckf.clones, msckf.calib_vars) are the landmark's H_x.
+  ProjectedFeature msckf;
   Eigen::Matrix3d H_f = Eigen::Matrix3d::Zero();  // upper triangular
   Eigen::Vector3d r = Eigen::Vector3d::Zero();
   Eigen::Vector3d p_FinG = Eigen::Vector3d::Zero();  // linearization point (first estimate)

@@ -228,7 +228,7 @@ TEST(SlamLandmarks, DelayedInitializationIsTheLinearGaussianPosterior) {
   l.id = track.id;
   l.p_FinG = l.p_FinG_first = p_F;
   const Expected<LandmarkVariable*> added =
-      initializeLandmark(&s, l, s.cloneVariables(ids), sys.H_x, sys.H_f, sys.r, sigma2);
+      initializeLandmark(&s, l, s.cloneVariables(ids), sys.msckf.removed, sys.H_f, sys.r, sigma2);
   ASSERT_TRUE(added.isOk());
   ASSERT_EQ(s.dim(), n + 3);
   ASSERT_EQ(s.addedCount(), 1);
@@ -273,8 +273,8 @@ TEST(SlamLandmarks, InitializationCorrectsTheMeanLikeTheJointUpdate) {
   LandmarkState l;
   l.id = track.id;
   l.p_FinG = l.p_FinG_first = p_F;
-  const Expected<LandmarkVariable*> added =
-      initializeLandmark(&s, l, s.cloneVariables(ids), sys2.H_x, sys2.H_f, sys2.r, sigma2);
+  const Expected<LandmarkVariable*> added = initializeLandmark(
+      &s, l, s.cloneVariables(ids), sys2.msckf.removed, sys2.H_f, sys2.r, sigma2);
   ASSERT_TRUE(added.isOk());
   const Eigen::Vector3d df = (*added)->value.p_FinG - p_F;
   EXPECT_GT(dx.tail<3>().norm(), 1e-3);
@@ -298,7 +298,7 @@ TEST(SlamLandmarks, RemovalDropsOnlyTheLandmarkBlock) {
   l.id = track.id;
   l.p_FinG = l.p_FinG_first = p_F;
   const Expected<LandmarkVariable*> added =
-      initializeLandmark(&s, l, s.cloneVariables(ids), sys.H_x, sys.H_f, sys.r, 1e-5);
+      initializeLandmark(&s, l, s.cloneVariables(ids), sys.msckf.removed, sys.H_f, sys.r, 1e-5);
   ASSERT_TRUE(added.isOk());
   // Clone removal keeps the landmark (it depends on no clone).
   ASSERT_TRUE(s.removeClone(1).isOk());
